@@ -1,0 +1,1 @@
+# bench/ programs are added with the benchmarks

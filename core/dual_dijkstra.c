@@ -1,0 +1,147 @@
+/* dual_dijkstra.c — a lazy-deletion binary heap (stale entries skipped on pop), which beats decrease-key
+ * bookkeeping on graphs of degree 3. */
+#include "dual_dijkstra.h"
+#include "vec3.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+int ps_dual_weights(const ps_shape *s, double **wout, ps_error *err)
+{
+    const ps_topology *t = &s->topo;
+    size_t na = t->adj_start[t->nt];
+    double *w = malloc((na + 1) * sizeof *w);
+    if (!w)
+        return ps_fail(err, PS_EFAIL, "out of memory for dual-graph weights");
+    for (size_t a = 0; a < t->nt; a++)
+        for (uint32_t j = t->adj_start[a]; j < t->adj_start[a + 1]; j++) {
+            uint32_t e = t->adj_edge[j];
+            const double *p = s->mesh.v + 3 * (size_t)t->edge_v[2 * e], *q = s->mesh.v + 3 * (size_t)t->edge_v[2 * e + 1];
+            double mid[3] = {0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])};
+            w[j] = v3_dist(s->geom.centroid + 3 * a, mid) + v3_dist(mid, s->geom.centroid + 3 * (size_t)t->adj_tri[j]);
+        }
+    *wout = w;
+    return PS_OK;
+}
+
+int ps_heap_init(ps_heap *h, size_t cap)
+{
+    h->n = cap + 1;
+    h->size = 0;
+    h->node = malloc(h->n * sizeof *h->node);
+    h->key = malloc(h->n * sizeof *h->key);
+    return h->node && h->key;
+}
+
+void ps_heap_free(ps_heap *h)
+{
+    free(h->node);
+    free(h->key);
+    h->node = NULL;
+    h->key = NULL;
+}
+
+static int heap_push(ps_heap *h, uint32_t v, double k)
+{
+    if (h->size == h->n) {
+        size_t n = h->n * 2;
+        uint32_t *a = realloc(h->node, n * sizeof *a);
+        if (!a)
+            return 0;
+        h->node = a;
+        double *b = realloc(h->key, n * sizeof *b);
+        if (!b)
+            return 0;
+        h->key = b;
+        h->n = n;
+    }
+    size_t i = h->size++;
+    while (i > 0) {
+        size_t p = (i - 1) / 2;
+        if (h->key[p] <= k)
+            break;
+        h->node[i] = h->node[p];
+        h->key[i] = h->key[p];
+        i = p;
+    }
+    h->node[i] = v;
+    h->key[i] = k;
+    return 1;
+}
+
+static void heap_pop(ps_heap *h, uint32_t *v, double *k)
+{
+    *v = h->node[0];
+    *k = h->key[0];
+    size_t n = --h->size;
+    uint32_t lv = h->node[n];
+    double lk = h->key[n];
+    size_t i = 0;
+    for (;;) {
+        size_t c = 2 * i + 1;
+        if (c >= n)
+            break;
+        if (c + 1 < n && h->key[c + 1] < h->key[c])
+            c++;
+        if (h->key[c] >= lk)
+            break;
+        h->node[i] = h->node[c];
+        h->key[i] = h->key[c];
+        i = c;
+    }
+    h->node[i] = lv;
+    h->key[i] = lk;
+}
+
+size_t ps_dual_dijkstra(const ps_topology *t, const double *w, uint32_t src, double *dist, uint32_t *visited,
+                        ps_heap *h)
+{
+    size_t nvis = 0;
+    h->size = 0;
+    dist[src] = 0;
+    heap_push(h, src, 0);
+    while (h->size) {
+        uint32_t u;
+        double d;
+        heap_pop(h, &u, &d);
+        if (d > dist[u])
+            continue;
+        visited[nvis++] = u;
+        for (uint32_t j = t->adj_start[u]; j < t->adj_start[u + 1]; j++) {
+            uint32_t v = t->adj_tri[j];
+            double nd = d + w[j];
+            if (nd < dist[v]) {
+                dist[v] = nd;
+                if (!heap_push(h, v, nd))
+                    return 0;
+            }
+        }
+    }
+    return nvis;
+}
+
+void ps_dual_dijkstra_improve(const ps_topology *t, const double *w, uint32_t src, double *mindist, uint32_t *owner,
+                              ps_heap *h)
+{
+    h->size = 0;
+    mindist[src] = 0;
+    owner[src] = src;
+    heap_push(h, src, 0);
+    while (h->size) {
+        uint32_t u;
+        double d;
+        heap_pop(h, &u, &d);
+        if (d > mindist[u])
+            continue;
+        for (uint32_t j = t->adj_start[u]; j < t->adj_start[u + 1]; j++) {
+            uint32_t v = t->adj_tri[j];
+            double nd = d + w[j];
+            if (nd < mindist[v]) {
+                mindist[v] = nd;
+                owner[v] = src;
+                if (!heap_push(h, v, nd))
+                    return;
+            }
+        }
+    }
+}

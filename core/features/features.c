@@ -1,0 +1,154 @@
+/* features.c — the descriptor table and the generic parts: filling degenerate triangles from their
+ * neighbours and aggregating triangles back to the file's faces. */
+#include "features.h"
+#include "agd.h"
+#include "gc.h"
+#include "sdf.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const ps_descriptor ps_descriptors[] = {
+    {"agd", "average geodesic distance to the surface (farthest-point sources, dual graph)", ps_agd_compute,
+     ps_normalize_minmax},
+    {"sdf", "shape diameter function (Embree rays in a cone about the inward normal)", ps_sdf_compute,
+     ps_sdf_normalize},
+    {"gc", "Gaussian curvature (angle defect over mixed Voronoi area)", ps_gc_compute, ps_gc_normalize},
+};
+const size_t ps_n_descriptors = sizeof ps_descriptors / sizeof ps_descriptors[0];
+
+void ps_feature_params_default(ps_feature_params *p)
+{
+    p->threads = 1;
+    p->raw = 0;
+    p->sdf_cone_deg = 120.0;
+    p->sdf_rays = 30;
+    p->agd_sources = 64;
+}
+
+void ps_fill_from_neighbours(const ps_shape *s, double *vals, unsigned char *valid)
+{
+    size_t nt = s->mesh.nt;
+    uint32_t *front = malloc((nt + 1) * sizeof *front), *next = malloc((nt + 1) * sizeof *next);
+    if (!front || !next) {
+        free(front);
+        free(next);
+        return;
+    }
+    const ps_topology *t = &s->topo;
+    size_t nf = 0;
+    for (size_t i = 0; i < nt; i++)
+        if (!valid[i])
+            front[nf++] = (uint32_t)i;
+    /* rounds: a triangle is filled from neighbours valid before the round, so the result does not
+     * depend on the order triangles are visited */
+    while (nf) {
+        size_t nn = 0, filled = 0;
+        double *tmp = malloc((nf + 1) * sizeof *tmp);
+        if (!tmp)
+            break;
+        for (size_t k = 0; k < nf; k++) {
+            uint32_t f = front[k];
+            double sum = 0;
+            int cnt = 0;
+            for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++)
+                if (valid[t->adj_tri[j]] == 1)
+                    sum += vals[t->adj_tri[j]], cnt++;
+            tmp[k] = cnt ? sum / cnt : 0.0;
+            if (cnt)
+                filled++;
+        }
+        for (size_t k = 0; k < nf; k++) {
+            uint32_t f = front[k];
+            int has = 0;
+            for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1] && !has; j++)
+                has = valid[t->adj_tri[j]] == 1;
+            if (has) {
+                vals[f] = tmp[k];
+                valid[f] = 2; /* valid from the next round on */
+            } else {
+                next[nn++] = f;
+            }
+        }
+        free(tmp);
+        for (size_t k = 0; k < nt; k++)
+            if (valid[k] == 2)
+                valid[k] = 1;
+        if (!filled) { /* unreachable from any valid triangle: keep 0 */
+            for (size_t k = 0; k < nn; k++)
+                vals[next[k]] = 0.0;
+            break;
+        }
+        uint32_t *sw = front;
+        front = next;
+        next = sw;
+        nf = nn;
+    }
+    free(front);
+    free(next);
+}
+
+void ps_normalize_minmax(const ps_shape *s, double *vals)
+{
+    size_t nt = s->mesh.nt;
+    double lo = vals[0], hi = vals[0];
+    for (size_t i = 1; i < nt; i++) {
+        if (vals[i] < lo)
+            lo = vals[i];
+        if (vals[i] > hi)
+            hi = vals[i];
+    }
+    double r = hi - lo;
+    for (size_t i = 0; i < nt; i++)
+        vals[i] = r > 0 ? (vals[i] - lo) / r : 0.0;
+}
+
+int ps_features_compute(const ps_shape *s, const ps_feature_params *p, double *out, ps_error *err)
+{
+    size_t nt = s->mesh.nt, nd = ps_n_descriptors;
+    double *col = malloc((nt + 1) * sizeof *col);
+    unsigned char *valid = malloc(nt + 1);
+    if (!col || !valid) {
+        free(col);
+        free(valid);
+        return ps_fail(err, PS_EFAIL, "out of memory for features of %zu triangles", nt);
+    }
+    for (size_t d = 0; d < nd; d++) {
+        int rc = ps_descriptors[d].compute(s, p, col, err);
+        if (rc) {
+            free(col);
+            free(valid);
+            return rc;
+        }
+        for (size_t i = 0; i < nt; i++)
+            valid[i] = s->geom.area[i] > 0.0 && isfinite(col[i]);
+        ps_fill_from_neighbours(s, col, valid);
+        if (!p->raw)
+            ps_descriptors[d].normalize(s, col);
+        for (size_t i = 0; i < nt; i++)
+            out[i * nd + d] = col[i];
+    }
+    free(col);
+    free(valid);
+    return PS_OK;
+}
+
+void ps_features_per_face(const ps_shape *s, const double *tri_vals, size_t dims, double *out)
+{
+    const ps_mesh *m = &s->mesh;
+    memset(out, 0, m->nf * dims * sizeof *out);
+    size_t t = 0;
+    while (t < m->nt) {
+        uint32_t f = m->tri_face[t];
+        size_t b = t;
+        double wsum = 0;
+        for (; t < m->nt && m->tri_face[t] == f; t++)
+            wsum += s->geom.area[t];
+        for (size_t k = b; k < t; k++) {
+            double w = wsum > 0 ? s->geom.area[k] / wsum : 1.0 / (double)(t - b);
+            for (size_t d = 0; d < dims; d++)
+                out[f * dims + d] += w * tri_vals[k * dims + d];
+        }
+    }
+}

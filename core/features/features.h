@@ -1,0 +1,46 @@
+/* features.h — the table of per-face shape descriptors (AGD, SDF, GC) and the one call that computes
+ * them all. Callers iterate the table, so adding a descriptor touches only its own file and one entry.
+ * Values are computed per triangle, then aggregated (area-weighted) to the file's faces. */
+#ifndef PS_FEATURES_H
+#define PS_FEATURES_H
+
+#include "../shape.h"
+
+typedef struct ps_feature_params {
+    int threads;       /* worker threads (>= 1) */
+    int raw;           /* 1: skip the per-shape normalisation */
+    double sdf_cone_deg; /* full cone angle, default 120 */
+    int sdf_rays;      /* rays per face, default 30 */
+    int agd_sources;   /* farthest-point sources for AGD, default 64 */
+} ps_feature_params;
+
+void ps_feature_params_default(ps_feature_params *p);
+
+typedef struct ps_descriptor {
+    const char *name;    /* column name in TSV output */
+    const char *summary; /* one line for --help */
+    /* Fills raw[nt] with the unnormalised value per triangle. Degenerate triangles may get any value;
+     * the caller replaces them with their neighbours'. */
+    int (*compute)(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err);
+    /* Maps raw values to the documented per-shape normalised scale, in place. */
+    void (*normalize)(const ps_shape *s, double *vals);
+} ps_descriptor;
+
+extern const ps_descriptor ps_descriptors[];
+extern const size_t ps_n_descriptors;
+
+/* Computes every descriptor: out[t * ps_n_descriptors + d] for triangle t (nt rows). */
+int ps_features_compute(const ps_shape *s, const ps_feature_params *p, double *out, ps_error *err);
+
+/* Aggregates per-triangle rows (dims columns) to file faces: out[f * dims + d], area-weighted
+ * (a face whose triangles all have zero area takes their plain mean). */
+void ps_features_per_face(const ps_shape *s, const double *tri_vals, size_t dims, double *out);
+
+/* Replaces values of zero-area triangles by the mean of valid dual-graph neighbours, spreading outward
+ * until every triangle that can be reached has a value. Shared by the descriptors. */
+void ps_fill_from_neighbours(const ps_shape *s, double *vals, unsigned char *valid);
+
+/* Normalisations shared by descriptors (documented in README): */
+void ps_normalize_minmax(const ps_shape *s, double *vals);
+
+#endif

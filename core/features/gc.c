@@ -1,0 +1,114 @@
+/* gc.c — angle defects and mixed Voronoi areas. For a non-obtuse triangle each corner gets its Voronoi
+ * share (|PR|^2 cot Q + |PQ|^2 cot R) / 8; an obtuse triangle gives half its area to the obtuse corner
+ * and a quarter to each other, so the areas tile the surface exactly. */
+#include "gc.h"
+#include "../vec3.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int ps_gc_vertex(const ps_shape *s, double *defect_out, double *area_out, ps_error *err)
+{
+    const ps_mesh *m = &s->mesh;
+    size_t nv = m->nv;
+    double *angle = calloc(nv + 1, sizeof *angle), *area = calloc(nv + 1, sizeof *area);
+    unsigned char *boundary = calloc(nv + 1, 1), *used = calloc(nv + 1, 1);
+    if (!angle || !area || !boundary || !used) {
+        free(angle), free(area), free(boundary), free(used);
+        return ps_fail(err, PS_EFAIL, "out of memory for curvature of %zu vertices", nv);
+    }
+    for (size_t e = 0; e < s->topo.ne; e++)
+        if (ps_edge_valence(&s->topo, e) == 1)
+            boundary[s->topo.edge_v[2 * e]] = boundary[s->topo.edge_v[2 * e + 1]] = 1;
+    for (size_t t = 0; t < m->nt; t++) {
+        const uint32_t *v = m->tri + 3 * t;
+        for (int k = 0; k < 3; k++)
+            used[v[k]] = 1;
+        if (s->geom.area[t] == 0.0)
+            continue;
+        double ang[3], len2[3];
+        for (int k = 0; k < 3; k++) {
+            const double *p = m->v + 3 * (size_t)v[k], *q = m->v + 3 * (size_t)v[(k + 1) % 3],
+                         *r = m->v + 3 * (size_t)v[(k + 2) % 3];
+            double a[3], b[3];
+            v3_sub(q, p, a);
+            v3_sub(r, p, b);
+            ang[k] = v3_angle(a, b);
+            len2[k] = v3_dot(a, a); /* edge k -> k+1 */
+        }
+        double A = s->geom.area[t];
+        int obtuse = -1;
+        for (int k = 0; k < 3; k++)
+            if (ang[k] > M_PI / 2)
+                obtuse = k;
+        for (int k = 0; k < 3; k++) {
+            angle[v[k]] += ang[k];
+            if (obtuse < 0) {
+                /* corner k: edges to k+1 (opposite corner k+2) and to k+2 (opposite corner k+1) */
+                double e_next = len2[k], e_prev = len2[(k + 2) % 3];
+                area[v[k]] += (e_next / tan(ang[(k + 2) % 3]) + e_prev / tan(ang[(k + 1) % 3])) / 8.0;
+            } else {
+                area[v[k]] += obtuse == k ? A / 2 : A / 4;
+            }
+        }
+    }
+    for (size_t i = 0; i < nv; i++) {
+        double full = boundary[i] ? M_PI : 2 * M_PI;
+        if (defect_out)
+            defect_out[i] = used[i] ? full - angle[i] : 0.0;
+        if (area_out)
+            area_out[i] = area[i];
+    }
+    free(angle), free(area), free(boundary), free(used);
+    return PS_OK;
+}
+
+int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err)
+{
+    (void)p;
+    size_t nv = s->mesh.nv;
+    double *def = malloc((nv + 1) * sizeof *def), *area = malloc((nv + 1) * sizeof *area);
+    if (!def || !area) {
+        free(def), free(area);
+        return ps_fail(err, PS_EFAIL, "out of memory for curvature");
+    }
+    int rc = ps_gc_vertex(s, def, area, err);
+    if (!rc)
+        for (size_t t = 0; t < s->mesh.nt; t++) {
+            double k = 0;
+            for (int c = 0; c < 3; c++) {
+                uint32_t v = s->mesh.tri[3 * t + c];
+                k += area[v] > 0 ? def[v] / area[v] : 0.0;
+            }
+            raw[t] = k / 3.0;
+        }
+    free(def), free(area);
+    return rc;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+void ps_gc_normalize(const ps_shape *s, double *vals)
+{
+    size_t nt = s->mesh.nt;
+    double scale = s->geom.total_area / (4 * M_PI);
+    for (size_t i = 0; i < nt; i++)
+        vals[i] = asinh(vals[i] * scale);
+    double *sorted = malloc((nt + 1) * sizeof *sorted);
+    if (!sorted)
+        return;
+    memcpy(sorted, vals, nt * sizeof *sorted);
+    qsort(sorted, nt, sizeof *sorted, cmp_double);
+    double lo = sorted[(size_t)(0.01 * (double)(nt - 1))], hi = sorted[(size_t)(0.99 * (double)(nt - 1))];
+    free(sorted);
+    double r = hi - lo;
+    for (size_t i = 0; i < nt; i++) {
+        double x = r > 0 ? (vals[i] - lo) / r : 0.5;
+        vals[i] = x < 0 ? 0 : x > 1 ? 1 : x;
+    }
+}

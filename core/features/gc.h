@@ -1,0 +1,19 @@
+/* gc.h — Gaussian curvature: the angle defect at each vertex (2*pi minus the corner angles, pi minus
+ * them on a boundary) divided by the vertex's mixed Voronoi area (Meyer et al. 2003), averaged to faces.
+ * The defects sum to 2*pi*chi on any mesh (Gauss-Bonnet), which the tests check. */
+#ifndef PS_GC_H
+#define PS_GC_H
+
+#include "features.h"
+
+/* Per vertex: defect[nv] (radians) and area[nv] (mixed Voronoi area). Either may be NULL. */
+int ps_gc_vertex(const ps_shape *s, double *defect, double *area, ps_error *err);
+
+/* Per triangle: the mean of its vertices' K = defect / area (1/length^2). */
+int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err);
+
+/* K * A_total / (4 pi) (a sphere reads 1 everywhere), then asinh, then mapped to [0, 1] between the
+ * 1st and 99th percentile (clamped): curvature is heavy-tailed and a few spikes must not flatten the rest. */
+void ps_gc_normalize(const ps_shape *s, double *vals);
+
+#endif

@@ -1,0 +1,149 @@
+/* mesh_load.c — the reader dispatch: pick the format, pre-validate, parse, compare what was read with what
+ * the file declared, then build the mesh. OpenMesh silently drops faces or returns fewer than declared on
+ * bad files, so its results are only accepted when the counts agree with peakseg's own pre-scan. */
+#include "mesh_load.h"
+#include "off_native.h"
+#include "openmesh_shim.h"
+#include "prescan.h"
+#include "read_file.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+ps_format ps_format_from_path(const char *path)
+{
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash))
+        return PS_FMT_UNKNOWN;
+    if (strcasecmp(dot, ".off") == 0)
+        return PS_FMT_OFF;
+    if (strcasecmp(dot, ".obj") == 0)
+        return PS_FMT_OBJ;
+    if (strcasecmp(dot, ".ply") == 0)
+        return PS_FMT_PLY;
+    if (strcasecmp(dot, ".stl") == 0)
+        return PS_FMT_STL;
+    return PS_FMT_UNKNOWN;
+}
+
+const char *ps_format_name(ps_format f)
+{
+    static const char *names[] = {"unknown", "OFF", "OBJ", "PLY", "STL"};
+    return names[f];
+}
+
+static int parse_off(const char *buf, size_t len, const char *path, ps_polysoup *soup, ps_error *err)
+{
+    int binary = 0;
+    int rc = ps_off_parse(buf, len, path, soup, &binary, err);
+    if (rc == PS_OK && binary)
+        return ps_fail(err, PS_EINPUT, "%s:1: binary OFF is not supported; convert it to ASCII OFF, PLY or STL", path);
+    return rc;
+}
+
+int ps_mesh_parse_buffer(const char *buf, size_t len, ps_format fmt, const char *name, ps_mesh *out, ps_error *err)
+{
+    memset(out, 0, sizeof *out);
+    ps_polysoup soup;
+    ps_declared d;
+    int rc;
+    switch (fmt) {
+    case PS_FMT_OFF:
+        rc = parse_off(buf, len, name, &soup, err);
+        if (rc)
+            return rc;
+        rc = ps_mesh_from_polysoup(&soup, name, out, err);
+        ps_polysoup_free(&soup);
+        return rc;
+    case PS_FMT_OBJ:
+        return ps_prescan_obj(buf, len, name, &d, err);
+    case PS_FMT_PLY:
+        return ps_prescan_ply(buf, len, name, &d, err);
+    case PS_FMT_STL:
+        return ps_prescan_stl(buf, len, name, &d, err);
+    default:
+        return ps_fail(err, PS_EINPUT, "%s: unknown mesh format", name);
+    }
+}
+
+static int load_openmesh(const char *path, const ps_declared *d, ps_format fmt, ps_polysoup *soup, ps_error *err)
+{
+    memset(soup, 0, sizeof *soup);
+    char msg[256] = "";
+    if (ps_openmesh_read(path, &soup->nv, &soup->v, &soup->nf, &soup->fstart, &soup->fidx, msg, sizeof msg) != 0)
+        return ps_fail(err, PS_EINPUT, "%s: %s", path, msg);
+    /* STL vertices are merged by OpenMesh, so only faces can be compared there. */
+    int nv_ok = fmt == PS_FMT_STL ? soup->nv <= d->nv : soup->nv == d->nv;
+    if (soup->nf != d->nf || !nv_ok) {
+        int rc = ps_fail(err, PS_EINPUT, "%s: the file declares %zu vertices and %zu faces but OpenMesh read %zu and %zu "
+                                         "(malformed or unsupported content)",
+                         path, d->nv, d->nf, soup->nv, soup->nf);
+        ps_polysoup_free(soup);
+        return rc;
+    }
+    if (d->corners && soup->fstart[soup->nf] != d->corners) {
+        int rc = ps_fail(err, PS_EINPUT, "%s: the file's faces hold %zu corners but OpenMesh read %zu", path, d->corners,
+                         soup->fstart[soup->nf]);
+        ps_polysoup_free(soup);
+        return rc;
+    }
+    return PS_OK;
+}
+
+int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *out, ps_error *err)
+{
+    memset(out, 0, sizeof *out);
+    ps_format fmt = ps_format_from_path(path);
+    if (fmt == PS_FMT_UNKNOWN)
+        return ps_fail(err, PS_EINPUT, "%s: unknown mesh extension (expected .off, .obj, .ply or .stl)", path);
+    if (reader == PS_READER_NATIVE && fmt != PS_FMT_OFF)
+        return ps_fail(err, PS_EUSAGE, "%s: the native reader reads OFF only", path);
+    if (reader == PS_READER_AUTO)
+        reader = fmt == PS_FMT_OFF ? PS_READER_NATIVE : PS_READER_OPENMESH;
+    if (used)
+        *used = reader;
+    char *buf;
+    size_t len;
+    int rc = ps_read_file(path, &buf, &len, err);
+    if (rc)
+        return rc;
+    ps_polysoup soup;
+    ps_declared d = {0};
+    switch (fmt) {
+    case PS_FMT_OFF:
+        rc = parse_off(buf, len, path, &soup, err);
+        if (rc == PS_OK && reader == PS_READER_OPENMESH) {
+            d.nv = soup.nv;
+            d.nf = soup.nf;
+            d.corners = soup.fstart[soup.nf];
+            ps_polysoup_free(&soup);
+            rc = load_openmesh(path, &d, fmt, &soup, err);
+        }
+        break;
+    case PS_FMT_OBJ:
+        rc = ps_prescan_obj(buf, len, path, &d, err);
+        if (rc == PS_OK)
+            rc = load_openmesh(path, &d, fmt, &soup, err);
+        break;
+    case PS_FMT_PLY:
+        rc = ps_prescan_ply(buf, len, path, &d, err);
+        if (rc == PS_OK)
+            rc = load_openmesh(path, &d, fmt, &soup, err);
+        break;
+    case PS_FMT_STL:
+        rc = ps_prescan_stl(buf, len, path, &d, err);
+        if (rc == PS_OK)
+            rc = load_openmesh(path, &d, fmt, &soup, err);
+        break;
+    default:
+        rc = PS_EINPUT;
+    }
+    free(buf);
+    if (rc)
+        return rc;
+    rc = ps_mesh_from_polysoup(&soup, path, out, err);
+    ps_polysoup_free(&soup);
+    return rc;
+}

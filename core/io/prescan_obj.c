@@ -1,0 +1,48 @@
+/* prescan_obj.c — OBJ: every "v" line has three finite numbers, every "f" line at least three
+ * references to vertices already defined (1-based, or negative = relative), as the format requires. */
+#include "prescan.h"
+#include "text_scan.h"
+
+#include <math.h>
+#include <string.h>
+
+int ps_prescan_obj(const char *buf, size_t len, const char *path, ps_declared *d, ps_error *err)
+{
+    memset(d, 0, sizeof *d);
+    ps_scan s;
+    ps_scan_init(&s, buf, len, '#');
+    while (ps_scan_skip_space(&s)) {
+        size_t line = s.line;
+        if (s.p + 1 < s.end && s.p[0] == 'v' && (s.p[1] == ' ' || s.p[1] == '\t')) {
+            s.p += 1;
+            for (int k = 0; k < 3; k++) {
+                double x;
+                if (!ps_scan_skip_blank(&s) || !ps_scan_double(&s, &x))
+                    return ps_fail(err, PS_EINPUT, "%s:%zu: vertex needs three numbers", path, line);
+                if (!isfinite(x))
+                    return ps_fail(err, PS_EINPUT, "%s:%zu: non-finite vertex coordinate", path, line);
+            }
+            d->nv++;
+        } else if (s.p + 1 < s.end && s.p[0] == 'f' && (s.p[1] == ' ' || s.p[1] == '\t')) {
+            s.p += 1;
+            size_t n = 0;
+            while (ps_scan_skip_blank(&s)) {
+                int64_t i;
+                if (!ps_scan_int(&s, &i))
+                    return ps_fail(err, PS_EINPUT, "%s:%zu: face: expected a vertex index", path, line);
+                if (i == 0 || (i > 0 && (uint64_t)i > d->nv) || (i < 0 && (uint64_t)(-i) > d->nv))
+                    return ps_fail(err, PS_EINPUT, "%s:%zu: face refers to vertex %lld, but only %zu are defined",
+                                   path, line, (long long)i, d->nv);
+                while (s.p < s.end && *s.p != ' ' && *s.p != '\t' && *s.p != '\n' && *s.p != '\r')
+                    s.p++; /* skip "/vt/vn" */
+                n++;
+            }
+            if (n < 3)
+                return ps_fail(err, PS_EINPUT, "%s:%zu: face has %zu vertices (at least 3 needed)", path, line, n);
+            d->nf++;
+            d->corners += n;
+        }
+        ps_scan_next_line(&s);
+    }
+    return PS_OK;
+}

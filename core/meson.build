@@ -1,0 +1,16 @@
+core_src = files(
+  'ps_error.c', 'mesh.c', 'triangulate.c', 'radix_sort.c', 'topology.c', 'orient.c', 'geometry.c',
+  'shape.c', 'parallel.c', 'dual_dijkstra.c',
+  'io/read_file.c', 'io/text_scan.c', 'io/off_native.c', 'io/prescan_obj.c', 'io/prescan_ply.c',
+  'io/prescan_stl.c', 'io/mesh_load.c', 'io/openmesh_shim.cpp', 'io/mesh_write.c',
+  'features/features.c', 'features/gc.c', 'features/sdf.c', 'features/agd.c',
+  'demo/implicit.c', 'demo/marching_tets.c', 'demo/creature.c',
+  'atomic_file.c', 'seg_io.c',
+)
+# OpenMesh headers trip -Wextra's unused-parameter checks; silence them for the shim only.
+core_lib = static_library('peaksegcore', core_src,
+  dependencies : [m_dep, thread_dep, openmesh_dep, embree_dep],
+  cpp_args : ['-Wno-unused-parameter', '-Wno-deprecated-copy'],
+  include_directories : include_directories('.'))
+core_dep = declare_dependency(link_with : core_lib, include_directories : include_directories('.'),
+  dependencies : [m_dep, thread_dep])

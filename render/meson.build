@@ -1,0 +1,1 @@
+# render/ — the CPU rasterizer (issue #4); nothing is built here yet.

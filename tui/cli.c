@@ -1,0 +1,109 @@
+/* cli.c — shared command-line plumbing; the only place core status codes become exit codes. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void cli_error(const char *fmt, ...)
+{
+    va_list ap;
+    fputs("peakseg: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
+int cli_report(const ps_error *e)
+{
+    cli_error("%s", e->msg[0] ? e->msg : "unknown error");
+    switch (e->code) {
+    case PS_EUSAGE: return EXIT_USAGE;
+    case PS_EINPUT: return EXIT_INPUT;
+    case PS_OK: return EXIT_OK;
+    default: return EXIT_FAIL;
+    }
+}
+
+int cli_usage(const ps_command *c, int to_stdout)
+{
+    FILE *f = to_stdout ? stdout : stderr;
+    fprintf(f, "usage: peakseg %s %s", c->name, c->usage);
+    return to_stdout ? EXIT_OK : EXIT_USAGE;
+}
+
+int cli_int(const char *opt, const char *s, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (!*s || *end || errno || v < lo || v > hi) {
+        cli_error("%s: expected an integer in %ld..%ld, got '%s'", opt, lo, hi, s);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+int cli_double(const char *opt, const char *s, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (!*s || *end || errno || !isfinite(v) || v < lo || v > hi) {
+        cli_error("%s: expected a number in %g..%g, got '%s'", opt, lo, hi, s);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+void cli_args_init(cli_args *a, int argc, char **argv)
+{
+    a->argc = argc;
+    a->argv = argv;
+    a->i = 1;
+    a->only_pos = 0;
+}
+
+const char *cli_next(cli_args *a, int *is_opt)
+{
+    while (a->i < a->argc) {
+        const char *s = a->argv[a->i++];
+        if (!a->only_pos && strcmp(s, "--") == 0) {
+            a->only_pos = 1;
+            continue;
+        }
+        *is_opt = !a->only_pos && s[0] == '-' && s[1] != '\0';
+        return s;
+    }
+    return NULL;
+}
+
+const char *cli_value(cli_args *a, const char *opt)
+{
+    if (a->i >= a->argc) {
+        cli_error("%s needs a value", opt);
+        return NULL;
+    }
+    return a->argv[a->i++];
+}
+
+int cli_reader(const char *v, ps_reader *r)
+{
+    if (strcmp(v, "auto") == 0)
+        *r = PS_READER_AUTO;
+    else if (strcmp(v, "native") == 0)
+        *r = PS_READER_NATIVE;
+    else if (strcmp(v, "openmesh") == 0)
+        *r = PS_READER_OPENMESH;
+    else {
+        cli_error("--reader: expected auto, native or openmesh, got '%s'", v);
+        return 0;
+    }
+    return 1;
+}

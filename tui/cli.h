@@ -1,0 +1,42 @@
+/* cli.h — what every command shares: error printing ("peakseg: FILE:LINE: what"), mapping core status
+ * codes to exit codes, strict number parsing for option values, and a small getopt-like walker. */
+#ifndef PS_CLI_H
+#define PS_CLI_H
+
+#include <stddef.h>
+
+#include "../core/io/mesh_load.h"
+#include "../core/ps_error.h"
+#include "command.h"
+
+/* Prints "peakseg: <msg>" to stderr. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Prints the core error and returns the matching exit code. */
+int cli_report(const ps_error *e);
+
+/* Prints the command's usage and returns EXIT_USAGE (to stderr) or EXIT_OK (to stdout, for --help). */
+int cli_usage(const ps_command *c, int to_stdout);
+
+/* Parse an integer / double option value strictly (whole string, in range); on failure prints a
+ * usage error naming opt and returns 0. */
+int cli_int(const char *opt, const char *s, long lo, long hi, long *out);
+int cli_double(const char *opt, const char *s, double lo, double hi, double *out);
+
+/* Parses a --reader value (auto, native, openmesh); prints an error and returns 0 otherwise. */
+int cli_reader(const char *v, ps_reader *r);
+
+/* Walks argv: returns the index of the next positional/option, handling "--" */
+typedef struct cli_args {
+    int argc, i;
+    char **argv;
+    int only_pos; /* after "--" */
+} cli_args;
+
+void cli_args_init(cli_args *a, int argc, char **argv);
+/* Next argument or NULL at the end. *is_opt says whether it is an option ("-x", "--xx"). */
+const char *cli_next(cli_args *a, int *is_opt);
+/* The value of the option just returned (next argv element), or NULL with an error printed. */
+const char *cli_value(cli_args *a, const char *opt);
+
+#endif

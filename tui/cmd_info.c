@@ -1,0 +1,119 @@
+/* cmd_info.c — `peakseg info MESH`: what the file holds and what loading it had to repair. */
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "../core/shape.h"
+
+static int run(int argc, char **argv, const ps_globals *g)
+{
+    (void)g;
+    cli_args a;
+    cli_args_init(&a, argc, argv);
+    const char *path = NULL, *s;
+    int json = 0, is_opt;
+    ps_reader reader = PS_READER_AUTO;
+    while ((s = cli_next(&a, &is_opt))) {
+        if (!is_opt) {
+            if (path) {
+                cli_error("info: one mesh at a time");
+                return cli_usage(&cmd_info, 0);
+            }
+            path = s;
+        } else if (strcmp(s, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(s, "--reader") == 0) {
+            const char *v = cli_value(&a, s);
+            if (!v || !cli_reader(v, &reader))
+                return EXIT_USAGE;
+        } else {
+            cli_error("info: unknown option '%s'", s);
+            return cli_usage(&cmd_info, 0);
+        }
+    }
+    if (!path)
+        return cli_usage(&cmd_info, 0);
+    ps_error err;
+    ps_error_clear(&err);
+    ps_mesh m;
+    ps_reader used;
+    int rc = ps_mesh_load(path, reader, &used, &m, &err);
+    if (rc)
+        return cli_report(&err);
+    size_t dup = ps_shape_duplicate_vertices(&m), iso = ps_topology_isolated_vertices(&m);
+    size_t nv = m.nv, nf = m.nf;
+    ps_shape sh;
+    rc = ps_shape_from_mesh(&m, &sh, &err);
+    if (rc)
+        return cli_report(&err);
+    double lo[3], hi[3];
+    ps_mesh_bbox(&sh.mesh, lo, hi);
+    size_t degf = ps_shape_degenerate_faces(&sh);
+    long euler = (long)nv - (long)iso - (long)sh.topo.ne + (long)sh.mesh.nt;
+    int closed = sh.topo.n_boundary_edges == 0 && sh.topo.n_nonmanifold_edges == 0;
+    const char *fmt = ps_format_name(ps_format_from_path(path));
+    const char *rd = used == PS_READER_NATIVE ? "native" : "openmesh";
+    if (json) {
+        printf("{\"file\": \"");
+        for (const char *c = path; *c; c++)
+            if (*c == '"' || *c == '\\')
+                printf("\\%c", *c);
+            else if ((unsigned char)*c < 0x20)
+                printf("\\u%04x", *c);
+            else
+                putchar(*c);
+        printf("\", \"format\": \"%s\", \"reader\": \"%s\", \"vertices\": %zu, \"faces\": %zu, \"triangles\": %zu, "
+               "\"edges\": %zu, \"bbox_min\": [%.9g, %.9g, %.9g], \"bbox_max\": [%.9g, %.9g, %.9g], "
+               "\"components\": %zu, \"boundary_edges\": %zu, \"nonmanifold_edges\": %zu, \"degenerate_faces\": %zu, "
+               "\"degenerate_triangles\": %zu, \"duplicate_vertices\": %zu, \"isolated_vertices\": %zu, "
+               "\"euler_characteristic\": %ld, \"closed\": %s, \"area\": %.9g, "
+               "\"orientation\": {\"triangles_flipped\": %zu, \"components_inverted\": %zu, "
+               "\"components_nonorientable\": %zu, \"components_open\": %zu}}\n",
+               fmt, rd, nv, nf, sh.mesh.nt, sh.topo.ne, lo[0], lo[1], lo[2], hi[0], hi[1], hi[2], sh.topo.ncomp,
+               sh.topo.n_boundary_edges, sh.topo.n_nonmanifold_edges, degf, sh.geom.n_degenerate, dup, iso, euler,
+               closed ? "true" : "false", sh.geom.total_area, sh.orient.tris_flipped, sh.orient.comps_inverted,
+               sh.orient.comps_nonorientable, sh.orient.comps_open);
+    } else {
+        printf("file               %s (%s, %s reader)\n", path, fmt, rd);
+        printf("vertices           %zu\n", nv);
+        printf("faces              %zu (%zu triangles)\n", nf, sh.mesh.nt);
+        printf("edges              %zu\n", sh.topo.ne);
+        printf("bounding box       [%.6g, %.6g, %.6g] .. [%.6g, %.6g, %.6g]\n", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+        printf("surface area       %.6g\n", sh.geom.total_area);
+        printf("components         %zu\n", sh.topo.ncomp);
+        printf("boundary edges     %zu%s\n", sh.topo.n_boundary_edges, sh.topo.n_boundary_edges ? " (open mesh)" : "");
+        printf("non-manifold edges %zu%s\n", sh.topo.n_nonmanifold_edges,
+               sh.topo.n_nonmanifold_edges ? " (treated as cuts)" : "");
+        printf("degenerate faces   %zu%s\n", degf, degf ? " (features taken from neighbours)" : "");
+        printf("duplicate vertices %zu%s\n", dup, dup ? " (not merged: faces keep the file's indices)" : "");
+        printf("isolated vertices  %zu\n", iso);
+        printf("euler char.        %ld%s\n", euler, closed && sh.topo.ncomp == 1 ? "" : "");
+        if (closed && sh.topo.ncomp == 1)
+            printf("genus              %ld\n", (2 - euler) / 2);
+        printf("orientation        ");
+        if (!sh.orient.tris_flipped && !sh.orient.comps_nonorientable)
+            printf("consistent and outward, unchanged");
+        else
+            printf("%zu triangles flipped (%zu components were inside out)", sh.orient.tris_flipped,
+                   sh.orient.comps_inverted);
+        if (sh.orient.comps_nonorientable)
+            printf("; %zu non-orientable components left as found", sh.orient.comps_nonorientable);
+        if (sh.orient.comps_open)
+            printf("; outside of %zu open components guessed from signed volume", sh.orient.comps_open);
+        printf("\n");
+    }
+    ps_shape_free(&sh);
+    return EXIT_OK;
+}
+
+const ps_command cmd_info = {
+    "info", "counts, bounding box, topology and repairs of a mesh file",
+    "MESH [--json] [--reader auto|native|openmesh]\n\n"
+    "Loads MESH (.off, .obj, .ply, .stl) and reports its vertices, faces, edges, bounding box, connected\n"
+    "components, boundary and non-manifold edges, degenerate faces, duplicate and isolated vertices, and\n"
+    "what orientation repair changed (consistent winding per component, inside-out components flipped).\n\n"
+    "  --json      one JSON object on stdout\n"
+    "  --reader    OFF parser: native (default for OFF) or openmesh; other formats always use OpenMesh\n",
+    run,
+};

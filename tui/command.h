@@ -1,0 +1,24 @@
+/* command.h — one entry per peakseg subcommand (tmux's cmd_entry): each cmd_*.c file exports one, and
+ * main.c only walks the table. --help text and usage come from the same entry. */
+#ifndef PS_COMMAND_H
+#define PS_COMMAND_H
+
+typedef struct ps_globals {
+    int quiet;
+    int threads;
+    int progress; /* stderr is a terminal and not quiet */
+} ps_globals;
+
+typedef struct ps_command {
+    const char *name;
+    const char *summary;
+    const char *usage; /* full help text after the "usage: peakseg NAME" line */
+    int (*run)(int argc, char **argv, const ps_globals *g); /* argv[0] is the command name; returns an exit code */
+} ps_command;
+
+extern const ps_command cmd_info, cmd_features, cmd_demo_data;
+
+/* Exit codes: the contract of every command. */
+enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_INPUT = 3 };
+
+#endif

@@ -1,0 +1,79 @@
+/* main.c — global options (-q, --threads, --version, --help) and dispatch to the command table. */
+#include "cli.h"
+#include "command.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "../core/parallel.h"
+
+#ifndef PEAKSEG_VERSION
+#define PEAKSEG_VERSION "unknown"
+#endif
+
+static const ps_command *const commands[] = {&cmd_info, &cmd_features, &cmd_demo_data};
+static const size_t ncommands = sizeof commands / sizeof commands[0];
+
+static void help(FILE *f)
+{
+    fprintf(f, "peakseg %s — semi-supervised 3D mesh segmentation by soft density peaks\n\n"
+               "usage: peakseg [-q] [--threads N] COMMAND [ARGS...]\n\ncommands:\n",
+            PEAKSEG_VERSION);
+    for (size_t i = 0; i < ncommands; i++)
+        fprintf(f, "  %-12s %s\n", commands[i]->name, commands[i]->summary);
+    fprintf(f, "\nglobal options:\n"
+               "  -q, --quiet     no progress or notes on stderr\n"
+               "  --threads N     worker threads (default: all CPUs; results do not depend on N)\n"
+               "  --version       print the version\n"
+               "  -h, --help      this help; 'peakseg COMMAND --help' for a command\n\n"
+               "exit codes: 0 ok, 1 failure, 2 usage error, 3 bad input\n");
+}
+
+int main(int argc, char **argv)
+{
+    ps_globals g = {0, ps_default_threads(), 0};
+    int i = 1;
+    for (; i < argc && argv[i][0] == '-'; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "-q") == 0 || strcmp(a, "--quiet") == 0) {
+            g.quiet = 1;
+        } else if (strcmp(a, "--threads") == 0 || strncmp(a, "--threads=", 10) == 0) {
+            const char *v = a[9] == '=' ? a + 10 : (i + 1 < argc ? argv[++i] : NULL);
+            long n;
+            if (!v) {
+                cli_error("--threads needs a value");
+                return EXIT_USAGE;
+            }
+            if (!cli_int("--threads", v, 1, 64, &n))
+                return EXIT_USAGE;
+            g.threads = (int)n;
+        } else if (strcmp(a, "--version") == 0) {
+            printf("peakseg %s\n", PEAKSEG_VERSION);
+            return EXIT_OK;
+        } else if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            help(stdout);
+            return EXIT_OK;
+        } else {
+            cli_error("unknown option '%s' (see peakseg --help)", a);
+            return EXIT_USAGE;
+        }
+    }
+    if (i >= argc) {
+        help(stderr);
+        return EXIT_USAGE;
+    }
+    g.progress = !g.quiet && isatty(2);
+    for (size_t c = 0; c < ncommands; c++)
+        if (strcmp(argv[i], commands[c]->name) == 0) {
+            for (int k = i + 1; k < argc; k++) {
+                if (strcmp(argv[k], "--") == 0)
+                    break;
+                if (strcmp(argv[k], "-h") == 0 || strcmp(argv[k], "--help") == 0)
+                    return cli_usage(commands[c], 1);
+            }
+            return commands[c]->run(argc - i, argv + i, &g);
+        }
+    cli_error("unknown command '%s' (see peakseg --help)", argv[i]);
+    return EXIT_USAGE;
+}
