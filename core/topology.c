@@ -44,9 +44,12 @@ int ps_topology_build(const ps_mesh *m, ps_topology *t, ps_error *err)
         goto oom;
     size_t nk = 0;
     for (size_t s = 0; s < ns; s++) {
-        uint32_t a = m->tri[s], b = m->tri[s - s % 3 + (s % 3 + 1) % 3];
+        const uint32_t *tv = m->tri + (s - s % 3);
+        uint32_t a = m->tri[s], b = tv[(s % 3 + 1) % 3];
         t->tri_edge[s] = PS_NO_EDGE;
-        if (a == b)
+        /* a triangle with a repeated vertex is collapsed: giving it edges would make its neighbours'
+         * edges non-manifold and cut the surface there */
+        if (tv[0] == tv[1] || tv[1] == tv[2] || tv[0] == tv[2])
             continue;
         uint64_t lo = a < b ? a : b, hi = a < b ? b : a;
         kv[nk].key = lo << vbits | hi;
@@ -76,9 +79,7 @@ int ps_topology_build(const ps_mesh *m, ps_topology *t, ps_error *err)
         for (; j < nk && kv[j].key == kv[i].key; j++) {
             uint32_t tri = kv[j].val / 3;
             t->tri_edge[kv[j].val] = (uint32_t)e;
-            /* a triangle with a repeated vertex lists the same edge twice: count it once */
-            if (nin == t->edge_tstart[e] || t->edge_t[nin - 1] != tri)
-                t->edge_t[nin++] = tri;
+            t->edge_t[nin++] = tri;
         }
         e++;
         i = j;

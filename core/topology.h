@@ -1,6 +1,7 @@
 /* topology.h — edges, the dual graph and connected components of a triangle mesh, built from the file's
  * own face list. An edge with exactly two triangles joins them in the dual graph; a boundary edge has
- * one; a non-manifold edge (three or more) stays one edge but joins nothing: it is treated as a cut. */
+ * one; a non-manifold edge (three or more) stays one edge but joins nothing: it is treated as a cut.
+ * Triangles with a repeated vertex index are collapsed and own no edges. */
 #ifndef PS_TOPOLOGY_H
 #define PS_TOPOLOGY_H
 
@@ -13,7 +14,7 @@ typedef struct ps_topology {
     size_t ne;
     uint32_t *edge_v;      /* 2*ne: edge_v[2e] < edge_v[2e+1] */
     uint32_t *edge_tstart; /* ne+1: CSR offsets into edge_t */
-    uint32_t *edge_t;      /* distinct triangles on each edge, ascending */
+    uint32_t *edge_t;      /* triangles on each edge, ascending */
     uint32_t *tri_edge;    /* 3*nt: edge of side k (tri[k] -> tri[k+1]); PS_NO_EDGE for a collapsed side */
     uint32_t *adj_start;   /* nt+1: CSR offsets of the dual graph */
     uint32_t *adj_tri;     /* neighbouring triangle across a manifold edge */

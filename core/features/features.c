@@ -27,6 +27,38 @@ void ps_feature_params_default(ps_feature_params *p)
     p->agd_sources = 64;
 }
 
+/* Triangles the dual graph cannot reach (collapsed ones, isolated slivers) take the mean of the valid
+ * triangles around their vertices; failing that, 0. */
+static void fill_by_vertices(const ps_shape *s, double *vals, unsigned char *valid, const uint32_t *todo, size_t n)
+{
+    size_t nv = s->mesh.nv;
+    double *sum = calloc(nv + 1, sizeof *sum);
+    unsigned *cnt = calloc(nv + 1, sizeof *cnt);
+    for (size_t k = 0; k < n; k++)
+        vals[todo[k]] = 0.0;
+    if (!sum || !cnt) {
+        free(sum), free(cnt);
+        return;
+    }
+    for (size_t t = 0; t < s->mesh.nt; t++)
+        if (valid[t] == 1)
+            for (int c = 0; c < 3; c++) {
+                sum[s->mesh.tri[3 * t + c]] += vals[t];
+                cnt[s->mesh.tri[3 * t + c]]++;
+            }
+    for (size_t k = 0; k < n; k++) {
+        double acc = 0;
+        unsigned m = 0;
+        for (int c = 0; c < 3; c++) {
+            uint32_t v = s->mesh.tri[3 * (size_t)todo[k] + c];
+            acc += sum[v];
+            m += cnt[v];
+        }
+        vals[todo[k]] = m ? acc / m : 0.0;
+    }
+    free(sum), free(cnt);
+}
+
 void ps_fill_from_neighbours(const ps_shape *s, double *vals, unsigned char *valid)
 {
     size_t nt = s->mesh.nt;
@@ -75,9 +107,8 @@ void ps_fill_from_neighbours(const ps_shape *s, double *vals, unsigned char *val
         for (size_t k = 0; k < nt; k++)
             if (valid[k] == 2)
                 valid[k] = 1;
-        if (!filled) { /* unreachable from any valid triangle: keep 0 */
-            for (size_t k = 0; k < nn; k++)
-                vals[next[k]] = 0.0;
+        if (!filled) {
+            fill_by_vertices(s, vals, valid, next, nn);
             break;
         }
         uint32_t *sw = front;

@@ -115,6 +115,14 @@ int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *o
     case PS_FMT_OFF:
         rc = parse_off(buf, len, path, &soup, err);
         if (rc == PS_OK && reader == PS_READER_OPENMESH) {
+            /* validate completely (ranges, finiteness) with line numbers before OpenMesh sees it */
+            ps_mesh check;
+            rc = ps_mesh_from_polysoup(&soup, path, &check, err);
+            ps_mesh_free(&check);
+            if (rc) {
+                ps_polysoup_free(&soup);
+                break;
+            }
             d.nv = soup.nv;
             d.nf = soup.nf;
             d.corners = soup.fstart[soup.nf];

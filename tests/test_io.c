@@ -1,0 +1,223 @@
+/* test_io.c — mesh file round trips in all four formats, the native and OpenMesh OFF readers agreeing,
+ * polygon triangulation, and bad files: each must fail with PS_EINPUT and a message naming the file
+ * (and the line, for text formats), quickly and without a giant allocation. */
+#include "shapes.h"
+#include "testlib.h"
+
+#include <dirent.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "../core/io/mesh_write.h"
+#include "../core/shape.h"
+
+static char dir[64];
+
+static const char *put(const char *name, const char *data, size_t len)
+{
+    static char path[256];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "wb");
+    fwrite(data, 1, len, f);
+    fclose(f);
+    return path;
+}
+
+static void round_trip(void)
+{
+    const char *ext[] = {"off", "obj", "ply", "stl"};
+    for (int k = 0; k < 4; k++) {
+        ps_mesh m, r;
+        shape_icosphere(&m, 1.5, 2);
+        char path[256];
+        snprintf(path, sizeof path, "%s/sphere.%s", dir, ext[k]);
+        ps_error e;
+        ps_error_clear(&e);
+        CHECK_OK(ps_mesh_write(&m, path, &e), &e);
+        CHECK_OK(ps_mesh_load(path, PS_READER_AUTO, NULL, &r, &e), &e);
+        CHECK(r.nt == m.nt && r.nf == m.nt);
+        CHECK(r.nv == m.nv); /* STL: OpenMesh merges equal points, which here gives back the same count */
+        /* text formats are exact through the native OFF reader; OpenMesh reads single precision */
+        double tol = k == 0 ? 0.0 : 1e-6;
+        double worst = 0;
+        for (size_t t = 0; t < m.nt && t < r.nt; t++)
+            for (int c = 0; c < 3; c++)
+                for (int d = 0; d < 3; d++) {
+                    double a = m.v[3 * (size_t)m.tri[3 * t + c] + d], b = r.v[3 * (size_t)r.tri[3 * t + c] + d];
+                    if (fabs(a - b) > worst)
+                        worst = fabs(a - b);
+                }
+        printf("  %s: %zu triangles, largest coordinate difference %.3g\n", ext[k], r.nt, worst);
+        CHECK(worst <= tol);
+        ps_mesh_free(&m), ps_mesh_free(&r);
+    }
+}
+
+static void readers_agree(void)
+{
+    /* a quad, an L-shaped hexagon (non-convex) and a triangle, with comments and colours to skip */
+    /* (OpenMesh's OFF reader does not accept '#' comments; the native one does, tested below) */
+    const char *off = "OFF\n10 3 0\n"
+                      "0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
+                      "2 0 0\n4 0 0\n4 1 0\n3 1 0\n3 2 0\n2 2 0\n"
+                      "4 0 1 2 3\n6 4 5 6 7 8 9\n3 0 1 3\n";
+    const char *path = put("poly.off", off, strlen(off));
+    ps_mesh a, b;
+    ps_error e;
+    ps_error_clear(&e);
+    CHECK_OK(ps_mesh_load(path, PS_READER_NATIVE, NULL, &a, &e), &e);
+    CHECK_OK(ps_mesh_load(path, PS_READER_OPENMESH, NULL, &b, &e), &e);
+    CHECK(a.nf == 3 && a.nt == 2 + 4 + 1);
+    CHECK(a.nt == b.nt && a.nv == b.nv);
+    for (size_t t = 0; t < a.nt && t < b.nt; t++) {
+        CHECK(a.tri_face[t] == b.tri_face[t]);
+        for (int c = 0; c < 3; c++)
+            CHECK(a.tri[3 * t + c] == b.tri[3 * t + c]);
+    }
+    uint32_t expect_face[7] = {0, 0, 1, 1, 1, 1, 2};
+    for (size_t t = 0; t < 7 && t < a.nt; t++)
+        CHECK(a.tri_face[t] == expect_face[t]);
+    /* the L-hexagon's triangles cover its area (3) exactly: no triangle outside it */
+    double area = 0;
+    for (size_t t = 2; t < 6; t++) {
+        const double *p = a.v + 3 * (size_t)a.tri[3 * t], *q = a.v + 3 * (size_t)a.tri[3 * t + 1],
+                     *r = a.v + 3 * (size_t)a.tri[3 * t + 2];
+        area += 0.5 * ((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]));
+    }
+    CHECK_NEAR(area, 3.0, 1e-12);
+    ps_mesh_free(&a), ps_mesh_free(&b);
+    /* the native reader also takes comments, colours after a face and a header on one line */
+    const char *off2 = "OFF 4 2 0 # counts\n# a comment line\n0 0 0\n1 0 0 # x\n1 1 0\n\n0 1 0\n3 0 1 2 255 0 0\n3 0 2 3 0.5 0.5 0.5 1\n";
+    path = put("comments.off", off2, strlen(off2));
+    CHECK_OK(ps_mesh_load(path, PS_READER_NATIVE, NULL, &a, &e), &e);
+    CHECK(a.nv == 4 && a.nt == 2 && a.tri[5] == 3);
+    ps_mesh_free(&a);
+}
+
+typedef struct bad {
+    const char *name, *data;
+    size_t len; /* 0: strlen */
+    const char *expect; /* substring of the message */
+} bad;
+
+static void bad_files(void)
+{
+    static char stl_short[200];
+    memset(stl_short, 0, sizeof stl_short);
+    stl_short[80] = 5; /* says 5 triangles, holds 2 */
+    const bad cases[] = {
+        {"empty.off", "", 0, "empty file"},
+        {"nocounts.off", "OFF\n", 0, ":2: expected vertex and face counts"},
+        {"shortv.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", 0, "vertices"},
+        {"shortf.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 0, "faces"},
+        {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", 0, ":4: vertex 1 has a non-finite"},
+        {"inf.off", "OFF\n3 1 0\n0 0 0\n1e999 0 0\n0 1 0\n3 0 1 2\n", 0, ":4:"},
+        {"word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", 0, ":4: vertex 1: expected a number"},
+        {"garbage.off", "\x01\x02garbage", 0, "not an OFF file"},
+        {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n", 0, ":6: face 0 refers to vertex 5"},
+        {"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", 0, ":6: face 0 refers to vertex -1"},
+        {"huge.off", "OFF\n3 1000000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 0, "more than the"},
+        {"gon.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n99999999 0 1 2\n", 0, "declares 99999999 vertices"},
+        {"twogon.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", 0, ":6: face 0 has 2 vertices"},
+        {"nofaces.off", "OFF\n0 0 0\n", 0, "empty"},
+        {"negcount.off", "OFF\n-3 1 0\n", 0, "negative counts"},
+        {"binary.off", "OFF BINARY\n\0\0\0\3", 15, "binary OFF is not supported"},
+        {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", 0, ":4: face refers to vertex 4"},
+        {"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", 0, ":4: face refers to vertex 0"},
+        {"short.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", 0, ":1: vertex needs three numbers"},
+        {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", 0, ":2: non-finite"},
+        {"empty.obj", "# nothing\n", 0, "empty"},
+        {"trunc2.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 30\nproperty float x\nproperty float y\n"
+                       "property float z\nend_header\n\1\2\3\4\5\6\7\10\11\12\13\14\15\16\17\20\21\22\23\24\25\26\27\30\31\32\33\34\35\36\37\40\41\42\43\44\45\46\47\50\51\52\53\54\55\56\57\60\61\62\63\64\65\66\67\70\71\72",
+         0, "truncated"},
+        {"trunc.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nproperty float y\n"
+                      "property float z\nelement face 10\nproperty list uchar int vertex_indices\nend_header\n\1\2\3",
+         0, "declares 1000 records"},
+        {"hugecount.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\n"
+                          "property float z\nend_header\n",
+         0, "declares 1000000000000"},
+        {"noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n", 0, "lacks x, y, z"},
+        {"notply.ply", "plx\n", 0, "no 'ply' magic"},
+        {"trunc.stl", stl_short, sizeof stl_short, "does not match its triangle count"},
+        {"facet.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n", 0,
+         ":2: facet has 2 vertices"},
+        {"tiny.stl", "abc", 0, "not an STL file"},
+        {"mesh.xyz", "OFF\n", 0, "unknown mesh extension"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const bad *c = &cases[i];
+        const char *path = put(c->name, c->data, c->len ? c->len : strlen(c->data));
+        for (int r = 0; r < 2; r++) {
+            ps_reader rd = r ? PS_READER_OPENMESH : PS_READER_AUTO;
+            ps_mesh m;
+            ps_error e;
+            ps_error_clear(&e);
+            clock_t t0 = clock();
+            int rc = ps_mesh_load(path, rd, NULL, &m, &e);
+            double secs = (double)(clock() - t0) / CLOCKS_PER_SEC;
+            int ok = rc == PS_EINPUT && strstr(e.msg, c->name) && strstr(e.msg, c->expect) && secs < 1.0;
+            if (!ok)
+                fprintf(stderr, "  %s (%s reader): rc %d, %.2fs, message '%s', expected '%s'\n", c->name,
+                        r ? "openmesh" : "auto", rc, secs, e.msg, c->expect);
+            CHECK(ok);
+            if (rc == PS_OK)
+                ps_mesh_free(&m);
+        }
+    }
+    ps_mesh m;
+    ps_error e;
+    ps_error_clear(&e);
+    CHECK(ps_mesh_load("/nonexistent/x.off", PS_READER_AUTO, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "cannot open"));
+    char sub[128];
+    snprintf(sub, sizeof sub, "%s/adir.off", dir);
+    mkdir(sub, 0700);
+    CHECK(ps_mesh_load(sub, PS_READER_AUTO, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "not a regular file"));
+}
+
+static void regressions(void)
+{
+    /* every input the fuzzer ever crashed on stays here and must load or fail cleanly */
+    const char *src = getenv("TESTS_SRC");
+    if (!src)
+        return;
+    char list[512];
+    snprintf(list, sizeof list, "%s/fuzz/regressions", src);
+    DIR *d = opendir(list);
+    int n = 0;
+    struct dirent *de;
+    while (d && (de = readdir(d))) {
+        if (de->d_name[0] == '.')
+            continue;
+        char path[800];
+        snprintf(path, sizeof path, "%s/%s", list, de->d_name);
+        ps_mesh m;
+        ps_error e;
+        ps_error_clear(&e);
+        int rc = ps_mesh_load(path, PS_READER_AUTO, NULL, &m, &e);
+        CHECK(rc == PS_OK || rc == PS_EINPUT);
+        if (rc == PS_OK)
+            ps_mesh_free(&m);
+        n++;
+    }
+    if (d)
+        closedir(d);
+    printf("  %d regression inputs\n", n);
+}
+
+int main(void)
+{
+    snprintf(dir, sizeof dir, "/tmp/peakseg-io.XXXXXX");
+    if (!mkdtemp(dir))
+        return 1;
+    RUN(round_trip);
+    RUN(readers_agree);
+    RUN(bad_files);
+    RUN(regressions);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    if (system(cmd) != 0)
+        return 1;
+    TEST_END();
+}
