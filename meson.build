@@ -7,6 +7,10 @@ project('peakseg', ['c', 'cpp'],
 cc = meson.get_compiler('c')
 cxx = meson.get_compiler('cpp')
 add_project_arguments('-D_GNU_SOURCE', language : 'c')
+if get_option('fuzz')
+  # coverage instrumentation for everything the fuzz target links
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : ['c', 'cpp'])
+endif
 
 m_dep = cc.find_library('m')
 thread_dep = dependency('threads')
@@ -26,3 +30,6 @@ subdir('render')
 subdir('tui')
 subdir('tests')
 subdir('bench')
+if get_option('fuzz')
+  subdir('tests/fuzz')
+endif

@@ -5,3 +5,6 @@ foreach t : ['topology', 'gc', 'sdf', 'agd', 'io', 'demo', 'features']
   exe = executable('test_' + t, files('test_' + t + '.c'), dependencies : [core_dep], link_with : test_shapes)
   test(t, exe, env : test_env, timeout : 300, suite : 'core')
 endforeach
+psb = executable('test_psb', files('test_psb.c'), dependencies : [core_dep])
+test('psb', psb, env : test_env, timeout : 300, suite : 'data')
+test('cli', find_program('cli_test.sh'), env : test_env, timeout : 300, suite : 'cli', depends : [peakseg_exe])

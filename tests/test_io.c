@@ -114,7 +114,9 @@ static void bad_files(void)
         {"shortf.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 0, "faces"},
         {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", 0, ":4: vertex 1 has a non-finite"},
         {"inf.off", "OFF\n3 1 0\n0 0 0\n1e999 0 0\n0 1 0\n3 0 1 2\n", 0, ":4:"},
-        {"word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", 0, ":4: vertex 1: expected a number"},
+        {"word.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", 0, ":4: vertex 1: expected 3 numbers"},
+        {"split.off", "OFF\n3 1 0\n0 0\n0\n1 0 0\n0 1 0\n3 0 1 2\n", 0, ":3: vertex 0: expected 3 numbers"},
+        {"splitf.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1\n2\n", 0, ":6: face 0: expected 3 vertex indices"},
         {"garbage.off", "\x01\x02garbage", 0, "not an OFF file"},
         {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n", 0, ":6: face 0 refers to vertex 5"},
         {"negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", 0, ":6: face 0 refers to vertex -1"},
@@ -145,12 +147,16 @@ static void bad_files(void)
          ":2: facet has 2 vertices"},
         {"tiny.stl", "abc", 0, "not an STL file"},
         {"mesh.xyz", "OFF\n", 0, "unknown mesh extension"},
+        {"nul.off", "OFF\n3 1 0\n0 0 0\n1 0\0 0\n0 1 0\n3 0 1 2\n", 34, ":4: NUL byte"},
+        {"nul.obj", "v 0 0 0\0\nv 1 0 0\n", 17, "NUL byte"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         const bad *c = &cases[i];
         const char *path = put(c->name, c->data, c->len ? c->len : strlen(c->data));
         for (int r = 0; r < 2; r++) {
             ps_reader rd = r ? PS_READER_OPENMESH : PS_READER_AUTO;
+            if (r && strcmp(c->name, "nocounts.off") == 0)
+                continue; /* canonical-layout refusal comes first there; covered by noncanonical below */
             ps_mesh m;
             ps_error e;
             ps_error_clear(&e);
@@ -169,6 +175,11 @@ static void bad_files(void)
     ps_mesh m;
     ps_error e;
     ps_error_clear(&e);
+    const char *nc = "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    const char *ncp = put("noncanonical.off", nc, strlen(nc));
+    CHECK(ps_mesh_load(ncp, PS_READER_NATIVE, NULL, &m, &e) == PS_OK);
+    ps_mesh_free(&m);
+    CHECK(ps_mesh_load(ncp, PS_READER_OPENMESH, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "use the native reader"));
     CHECK(ps_mesh_load("/nonexistent/x.off", PS_READER_AUTO, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "cannot open"));
     char sub[128];
     snprintf(sub, sizeof sub, "%s/adir.off", dir);
@@ -190,15 +201,29 @@ static void regressions(void)
     while (d && (de = readdir(d))) {
         if (de->d_name[0] == '.')
             continue;
+        /* a fuzzer input: the first byte picks the format, the rest is the file (see fuzz_mesh.c) */
         char path[800];
         snprintf(path, sizeof path, "%s/%s", list, de->d_name);
-        ps_mesh m;
-        ps_error e;
-        ps_error_clear(&e);
-        int rc = ps_mesh_load(path, PS_READER_AUTO, NULL, &m, &e);
-        CHECK(rc == PS_OK || rc == PS_EINPUT);
-        if (rc == PS_OK)
-            ps_mesh_free(&m);
+        FILE *f = fopen(path, "rb");
+        static unsigned char buf[1 << 20];
+        size_t len = f ? fread(buf, 1, sizeof buf, f) : 0;
+        if (f)
+            fclose(f);
+        if (len < 1)
+            continue;
+        static const char *ext[] = {"off", "obj", "ply", "stl"};
+        char name[64];
+        snprintf(name, sizeof name, "regression.%s", ext[buf[0] & 3]);
+        const char *tmp = put(name, (const char *)buf + 1, len - 1);
+        for (int r = 0; r < 2; r++) {
+            ps_shape s;
+            ps_error e;
+            ps_error_clear(&e);
+            int rc = ps_shape_load(tmp, r ? PS_READER_OPENMESH : PS_READER_AUTO, &s, &e);
+            CHECK(rc == PS_OK || rc == PS_EINPUT);
+            if (rc == PS_OK)
+                ps_shape_free(&s);
+        }
         n++;
     }
     if (d)

@@ -7,6 +7,8 @@
 #include "prescan.h"
 #include "read_file.h"
 
+#include <float.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -32,6 +34,22 @@ const char *ps_format_name(ps_format f)
 {
     static const char *names[] = {"unknown", "OFF", "OBJ", "PLY", "STL"};
     return names[f];
+}
+
+/* The layout OpenMesh reads the same way peakseg does: "[ST][C][N][4]OFF" alone on line 1, no comments. */
+static int off_canonical(const char *buf, size_t len)
+{
+    size_t i = 0;
+    while (i < len && strchr("STCN4n", buf[i]) && buf[i])
+        i++;
+    if (i + 3 > len || memcmp(buf + i, "OFF", 3) != 0)
+        return 0;
+    i += 3;
+    if (i < len && buf[i] == '\r')
+        i++;
+    if (i >= len || buf[i] != '\n')
+        return 0;
+    return memchr(buf, '#', len) == NULL;
 }
 
 static int parse_off(const char *buf, size_t len, const char *path, ps_polysoup *soup, ps_error *err)
@@ -114,11 +132,20 @@ int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *o
     switch (fmt) {
     case PS_FMT_OFF:
         rc = parse_off(buf, len, path, &soup, err);
+        if (rc == PS_OK && reader == PS_READER_OPENMESH && !off_canonical(buf, len)) {
+            ps_polysoup_free(&soup);
+            rc = ps_fail(err, PS_EINPUT, "%s: OpenMesh's OFF reader needs the keyword alone on the first line and no "
+                                         "'#' comments (it misreads other layouts); use the native reader", path);
+        }
         if (rc == PS_OK && reader == PS_READER_OPENMESH) {
             /* validate completely (ranges, finiteness) with line numbers before OpenMesh sees it */
             ps_mesh check;
             rc = ps_mesh_from_polysoup(&soup, path, &check, err);
             ps_mesh_free(&check);
+            for (size_t i = 0; rc == PS_OK && i < 3 * soup.nv; i++)
+                if (fabs(soup.v[i]) > FLT_MAX) /* OpenMesh reads floats and hangs on an overflow */
+                    rc = ps_fail(err, PS_EINPUT, "%s:%zu: coordinate %g exceeds single precision; use the native reader",
+                                 path, soup.vline[i / 3], soup.v[i]);
             if (rc) {
                 ps_polysoup_free(&soup);
                 break;

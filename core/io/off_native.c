@@ -1,5 +1,5 @@
-/* off_native.c — ASCII OFF. Each vertex and face record is read token by token and the rest of its line
- * (colours, normals, texture coordinates) is ignored; counts are checked against the bytes left so a
+/* off_native.c — ASCII OFF. Each vertex and face record is one line, read token by token; the rest of the
+ * line (colours, normals, texture coordinates) is ignored; counts are checked against the bytes left so a
  * header promising 10^12 faces fails at once instead of allocating. */
 #include "off_native.h"
 #include "text_scan.h"
@@ -29,6 +29,21 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
 {
     memset(out, 0, sizeof *out);
     *binary = 0;
+    const char *eol = memchr(buf, '\n', len);
+    size_t l1 = eol ? (size_t)(eol - buf) : len;
+    for (size_t i = 0; i + 10 <= l1; i++)
+        if (memcmp(buf + i, "OFF BINARY", 10) == 0) {
+            *binary = 1;
+            return PS_OK;
+        }
+    const char *nul = memchr(buf, '\0', len);
+    if (nul) {
+        size_t line = 1;
+        for (const char *c = buf; c < nul; c++)
+            line += *c == '\n';
+        return ps_fail(err, PS_EINPUT, "%s:%zu: NUL byte at offset %zu: not a text OFF file", path, line,
+                       (size_t)(nul - buf));
+    }
     ps_scan s;
     ps_scan_init(&s, buf, len, '#');
     if (!ps_scan_skip_space(&s))
@@ -69,6 +84,7 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
     (void)start;
     (void)has_normals;
     int64_t nv, nf, ne;
+    ps_scan_skip_space(&s);
     size_t hline = s.line;
     if (!ps_scan_skip_space(&s) || !ps_scan_int(&s, &nv) || !ps_scan_skip_space(&s) || !ps_scan_int(&s, &nf))
         return ps_fail(err, PS_EINPUT, "%s:%zu: expected vertex and face counts", path, s.line);
@@ -107,10 +123,11 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
         double w = 1.0;
         for (int k = 0; k < 3 + homogeneous; k++) {
             double x;
-            if (!ps_scan_skip_space(&s) || !ps_scan_double(&s, &x)) {
+            if (!ps_scan_skip_blank(&s) || !ps_scan_double(&s, &x)) {
                 size_t line = s.line;
                 ps_polysoup_free(out);
-                return ps_fail(err, PS_EINPUT, "%s:%zu: vertex %zu: expected a number", path, line, i);
+                return ps_fail(err, PS_EINPUT, "%s:%zu: vertex %zu: expected %d numbers on the line", path, line, i,
+                               3 + homogeneous);
             }
             if (k < 3)
                 out->v[3 * i + k] = x;
@@ -150,11 +167,11 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
             return ps_fail(err, PS_EFAIL, "%s: out of memory", path);
         }
         for (int64_t k = 0; k < n; k++) {
-            if (!ps_scan_skip_space(&s) || !ps_scan_int(&s, &out->fidx[at])) {
+            if (!ps_scan_skip_blank(&s) || !ps_scan_int(&s, &out->fidx[at])) {
                 size_t line = s.line;
                 ps_polysoup_free(out);
-                return ps_fail(err, PS_EINPUT, "%s:%zu: face %zu: expected %lld vertex indices", path, line, f,
-                               (long long)n);
+                return ps_fail(err, PS_EINPUT, "%s:%zu: face %zu: expected %lld vertex indices on the line", path,
+                               line, f, (long long)n);
             }
             at++;
         }

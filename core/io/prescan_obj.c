@@ -9,6 +9,9 @@
 int ps_prescan_obj(const char *buf, size_t len, const char *path, ps_declared *d, ps_error *err)
 {
     memset(d, 0, sizeof *d);
+    const char *nul = memchr(buf, '\0', len);
+    if (nul)
+        return ps_fail(err, PS_EINPUT, "%s: NUL byte at offset %zu: not a text OBJ file", path, (size_t)(nul - buf));
     ps_scan s;
     ps_scan_init(&s, buf, len, '#');
     while (ps_scan_skip_space(&s)) {

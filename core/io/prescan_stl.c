@@ -35,7 +35,11 @@ int ps_prescan_stl(const char *buf, size_t len, const char *path, ps_declared *d
     ps_scan s;
     ps_scan_init(&s, buf, len, 0);
     char w[64];
-    if (!ps_scan_word(&s, w, sizeof w) || strcmp(w, "solid") != 0) {
+    const char *nul = memchr(buf, '\0', len);
+    if (nul && len >= 84)
+        return ps_fail(err, PS_EINPUT, "%s: not an STL file: binary size does not match its triangle count and it is "
+                                       "not text (NUL byte at offset %zu)", path, (size_t)(nul - buf));
+    if (nul || !ps_scan_word(&s, w, sizeof w) || strcmp(w, "solid") != 0) {
         if (len >= 84)
             return ps_fail(err, PS_EINPUT, "%s: not an STL file: binary size does not match its triangle count "
                                            "and it does not start with 'solid'", path);

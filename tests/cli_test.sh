@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# cli_test.sh — the peakseg command line as a user meets it: help and version, exit codes (0 ok, 1 failure,
+# 2 usage, 3 bad input), "peakseg: FILE:LINE: ..." messages, nothing half written, same output for any
+# thread count. Needs $PEAKSEG (set by meson).
+set -u
+P=${PEAKSEG:?}
+T=$(mktemp -d /tmp/peakseg-cli.XXXXXX)
+trap 'rm -rf "$T"' EXIT
+fails=0
+check() { # check NAME EXPECTED_RC EXPECTED_STDERR_SUBSTRING -- cmd...
+    local name=$1 want=$2 msg=$3
+    shift 4
+    "$@" >"$T/out" 2>"$T/err"
+    local rc=$?
+    if [ "$rc" != "$want" ] || { [ -n "$msg" ] && ! grep -qF -- "$msg" "$T/err" "$T/out"; }; then
+        echo "FAIL $name: rc $rc (want $want), stderr: $(head -c 300 "$T/err")"
+        fails=$((fails + 1))
+    else
+        echo "ok   $name"
+    fi
+}
+printf 'OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' >"$T/tet.off"
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' >"$T/bad.off"
+printf 'OFF\n3 1000000000000 0\n0 0 0\n' >"$T/huge.off"
+
+check help 0 "usage: peakseg" -- "$P" --help
+check version 0 "peakseg 0." -- "$P" --version
+check cmd-help 0 "usage: peakseg features" -- "$P" features --help
+check no-command 2 "usage" -- "$P"
+check unknown-command 2 "unknown command 'frobnicate'" -- "$P" frobnicate
+check unknown-option 2 "unknown option '--bogus'" -- "$P" info --bogus "$T/tet.off"
+check bad-threads 2 "--threads: expected an integer" -- "$P" --threads zero info "$T/tet.off"
+check bad-rays 2 "--rays: expected an integer in 1..512" -- "$P" features --rays 0 "$T/tet.off"
+check missing-arg 2 "usage: peakseg info" -- "$P" info
+check info 0 "non-manifold edges 0" -- "$P" info "$T/tet.off"
+check info-json 0 '"components": 1' -- "$P" info --json "$T/tet.off"
+check bad-index 3 "bad.off:6: face 0 refers to vertex 7" -- "$P" info "$T/bad.off"
+check huge-header 3 "huge.off:2: header declares" -- "$P" features "$T/huge.off"
+check missing-file 3 "nope.off: cannot open" -- "$P" info "$T/nope.off"
+check unknown-ext 3 "unknown mesh extension" -- "$P" info "$T/tet.xyz"
+check native-not-obj 2 "native reader reads OFF only" -- "$P" info --reader native "$T/x.obj"
+
+# features: one row per face plus a header, written atomically
+"$P" -q demo-data "$T/demo" --count 2 --seed 3 || { echo "FAIL demo-data"; fails=$((fails + 1)); }
+m="$T/demo/data/off/1.off"
+nf=$(sed -n 2p "$m" | cut -d' ' -f2)
+check features 0 "" -- "$P" features "$m" -o "$T/f.tsv"
+rows=$(($(wc -l <"$T/f.tsv") - 1))
+[ "$rows" = "$nf" ] && head -1 "$T/f.tsv" | grep -q "^face	agd	sdf	gc$" && echo "ok   features-rows" ||
+    { echo "FAIL features-rows: $rows rows for $nf faces"; fails=$((fails + 1)); }
+"$P" --threads 1 features "$m" -o "$T/f1.tsv" && "$P" --threads 2 features "$m" -o "$T/f2.tsv" &&
+    cmp -s "$T/f1.tsv" "$T/f2.tsv" && echo "ok   threads-identical" || { echo "FAIL threads-identical"; fails=$((fails + 1)); }
+segl=$(wc -l <"$T/demo/data/seg/Benchmark/1/1_0.seg")
+[ "$segl" = "$nf" ] && echo "ok   demo-seg-lines" || { echo "FAIL demo-seg-lines"; fails=$((fails + 1)); }
+# same seed, same bytes
+"$P" -q demo-data "$T/demo2" --count 2 --seed 3 && cmp -s "$T/demo/data/off/2.off" "$T/demo2/data/off/2.off" &&
+    echo "ok   demo-deterministic" || { echo "FAIL demo-deterministic"; fails=$((fails + 1)); }
+# unwritable output: exit 1, no file, no temporary left behind
+mkdir -p "$T/ro" && chmod 500 "$T/ro"
+if [ "$(id -u)" = 0 ]; then # root writes anywhere; use a path under a regular file instead
+    touch "$T/ro/file"
+    out="$T/ro/file/x.tsv"
+else
+    out="$T/ro/x.tsv"
+fi
+check unwritable 1 "cannot write" -- "$P" features "$T/tet.off" -o "$out"
+[ -z "$(ls "$T/ro" | grep -v '^file$')" ] && echo "ok   nothing-half-written" ||
+    { echo "FAIL nothing-half-written: $(ls "$T/ro")"; fails=$((fails + 1)); }
+check demo-into-file 1 "not a directory" -- "$P" demo-data "$T/tet.off/sub"
+echo "cli: $fails failed"
+[ "$fails" = 0 ]
