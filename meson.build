@@ -16,8 +16,9 @@ m_dep = cc.find_library('m')
 thread_dep = dependency('threads')
 openmesh_dep = dependency('openmesh')
 
-# Embree 4 ships pkg-config and cmake files; Debian 12's Embree 3.13 ships only cmake files.
-embree_dep = dependency('embree', version : '>= 4', required : false)
+# Embree 4 ships embree4.pc; Debian 12's Embree 3.13 ships only cmake files (core/features/sdf.c picks
+# the header and API by RTC_VERSION_MAJOR).
+embree_dep = dependency('embree4', required : false)
 if not embree_dep.found()
   embree_dep = dependency('embree', method : 'cmake', required : false)
 endif

@@ -198,7 +198,7 @@ int ps_sdf_compute(const ps_shape *s, const ps_feature_params *p, double *raw, p
     rtcCommitGeometry(geo);
     rtcAttachGeometry(scene, geo);
     rtcReleaseGeometry(geo);
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
     rtcCommitScene(scene);
     ps_sdf_cone_dirs(p->sdf_cone_deg, nrays, dirs);
     j.scene = scene;
