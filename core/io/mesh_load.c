@@ -61,6 +61,9 @@ static int parse_off(const char *buf, size_t len, const char *path, ps_polysoup 
     return rc;
 }
 
+typedef int (*prescan_fn)(const char *, size_t, const char *, ps_declared *, ps_error *);
+static const prescan_fn prescan[] = {[PS_FMT_OBJ] = ps_prescan_obj, [PS_FMT_PLY] = ps_prescan_ply, [PS_FMT_STL] = ps_prescan_stl};
+
 int ps_mesh_parse_buffer(const char *buf, size_t len, ps_format fmt, const char *name, ps_mesh *out, ps_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -76,11 +79,9 @@ int ps_mesh_parse_buffer(const char *buf, size_t len, ps_format fmt, const char 
         ps_polysoup_free(&soup);
         return rc;
     case PS_FMT_OBJ:
-        return ps_prescan_obj(buf, len, name, &d, err);
     case PS_FMT_PLY:
-        return ps_prescan_ply(buf, len, name, &d, err);
     case PS_FMT_STL:
-        return ps_prescan_stl(buf, len, name, &d, err);
+        return prescan[fmt](buf, len, name, &d, err);
     default:
         return ps_fail(err, PS_EINPUT, "%s: unknown mesh format", name);
     }
@@ -158,17 +159,9 @@ int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *o
         }
         break;
     case PS_FMT_OBJ:
-        rc = ps_prescan_obj(buf, len, path, &d, err);
-        if (rc == PS_OK)
-            rc = load_openmesh(path, &d, fmt, &soup, err);
-        break;
     case PS_FMT_PLY:
-        rc = ps_prescan_ply(buf, len, path, &d, err);
-        if (rc == PS_OK)
-            rc = load_openmesh(path, &d, fmt, &soup, err);
-        break;
     case PS_FMT_STL:
-        rc = ps_prescan_stl(buf, len, path, &d, err);
+        rc = prescan[fmt](buf, len, path, &d, err);
         if (rc == PS_OK)
             rc = load_openmesh(path, &d, fmt, &soup, err);
         break;

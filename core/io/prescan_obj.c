@@ -18,13 +18,11 @@ int ps_prescan_obj(const char *buf, size_t len, const char *path, ps_declared *d
         size_t line = s.line;
         if (s.p + 1 < s.end && s.p[0] == 'v' && (s.p[1] == ' ' || s.p[1] == '\t')) {
             s.p += 1;
-            for (int k = 0; k < 3; k++) {
-                double x;
-                if (!ps_scan_skip_blank(&s) || !ps_scan_double(&s, &x))
-                    return ps_fail(err, PS_EINPUT, "%s:%zu: vertex needs three numbers", path, line);
-                if (!isfinite(x))
-                    return ps_fail(err, PS_EINPUT, "%s:%zu: non-finite vertex coordinate", path, line);
-            }
+            int got = ps_scan_vec3(&s, NULL);
+            if (got == 0)
+                return ps_fail(err, PS_EINPUT, "%s:%zu: vertex needs three numbers", path, line);
+            if (got < 0)
+                return ps_fail(err, PS_EINPUT, "%s:%zu: non-finite vertex coordinate", path, line);
             d->nv++;
         } else if (s.p + 1 < s.end && s.p[0] == 'f' && (s.p[1] == ' ' || s.p[1] == '\t')) {
             s.p += 1;

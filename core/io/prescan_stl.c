@@ -58,13 +58,11 @@ int ps_prescan_stl(const char *buf, size_t len, const char *path, ps_declared *d
         } else if (strcmp(w, "vertex") == 0) {
             if (!in_facet)
                 return ps_fail(err, PS_EINPUT, "%s:%zu: 'vertex' outside a facet", path, line);
-            for (int k = 0; k < 3; k++) {
-                double x;
-                if (!ps_scan_skip_blank(&s) || !ps_scan_double(&s, &x))
-                    return ps_fail(err, PS_EINPUT, "%s:%zu: vertex needs three numbers", path, line);
-                if (!isfinite(x))
-                    return ps_fail(err, PS_EINPUT, "%s:%zu: non-finite vertex coordinate", path, line);
-            }
+            int got = ps_scan_vec3(&s, NULL);
+            if (got == 0)
+                return ps_fail(err, PS_EINPUT, "%s:%zu: vertex needs three numbers", path, line);
+            if (got < 0)
+                return ps_fail(err, PS_EINPUT, "%s:%zu: non-finite vertex coordinate", path, line);
             verts++;
         } else if (strcmp(w, "endfacet") == 0) {
             if (!in_facet || verts != 3)

@@ -3,6 +3,7 @@
 #include "text_scan.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -108,4 +109,18 @@ int ps_scan_word(ps_scan *s, char *out, size_t cap)
     }
     out[n] = '\0';
     return 1;
+}
+
+int ps_scan_vec3(ps_scan *s, double *v)
+{
+    int finite = 1;
+    for (int k = 0; k < 3; k++) {
+        double x;
+        if (!ps_scan_skip_blank(s) || !ps_scan_double(s, &x))
+            return 0;
+        finite &= isfinite(x) != 0;
+        if (v)
+            v[k] = x;
+    }
+    return finite ? 1 : -1;
 }

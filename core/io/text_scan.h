@@ -22,6 +22,9 @@ void ps_scan_next_line(ps_scan *s);
 /* Parses a double / a signed integer at the cursor (after skip_space). 0 when no number is there. */
 int ps_scan_double(ps_scan *s, double *out);
 int ps_scan_int(ps_scan *s, int64_t *out);
+/* Reads three numbers from the rest of the current line into v (may be NULL). Returns 1, or 0 when
+ * fewer than three numbers are there, or -1 when one is not finite. */
+int ps_scan_vec3(ps_scan *s, double *v);
 /* Copies the next whitespace-delimited word (truncated to cap-1 chars); 0 at end. */
 int ps_scan_word(ps_scan *s, char *out, size_t cap);
 
