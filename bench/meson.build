@@ -9,3 +9,4 @@ if cxx.has_header('CGAL/mesh_segmentation.h') and gmp.found() and mpfr.found()
 else
   message('CGAL not found: bench/sdf_vs_cgal is not built (apt-get install libcgal-dev)')
 endif
+executable('render_bench', files('render_bench.c'), dependencies : [core_dep, render_dep])

@@ -67,5 +67,25 @@ check unwritable 1 "cannot write" -- "$P" features "$T/tet.off" -o "$out"
 [ -z "$(ls "$T/ro" | grep -v '^file$')" ] && echo "ok   nothing-half-written" ||
     { echo "FAIL nothing-half-written: $(ls "$T/ro")"; fails=$((fails + 1)); }
 check demo-into-file 1 "not a directory" -- "$P" demo-data "$T/tet.off/sub"
+# render: a PNG, terminal pictures, and its bad input
+segf="$T/demo/data/seg/Benchmark/1/1_0.seg"
+check render-png 0 "" -- "$P" render "$m" --seg "$segf" --size 96x64 -o "$T/r.png"
+[ -s "$T/r.png" ] && head -c 8 "$T/r.png" | od -c | grep -q "P   N   G" && echo "ok   render-png-file" ||
+    { echo "FAIL render-png-file"; fails=$((fails + 1)); }
+check render-term 0 "" -- "$P" render "$m" --term --cols 40 --rows 12 --term-mode mono
+[ "$(wc -l <"$T/out")" = 12 ] && echo "ok   render-term-rows" || { echo "FAIL render-term-rows"; fails=$((fails + 1)); }
+check render-256 0 "" -- "$P" render "$m" --labels "$T/demo/data/labels/1.labels" --term --cols 30 --rows 10 --term-mode 256
+grep -q $'\e\[38;5;' "$T/out" && echo "ok   render-256-codes" || { echo "FAIL render-256-codes"; fails=$((fails + 1)); }
+check render-huge 2 "--size: 100000x100000 is outside" -- "$P" render "$m" --size 100000x100000 -o "$T/h.png"
+check render-zero 2 "--size: 0x10 is outside" -- "$P" render "$m" --size 0x10 -o "$T/h.png"
+head -n 5 "$segf" >"$T/short.seg"
+check render-short-seg 3 "short.seg:6: 5 labels for a mesh of $nf faces" -- "$P" render "$m" --seg "$T/short.seg" -o "$T/h.png"
+printf '0\n1\nx\n' >"$T/word.seg"
+check render-word-seg 3 "word.seg:3: expected one non-negative integer" -- "$P" render "$m" --seg "$T/word.seg" -o "$T/h.png"
+check render-no-output 2 "give exactly one of -o OUT.png and --term" -- "$P" render "$m"
+check render-bad-mode 2 "--term-mode: expected" -- "$P" render "$m" --term --term-mode sepia
+check render-unwritable 1 "cannot write" -- "$P" render "$m" -o "$T/ro/file/x.png"
+[ ! -e "$T/h.png" ] && [ -z "$(ls "$T/ro" | grep -v '^file$')" ] && echo "ok   render-nothing-half-written" ||
+    { echo "FAIL render-nothing-half-written"; fails=$((fails + 1)); }
 echo "cli: $fails failed"
 [ "$fails" = 0 ]

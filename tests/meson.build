@@ -5,6 +5,8 @@ foreach t : ['topology', 'gc', 'sdf', 'agd', 'io', 'demo', 'features']
   exe = executable('test_' + t, files('test_' + t + '.c'), dependencies : [core_dep], link_with : test_shapes)
   test(t, exe, env : test_env, timeout : 300, suite : 'core')
 endforeach
+render_test = executable('test_render', files('test_render.c'), dependencies : [core_dep, render_dep], link_with : test_shapes)
+test('render', render_test, env : test_env, timeout : 300, suite : 'render', depends : [png_plugin])
 psb = executable('test_psb', files('test_psb.c'), dependencies : [core_dep])
 test('psb', psb, env : test_env, timeout : 300, suite : 'data')
 test('cli', find_program('cli_test.sh'), env : test_env, timeout : 300, suite : 'cli', depends : [peakseg_exe])

@@ -1,0 +1,100 @@
+/* png.c — finds and opens the plugin: $PEAKSEG_PLUGIN_DIR, then next to the executable, then the build
+ * tree's render/ and an installed lib/peakseg/ relative to it. The handle is opened once and kept: a
+ * process-wide cache of a read-only library, the one piece of static state in render/. */
+#include "png.h"
+
+#include <dlfcn.h>
+#include <stdint.h>
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define PLUGIN "peakseg-png.so"
+
+typedef int (*write_fn)(const char *, int, int, const unsigned char *, char *, size_t);
+typedef int (*read_fn)(const char *, int *, int *, unsigned char **, char *, size_t);
+
+static void *handle;
+static char loaded[PATH_MAX + 64];
+
+static int load(ps_error *err)
+{
+    if (handle)
+        return 0;
+    char exe[PATH_MAX], dir[PATH_MAX], cand[5][PATH_MAX + 64];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    exe[n > 0 ? n : 0] = 0;
+    snprintf(dir, sizeof dir, "%s", exe);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *slash = 0;
+    int nc = 0;
+    const char *env = getenv("PEAKSEG_PLUGIN_DIR");
+    if (env && *env)
+        snprintf(cand[nc++], sizeof cand[0], "%.4000s/%s", env, PLUGIN);
+    snprintf(cand[nc++], sizeof cand[0], "%.4000s/%s", dir, PLUGIN);
+    snprintf(cand[nc++], sizeof cand[0], "%.4000s/../render/%s", dir, PLUGIN);
+    snprintf(cand[nc++], sizeof cand[0], "%.4000s/../lib/peakseg/%s", dir, PLUGIN);
+    snprintf(cand[nc++], sizeof cand[0], "%.4000s/../lib/x86_64-linux-gnu/peakseg/%s", dir, PLUGIN);
+    const char *why = "not found";
+    for (int i = 0; i < nc; i++) {
+        if (access(cand[i], R_OK) != 0)
+            continue;
+        handle = dlopen(cand[i], RTLD_NOW | RTLD_LOCAL);
+        if (handle) {
+            snprintf(loaded, sizeof loaded, "%.4100s", cand[i]);
+            return 0;
+        }
+        why = dlerror();
+    }
+    return ps_fail(err, PS_EFAIL, "cannot load the PNG plugin %s (%s; set PEAKSEG_PLUGIN_DIR)", PLUGIN, why ? why : "?");
+}
+
+const char *ps_png_plugin_path(void) { return loaded; }
+
+int ps_png_write(const ps_image *img, const char *path, ps_error *err)
+{
+    int rc = load(err);
+    if (rc)
+        return rc;
+    write_fn w = (write_fn)(uintptr_t)dlsym(handle, "ps_plugin_png_write");
+    if (!w)
+        return ps_fail(err, PS_EFAIL, "%s: the PNG plugin lacks ps_plugin_png_write", loaded);
+    char tmp[PATH_MAX + 32], msg[512] = "";
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld.png", path, (long)getpid());
+    if (w(tmp, img->w, img->h, img->rgb, msg, sizeof msg) != 0) {
+        unlink(tmp);
+        return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, msg);
+    }
+    FILE *f = fopen(tmp, "rb+");
+    if (f) { /* durable before the rename, like every other output */
+        fflush(f);
+        fsync(fileno(f));
+        fclose(f);
+    }
+    if (rename(tmp, path) != 0) {
+        int e = errno;
+        unlink(tmp);
+        return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(e));
+    }
+    return PS_OK;
+}
+
+int ps_png_read(const char *path, ps_image *img, ps_error *err)
+{
+    img->rgb = NULL;
+    img->w = img->h = 0;
+    int rc = load(err);
+    if (rc)
+        return rc;
+    read_fn r = (read_fn)(uintptr_t)dlsym(handle, "ps_plugin_png_read");
+    if (!r)
+        return ps_fail(err, PS_EFAIL, "%s: the PNG plugin lacks ps_plugin_png_read", loaded);
+    char msg[512] = "";
+    if (r(path, &img->w, &img->h, &img->rgb, msg, sizeof msg) != 0)
+        return ps_fail(err, PS_EINPUT, "%s: cannot read the image: %s", path, msg);
+    return PS_OK;
+}
