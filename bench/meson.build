@@ -10,3 +10,4 @@ else
   message('CGAL not found: bench/sdf_vs_cgal is not built (apt-get install libcgal-dev)')
 endif
 executable('render_bench', files('render_bench.c'), dependencies : [core_dep, render_dep])
+executable('psb_humans', files('psb_humans.c'), dependencies : [core_dep])

@@ -41,7 +41,7 @@ void ps_heap_free(ps_heap *h)
     h->key = NULL;
 }
 
-static int heap_push(ps_heap *h, uint32_t v, double k)
+int ps_heap_push(ps_heap *h, uint32_t v, double k)
 {
     if (h->size == h->n) {
         size_t n = h->n * 2;
@@ -69,7 +69,7 @@ static int heap_push(ps_heap *h, uint32_t v, double k)
     return 1;
 }
 
-static void heap_pop(ps_heap *h, uint32_t *v, double *k)
+void ps_heap_pop(ps_heap *h, uint32_t *v, double *k)
 {
     *v = h->node[0];
     *k = h->key[0];
@@ -99,11 +99,11 @@ size_t ps_dual_dijkstra(const ps_topology *t, const double *w, uint32_t src, dou
     size_t nvis = 0;
     h->size = 0;
     dist[src] = 0;
-    heap_push(h, src, 0);
+    ps_heap_push(h, src, 0);
     while (h->size) {
         uint32_t u;
         double d;
-        heap_pop(h, &u, &d);
+        ps_heap_pop(h, &u, &d);
         if (d > dist[u])
             continue;
         visited[nvis++] = u;
@@ -112,7 +112,7 @@ size_t ps_dual_dijkstra(const ps_topology *t, const double *w, uint32_t src, dou
             double nd = d + w[j];
             if (nd < dist[v]) {
                 dist[v] = nd;
-                if (!heap_push(h, v, nd))
+                if (!ps_heap_push(h, v, nd))
                     return 0;
             }
         }
@@ -126,11 +126,11 @@ void ps_dual_dijkstra_improve(const ps_topology *t, const double *w, uint32_t sr
     h->size = 0;
     mindist[src] = 0;
     owner[src] = src;
-    heap_push(h, src, 0);
+    ps_heap_push(h, src, 0);
     while (h->size) {
         uint32_t u;
         double d;
-        heap_pop(h, &u, &d);
+        ps_heap_pop(h, &u, &d);
         if (d > mindist[u])
             continue;
         for (uint32_t j = t->adj_start[u]; j < t->adj_start[u + 1]; j++) {
@@ -139,7 +139,7 @@ void ps_dual_dijkstra_improve(const ps_topology *t, const double *w, uint32_t sr
             if (nd < mindist[v]) {
                 mindist[v] = nd;
                 owner[v] = src;
-                if (!heap_push(h, v, nd))
+                if (!ps_heap_push(h, v, nd))
                     return;
             }
         }

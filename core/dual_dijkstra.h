@@ -17,6 +17,9 @@ typedef struct ps_heap {
 
 int ps_heap_init(ps_heap *h, size_t cap);
 void ps_heap_free(ps_heap *h);
+/* Push returns 0 when the heap cannot grow; pop needs h->size > 0. */
+int ps_heap_push(ps_heap *h, uint32_t v, double key);
+void ps_heap_pop(ps_heap *h, uint32_t *v, double *key);
 
 /* Dijkstra from src over the dual graph with weights w. dist[nt] must be INFINITY everywhere on entry;
  * on return it holds the distances of the triangles reached, whose indices are written to visited (in

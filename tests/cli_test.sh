@@ -87,5 +87,10 @@ check render-bad-mode 2 "--term-mode: expected" -- "$P" render "$m" --term --ter
 check render-unwritable 1 "cannot write" -- "$P" render "$m" -o "$T/ro/file/x.png"
 [ ! -e "$T/h.png" ] && [ -z "$(ls "$T/ro" | grep -v '^file$')" ] && echo "ok   render-nothing-half-written" ||
     { echo "FAIL render-nothing-half-written"; fails=$((fails + 1)); }
+# eval: a prediction against ground truths
+check eval-self 0 "mean                                       0.0000" -- "$P" eval "$segf" "$segf" --mesh "$m"
+check eval-json 0 '"rand_index": 0.000000' -- "$P" eval "$segf" "$segf" --json
+check eval-short 3 "short.seg:6: 5 labels for a mesh of $nf faces" -- "$P" eval "$segf" "$T/short.seg" --mesh "$m"
+check eval-one-file 2 "usage: peakseg eval" -- "$P" eval "$segf"
 echo "cli: $fails failed"
 [ "$fails" = 0 ]
