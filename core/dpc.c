@@ -1,0 +1,317 @@
+/* dpc.c — all-pairs work split by point in fixed chunks: every per-point result is computed from the same
+ * sums in the same order whatever the thread count. d_c comes from the pairwise distance distribution:
+ * every pair for small n, a fixed pseudo-random sample of 4M pairs beyond. */
+#include "dpc.h"
+#include "parallel.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void ps_dpc_params_default(ps_dpc_params *p)
+{
+    p->kernel = PS_DPC_CUTOFF;
+    p->neighbour_rate = 0.02;
+    p->threads = 1;
+}
+
+void ps_dpc_free(ps_dpc *d)
+{
+    if (!d)
+        return;
+    free(d->rho), free(d->delta), free(d->nh), free(d->order);
+    memset(d, 0, sizeof *d);
+}
+
+static double dist(const double *a, const double *b, size_t dim)
+{
+    double s = 0;
+    for (size_t k = 0; k < dim; k++)
+        s += (a[k] - b[k]) * (a[k] - b[k]);
+    return sqrt(s);
+}
+
+static double select_kth(double *a, size_t n, size_t k) /* quickselect, deterministic middle pivot */
+{
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        double piv = a[lo + (hi - lo) / 2];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < piv)
+                i++;
+            while (a[j] > piv)
+                j--;
+            if (i <= j) {
+                double t = a[i];
+                a[i] = a[j], a[j] = t;
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            return a[k];
+    }
+    return a[k];
+}
+
+typedef struct job {
+    const double *x;
+    size_t n, dim;
+    const ps_dpc_params *p;
+    ps_dpc *d;
+} job;
+
+static void density(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    job *j = ctx;
+    double dc2 = j->d->dc * j->d->dc;
+    for (size_t i = b; i < e; i++) {
+        double cnt = 0, g = 0;
+        for (size_t k = 0; k < j->n; k++) {
+            if (k == i)
+                continue;
+            double dd = dist(j->x + i * j->dim, j->x + k * j->dim, j->dim);
+            cnt += dd < j->d->dc;
+            g += exp(-dd * dd / dc2);
+        }
+        j->d->rho[i] = j->p->kernel == PS_DPC_GAUSSIAN ? g : cnt + g / (double)(j->n + 1);
+    }
+}
+
+/* i is denser than k: higher rho, ties to the lower index */
+static int denser(const ps_dpc *d, size_t k, size_t i) { return d->rho[k] > d->rho[i] || (d->rho[k] == d->rho[i] && k < i); }
+
+static void nearest_denser(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    job *j = ctx;
+    ps_dpc *d = j->d;
+    for (size_t i = b; i < e; i++) {
+        double best = INFINITY, far = 0;
+        uint32_t arg = UINT32_MAX;
+        for (size_t k = 0; k < j->n; k++) {
+            if (k == i)
+                continue;
+            double dd = dist(j->x + i * j->dim, j->x + k * j->dim, j->dim);
+            far = dd > far ? dd : far;
+            if (denser(d, k, i) && dd < best)
+                best = dd, arg = (uint32_t)k;
+        }
+        d->delta[i] = arg == UINT32_MAX ? far : best;
+        d->nh[i] = arg;
+    }
+}
+
+typedef struct rank {
+    double rho;
+    uint32_t i;
+} rank;
+
+static int by_density(const void *a, const void *b) /* decreasing rho, ties to the lower index */
+{
+    const rank *x = a, *y = b;
+    if (x->rho != y->rho)
+        return x->rho > y->rho ? -1 : 1;
+    return (x->i > y->i) - (x->i < y->i);
+}
+
+int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p, ps_dpc *d, ps_error *err)
+{
+    memset(d, 0, sizeof *d);
+    if (n < 2)
+        return ps_fail(err, PS_EUSAGE, "density peaks need at least 2 points (got %zu)", n);
+    if (!(p->neighbour_rate > 0 && p->neighbour_rate < 1))
+        return ps_fail(err, PS_EUSAGE, "neighbour rate must be in (0, 1) (got %g)", p->neighbour_rate);
+    d->n = n, d->dim = dim;
+    d->rho = malloc(n * sizeof *d->rho), d->delta = malloc(n * sizeof *d->delta);
+    d->nh = malloc(n * sizeof *d->nh), d->order = malloc(n * sizeof *d->order);
+    size_t npairs = n * (n - 1) / 2, ns = npairs < 4000000 ? npairs : 4000000;
+    double *pd = malloc(ns * sizeof *pd);
+    if (!d->rho || !d->delta || !d->nh || !d->order || !pd) {
+        free(pd);
+        ps_dpc_free(d);
+        return ps_fail(err, PS_EFAIL, "out of memory for density peaks of %zu points", n);
+    }
+    if (ns == npairs) {
+        size_t k = 0;
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = i + 1; j < n; j++)
+                pd[k++] = dist(x + i * dim, x + j * dim, dim);
+    } else {
+        uint64_t r = 0x9E3779B97F4A7C15ull;
+        for (size_t k = 0; k < ns; k++) {
+            size_t i, j;
+            do {
+                r = r * 6364136223846793005ull + 1442695040888963407ull;
+                i = (size_t)(r >> 33) % n;
+                r = r * 6364136223846793005ull + 1442695040888963407ull;
+                j = (size_t)(r >> 33) % n;
+            } while (i == j);
+            pd[k] = dist(x + i * dim, x + j * dim, dim);
+        }
+    }
+    d->dc = select_kth(pd, ns, (size_t)(p->neighbour_rate * (double)(ns - 1)));
+    free(pd);
+    if (!(d->dc > 0)) { /* many identical points: fall back to a scale that still separates the rest */
+        double far = 0;
+        for (size_t i = 1; i < n; i++)
+            far = fmax(far, dist(x, x + i * dim, dim));
+        d->dc = far > 0 ? 1e-3 * far : 1.0;
+    }
+    job j = {x, n, dim, p, d};
+    ps_parallel_for(p->threads, n, 64, density, &j);
+    ps_parallel_for(p->threads, n, 64, nearest_denser, &j);
+    rank *rk = malloc(n * sizeof *rk);
+    if (!rk) {
+        ps_dpc_free(d);
+        return ps_fail(err, PS_EFAIL, "out of memory for density peaks of %zu points", n);
+    }
+    for (size_t i = 0; i < n; i++)
+        rk[i] = (rank){d->rho[i], (uint32_t)i};
+    qsort(rk, n, sizeof *rk, by_density);
+    for (size_t i = 0; i < n; i++)
+        d->order[i] = rk[i].i;
+    free(rk);
+    return PS_OK;
+}
+
+typedef struct gam {
+    double g;
+    uint32_t i;
+} gam;
+
+static int by_gamma(const void *a, const void *b)
+{
+    const gam *x = a, *y = b;
+    if (x->g != y->g)
+        return x->g > y->g ? -1 : 1;
+    return (x->i > y->i) - (x->i < y->i);
+}
+
+/* gamma = (rho / max rho) (delta / max delta) of every point, sorted decreasingly; NULL when out of memory */
+static gam *gammas(const ps_dpc *d)
+{
+    gam *g = malloc(d->n * sizeof *g);
+    if (!g)
+        return NULL;
+    double mr = 0, md = 0;
+    for (size_t i = 0; i < d->n; i++)
+        mr = fmax(mr, d->rho[i]), md = fmax(md, d->delta[i]);
+    for (size_t i = 0; i < d->n; i++)
+        g[i] = (gam){(mr > 0 ? d->rho[i] / mr : 0) * (md > 0 ? d->delta[i] / md : 0), (uint32_t)i};
+    qsort(g, d->n, sizeof *g, by_gamma);
+    return g;
+}
+
+size_t ps_dpc_centers_box(const ps_dpc *d, double rho0, double delta0, uint32_t *centers, size_t cap)
+{
+    gam *g = gammas(d);
+    if (!g)
+        return 0;
+    size_t k = 0;
+    for (size_t r = 0; r < d->n; r++) {
+        uint32_t i = g[r].i;
+        if (d->rho[i] >= rho0 && d->delta[i] >= delta0) {
+            if (k < cap)
+                centers[k] = i;
+            k++;
+        }
+    }
+    free(g);
+    /* the densest point must lead a cluster: every chain ends there */
+    uint32_t top = d->order[0];
+    int has = 0;
+    for (size_t c = 0; c < k && c < cap; c++)
+        has |= centers[c] == top;
+    if (k && !has) {
+        if (k < cap) {
+            memmove(centers + 1, centers, k * sizeof *centers);
+        } else {
+            memmove(centers + 1, centers, (cap - 1) * sizeof *centers);
+        }
+        centers[0] = top;
+        k++;
+    }
+    return k;
+}
+
+size_t ps_dpc_centers_auto(const ps_dpc *d, size_t kmax, uint32_t *centers, size_t cap)
+{
+    gam *g = gammas(d);
+    if (!g)
+        return 0;
+    if (kmax > d->n - 1)
+        kmax = d->n - 1;
+    size_t k = 2;
+    double gap = -1;
+    for (size_t r = 1; r < kmax; r++) { /* k = r + 1 centres when the gap after position r is largest */
+        double gp = g[r].g - g[r + 1].g;
+        if (gp > gap)
+            gap = gp, k = r + 1;
+    }
+    size_t out = 0;
+    for (size_t r = 0; r < k && out < cap; r++)
+        centers[out++] = g[r].i;
+    free(g);
+    /* the densest point has the largest delta, so it is first in gamma in all but degenerate cases */
+    int has = 0;
+    for (size_t c = 0; c < out; c++)
+        has |= centers[c] == d->order[0];
+    if (!has && out)
+        centers[out - 1] = d->order[0];
+    return out;
+}
+
+int ps_dpc_assign(const ps_dpc *d, const uint32_t *centers, size_t k, uint32_t *label, ps_error *err)
+{
+    for (size_t i = 0; i < d->n; i++)
+        label[i] = UINT32_MAX;
+    for (size_t c = 0; c < k; c++)
+        label[centers[c]] = (uint32_t)c;
+    if (label[d->order[0]] == UINT32_MAX)
+        return ps_fail(err, PS_EUSAGE, "the densest point must be a centre (select a box that reaches it)");
+    for (size_t r = 0; r < d->n; r++) { /* denser points are labelled first */
+        uint32_t i = d->order[r];
+        if (label[i] == UINT32_MAX)
+            label[i] = label[d->nh[i]];
+    }
+    return PS_OK;
+}
+
+int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, double *P, ps_error *err)
+{
+    double *near = malloc(k * sizeof *near);
+    if (!near)
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    double s2 = 2 * d->dc * d->dc;
+    for (size_t i = 0; i < d->n; i++) {
+        for (size_t l = 0; l < k; l++)
+            near[l] = INFINITY;
+        for (size_t j = 0; j < d->n; j++) {
+            double dd = j == i ? 0 : dist(x + i * d->dim, x + j * d->dim, d->dim);
+            if (dd < near[label[j]])
+                near[label[j]] = dd;
+        }
+        /* relative to the nearest cluster, so exp never underflows for all of them at once */
+        double m = INFINITY, sum = 0;
+        for (size_t l = 0; l < k; l++)
+            m = fmin(m, near[l]);
+        for (size_t l = 0; l < k; l++) {
+            double e = isfinite(near[l]) ? exp(-(near[l] * near[l] - m * m) / s2) : 0;
+            P[i * k + l] = e;
+            sum += e;
+        }
+        for (size_t l = 0; l < k; l++)
+            P[i * k + l] /= sum;
+    }
+    free(near);
+    return PS_OK;
+}

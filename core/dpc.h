@@ -1,0 +1,55 @@
+/* dpc.h — density peaks clustering (Rodriguez & Laio 2014; the paper's eqs. 1-3): local density rho and
+ * distance delta to the nearest denser point give the decision graph; centres are picked by a box
+ * [rho >= rho0] x [delta >= delta0] (the workstation's, anchored top right), a list, or automatically;
+ * points follow their nearest denser neighbour to a centre; soft probabilities per point and cluster. */
+#ifndef PS_DPC_H
+#define PS_DPC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ps_error.h"
+
+typedef enum ps_dpc_kernel { PS_DPC_CUTOFF = 0, PS_DPC_GAUSSIAN } ps_dpc_kernel;
+
+typedef struct ps_dpc_params {
+    ps_dpc_kernel kernel;
+    double neighbour_rate; /* d_c: the distance within which the average point has this share of all points */
+    int threads;
+} ps_dpc_params;
+
+void ps_dpc_params_default(ps_dpc_params *p); /* cutoff, 2 %, 1 thread */
+
+typedef struct ps_dpc {
+    size_t n, dim;
+    double dc;
+    double *rho;   /* n. Cutoff: neighbours within d_c (the paper's integer count) plus the Gaussian density
+                    * scaled below 1, which only breaks ties. Gaussian: sum of exp(-(d/dc)^2). */
+    double *delta; /* n: distance to the nearest denser point; the densest point gets its largest distance */
+    uint32_t *nh;  /* n: that nearest denser point; UINT32_MAX for the densest */
+    uint32_t *order; /* n: points by decreasing density (ties by index): the order labels propagate in */
+} ps_dpc;
+
+/* Decision graph of n points of dimension dim (row-major x). Brute force, O(n^2 dim), parallel over points
+ * with results independent of the thread count; about 0.3 s for 11K points in 3-D on one core.
+ * Errors: PS_EUSAGE for n < 2 or a bad rate, PS_EFAIL when out of memory. */
+int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p, ps_dpc *out, ps_error *err);
+void ps_dpc_free(ps_dpc *d);
+
+/* Centres in the box rho >= rho0 and delta >= delta0, by decreasing gamma = rho * delta; returns their
+ * count (at most cap written). The densest point is always a centre when the box is not empty. */
+size_t ps_dpc_centers_box(const ps_dpc *d, double rho0, double delta0, uint32_t *centers, size_t cap);
+
+/* Automatic centres: the largest gap in gamma = (rho / max rho) * (delta / max delta) sorted decreasingly,
+ * among the first kmax values (at least 2 centres). Returns their count. */
+size_t ps_dpc_centers_auto(const ps_dpc *d, size_t kmax, uint32_t *centers, size_t cap);
+
+/* Hard labels: centre c gets label c's index in centers; every other point its nearest denser neighbour's.
+ * The densest point must be among the centres (else PS_EUSAGE). */
+int ps_dpc_assign(const ps_dpc *d, const uint32_t *centers, size_t k, uint32_t *label, ps_error *err);
+
+/* Soft probabilities P[n*k]: P[i][l] proportional to exp(-D(i,l)^2 / (2 sigma^2)) with D(i,l) the distance
+ * from i to the nearest point labelled l, sigma = d_c; rows sum to 1. */
+int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, double *P, ps_error *err);
+
+#endif

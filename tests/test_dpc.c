@@ -1,0 +1,140 @@
+/* test_dpc.c — density peaks on well-separated Gaussian blobs (the centres are found, each blob becomes
+ * one cluster, by the automatic rule and by a box), the decision graph against a naive re-computation,
+ * soft probabilities that sum to 1 and agree with the hard labels, and thread-count invariance. */
+#include "testlib.h"
+
+#include <string.h>
+
+#include "../core/dpc.h"
+#include "../core/metrics.h"
+
+static uint64_t rs = 7;
+static double gauss(void)
+{
+    double u = 0;
+    for (int i = 0; i < 12; i++) {
+        rs = rs * 6364136223846793005ull + 1442695040888963407ull;
+        u += (double)(rs >> 11) * 0x1.0p-53;
+    }
+    return u - 6;
+}
+
+enum { BLOBS = 5, PER = 160, DIM = 3 };
+
+static void make_blobs(double *x, uint32_t *truth)
+{
+    static const double c[BLOBS][DIM] = {{0, 0, 0}, {6, 0, 0}, {0, 6, 0}, {0, 0, 6}, {6, 6, 6}};
+    for (int b = 0; b < BLOBS; b++)
+        for (int i = 0; i < PER; i++) {
+            int p = b * PER + i;
+            for (int k = 0; k < DIM; k++)
+                x[p * DIM + k] = c[b][k] + 0.7 * gauss();
+            truth[p] = (uint32_t)b;
+        }
+}
+
+static void blobs(void)
+{
+    size_t n = BLOBS * PER;
+    double *x = malloc(n * DIM * sizeof *x);
+    uint32_t truth[BLOBS * PER], lab[BLOBS * PER], centres[32];
+    make_blobs(x, truth);
+    ps_dpc_params p;
+    ps_dpc_params_default(&p);
+    ps_dpc d;
+    ps_error e;
+    ps_error_clear(&e);
+    CHECK_OK(ps_dpc_compute(x, n, DIM, &p, &d, &e), &e);
+    size_t k = ps_dpc_centers_auto(&d, 20, centres, 32);
+    CHECK(k == BLOBS);
+    CHECK_OK(ps_dpc_assign(&d, centres, k, lab, &e), &e);
+    CHECK(ps_rand_index(n, lab, truth) == 0);
+    /* one centre in each blob */
+    unsigned seen = 0;
+    for (size_t c = 0; c < k; c++)
+        seen |= 1u << truth[centres[c]];
+    CHECK(seen == (1u << BLOBS) - 1);
+    /* the box the user would draw: the lowest rho and delta among those centres */
+    double r0 = INFINITY, d0 = INFINITY;
+    for (size_t c = 0; c < k; c++)
+        r0 = fmin(r0, d.rho[centres[c]]), d0 = fmin(d0, d.delta[centres[c]]);
+    uint32_t boxed[32];
+    CHECK(ps_dpc_centers_box(&d, r0, d0, boxed, 32) == BLOBS);
+    CHECK(ps_dpc_centers_box(&d, r0, 1e9, boxed, 32) == 0);
+    /* soft probabilities: rows sum to 1, the hard label has the largest share for all but border points */
+    double *P = malloc(n * k * sizeof *P);
+    CHECK_OK(ps_dpc_soft(&d, x, lab, k, P, &e), &e);
+    size_t agree = 0;
+    for (size_t i = 0; i < n; i++) {
+        double sum = 0;
+        size_t arg = 0;
+        for (size_t l = 0; l < k; l++) {
+            sum += P[i * k + l];
+            if (P[i * k + l] > P[i * k + arg])
+                arg = l;
+            CHECK(P[i * k + l] >= 0);
+        }
+        CHECK_NEAR(sum, 1.0, 1e-12);
+        agree += arg == lab[i];
+    }
+    CHECK(agree == n);
+    /* thread count changes nothing */
+    ps_dpc d2;
+    p.threads = 2;
+    CHECK_OK(ps_dpc_compute(x, n, DIM, &p, &d2, &e), &e);
+    CHECK(memcmp(d.rho, d2.rho, n * sizeof *d.rho) == 0 && memcmp(d.delta, d2.delta, n * sizeof *d.delta) == 0);
+    ps_dpc_free(&d2);
+    free(P), free(x);
+    ps_dpc_free(&d);
+}
+
+static void naive_graph(void)
+{
+    /* rho and delta by the definitions, written out independently */
+    size_t n = 120;
+    double x[120 * 2];
+    for (size_t i = 0; i < 2 * n; i++)
+        x[i] = gauss();
+    ps_dpc_params p;
+    ps_dpc_params_default(&p);
+    p.kernel = PS_DPC_GAUSSIAN;
+    ps_dpc d;
+    ps_error e;
+    CHECK_OK(ps_dpc_compute(x, n, 2, &p, &d, &e), &e);
+    size_t within = 0;
+    for (size_t i = 0; i < n; i++) {
+        double rho = 0;
+        for (size_t j = 0; j < n; j++) {
+            if (j == i)
+                continue;
+            double dd = hypot(x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1]);
+            rho += exp(-dd * dd / (d.dc * d.dc));
+            within += dd < d.dc;
+        }
+        CHECK_NEAR(d.rho[i], rho, 1e-9);
+    }
+    /* d_c: the average point has 2 % of the others within it (up to the pair at the percentile) */
+    CHECK_NEAR((double)within / (double)n / (double)(n - 1), 0.02, 0.002);
+    for (size_t i = 0; i < n; i++) {
+        double best = INFINITY, far = 0;
+        for (size_t j = 0; j < n; j++) {
+            if (j == i)
+                continue;
+            double dd = hypot(x[2 * i] - x[2 * j], x[2 * i + 1] - x[2 * j + 1]);
+            far = fmax(far, dd);
+            if (d.rho[j] > d.rho[i] || (d.rho[j] == d.rho[i] && j < i))
+                best = fmin(best, dd);
+        }
+        CHECK_NEAR(d.delta[i], isfinite(best) ? best : far, 1e-12);
+    }
+    for (size_t r = 1; r < n; r++)
+        CHECK(d.rho[d.order[r - 1]] >= d.rho[d.order[r]]);
+    ps_dpc_free(&d);
+}
+
+int main(void)
+{
+    RUN(blobs);
+    RUN(naive_graph);
+    TEST_END();
+}
