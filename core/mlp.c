@@ -1,0 +1,208 @@
+/* mlp.c — forward and backward passes written out for the three weight layers; the network is small
+ * (about 5K weights), so clarity beats BLAS here. */
+#include "mlp.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void ps_mlp_train_params_default(ps_mlp_train_params *p)
+{
+    p->epochs = 60;
+    p->batch = 64;
+    p->lr = 3e-3;
+    p->l2 = 1e-4;
+    p->seed = 1;
+}
+
+static uint64_t next(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+static double uniform(uint64_t *s) { return (double)(next(s) >> 11) * 0x1.0p-53; }
+
+void ps_mlp_free(ps_mlp *m)
+{
+    if (!m)
+        return;
+    free(m->mu), free(m->sd), free(m->w);
+    memset(m, 0, sizeof *m);
+}
+
+int ps_mlp_init(ps_mlp *m, int in, int hidden, int out, uint64_t seed, ps_error *err)
+{
+    memset(m, 0, sizeof *m);
+    if (in < 1 || hidden < 1 || out < 2 || in > 4096 || hidden > 4096 || out > 4096)
+        return ps_fail(err, PS_EUSAGE, "bad network shape %d -> %d -> %d -> %d (at least 2 classes)", in, hidden, hidden, out);
+    m->in = in, m->hidden = hidden, m->out = out;
+    m->nw = (size_t)hidden * in + hidden + (size_t)hidden * hidden + hidden + (size_t)out * hidden + out;
+    m->w = malloc(m->nw * sizeof *m->w);
+    m->mu = calloc((size_t)in, sizeof *m->mu), m->sd = malloc((size_t)in * sizeof *m->sd);
+    if (!m->w || !m->mu || !m->sd) {
+        ps_mlp_free(m);
+        return ps_fail(err, PS_EFAIL, "out of memory for a network");
+    }
+    for (int i = 0; i < in; i++)
+        m->sd[i] = 1;
+    uint64_t s = seed;
+    int fan[3][2] = {{in, hidden}, {hidden, hidden}, {hidden, out}};
+    double *w = m->w;
+    for (int l = 0; l < 3; l++) {
+        double lim = sqrt(6.0 / (fan[l][0] + fan[l][1]));
+        for (int k = 0; k < fan[l][0] * fan[l][1]; k++)
+            *w++ = (2 * uniform(&s) - 1) * lim;
+        for (int k = 0; k < fan[l][1]; k++)
+            *w++ = 0;
+    }
+    return PS_OK;
+}
+
+/* pointers into the flat weight vector */
+typedef struct layers {
+    double *W1, *b1, *W2, *b2, *W3, *b3;
+} layers;
+
+static layers split(const ps_mlp *m, double *w)
+{
+    layers L;
+    int I = m->in, H = m->hidden;
+    L.W1 = w, L.b1 = L.W1 + (size_t)H * I;
+    L.W2 = L.b1 + H, L.b2 = L.W2 + (size_t)H * H;
+    L.W3 = L.b2 + H, L.b3 = L.W3 + (size_t)m->out * H;
+    return L;
+}
+
+/* forward: h1, h2 (post-ReLU), p (softmax) for standardised input z */
+static void forward(const ps_mlp *m, const layers *L, const double *z, double *h1, double *h2, double *p)
+{
+    int I = m->in, H = m->hidden, O = m->out;
+    for (int j = 0; j < H; j++) {
+        double a = L->b1[j];
+        for (int i = 0; i < I; i++)
+            a += L->W1[(size_t)j * I + i] * z[i];
+        h1[j] = a > 0 ? a : 0;
+    }
+    for (int j = 0; j < H; j++) {
+        double a = L->b2[j];
+        for (int i = 0; i < H; i++)
+            a += L->W2[(size_t)j * H + i] * h1[i];
+        h2[j] = a > 0 ? a : 0;
+    }
+    double mx = -INFINITY;
+    for (int o = 0; o < O; o++) {
+        double a = L->b3[o];
+        for (int i = 0; i < H; i++)
+            a += L->W3[(size_t)o * H + i] * h2[i];
+        p[o] = a;
+        mx = a > mx ? a : mx;
+    }
+    double s = 0;
+    for (int o = 0; o < O; o++)
+        s += (p[o] = exp(p[o] - mx));
+    for (int o = 0; o < O; o++)
+        p[o] /= s;
+}
+
+void ps_mlp_predict(const ps_mlp *m, const double *x, double *prob)
+{
+    double z[4096], h1[4096], h2[4096];
+    for (int i = 0; i < m->in; i++)
+        z[i] = (x[i] - m->mu[i]) / m->sd[i];
+    layers L = split(m, m->w);
+    forward(m, &L, z, h1, h2, prob);
+}
+
+int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *target, const double *weight, size_t n,
+                 const ps_mlp_train_params *p, ps_error *err)
+{
+    int I = m->in, H = m->hidden, O = m->out;
+    if (n == 0)
+        return ps_fail(err, PS_EUSAGE, "no training rows");
+    if ((y == NULL) == (target == NULL))
+        return ps_fail(err, PS_EUSAGE, "give either hard labels or soft targets");
+    for (int i = 0; i < I; i++) { /* standardisation from the data */
+        double s = 0, s2 = 0;
+        for (size_t r = 0; r < n; r++)
+            s += x[r * I + i];
+        double mu = s / (double)n;
+        for (size_t r = 0; r < n; r++)
+            s2 += (x[r * I + i] - mu) * (x[r * I + i] - mu);
+        m->mu[i] = mu;
+        m->sd[i] = sqrt(s2 / (double)n) > 1e-12 ? sqrt(s2 / (double)n) : 1.0;
+    }
+    size_t nw = m->nw;
+    double *g = calloc(nw, sizeof *g), *mom = calloc(nw, sizeof *mom), *vel = calloc(nw, sizeof *vel);
+    double *z = malloc((size_t)I * sizeof *z), *h1 = malloc((size_t)H * sizeof *h1), *h2 = malloc((size_t)H * sizeof *h2);
+    double *pr = malloc((size_t)O * sizeof *pr), *d3 = malloc((size_t)O * sizeof *d3);
+    double *d2 = malloc((size_t)H * sizeof *d2), *d1 = malloc((size_t)H * sizeof *d1);
+    size_t *ord = malloc(n * sizeof *ord);
+    if (!g || !mom || !vel || !z || !h1 || !h2 || !pr || !d3 || !d2 || !d1 || !ord) {
+        free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d3), free(d2), free(d1), free(ord);
+        return ps_fail(err, PS_EFAIL, "out of memory training a network");
+    }
+    layers L = split(m, m->w), G = split(m, g);
+    uint64_t s = p->seed ^ 0xA5A5A5A5ull;
+    for (size_t r = 0; r < n; r++)
+        ord[r] = r;
+    double b1 = 0.9, b2 = 0.999, b1t = 1, b2t = 1;
+    for (int ep = 0; ep < p->epochs; ep++) {
+        for (size_t r = n - 1; r > 0; r--) { /* Fisher-Yates with the seeded stream */
+            size_t k = (size_t)(next(&s) % (r + 1)), t = ord[r];
+            ord[r] = ord[k], ord[k] = t;
+        }
+        for (size_t b0 = 0; b0 < n; b0 += (size_t)p->batch) {
+            size_t b1e = b0 + (size_t)p->batch < n ? b0 + (size_t)p->batch : n;
+            memset(g, 0, nw * sizeof *g);
+            double wsum = 0;
+            for (size_t bi = b0; bi < b1e; bi++) {
+                size_t r = ord[bi];
+                double wr = weight ? weight[r] : 1.0;
+                wsum += wr;
+                for (int i = 0; i < I; i++)
+                    z[i] = (x[r * I + i] - m->mu[i]) / m->sd[i];
+                forward(m, &L, z, h1, h2, pr);
+                for (int o = 0; o < O; o++) /* softmax + cross-entropy: dL/dlogit = p - target */
+                    d3[o] = wr * (pr[o] - (target ? target[r * O + o] : (uint32_t)o == y[r] ? 1.0 : 0.0));
+                for (int j = 0; j < H; j++) {
+                    double a = 0;
+                    for (int o = 0; o < O; o++)
+                        a += L.W3[(size_t)o * H + j] * d3[o];
+                    d2[j] = h2[j] > 0 ? a : 0;
+                }
+                for (int j = 0; j < H; j++) {
+                    double a = 0;
+                    for (int k = 0; k < H; k++)
+                        a += L.W2[(size_t)k * H + j] * d2[k];
+                    d1[j] = h1[j] > 0 ? a : 0;
+                }
+                for (int o = 0; o < O; o++) {
+                    G.b3[o] += d3[o];
+                    for (int j = 0; j < H; j++)
+                        G.W3[(size_t)o * H + j] += d3[o] * h2[j];
+                }
+                for (int k = 0; k < H; k++) {
+                    G.b2[k] += d2[k];
+                    for (int j = 0; j < H; j++)
+                        G.W2[(size_t)k * H + j] += d2[k] * h1[j];
+                }
+                for (int k = 0; k < H; k++) {
+                    G.b1[k] += d1[k];
+                    for (int i = 0; i < I; i++)
+                        G.W1[(size_t)k * I + i] += d1[k] * z[i];
+                }
+            }
+            b1t *= b1, b2t *= b2;
+            for (size_t k = 0; k < nw; k++) {
+                double gk = g[k] / (wsum > 0 ? wsum : 1) + p->l2 * m->w[k];
+                mom[k] = b1 * mom[k] + (1 - b1) * gk;
+                vel[k] = b2 * vel[k] + (1 - b2) * gk * gk;
+                m->w[k] -= p->lr * (mom[k] / (1 - b1t)) / (sqrt(vel[k] / (1 - b2t)) + 1e-8);
+            }
+        }
+    }
+    free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d3), free(d2), free(d1), free(ord);
+    return PS_OK;
+}

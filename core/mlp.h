@@ -1,0 +1,41 @@
+/* mlp.h — the 4-layer perceptron of the method (input -> 64 -> 64 -> K, ReLU, softmax), trained by
+ * mini-batch Adam on cross-entropy, in plain C. Inputs are standardised with the training set's mean and
+ * spread, kept in the model. Deterministic for a seed (one thread, fixed order). */
+#ifndef PS_MLP_H
+#define PS_MLP_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ps_error.h"
+
+typedef struct ps_mlp {
+    int in, hidden, out;
+    double *mu, *sd; /* in: input standardisation */
+    double *w;       /* all weights and biases, layer by layer: W1 b1 W2 b2 W3 b3 */
+    size_t nw;
+} ps_mlp;
+
+typedef struct ps_mlp_train_params {
+    int epochs;      /* default 60 */
+    int batch;       /* default 64 */
+    double lr;       /* Adam step, default 3e-3 */
+    double l2;       /* weight decay, default 1e-4 */
+    uint64_t seed;   /* initialisation and shuffling */
+} ps_mlp_train_params;
+
+void ps_mlp_train_params_default(ps_mlp_train_params *p);
+
+/* A network with Glorot-uniform weights from seed. Errors: PS_EUSAGE, PS_EFAIL. */
+int ps_mlp_init(ps_mlp *m, int in, int hidden, int out, uint64_t seed, ps_error *err);
+void ps_mlp_free(ps_mlp *m);
+
+/* Trains on n rows x[n*in] with targets: hard labels y (target == NULL) or soft rows target[n*out]
+ * (y == NULL); weight[n] per row or NULL. Also sets the standardisation from x. */
+int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *target, const double *weight, size_t n,
+                 const ps_mlp_train_params *p, ps_error *err);
+
+/* Class probabilities prob[out] of one input row. */
+void ps_mlp_predict(const ps_mlp *m, const double *x, double *prob);
+
+#endif
