@@ -26,6 +26,7 @@ if not embree_dep.found()
   embree_dep = cc.find_library('embree3', has_headers : ['embree3/rtcore.h'])
 endif
 
+metis_dep = cc.find_library('metis', has_headers : ['metis.h'])  # Debian's METIS ships no pkg-config file
 subdir('core')
 subdir('render')
 subdir('tui')

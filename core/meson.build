@@ -5,12 +5,12 @@ core_src = files(
   'io/prescan_stl.c', 'io/mesh_load.c', 'io/openmesh_shim.cpp', 'io/mesh_write.c',
   'features/features.c', 'features/gc.c', 'features/sdf.c', 'features/agd.c',
   'demo/implicit.c', 'demo/marching_tets.c', 'demo/creature.c',
-  'atomic_file.c', 'seg_io.c', 'hungarian.c', 'metrics.c', 'maxflow.c', 'alpha_expansion.c', 'dpc.c', 'mlp.c',
+  'atomic_file.c', 'seg_io.c', 'hungarian.c', 'metrics.c', 'maxflow.c', 'alpha_expansion.c', 'dpc.c', 'mlp.c', 'overseg.c',
 )
 # OpenMesh headers trip -Wextra's unused-parameter checks; silence them for the shim only.
 core_lib = static_library('peaksegcore', core_src,
-  dependencies : [m_dep, thread_dep, openmesh_dep, embree_dep],
+  dependencies : [m_dep, thread_dep, openmesh_dep, embree_dep, metis_dep],
   cpp_args : ['-Wno-unused-parameter', '-Wno-deprecated-copy'],
   include_directories : include_directories('.'))
 core_dep = declare_dependency(link_with : core_lib, include_directories : include_directories('.'),
-  dependencies : [m_dep, thread_dep])
+  dependencies : [m_dep, thread_dep, metis_dep])
