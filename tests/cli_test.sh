@@ -92,5 +92,21 @@ check eval-self 0 "mean                                       0.0000" -- "$P" ev
 check eval-json 0 '"rand_index": 0.000000' -- "$P" eval "$segf" "$segf" --json
 check eval-short 3 "short.seg:6: 5 labels for a mesh of $nf faces" -- "$P" eval "$segf" "$T/short.seg" --mesh "$m"
 check eval-one-file 2 "usage: peakseg eval" -- "$P" eval "$segf"
+# train / segment on the two demo creatures, then bad input to both
+check train 0 "model written" -- "$P" --threads 2 train "$T/demo" --select auto -o "$T/m.psm" --patches 200 --epochs 5 --iters 1 --seg-out "$T/trseg"
+[ "$(wc -l <"$T/trseg/1.seg")" = "$nf" ] && echo "ok   train-seg-out" || { echo "FAIL train-seg-out"; fails=$((fails + 1)); }
+check segment 0 "segments" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --labels
+[ "$(wc -l <"$T/segd/1.seg")" = "$nf" ] && [ -s "$T/segd/1.labels" ] && echo "ok   segment-files" ||
+    { echo "FAIL segment-files"; fails=$((fails + 1)); }
+check segment-shard 0 "" -- "$P" segment -m "$T/m.psm" "$T/demo" -o "$T/shard" --shard 2/2
+[ -e "$T/shard/2.seg" ] && [ ! -e "$T/shard/1.seg" ] && echo "ok   segment-shard-files" ||
+    { echo "FAIL segment-shard-files"; fails=$((fails + 1)); }
+check train-one 2 "at least 2 are needed" -- "$P" train "$m" --select auto -o "$T/x.psm"
+check train-bad-select 2 "--select: expected" -- "$P" train "$T/demo" --select maybe -o "$T/x.psm"
+check train-empty-box 2 "at least 2 are needed" -- "$P" train "$T/demo" --select box:0,1e30 -o "$T/x.psm" --patches 50
+head -c 100 "$T/m.psm" >"$T/trunc.psm"
+check segment-truncated-model 3 "trunc.psm: truncated model" -- "$P" segment -m "$T/trunc.psm" "$m" -o "$T/segd"
+check segment-foreign-model 3 "not a peakseg model" -- "$P" segment -m "$m" "$m" -o "$T/segd"
+check segment-bad-shard 2 "--shard: expected K/N" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --shard 3/2
 echo "cli: $fails failed"
 [ "$fails" = 0 ]

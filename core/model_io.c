@@ -1,0 +1,178 @@
+/* model_io.c — explicit little-endian fields through a growable byte buffer, so the file is the same on
+ * every host and every field is checked against the bytes left when reading. */
+#include "model_io.h"
+#include "atomic_file.h"
+#include "io/read_file.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct buf {
+    unsigned char *p;
+    size_t n, cap, at; /* at: read cursor */
+    int bad;
+} buf;
+
+static void put(buf *b, const void *v, size_t n)
+{
+    if (b->bad)
+        return;
+    if (b->n + n > b->cap) {
+        size_t c = b->cap ? 2 * b->cap : 4096;
+        while (c < b->n + n)
+            c *= 2;
+        unsigned char *q = realloc(b->p, c);
+        if (!q) {
+            b->bad = 1;
+            return;
+        }
+        b->p = q, b->cap = c;
+    }
+    memcpy(b->p + b->n, v, n); /* x86-64 and aarch64 hosts are little-endian, as the format */
+    b->n += n;
+}
+static void put_u32(buf *b, uint32_t x) { put(b, &x, 4); }
+static void put_u64(buf *b, uint64_t x) { put(b, &x, 8); }
+static void put_f64(buf *b, double x) { put(b, &x, 8); }
+
+static int get(buf *b, void *v, size_t n)
+{
+    if (b->bad || b->n - b->at < n) {
+        b->bad = 1;
+        return 0;
+    }
+    memcpy(v, b->p + b->at, n);
+    b->at += n;
+    return 1;
+}
+static uint32_t get_u32(buf *b) { uint32_t x = 0; get(b, &x, 4); return x; }
+static uint64_t get_u64(buf *b) { uint64_t x = 0; get(b, &x, 8); return x; }
+static double get_f64(buf *b) { double x = 0; get(b, &x, 8); return x; }
+
+static uint64_t fnv1a(const unsigned char *p, size_t n)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ p[i]) * 0x100000001b3ull;
+    return h;
+}
+
+int ps_model_write(const ps_model *m, const char *path, ps_error *err)
+{
+    buf b = {0};
+    const ps_seg_params *p = &m->params;
+    put_u32(&b, m->k);
+    for (uint32_t l = 0; l < m->k; l++) { /* label names: "label<l>" until the workstation names them */
+        char name[32];
+        int len = snprintf(name, sizeof name, "label%u", l);
+        put_u32(&b, (uint32_t)len);
+        put(&b, name, (size_t)len);
+    }
+    put_f64(&b, m->feat_sigma);
+    put_u64(&b, p->patches), put_f64(&b, p->lambda), put_f64(&b, p->gamma), put_f64(&b, p->face_gamma);
+    put_u32(&b, (uint32_t)p->iters), put_u32(&b, (uint32_t)p->rep);
+    put_f64(&b, p->feat.sdf_cone_deg), put_u32(&b, (uint32_t)p->feat.sdf_rays), put_u32(&b, (uint32_t)p->feat.agd_sources);
+    put_u32(&b, (uint32_t)p->mlp.epochs), put_u32(&b, (uint32_t)p->mlp.batch), put_f64(&b, p->mlp.lr);
+    put_f64(&b, p->mlp.l2), put_u64(&b, p->mlp.seed);
+    put_u32(&b, (uint32_t)m->mlp.in), put_u32(&b, (uint32_t)m->mlp.hidden), put_u32(&b, (uint32_t)m->mlp.out);
+    put(&b, m->mlp.mu, (size_t)m->mlp.in * sizeof(double));
+    put(&b, m->mlp.sd, (size_t)m->mlp.in * sizeof(double));
+    put(&b, m->mlp.w, m->mlp.nw * sizeof(double));
+    if (b.bad) {
+        free(b.p);
+        return ps_fail(err, PS_EFAIL, "out of memory writing the model");
+    }
+    ps_afile a;
+    int rc = ps_afile_open(&a, path, err);
+    if (!rc) {
+        uint32_t ver = PS_MODEL_VERSION;
+        uint64_t len = b.n, sum = fnv1a(b.p, b.n);
+        fwrite("PEAKSEGM", 1, 8, a.f);
+        fwrite(&ver, 4, 1, a.f);
+        fwrite(&len, 8, 1, a.f);
+        fwrite(b.p, 1, b.n, a.f);
+        fwrite(&sum, 8, 1, a.f);
+        rc = ps_afile_commit(&a, err);
+    }
+    free(b.p);
+    return rc;
+}
+
+int ps_model_read(const char *path, ps_model *m, ps_error *err)
+{
+    memset(m, 0, sizeof *m);
+    char *raw;
+    size_t len;
+    int rc = ps_read_file(path, &raw, &len, err);
+    if (rc)
+        return rc;
+    uint32_t ver;
+    uint64_t plen, sum;
+    if (len < 8 || memcmp(raw, "PEAKSEGM", 8) != 0) {
+        free(raw);
+        return ps_fail(err, PS_EINPUT, "%s: not a peakseg model (no PEAKSEGM magic)", path);
+    }
+    if (len < 28) {
+        free(raw);
+        return ps_fail(err, PS_EINPUT, "%s: truncated model (%zu bytes)", path, len);
+    }
+    memcpy(&ver, raw + 8, 4);
+    memcpy(&plen, raw + 12, 8);
+    if (ver != PS_MODEL_VERSION) {
+        free(raw);
+        return ps_fail(err, PS_EINPUT, "%s: model format version %u; this peakseg reads version %u", path, ver,
+                       PS_MODEL_VERSION);
+    }
+    if (plen > len - 28) {
+        free(raw);
+        return ps_fail(err, PS_EINPUT, "%s: truncated model (payload of %llu bytes, %zu in the file)", path,
+                       (unsigned long long)plen, len - 28);
+    }
+    memcpy(&sum, raw + 20 + plen, 8);
+    if (fnv1a((unsigned char *)raw + 20, plen) != sum || len != 28 + plen) {
+        free(raw);
+        return ps_fail(err, PS_EINPUT, "%s: corrupt model (checksum mismatch)", path);
+    }
+    buf b = {(unsigned char *)raw + 20, (size_t)plen, (size_t)plen, 0, 0};
+    ps_seg_params_default(&m->params);
+    ps_seg_params *p = &m->params;
+    m->k = get_u32(&b);
+    for (uint32_t l = 0; l < m->k && !b.bad; l++) {
+        uint32_t n = get_u32(&b);
+        if (n > b.n - b.at)
+            b.bad = 1;
+        else
+            b.at += n;
+    }
+    m->feat_sigma = get_f64(&b);
+    p->patches = (size_t)get_u64(&b), p->lambda = get_f64(&b), p->gamma = get_f64(&b), p->face_gamma = get_f64(&b);
+    p->iters = (int)get_u32(&b), p->rep = (ps_patch_rep)get_u32(&b);
+    p->feat.sdf_cone_deg = get_f64(&b), p->feat.sdf_rays = (int)get_u32(&b), p->feat.agd_sources = (int)get_u32(&b);
+    p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);
+    p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b);
+    uint32_t in = get_u32(&b), hid = get_u32(&b), out = get_u32(&b);
+    if (b.bad || out != m->k || in != ps_n_descriptors || m->k < 2 || hid < 1 || hid > 4096 || p->patches < 1 ||
+        p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512 || p->feat.agd_sources < 1 || (p->rep != 0 && p->rep != 1)) {
+        free(raw);
+        return ps_fail(err, PS_EINPUT, "%s: corrupt model (bad header fields)", path);
+    }
+    ps_error e2;
+    if (ps_mlp_init(&m->mlp, (int)in, (int)hid, (int)out, 0, &e2) != 0) {
+        free(raw);
+        return ps_fail(err, PS_EINPUT, "%s: %s", path, e2.msg);
+    }
+    get(&b, m->mlp.mu, in * sizeof(double));
+    get(&b, m->mlp.sd, in * sizeof(double));
+    get(&b, m->mlp.w, m->mlp.nw * sizeof(double));
+    int finite = 1;
+    for (size_t i = 0; i < m->mlp.nw && !b.bad; i++)
+        finite &= isfinite(m->mlp.w[i]) != 0;
+    if (b.bad || b.at != b.n || !finite) {
+        free(raw);
+        ps_model_free(m);
+        return ps_fail(err, PS_EINPUT, "%s: corrupt model (payload does not match its shape)", path);
+    }
+    free(raw);
+    return PS_OK;
+}

@@ -1,0 +1,16 @@
+/* model_io.h — the model file: magic "PEAKSEGM", format version, payload length, payload (label count and
+ * names, feature and training parameters, input standardisation, MLP weights; little-endian), FNV-1a 64
+ * checksum of the payload. A truncated, corrupt, foreign or newer file is refused with a clear message. */
+#ifndef PS_MODEL_IO_H
+#define PS_MODEL_IO_H
+
+#include "segmenter.h"
+
+#define PS_MODEL_VERSION 1
+
+/* Writes m atomically. */
+int ps_model_write(const ps_model *m, const char *path, ps_error *err);
+/* Reads path into *m. Errors: PS_EINPUT naming the file and what is wrong with it. */
+int ps_model_read(const char *path, ps_model *m, ps_error *err);
+
+#endif

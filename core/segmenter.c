@@ -1,0 +1,330 @@
+/* segmenter.c — the energy's unary terms are weighted by patch area and the pairwise terms by border
+ * length (both relative to their means), so the balance of lambda and gamma does not depend on how finely
+ * a mesh is tessellated or over-segmented. */
+#include "segmenter.h"
+#include "alpha_expansion.h"
+#include "metrics.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void ps_seg_params_default(ps_seg_params *p)
+{
+    p->patches = 750;
+    p->lambda = 1.0;
+    p->gamma = 0.13;
+    p->face_gamma = 0.5;
+    p->iters = 4;
+    p->rep = PS_REP_CLOSEST_TO_MEAN;
+    ps_feature_params_default(&p->feat);
+    ps_mlp_train_params_default(&p->mlp);
+    p->threads = 1;
+}
+
+void ps_prepared_free(ps_prepared *s)
+{
+    if (!s)
+        return;
+    ps_shape_free(&s->shape);
+    free(s->tri_feat);
+    ps_patch_graph_free(&s->pg);
+    memset(s, 0, sizeof *s);
+}
+
+int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_error *err)
+{
+    memset(out, 0, sizeof *out);
+    int rc = ps_shape_from_mesh(m, &out->shape, err);
+    if (rc)
+        return rc;
+    size_t nt = out->shape.mesh.nt, nd = ps_n_descriptors;
+    out->tri_feat = malloc((nt * nd + 1) * sizeof *out->tri_feat);
+    if (!out->tri_feat) {
+        ps_prepared_free(out);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    ps_feature_params fp = p->feat;
+    fp.threads = p->threads;
+    fp.raw = 0;
+    rc = ps_features_compute(&out->shape, &fp, out->tri_feat, err);
+    if (!rc)
+        rc = ps_patch_graph_build(&out->shape, out->tri_feat, nd, p->patches, p->rep, &out->pg, err);
+    if (rc)
+        ps_prepared_free(out);
+    return rc;
+}
+
+int ps_prepare(const char *path, const ps_seg_params *p, ps_prepared *out, ps_error *err)
+{
+    ps_mesh m;
+    memset(out, 0, sizeof *out);
+    int rc = ps_mesh_load(path, PS_READER_AUTO, NULL, &m, err);
+    return rc ? rc : ps_prepare_mesh(&m, p, out, err);
+}
+
+void ps_joint_free(ps_joint *j)
+{
+    if (!j)
+        return;
+    free(j->offset), free(j->x);
+    ps_dpc_free(&j->dpc);
+    memset(j, 0, sizeof *j);
+}
+
+int ps_joint_build(const ps_prepared *sh, size_t ns, const ps_dpc_params *dp, ps_joint *j, ps_error *err)
+{
+    memset(j, 0, sizeof *j);
+    j->ns = ns, j->dim = ps_n_descriptors;
+    j->offset = malloc((ns + 1) * sizeof *j->offset);
+    if (!j->offset)
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    j->offset[0] = 0;
+    for (size_t i = 0; i < ns; i++)
+        j->offset[i + 1] = j->offset[i] + sh[i].pg.np;
+    j->n = j->offset[ns];
+    j->x = malloc((j->n * j->dim + 1) * sizeof *j->x);
+    if (!j->x) {
+        ps_joint_free(j);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    for (size_t i = 0; i < ns; i++)
+        memcpy(j->x + j->offset[i] * j->dim, sh[i].pg.feat, sh[i].pg.np * j->dim * sizeof *j->x);
+    int rc = ps_dpc_compute(j->x, j->n, j->dim, dp, &j->dpc, err);
+    if (rc)
+        ps_joint_free(j);
+    return rc;
+}
+
+int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels, double **P, size_t *k, ps_error *err)
+{
+    uint32_t cbuf[256];
+    const uint32_t *centers = cbuf;
+    size_t nc;
+    *P = NULL;
+    switch (sel->mode) {
+    case PS_SELECT_BOX:
+        nc = ps_dpc_centers_box(&j->dpc, sel->rho0, sel->delta0, cbuf, 256);
+        break;
+    case PS_SELECT_AUTO:
+        nc = ps_dpc_centers_auto(&j->dpc, sel->kmax ? sel->kmax : 20, cbuf, 256);
+        break;
+    default:
+        centers = sel->centers, nc = sel->ncenters;
+        for (size_t c = 0; c < nc; c++)
+            if (centers[c] >= j->n)
+                return ps_fail(err, PS_EUSAGE, "centre %u is not a patch (there are %zu)", centers[c], j->n);
+    }
+    if (nc > 256)
+        return ps_fail(err, PS_EUSAGE, "the selection holds %zu centres; at most 256 labels", nc);
+    if (nc < 2)
+        return ps_fail(err, PS_EUSAGE, "the selection gives %zu centre%s; at least 2 are needed", nc, nc == 1 ? "" : "s");
+    int rc = ps_dpc_assign(&j->dpc, centers, nc, labels, err);
+    if (rc)
+        return rc;
+    *P = malloc(j->n * nc * sizeof **P);
+    if (!*P)
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    rc = ps_dpc_soft(&j->dpc, j->x, labels, nc, *P, err);
+    if (rc) {
+        free(*P);
+        *P = NULL;
+    }
+    *k = nc;
+    return rc;
+}
+
+void ps_patch_to_faces(const ps_prepared *s, const uint32_t *pl, uint32_t *fl)
+{
+    for (size_t t = 0; t < s->shape.mesh.nt; t++)
+        fl[s->shape.mesh.tri_face[t]] = pl[s->pg.patch[t]];
+}
+
+void ps_model_free(ps_model *m)
+{
+    if (!m)
+        return;
+    ps_mlp_free(&m->mlp);
+    memset(m, 0, sizeof *m);
+}
+
+/* mean feature distance between neighbouring patches: the scale of eq. 8's Gaussian */
+static double feature_sigma(const ps_prepared *sh, size_t ns)
+{
+    double s = 0;
+    size_t n = 0;
+    for (size_t i = 0; i < ns; i++) {
+        const ps_patch_graph *g = &sh[i].pg;
+        for (size_t e = 0; e < g->ne; e++) {
+            double d2 = 0;
+            for (size_t k = 0; k < g->dim; k++) {
+                double d = g->feat[g->edge[2 * e] * g->dim + k] - g->feat[g->edge[2 * e + 1] * g->dim + k];
+                d2 += d * d;
+            }
+            s += sqrt(d2), n++;
+        }
+    }
+    return n && s > 0 ? s / (double)n : 1.0;
+}
+
+/* alpha-expansion on one patch graph; unary[np*k] given, pairwise from the graph */
+static int patch_cut(const ps_patch_graph *g, const double *unary, size_t k, double lambda, double gamma, double sigma,
+                     uint32_t *labels, ps_error *err)
+{
+    double *w = malloc((g->ne + 1) * sizeof *w);
+    if (!w)
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    for (size_t e = 0; e < g->ne; e++) {
+        double d2 = 0;
+        for (size_t c = 0; c < g->dim; c++) {
+            double d = g->feat[g->edge[2 * e] * g->dim + c] - g->feat[g->edge[2 * e + 1] * g->dim + c];
+            d2 += d * d;
+        }
+        w[e] = g->border[e] * (lambda * exp(-d2 / (2 * sigma * sigma)) + gamma * g->smooth[e]);
+    }
+    ps_mrf mrf = {g->np, k, unary, g->ne, g->edge, w};
+    int rc = ps_alpha_expansion(&mrf, labels, 8, NULL, err);
+    free(w);
+    return rc;
+}
+
+static double nlog(double p) { return -log(p > 1e-6 ? p : 1e-6); }
+
+int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
+             const ps_seg_params *p, ps_progress_fn progress, void *pctx, ps_model *out, ps_error *err)
+{
+    memset(out, 0, sizeof *out);
+    size_t n = j->n, dim = j->dim;
+    int rc = ps_mlp_init(&out->mlp, (int)dim, 64, (int)k, p->mlp.seed, err);
+    if (rc)
+        return rc;
+    out->k = (uint32_t)k;
+    out->params = *p;
+    out->feat_sigma = feature_sigma(sh, j->ns);
+    double *w = malloc((n + 1) * sizeof *w), *pm = malloc((n * k + 1) * sizeof *pm);
+    double *un = malloc((n * k + 1) * sizeof *un);
+    uint32_t *prev = malloc((n + 1) * sizeof *prev);
+    if (!w || !pm || !un || !prev) {
+        rc = ps_fail(err, PS_EFAIL, "out of memory training on %zu patches", n);
+        goto done;
+    }
+    for (size_t s = 0; s < j->ns; s++)
+        for (size_t i = 0; i < sh[s].pg.np; i++)
+            w[j->offset[s] + i] = sh[s].pg.area[i];
+    ps_mlp_train_params mp = p->mlp;
+    for (int it = 0; it < p->iters; it++) {
+        /* (a) the network learns the current labels (warm-started after the first round) */
+        if (it > 0)
+            mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
+        mp.seed = p->mlp.seed + (uint64_t)it;
+        if ((rc = ps_mlp_train(&out->mlp, j->x, labels, NULL, w, n, &mp, err)))
+            goto done;
+        for (size_t i = 0; i < n; i++)
+            ps_mlp_predict(&out->mlp, j->x + i * dim, pm + i * k);
+        /* (b) graph cuts on every shape with both probability terms */
+        memcpy(prev, labels, n * sizeof *prev);
+        for (size_t i = 0; i < n * k; i++)
+            un[i] = nlog(P[i]) + nlog(pm[i]);
+        for (size_t i = 0; i < n; i++)
+            for (size_t l = 0; l < k; l++)
+                un[i * k + l] *= w[i];
+        for (size_t s = 0; s < j->ns; s++) {
+            size_t o = j->offset[s];
+            if ((rc = patch_cut(&sh[s].pg, un + o * k, k, p->lambda, p->gamma, out->feat_sigma, labels + o, err)))
+                goto done;
+        }
+        size_t changed = 0;
+        for (size_t i = 0; i < n; i++)
+            changed += labels[i] != prev[i];
+        if (progress && progress(pctx, it, changed)) {
+            rc = ps_fail(err, PS_EFAIL, "cancelled");
+            goto done;
+        }
+        if (changed == 0)
+            break;
+    }
+    /* the final labels are what the network should reproduce on new shapes */
+    mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
+    rc = ps_mlp_train(&out->mlp, j->x, labels, NULL, w, n, &mp, err);
+done:
+    free(w), free(pm), free(un), free(prev);
+    if (rc)
+        ps_model_free(out);
+    return rc;
+}
+
+int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, const uint32_t *init, uint32_t *face_labels,
+               ps_error *err)
+{
+    const ps_patch_graph *g = &s->pg;
+    size_t k = m->k, np = g->np, nt = s->shape.mesh.nt, dim = g->dim;
+    const ps_seg_params *p = &m->params;
+    double *un = malloc((np * k + 1) * sizeof *un), *pr = malloc((k + 1) * sizeof *pr);
+    double *fu = malloc((nt * k + 1) * sizeof *fu), *fw = NULL;
+    uint32_t *pl = malloc((np + 1) * sizeof *pl), *tl = malloc((nt + 1) * sizeof *tl), *fe = NULL;
+    int rc = PS_OK;
+    if (!un || !pr || !fu || !pl || !tl) {
+        rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
+        goto done;
+    }
+    /* patch level: the network (and the prior, where given), as in training */
+    for (size_t i = 0; i < np; i++) {
+        ps_mlp_predict(&m->mlp, g->feat + i * dim, pr);
+        uint32_t arg = 0;
+        for (size_t l = 0; l < k; l++) {
+            double u = prior ? nlog(prior[i * k + l]) + nlog(pr[l]) : 2 * nlog(pr[l]);
+            un[i * k + l] = g->area[i] * u;
+            if (pr[l] > pr[arg])
+                arg = (uint32_t)l;
+        }
+        pl[i] = init ? init[i] : arg;
+    }
+    if ((rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, pl, err)))
+        goto done;
+    /* face level: the patch labels, loosened by each face's own prediction, so borders can move onto
+     * the concave creases inside a patch's reach */
+    const ps_topology *t = &s->shape.topo;
+    double mean_area = s->shape.geom.total_area / (double)nt, mean_len = 0;
+    size_t ne = 0;
+    for (size_t f = 0; f < nt; f++) {
+        ps_mlp_predict(&m->mlp, s->tri_feat + f * dim, pr);
+        uint32_t lp = pl[g->patch[f]];
+        double a = s->shape.geom.area[f] / mean_area;
+        for (size_t l = 0; l < k; l++)
+            fu[f * k + l] = a * nlog(0.6 * (l == lp) + 0.4 * pr[l]);
+        tl[f] = lp;
+        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++)
+            ne += t->adj_tri[j] > f;
+    }
+    fe = malloc((2 * ne + 1) * sizeof *fe), fw = malloc((ne + 1) * sizeof *fw);
+    if (!fe || !fw) {
+        rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
+        goto done;
+    }
+    size_t e = 0;
+    for (size_t f = 0; f < nt; f++)
+        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
+            uint32_t u = t->adj_tri[j];
+            if (u <= f)
+                continue;
+            uint32_t me = t->adj_edge[j];
+            double len = sqrt(pow(s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me]] - s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me + 1]], 2) +
+                              pow(s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me] + 1] - s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me + 1] + 1], 2) +
+                              pow(s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me] + 2] - s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me + 1] + 2], 2));
+            fe[2 * e] = (uint32_t)f, fe[2 * e + 1] = u;
+            fw[e] = len * ps_crease_cost(s->shape.geom.dihedral[j]);
+            mean_len += len;
+            e++;
+        }
+    mean_len /= (double)(e ? e : 1);
+    for (size_t i = 0; i < e; i++)
+        fw[i] *= p->face_gamma / mean_len;
+    ps_mrf mrf = {nt, k, fu, e, fe, fw};
+    if ((rc = ps_alpha_expansion(&mrf, tl, 4, NULL, err)))
+        goto done;
+    for (size_t f = 0; f < nt; f++)
+        face_labels[s->shape.mesh.tri_face[f]] = tl[f];
+done:
+    free(un), free(pr), free(fu), free(fw), free(pl), free(tl), free(fe);
+    return rc;
+}

@@ -1,0 +1,90 @@
+/* segmenter.h — the method of the paper (its section 3) end to end: shapes prepared into patch graphs,
+ * one joint density-peaks decision graph over all training patches (one box labels every shape with the
+ * same label ids), alternation of MLP training and alpha-expansion on
+ *   E = -log P_sdpc - log P_mlp + lambda * feature term + gamma * dihedral smoothness,
+ * then segmentation of new shapes by the trained model with a face-level graph cut along concave edges. */
+#ifndef PS_SEGMENTER_H
+#define PS_SEGMENTER_H
+
+#include "dpc.h"
+#include "features/features.h"
+#include "mlp.h"
+#include "patch_graph.h"
+
+typedef struct ps_seg_params {
+    size_t patches;      /* over-segmentation size, default 750 */
+    double lambda;       /* feature term weight, default 1.0 */
+    double gamma;        /* smoothness weight, default 0.13 */
+    double face_gamma;   /* smoothness of the face-level refinement, default 0.5 */
+    int iters;           /* MLP / graph-cut alternations, default 4 */
+    ps_patch_rep rep;    /* patch feature: closest-to-mean face (default) or area mean */
+    ps_feature_params feat;
+    ps_mlp_train_params mlp;
+    int threads;
+} ps_seg_params;
+
+void ps_seg_params_default(ps_seg_params *p);
+
+/* A shape with its features and patch graph. */
+typedef struct ps_prepared {
+    ps_shape shape;
+    double *tri_feat; /* nt * ps_n_descriptors, normalised per shape */
+    ps_patch_graph pg;
+} ps_prepared;
+
+int ps_prepare(const char *path, const ps_seg_params *p, ps_prepared *out, ps_error *err);
+/* Takes ownership of *m. */
+int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_error *err);
+void ps_prepared_free(ps_prepared *s);
+
+/* The joint decision graph over the patches of ns shapes (rows in shape order; shape i's patches start at
+ * offset[i], offset[ns] = total). */
+typedef struct ps_joint {
+    size_t ns, n, dim;
+    size_t *offset;
+    double *x; /* n*dim patch features */
+    ps_dpc dpc;
+} ps_joint;
+
+int ps_joint_build(const ps_prepared *shapes, size_t ns, const ps_dpc_params *dp, ps_joint *j, ps_error *err);
+void ps_joint_free(ps_joint *j);
+
+/* How the user picked centres on the decision graph. */
+typedef struct ps_selection {
+    enum { PS_SELECT_BOX, PS_SELECT_CENTERS, PS_SELECT_AUTO } mode;
+    double rho0, delta0;       /* box */
+    const uint32_t *centers;   /* explicit patch rows */
+    size_t ncenters;
+    size_t kmax;               /* auto */
+} ps_selection;
+
+/* Hard labels[n] and soft P[n*k] (allocated, caller frees) from a selection; *k the label count.
+ * Errors: PS_EUSAGE when the selection gives fewer than 2 centres. */
+int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels, double **P, size_t *k, ps_error *err);
+
+/* Face labels (file faces) of a shape from its patch labels (a preview of a selection). */
+void ps_patch_to_faces(const ps_prepared *s, const uint32_t *patch_labels, uint32_t *face_labels);
+
+/* A trained model: the network and what segmentation needs to repeat training's conditions. */
+typedef struct ps_model {
+    ps_mlp mlp;
+    uint32_t k;
+    double feat_sigma; /* scale of the feature term */
+    ps_seg_params params;
+} ps_model;
+
+void ps_model_free(ps_model *m);
+
+/* Trains on the shapes' patches from initial labels[j->n] and SDPC probabilities P[j->n * k]; labels are
+ * updated in place to the final training segmentation. progress (may be NULL) is called after each
+ * alternation with (iteration, changed patches); a non-zero return cancels (PS_EFAIL "cancelled"). */
+typedef int (*ps_progress_fn)(void *ctx, int iter, size_t changed);
+int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
+             const ps_seg_params *p, ps_progress_fn progress, void *pctx, ps_model *out, ps_error *err);
+
+/* Segments a prepared shape with the model: labels per file face (face_labels[nf]). With patch_prior
+ * (P_sdpc rows of this shape's patches, or NULL) the prior joins the unary as in training. */
+int ps_segment(const ps_model *m, const ps_prepared *s, const double *patch_prior, const uint32_t *patch_init,
+               uint32_t *face_labels, ps_error *err);
+
+#endif

@@ -1,0 +1,155 @@
+/* test_engine.c — the method end to end on generated creatures: training and segmentation are
+ * deterministic (any thread count), predictions beat the trivial one-segment answer, the model file
+ * round-trips and refuses truncated, corrupt, foreign and newer files. */
+#include "testlib.h"
+
+#include <string.h>
+#include <unistd.h>
+
+#include "../core/demo/creature.h"
+#include "../core/metrics.h"
+#include "../core/model_io.h"
+
+enum { NTRAIN = 4, NTEST = 2 };
+
+static ps_prepared sh[NTRAIN + NTEST];
+static uint32_t *gt[NTRAIN + NTEST];
+
+static void prepare_all(void)
+{
+    ps_seg_params p;
+    ps_seg_params_default(&p);
+    p.patches = 300;
+    ps_error e;
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        ps_creature c;
+        CHECK_OK(ps_creature_make(11, i, 6000, 1, &c, &e), &e);
+        gt[i] = malloc(c.mesh.nt * sizeof **gt);
+        memcpy(gt[i], c.segment, c.mesh.nt * sizeof **gt);
+        CHECK_OK(ps_prepare_mesh(&c.mesh, &p, &sh[i], &e), &e);
+        ps_creature_free(&c);
+    }
+}
+
+static int train(int threads, ps_model *m, uint32_t **labels_out)
+{
+    ps_seg_params p;
+    ps_seg_params_default(&p);
+    p.patches = 300;
+    p.mlp.epochs = 15;
+    p.iters = 2;
+    p.threads = threads;
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    dp.threads = threads;
+    ps_joint j;
+    ps_error e;
+    if (ps_joint_build(sh, NTRAIN, &dp, &j, &e)) {
+        CHECK_OK(1, &e);
+        return -1;
+    }
+    uint32_t *lab = malloc(j.n * sizeof *lab);
+    double *P;
+    size_t k;
+    ps_selection sel = {PS_SELECT_AUTO, 0, 0, NULL, 0, 12};
+    CHECK_OK(ps_joint_label(&j, &sel, lab, &P, &k, &e), &e);
+    CHECK_OK(ps_train(sh, &j, lab, P, k, &p, NULL, NULL, m, &e), &e);
+    free(P);
+    ps_joint_free(&j);
+    *labels_out = lab;
+    return 0;
+}
+
+static void end_to_end(void)
+{
+    ps_model a, b;
+    uint32_t *la, *lb;
+    if (train(1, &a, &la) || train(2, &b, &lb))
+        return;
+    CHECK(a.k == b.k && a.mlp.nw == b.mlp.nw && memcmp(a.mlp.w, b.mlp.w, a.mlp.nw * sizeof *a.mlp.w) == 0);
+    ps_error e;
+    double ours = 0, trivial = 0;
+    for (int i = NTRAIN; i < NTRAIN + NTEST; i++) {
+        size_t nf = sh[i].shape.mesh.nf;
+        uint32_t *fl = malloc(nf * sizeof *fl), *f2 = malloc(nf * sizeof *f2), *sg = malloc(nf * sizeof *sg);
+        uint32_t *one = calloc(nf, sizeof *one);
+        CHECK_OK(ps_segment(&a, &sh[i], NULL, NULL, fl, &e), &e);
+        CHECK_OK(ps_segment(&b, &sh[i], NULL, NULL, f2, &e), &e);
+        CHECK(memcmp(fl, f2, nf * sizeof *fl) == 0);
+        for (size_t f = 0; f < nf; f++)
+            CHECK(fl[f] < a.k);
+        ps_segments_from_labels(&sh[i].shape, fl, sg);
+        ours += ps_rand_index(nf, sg, gt[i]) / NTEST;
+        trivial += ps_rand_index(nf, one, gt[i]) / NTEST;
+        free(fl), free(f2), free(sg), free(one);
+    }
+    printf("  test 1-RI %.4f (one segment everywhere: %.4f)\n", ours, trivial);
+    CHECK(ours < trivial);
+    /* the model file */
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/peakseg-model-%d.psm", (int)getpid());
+    CHECK_OK(ps_model_write(&a, path, &e), &e);
+    ps_model r;
+    CHECK_OK(ps_model_read(path, &r, &e), &e);
+    CHECK(r.k == a.k && r.mlp.nw == a.mlp.nw && memcmp(r.mlp.w, a.mlp.w, a.mlp.nw * sizeof *a.mlp.w) == 0);
+    CHECK(r.params.patches == a.params.patches && r.params.lambda == a.params.lambda && r.feat_sigma == a.feat_sigma);
+    ps_model_free(&r);
+    FILE *f = fopen(path, "rb");
+    fseek(f, 0, SEEK_END);
+    long len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    unsigned char *raw = malloc((size_t)len);
+    CHECK(fread(raw, 1, (size_t)len, f) == (size_t)len);
+    fclose(f);
+    struct { long cut; long flip; unsigned version; const char *expect; } cases[] = {
+        {len / 2, -1, 0, "truncated"}, {len, len / 2, 0, "corrupt"}, {len, 0, 0, "not a peakseg model"},
+        {len, -1, 2, "model format version 2"}, {10, -1, 0, "truncated"}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        unsigned char *bad = malloc((size_t)len);
+        memcpy(bad, raw, (size_t)len);
+        if (cases[c].flip >= 0)
+            bad[cases[c].flip] ^= 0x5A;
+        if (cases[c].version)
+            memcpy(bad + 8, &cases[c].version, 4);
+        f = fopen(path, "wb");
+        fwrite(bad, 1, (size_t)cases[c].cut, f);
+        fclose(f);
+        int rc = ps_model_read(path, &r, &e);
+        if (!(rc == PS_EINPUT && strstr(e.msg, cases[c].expect)))
+            fprintf(stderr, "  model case %zu: rc %d '%s'\n", c, rc, e.msg);
+        CHECK(rc == PS_EINPUT && strstr(e.msg, cases[c].expect));
+        free(bad);
+    }
+    unlink(path);
+    free(raw), free(la), free(lb);
+    ps_model_free(&a), ps_model_free(&b);
+}
+
+static void bad_selection(void)
+{
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    ps_joint j;
+    ps_error e;
+    CHECK_OK(ps_joint_build(sh, NTRAIN, &dp, &j, &e), &e);
+    uint32_t *lab = malloc(j.n * sizeof *lab);
+    double *P;
+    size_t k;
+    ps_selection one = {PS_SELECT_BOX, 0, 1e30, NULL, 0, 0}; /* a box above every point */
+    CHECK(ps_joint_label(&j, &one, lab, &P, &k, &e) == PS_EUSAGE && strstr(e.msg, "at least 2"));
+    uint32_t c[2] = {0, (uint32_t)j.n + 5};
+    ps_selection badc = {PS_SELECT_CENTERS, 0, 0, c, 2, 0};
+    CHECK(ps_joint_label(&j, &badc, lab, &P, &k, &e) == PS_EUSAGE);
+    free(lab);
+    ps_joint_free(&j);
+}
+
+int main(void)
+{
+    prepare_all();
+    RUN(end_to_end);
+    RUN(bad_selection);
+    for (int i = 0; i < NTRAIN + NTEST; i++)
+        ps_prepared_free(&sh[i]), free(gt[i]);
+    TEST_END();
+}

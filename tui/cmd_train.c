@@ -1,0 +1,213 @@
+/* cmd_train.c — `peakseg train`: label a category's training shapes by one selection on their joint
+ * decision graph, learn the model, write it (and, on request, the training segmentations). */
+#include "cli.h"
+#include "fsutil.h"
+#include "mesh_list.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../core/metrics.h"
+#include "../core/model_io.h"
+#include "../core/seg_io.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int progress(void *ctx, int iter, size_t changed)
+{
+    const ps_globals *g = ctx;
+    if (!g->quiet)
+        fprintf(stderr, "train: iteration %d: %zu patches changed label\n", iter + 1, changed);
+    return 0;
+}
+
+static int read_centers(const char *path, uint32_t **c, size_t *n)
+{
+    ps_error e;
+    if (ps_seg_read(path, 0, c, n, &e)) {
+        cli_report(&e);
+        return -1;
+    }
+    return 0;
+}
+
+static int run(int argc, char **argv, const ps_globals *g)
+{
+    cli_args a;
+    cli_args_init(&a, argc, argv);
+    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *s, *v;
+    char **pos = calloc((size_t)argc, sizeof *pos);
+    size_t npos = 0;
+    int is_opt;
+    long n;
+    ps_seg_params p;
+    ps_seg_params_default(&p);
+    p.threads = g->threads;
+    while ((s = cli_next(&a, &is_opt))) {
+        if (!is_opt) {
+            pos[npos++] = (char *)s;
+        } else if (strcmp(s, "-o") == 0) {
+            if (!(out = cli_value(&a, s)))
+                goto usage;
+        } else if (strcmp(s, "--select") == 0) {
+            if (!(sel_s = cli_value(&a, s)))
+                goto usage;
+        } else if (strcmp(s, "--seg-out") == 0) {
+            if (!(seg_out = cli_value(&a, s)))
+                goto usage;
+        } else if (strcmp(s, "--patches") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 2, 100000, &n))
+                goto usage;
+            p.patches = (size_t)n;
+        } else if (strcmp(s, "--iters") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 50, &n))
+                goto usage;
+            p.iters = (int)n;
+        } else if (strcmp(s, "--epochs") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 10000, &n))
+                goto usage;
+            p.mlp.epochs = (int)n;
+        } else if (strcmp(s, "--lambda") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 1000, &p.lambda))
+                goto usage;
+        } else if (strcmp(s, "--gamma") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 1000, &p.gamma))
+                goto usage;
+        } else {
+            cli_error("train: unknown option '%s'", s);
+            goto usage;
+        }
+    }
+    if (!npos || !out || !sel_s)
+        goto usage;
+    ps_selection sel = {PS_SELECT_AUTO, 0, 0, NULL, 0, 20};
+    uint32_t *centers = NULL;
+    if (strncmp(sel_s, "box:", 4) == 0) {
+        char *end;
+        sel.mode = PS_SELECT_BOX;
+        sel.rho0 = strtod(sel_s + 4, &end);
+        if (*end != ',' || (sel.delta0 = strtod(end + 1, &end), *end)) {
+            cli_error("--select: expected box:RHO0,DELTA0, got '%s'", sel_s);
+            goto usage;
+        }
+    } else if (strncmp(sel_s, "centers:", 8) == 0) {
+        sel.mode = PS_SELECT_CENTERS;
+        if (read_centers(sel_s + 8, &centers, &sel.ncenters)) {
+            free(pos);
+            return EXIT_INPUT;
+        }
+        sel.centers = centers;
+    } else if (strcmp(sel_s, "auto") != 0) {
+        cli_error("--select: expected box:RHO0,DELTA0, centers:FILE or auto, got '%s'", sel_s);
+        goto usage;
+    }
+    mesh_list ml;
+    if (mesh_list_expand(pos, npos, &ml)) {
+        free(pos), free(centers);
+        return EXIT_INPUT;
+    }
+    free(pos);
+    pos = NULL;
+    int rc = EXIT_OK;
+    ps_error err;
+    ps_error_clear(&err);
+    if (ml.n < 2) {
+        cli_error("train: %zu training shape%s; at least 2 are needed", ml.n, ml.n == 1 ? "" : "s");
+        mesh_list_free(&ml), free(centers);
+        return EXIT_USAGE;
+    }
+    double t0 = now();
+    ps_prepared *sh = calloc(ml.n, sizeof *sh);
+    size_t ready = 0;
+    for (; sh && ready < ml.n; ready++) {
+        if (ps_prepare(ml.path[ready], &p, &sh[ready], &err)) {
+            rc = cli_report(&err);
+            break;
+        }
+        if (g->progress)
+            fprintf(stderr, "\rtrain: features and patches %zu/%zu  ", ready + 1, ml.n);
+    }
+    if (g->progress)
+        fputc('\n', stderr);
+    ps_joint j;
+    memset(&j, 0, sizeof j);
+    uint32_t *labels = NULL;
+    double *P = NULL;
+    size_t k = 0;
+    ps_model m;
+    memset(&m, 0, sizeof m);
+    if (rc == EXIT_OK) {
+        ps_dpc_params dp;
+        ps_dpc_params_default(&dp);
+        dp.threads = g->threads;
+        double t1 = now();
+        if (ps_joint_build(sh, ml.n, &dp, &j, &err) || !(labels = malloc(j.n * sizeof *labels)) ||
+            ps_joint_label(&j, &sel, labels, &P, &k, &err))
+            rc = cli_report(&err);
+        else if (!g->quiet)
+            fprintf(stderr, "train: %zu shapes, %zu patches (%.1f s); decision graph d_c %.4g (%.1f s); %zu labels\n",
+                    ml.n, j.n, t1 - t0, j.dpc.dc, now() - t1, k);
+    }
+    if (rc == EXIT_OK) {
+        double t2 = now();
+        if (ps_train(sh, &j, labels, P, k, &p, progress, (void *)g, &m, &err) || ps_model_write(&m, out, &err))
+            rc = cli_report(&err);
+        else if (!g->quiet)
+            fprintf(stderr, "train: model written to %s (%.1f s training, %.1f s in all)\n", out, now() - t2, now() - t0);
+    }
+    if (rc == EXIT_OK && seg_out) {
+        if (fs_mkdirs(seg_out))
+            rc = EXIT_FAIL;
+        for (size_t i = 0; rc == EXIT_OK && i < ml.n; i++) {
+            size_t nf = sh[i].shape.mesh.nf;
+            uint32_t *fl = malloc(nf * sizeof *fl), *sg = malloc(nf * sizeof *sg);
+            char stem[256], path[4600];
+            mesh_list_stem(ml.path[i], stem, sizeof stem);
+            if (!fl || !sg) {
+                cli_error("out of memory");
+                rc = EXIT_FAIL;
+            } else {
+                ps_patch_to_faces(&sh[i], labels + j.offset[i], fl);
+                ps_segments_from_labels(&sh[i].shape, fl, sg);
+                snprintf(path, sizeof path, "%s/%s.seg", seg_out, stem);
+                if (ps_seg_write(path, sg, nf, &err))
+                    rc = cli_report(&err);
+                snprintf(path, sizeof path, "%s/%s.labels", seg_out, stem);
+                if (rc == EXIT_OK && ps_seg_write(path, fl, nf, &err))
+                    rc = cli_report(&err);
+            }
+            free(fl), free(sg);
+        }
+    }
+    ps_model_free(&m);
+    free(labels), free(P), free(centers);
+    ps_joint_free(&j);
+    for (size_t i = 0; sh && i < ready; i++)
+        ps_prepared_free(&sh[i]);
+    free(sh);
+    mesh_list_free(&ml);
+    return rc;
+usage:
+    free(pos);
+    return cli_usage(&cmd_train, 0);
+}
+
+const ps_command cmd_train = {
+    "train", "learn a category's model from one selection on the joint decision graph",
+    "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
+    "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13]\n\n"
+    "Over-segments every training shape into patches, computes their AGD/SDF/GC features, builds one density\n"
+    "peaks decision graph over all of them, takes the centres the selection gives (box: rho >= RHO0 and\n"
+    "delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap in rho * delta),\n"
+    "and alternates MLP training with alpha-expansion graph cuts. DIR may be a PSB tree (data/off), a COSEG\n"
+    "tree (shapes/) or a folder of meshes. --seg-out writes each training shape's segmentation (.seg) and\n"
+    "labels (.labels).\n",
+    run,
+};
