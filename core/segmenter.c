@@ -17,6 +17,10 @@ void ps_seg_params_default(ps_seg_params *p)
     p->face_gamma = 0.5;
     p->iters = 4;
     p->rep = PS_REP_CLOSEST_TO_MEAN;
+    /* measured on the demo category: AGD at full weight splits limbs into bands of equal geodesic
+     * distance and GC is noisy; thickness (SDF) tells parts apart best */
+    p->weight[0] = 0.3, p->weight[1] = 1.0, p->weight[2] = 0.15;
+    p->min_segment = 0.01;
     ps_feature_params_default(&p->feat);
     ps_mlp_train_params_default(&p->mlp);
     p->threads = 1;
@@ -48,6 +52,9 @@ int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_err
     fp.threads = p->threads;
     fp.raw = 0;
     rc = ps_features_compute(&out->shape, &fp, out->tri_feat, err);
+    for (size_t t = 0; !rc && t < nt; t++)
+        for (size_t d = 0; d < nd && d < 3; d++)
+            out->tri_feat[t * nd + d] *= p->weight[d];
     if (!rc)
         rc = ps_patch_graph_build(&out->shape, out->tri_feat, nd, p->patches, p->rep, &out->pg, err);
     if (rc)
@@ -132,6 +139,69 @@ int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels,
     }
     *k = nc;
     return rc;
+}
+
+int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err)
+{
+    const ps_mesh *m = &s->mesh;
+    size_t nf = m->nf, nt = m->nt;
+    uint32_t *seg = malloc((nf + 1) * sizeof *seg);
+    if (!seg)
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    for (int round = 0; round < 64; round++) {
+        size_t ns = ps_segments_from_labels(s, labels, seg);
+        double *area = calloc(ns + 1, sizeof *area);
+        uint32_t *seglab = malloc((ns + 1) * sizeof *seglab);
+        if (!area || !seglab) {
+            free(area), free(seglab), free(seg);
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        }
+        for (size_t t = 0; t < nt; t++) {
+            area[seg[m->tri_face[t]]] += s->geom.area[t];
+            seglab[seg[m->tri_face[t]]] = labels[m->tri_face[t]];
+        }
+        /* the smallest piece under the threshold */
+        size_t small = ns;
+        for (size_t k = 0; k < ns; k++)
+            if (area[k] < min_share * s->geom.total_area && (small == ns || area[k] < area[small]))
+                small = k;
+        if (small == ns || ns < 2) {
+            free(area), free(seglab);
+            break;
+        }
+        /* its neighbours by shared border length */
+        double *border = calloc(ns + 1, sizeof *border);
+        if (!border) {
+            free(area), free(seglab), free(seg);
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        }
+        for (size_t t = 0; t < nt; t++) {
+            if (seg[m->tri_face[t]] != small)
+                continue;
+            for (uint32_t j = s->topo.adj_start[t]; j < s->topo.adj_start[t + 1]; j++) {
+                uint32_t u = seg[m->tri_face[s->topo.adj_tri[j]]];
+                if (u != small) {
+                    uint32_t e = s->topo.adj_edge[j];
+                    const double *a = m->v + 3 * (size_t)s->topo.edge_v[2 * e], *b = m->v + 3 * (size_t)s->topo.edge_v[2 * e + 1];
+                    border[u] += sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+                }
+            }
+        }
+        size_t best = ns;
+        for (size_t k = 0; k < ns; k++)
+            if (border[k] > 0 && (best == ns || border[k] > border[best]))
+                best = k;
+        if (best == ns) { /* an isolated component: nothing to merge into */
+            free(area), free(seglab), free(border);
+            break;
+        }
+        for (size_t f = 0; f < nf; f++)
+            if (seg[f] == small)
+                labels[f] = seglab[best];
+        free(area), free(seglab), free(border);
+    }
+    free(seg);
+    return PS_OK;
 }
 
 void ps_patch_to_faces(const ps_prepared *s, const uint32_t *pl, uint32_t *fl)
@@ -324,6 +394,8 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
         goto done;
     for (size_t f = 0; f < nt; f++)
         face_labels[s->shape.mesh.tri_face[f]] = tl[f];
+    if (p->min_segment > 0)
+        rc = ps_merge_small_segments(&s->shape, face_labels, p->min_segment, err);
 done:
     free(un), free(pr), free(fu), free(fw), free(pl), free(tl), free(fe);
     return rc;

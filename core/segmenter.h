@@ -18,6 +18,8 @@ typedef struct ps_seg_params {
     double face_gamma;   /* smoothness of the face-level refinement, default 0.5 */
     int iters;           /* MLP / graph-cut alternations, default 4 */
     ps_patch_rep rep;    /* patch feature: closest-to-mean face (default) or area mean */
+    double weight[3];    /* per-descriptor scale (AGD, SDF, GC) before clustering and learning */
+    double min_segment;  /* segments below this share of the area merge into their longest-border neighbour */
     ps_feature_params feat;
     ps_mlp_train_params mlp;
     int threads;
@@ -61,6 +63,11 @@ typedef struct ps_selection {
 /* Hard labels[n] and soft P[n*k] (allocated, caller frees) from a selection; *k the label count.
  * Errors: PS_EUSAGE when the selection gives fewer than 2 centres. */
 int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels, double **P, size_t *k, ps_error *err);
+
+/* Merges connected pieces of equal label smaller than min_share of the surface into the neighbouring
+ * piece they share the longest border with (relabelling them), repeatedly, smallest first. labels: file
+ * faces. */
+int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err);
 
 /* Face labels (file faces) of a shape from its patch labels (a preview of a selection). */
 void ps_patch_to_faces(const ps_prepared *s, const uint32_t *patch_labels, uint32_t *face_labels);

@@ -16,7 +16,7 @@ typedef struct ps_command {
     int (*run)(int argc, char **argv, const ps_globals *g); /* argv[0] is the command name; returns an exit code */
 } ps_command;
 
-extern const ps_command cmd_info, cmd_features, cmd_demo_data, cmd_render, cmd_eval, cmd_train, cmd_segment;
+extern const ps_command cmd_info, cmd_features, cmd_demo_data, cmd_render, cmd_eval, cmd_train, cmd_segment, cmd_bench;
 
 /* Exit codes: the contract of every command. */
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_INPUT = 3 };

@@ -1,0 +1,399 @@
+/* cmd_bench.c — `peakseg bench psb ROOT`: the Princeton Segmentation Benchmark protocol of the paper's
+ * Table 2. Per category: a fixed seeded 15/5 split; a simulated user who moves the decision graph's box
+ * corner over a grid and keeps the box whose preview best matches its intended segmentation of the
+ * training shapes; training; segmentation of the 5 test shapes without their ground truth; scores. */
+#include "cli.h"
+#include "fsutil.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "../core/atomic_file.h"
+#include "../core/metrics.h"
+#include "../core/seg_io.h"
+#include "../core/segmenter.h"
+
+static const struct cat {
+    const char *name;
+    int first;
+    double paper_train, paper_test; /* the paper's Table 2 */
+} cats[] = {
+    {"Human", 1, 0.120, 0.128},    {"Cup", 21, 0.097, 0.112},      {"Glasses", 41, 0.154, 0.165},
+    {"Airplane", 61, 0.084, 0.123}, {"Ant", 81, 0.017, 0.019},      {"Chair", 101, 0.062, 0.103},
+    {"Octopus", 121, 0.018, 0.031}, {"Table", 141, 0.062, 0.096},   {"Teddy", 161, 0.036, 0.045},
+    {"Hand", 181, 0.096, 0.111},    {"Plier", 201, 0.084, 0.106},   {"Fish", 221, 0.160, 0.166},
+    {"Bird", 241, 0.077, 0.079},    {"Armadillo", 281, 0.098, 0.106}, {"Bust", 301, 0.223, 0.233},
+    {"Mech", 321, 0.110, 0.116},    {"Bearing", 341, 0.070, 0.103}, {"Vase", 361, 0.141, 0.163},
+    {"Fourleg", 381, 0.148, 0.154},
+};
+#define NCAT (sizeof cats / sizeof cats[0])
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct human {
+    uint32_t *seg[64];
+    int n;
+} human;
+
+static int load_humans(const char *root, int id, size_t nf, human *h, ps_error *err)
+{
+    h->n = 0;
+    for (int k = 0; k < 64; k++) {
+        char p[4096];
+        snprintf(p, sizeof p, "%s/data/seg/Benchmark/%d/%d_%d.seg", root, id, id, k);
+        struct stat st;
+        if (stat(p, &st) != 0)
+            continue;
+        size_t n;
+        int rc = ps_seg_read(p, nf, &h->seg[h->n], &n, err);
+        if (rc)
+            return rc;
+        h->n++;
+    }
+    return h->n ? PS_OK : ps_fail(err, PS_EINPUT, "%s: mesh %d has no human segmentation", root, id);
+}
+
+static void free_humans(human *h)
+{
+    for (int k = 0; k < h->n; k++)
+        free(h->seg[k]);
+    h->n = 0;
+}
+
+/* the most typical human segmentation: lowest mean 1 - RI to the others */
+static const uint32_t *typical(const human *h, size_t nf)
+{
+    int best = 0;
+    double bs = INFINITY;
+    for (int i = 0; i < h->n; i++) {
+        double s = 0;
+        for (int j = 0; j < h->n; j++)
+            s += i == j ? 0 : ps_rand_index(nf, h->seg[i], h->seg[j]);
+        if (s < bs)
+            bs = s, best = i;
+    }
+    return h->seg[best];
+}
+
+typedef struct tally {
+    double ri, cd, hd, gce, acc, segs;
+    int n, ncd;
+} tally;
+
+static int score(const ps_shape *s, const uint32_t *labels, const human *h, tally *t, ps_error *err)
+{
+    size_t nf = s->mesh.nf;
+    ps_scores sum = {0}, sc;
+    int ncd = 0;
+    uint32_t *seg = malloc(nf * sizeof *seg);
+    if (!seg)
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    size_t nseg = ps_segments_from_labels(s, labels, seg);
+    for (int k = 0; k < h->n; k++) {
+        int rc = ps_scores_compute(s, nf, labels, h->seg[k], &sc, err);
+        if (rc) {
+            free(seg);
+            return rc;
+        }
+        sum.rand_index += sc.rand_index, sum.hamming += sc.hamming, sum.gce += sc.gce, sum.accuracy += sc.accuracy;
+        if (isfinite(sc.cut_discrepancy))
+            sum.cut_discrepancy += sc.cut_discrepancy, ncd++;
+    }
+    free(seg);
+    t->ri += sum.rand_index / h->n, t->hd += sum.hamming / h->n, t->gce += sum.gce / h->n, t->acc += sum.accuracy / h->n;
+    if (ncd)
+        t->cd += sum.cut_discrepancy / ncd, t->ncd++;
+    t->segs += (double)nseg;
+    t->n++;
+    return PS_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+typedef struct result {
+    const struct cat *c;
+    int ids[20], nids, ntrain;
+    tally tr, te;
+    int moves;
+    size_t labels;
+    double preview, t_prep, t_user, t_train, t_seg;
+} result;
+
+static int bench_category(const char *root, const struct cat *c, int oracle, int intent_first, const char *outdir,
+                          const ps_globals *g, result *r, ps_error *err)
+{
+    memset(r, 0, sizeof *r);
+    r->c = c;
+    for (int id = c->first; id < c->first + 20; id++) {
+        char p[4096];
+        snprintf(p, sizeof p, "%s/data/off/%d.off", root, id);
+        struct stat st;
+        if (stat(p, &st) == 0)
+            r->ids[r->nids++] = id;
+    }
+    if (r->nids < 4)
+        return PS_OK; /* category absent */
+    /* the split: a Fisher-Yates shuffle seeded by the category's first id, the same on every run */
+    uint64_t s = 0x9E3779B97F4A7C15ull * (uint64_t)c->first;
+    for (int i = r->nids - 1; i > 0; i--) {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        int k = (int)((s >> 33) % (uint64_t)(i + 1)), t = r->ids[i];
+        r->ids[i] = r->ids[k], r->ids[k] = t;
+    }
+    r->ntrain = r->nids * 3 / 4;
+    int n = r->nids, nt = r->ntrain;
+    ps_seg_params p;
+    ps_seg_params_default(&p);
+    p.threads = g->threads;
+    p.mlp.epochs = 20;
+    ps_prepared *sh = calloc((size_t)n, sizeof *sh);
+    human *hum = calloc((size_t)n, sizeof *hum);
+    int rc = sh && hum ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
+    double t0 = now();
+    int ready = 0;
+    for (; rc == PS_OK && ready < n; ready++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/data/off/%d.off", root, r->ids[ready]);
+        rc = ps_prepare(path, &p, &sh[ready], err);
+        if (rc == PS_OK)
+            rc = load_humans(root, r->ids[ready], sh[ready].shape.mesh.nf, &hum[ready], err);
+        if (rc)
+            break;
+    }
+    r->t_prep = now() - t0;
+    ps_joint j;
+    memset(&j, 0, sizeof j);
+    uint32_t *lab = NULL, *fl = NULL, *sg = NULL;
+    double *P = NULL, *rs = NULL, *ds = NULL;
+    ps_model m;
+    memset(&m, 0, sizeof m);
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    dp.threads = g->threads;
+    size_t maxf = 0;
+    for (int i = 0; i < ready; i++)
+        maxf = sh[i].shape.mesh.nf > maxf ? sh[i].shape.mesh.nf : maxf;
+    if (rc == PS_OK)
+        rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
+    if (rc == PS_OK) {
+        lab = malloc(j.n * sizeof *lab), fl = malloc(maxf * sizeof *fl), sg = malloc(maxf * sizeof *sg);
+        rs = malloc(j.n * sizeof *rs), ds = malloc(j.n * sizeof *ds);
+        if (!lab || !fl || !sg || !rs || !ds)
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    ps_selection sel = {PS_SELECT_AUTO, 0, 0, NULL, 0, 20};
+    double t1 = now();
+    if (rc == PS_OK && oracle) {
+        /* the box corner over a 14 x 14 grid of rho and delta quantiles (finer near the top right, where
+         * centres are); each box is previewed on every training shape against the intended segmentation */
+        memcpy(rs, j.dpc.rho, j.n * sizeof *rs), memcpy(ds, j.dpc.delta, j.n * sizeof *ds);
+        qsort(rs, j.n, sizeof *rs, cmp_double), qsort(ds, j.n, sizeof *ds, cmp_double);
+        double best = INFINITY;
+        for (int a = 0; a < 14; a++)
+            for (int b = 0; b < 14; b++) {
+                double r0 = rs[(size_t)((1 - pow(0.5, a * 0.7)) * (double)(j.n - 1))];
+                double d0 = ds[(size_t)((1 - pow(0.5, b * 0.9 + 1)) * (double)(j.n - 1))];
+                uint32_t cs[256];
+                size_t k = ps_dpc_centers_box(&j.dpc, r0, d0, cs, 256);
+                if (k < 2 || k > 40)
+                    continue;
+                r->moves++;
+                if (ps_dpc_assign(&j.dpc, cs, k, lab, err))
+                    continue;
+                double sc = 0;
+                for (int i = 0; i < nt; i++) {
+                    size_t nf = sh[i].shape.mesh.nf;
+                    ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
+                    ps_segments_from_labels(&sh[i].shape, fl, sg);
+                    const uint32_t *want = intent_first ? hum[i].seg[0] : typical(&hum[i], nf);
+                    sc += ps_rand_index(nf, sg, want) / nt;
+                }
+                if (sc < best)
+                    best = sc, sel.mode = PS_SELECT_BOX, sel.rho0 = r0, sel.delta0 = d0;
+            }
+        r->preview = best;
+    }
+    size_t k = 0;
+    if (rc == PS_OK)
+        rc = ps_joint_label(&j, &sel, lab, &P, &k, err);
+    r->labels = k;
+    r->t_user = now() - t1;
+    double t2 = now();
+    if (rc == PS_OK)
+        rc = ps_train(sh, &j, lab, P, k, &p, NULL, NULL, &m, err);
+    r->t_train = now() - t2;
+    char dir[4096];
+    if (rc == PS_OK && outdir) {
+        snprintf(dir, sizeof dir, "%s/%s", outdir, c->name);
+        if (fs_mkdirs(dir))
+            rc = ps_fail(err, PS_EFAIL, "%s: cannot create", dir);
+    }
+    double t3 = now();
+    for (int i = 0; rc == PS_OK && i < n; i++) {
+        size_t nf = sh[i].shape.mesh.nf;
+        if (i < nt) { /* training shapes: their segmentation from training */
+            ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
+            rc = ps_merge_small_segments(&sh[i].shape, fl, p.min_segment, err);
+        } else {
+            rc = ps_segment(&m, &sh[i], NULL, NULL, fl, err);
+        }
+        if (rc == PS_OK)
+            rc = score(&sh[i].shape, fl, &hum[i], i < nt ? &r->tr : &r->te, err);
+        if (rc == PS_OK && outdir) {
+            char path[4200];
+            ps_segments_from_labels(&sh[i].shape, fl, sg);
+            snprintf(path, sizeof path, "%s/%d.seg", dir, r->ids[i]);
+            rc = ps_seg_write(path, sg, nf, err);
+        }
+    }
+    r->t_seg = now() - t3;
+    ps_model_free(&m);
+    ps_joint_free(&j);
+    free(lab), free(fl), free(sg), free(P), free(rs), free(ds);
+    for (int i = 0; i < ready; i++)
+        ps_prepared_free(&sh[i]), free_humans(&hum[i]);
+    free(sh), free(hum);
+    return rc;
+}
+
+static int run(int argc, char **argv, const ps_globals *g)
+{
+    cli_args a;
+    cli_args_init(&a, argc, argv);
+    const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
+    int is_opt, oracle = 1, intent_first = 0;
+    while ((s = cli_next(&a, &is_opt))) {
+        if (!is_opt) {
+            if (!what)
+                what = s;
+            else if (!root)
+                root = s;
+            else
+                return cli_usage(&cmd_bench, 0);
+        } else if (strcmp(s, "--categories") == 0) {
+            if (!(only = cli_value(&a, s)))
+                return EXIT_USAGE;
+        } else if (strcmp(s, "--out") == 0) {
+            if (!(outdir = cli_value(&a, s)))
+                return EXIT_USAGE;
+        } else if (strcmp(s, "--json") == 0) {
+            if (!(json = cli_value(&a, s)))
+                return EXIT_USAGE;
+        } else if (strcmp(s, "--select") == 0) {
+            if (!(v = cli_value(&a, s)) || (strcmp(v, "oracle") && strcmp(v, "auto"))) {
+                cli_error("--select: expected oracle or auto");
+                return EXIT_USAGE;
+            }
+            oracle = strcmp(v, "oracle") == 0;
+        } else if (strcmp(s, "--intent") == 0) {
+            if (!(v = cli_value(&a, s)) || (strcmp(v, "typical") && strcmp(v, "first"))) {
+                cli_error("--intent: expected typical or first");
+                return EXIT_USAGE;
+            }
+            intent_first = strcmp(v, "first") == 0;
+        } else {
+            cli_error("bench: unknown option '%s'", s);
+            return cli_usage(&cmd_bench, 0);
+        }
+    }
+    if (!what || strcmp(what, "psb") != 0 || !root)
+        return cli_usage(&cmd_bench, 0);
+    ps_error err;
+    ps_error_clear(&err);
+    result res[NCAT];
+    size_t nres = 0;
+    printf("%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
+           "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");
+    for (size_t c = 0; c < NCAT; c++) {
+        if (only) {
+            const char *q = strstr(only, cats[c].name);
+            size_t l = strlen(cats[c].name);
+            if (!q || (q != only && q[-1] != ',') || (q[l] != ',' && q[l] != 0))
+                continue;
+        }
+        result *r = &res[nres];
+        int rc = bench_category(root, &cats[c], oracle, intent_first, outdir, g, r, &err);
+        if (rc)
+            return cli_report(&err);
+        if (r->nids < 4)
+            continue;
+        nres++;
+        double tt = r->t_prep + r->t_user + r->t_train + r->t_seg;
+        printf("%-10s %6.3f %6.3f %8.3f %8.3f %8.3f %8.3f %6.3f %6.3f %6.1f %6zu %6d %6.3f %7.1f\n", r->c->name,
+               r->tr.ri / r->tr.n, r->te.ri / r->te.n, r->c->paper_train, r->c->paper_test,
+               r->te.ncd ? r->te.cd / r->te.ncd : NAN, r->te.hd / r->te.n, r->te.gce / r->te.n, r->te.acc / r->te.n,
+               r->te.segs / r->te.n, r->labels, r->moves, r->preview, tt);
+        fflush(stdout);
+    }
+    if (!nres) {
+        cli_error("%s: no PSB category found (expected data/off/<id>.off)", root);
+        return EXIT_INPUT;
+    }
+    double mtr = 0, mte = 0, ptr = 0, pte = 0;
+    for (size_t i = 0; i < nres; i++) {
+        mtr += res[i].tr.ri / res[i].tr.n / nres, mte += res[i].te.ri / res[i].te.n / nres;
+        ptr += res[i].c->paper_train / nres, pte += res[i].c->paper_test / nres;
+    }
+    printf("%-10s %6.3f %6.3f %8.3f %8.3f   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", "mean",
+           mtr, mte, ptr, pte, nres);
+    if (json) {
+        ps_afile af;
+        if (ps_afile_open(&af, json, &err))
+            return cli_report(&err);
+        fprintf(af.f, "{\"select\": \"%s\", \"intent\": \"%s\", \"categories\": [", oracle ? "oracle" : "auto",
+                intent_first ? "first" : "typical");
+        for (size_t i = 0; i < nres; i++) {
+            result *r = &res[i];
+            fprintf(af.f, "%s{\"name\": \"%s\", \"train_ids\": [", i ? ", " : "", r->c->name);
+            for (int k = 0; k < r->ntrain; k++)
+                fprintf(af.f, "%s%d", k ? ", " : "", r->ids[k]);
+            fprintf(af.f, "], \"test_ids\": [");
+            for (int k = r->ntrain; k < r->nids; k++)
+                fprintf(af.f, "%s%d", k > r->ntrain ? ", " : "", r->ids[k]);
+            fprintf(af.f, "], \"train\": {\"rand_index\": %.6f, \"cut_discrepancy\": %.6f, \"hamming\": %.6f, \"gce\": %.6f, "
+                          "\"accuracy\": %.6f, \"segments\": %.2f}",
+                    r->tr.ri / r->tr.n, r->tr.ncd ? r->tr.cd / r->tr.ncd : 0, r->tr.hd / r->tr.n, r->tr.gce / r->tr.n,
+                    r->tr.acc / r->tr.n, r->tr.segs / r->tr.n);
+            fprintf(af.f, ", \"test\": {\"rand_index\": %.6f, \"cut_discrepancy\": %.6f, \"hamming\": %.6f, \"gce\": %.6f, "
+                          "\"accuracy\": %.6f, \"segments\": %.2f}",
+                    r->te.ri / r->te.n, r->te.ncd ? r->te.cd / r->te.ncd : 0, r->te.hd / r->te.n, r->te.gce / r->te.n,
+                    r->te.acc / r->te.n, r->te.segs / r->te.n);
+            fprintf(af.f, ", \"paper\": {\"train\": %.3f, \"test\": %.3f}, \"labels\": %zu, \"box_moves\": %d, "
+                          "\"preview_rand_index\": %.6f, \"seconds\": {\"features\": %.2f, \"labeling\": %.2f, "
+                          "\"training\": %.2f, \"segmentation\": %.2f}}",
+                    r->c->paper_train, r->c->paper_test, r->labels, r->moves, r->preview, r->t_prep, r->t_user,
+                    r->t_train, r->t_seg);
+        }
+        fprintf(af.f, "], \"mean\": {\"train\": %.6f, \"test\": %.6f, \"paper_train\": %.6f, \"paper_test\": %.6f}}\n", mtr,
+                mte, ptr, pte);
+        if (ps_afile_commit(&af, &err))
+            return cli_report(&err);
+    }
+    return EXIT_OK;
+}
+
+const ps_command cmd_bench = {
+    "bench", "the PSB benchmark protocol of the paper's Table 2",
+    "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n\n"
+    "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
+    "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
+    "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
+    "preview best matches its intent (the most typical human segmentation of each training shape, or <id>_0\n"
+    "with --intent first; --select auto uses automatic centres and no oracle); training; segmentation of the\n"
+    "test shapes. Scores are means over each mesh's human segmentations, as PSB computes them.\n"
+    "--out writes OUT/<Category>/<id>.seg; --json the same table with train_ids and test_ids.\n",
+    run,
+};
