@@ -106,7 +106,10 @@ int ps_overseg(const ps_shape *s, size_t n, uint32_t *patch, size_t *npatch, ps_
         for (idx_t v = 0; v < nv; v++) {
             uint32_t tri = members[cstart[c] + (size_t)v];
             xadj[v] = ne;
-            vw[v] = (idx_t)(1 + 1e6 * s->geom.area[tri] / carea[c] * (double)kc / 100.0);
+            /* area relative to the mean triangle, capped: METIS's balance (and its contiguity option)
+             * fails on a very wide weight range, printing "too many parts" */
+            double rel = s->geom.area[tri] / (carea[c] / (double)nv);
+            vw[v] = (idx_t)(1 + fmin(100.0 * rel, 2000.0));
             for (uint32_t j = t->adj_start[tri]; j < t->adj_start[tri + 1]; j++) {
                 uint32_t e = t->adj_edge[j];
                 double len = v3_dist(m->v + 3 * (size_t)t->edge_v[2 * e], m->v + 3 * (size_t)t->edge_v[2 * e + 1]);

@@ -258,6 +258,20 @@ static int patch_cut(const ps_patch_graph *g, const double *unary, size_t k, dou
     return rc;
 }
 
+/* per-row loss weights: patch area over its label's total area, scaled so they sum to n */
+static void class_weights(const uint32_t *labels, const double *area, size_t n, size_t k, double *larea, double *cw)
+{
+    for (size_t l = 0; l < k; l++)
+        larea[l] = 0;
+    for (size_t i = 0; i < n; i++)
+        larea[labels[i]] += area[i];
+    size_t used = 0;
+    for (size_t l = 0; l < k; l++)
+        used += larea[l] > 0;
+    for (size_t i = 0; i < n; i++)
+        cw[i] = area[i] / larea[labels[i]] * (double)n / (double)(used ? used : 1);
+}
+
 static double nlog(double p) { return -log(p > 1e-6 ? p : 1e-6); }
 
 int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
@@ -282,13 +296,23 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         for (size_t i = 0; i < sh[s].pg.np; i++)
             w[j->offset[s] + i] = sh[s].pg.area[i];
     ps_mlp_train_params mp = p->mlp;
+    double *cw = malloc((n + 1) * sizeof *cw), *larea = malloc((k + 1) * sizeof *larea);
+    if (!cw || !larea) {
+        free(cw), free(larea);
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+        goto done;
+    }
     for (int it = 0; it < p->iters; it++) {
-        /* (a) the network learns the current labels (warm-started after the first round) */
+        /* (a) the network learns the current labels (warm-started after the first round); each label
+         * weighs alike in the loss, or a small part (a cup's handle) loses to the large ones */
+        class_weights(labels, w, n, k, larea, cw);
         if (it > 0)
             mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
         mp.seed = p->mlp.seed + (uint64_t)it;
-        if ((rc = ps_mlp_train(&out->mlp, j->x, labels, NULL, w, n, &mp, err)))
+        if ((rc = ps_mlp_train(&out->mlp, j->x, labels, NULL, cw, n, &mp, err))) {
+            free(cw), free(larea);
             goto done;
+        }
         for (size_t i = 0; i < n; i++)
             ps_mlp_predict(&out->mlp, j->x + i * dim, pm + i * k);
         /* (b) graph cuts on every shape with both probability terms */
@@ -307,6 +331,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         for (size_t i = 0; i < n; i++)
             changed += labels[i] != prev[i];
         if (progress && progress(pctx, it, changed)) {
+            free(cw), free(larea);
             rc = ps_fail(err, PS_EFAIL, "cancelled");
             goto done;
         }
@@ -315,7 +340,9 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     }
     /* the final labels are what the network should reproduce on new shapes */
     mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
-    rc = ps_mlp_train(&out->mlp, j->x, labels, NULL, w, n, &mp, err);
+    class_weights(labels, w, n, k, larea, cw);
+    rc = ps_mlp_train(&out->mlp, j->x, labels, NULL, cw, n, &mp, err);
+    free(cw), free(larea);
 done:
     free(w), free(pm), free(un), free(prev);
     if (rc)

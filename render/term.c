@@ -3,6 +3,7 @@
 #include "term.h"
 #include "palette.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -45,23 +46,30 @@ static int to256(const uint8_t *c)
     return dg < dc ? 232 + gi : 16 + 36 * r + 6 * g + b;
 }
 
-/* Nearest of the first n (8 or 16) ANSI colours, xterm's default values. */
+/* The ANSI colour (0..7, +8 for bright when n is 16) for c. Nearest RGB distance would send muted colours
+ * (most of the label palette) to grey, so saturated colours go by hue to one of the six chromatic ANSI
+ * colours, greys by luminance to black, grey or white. */
 static int to_ansi(const uint8_t *c, int n)
 {
-    static const uint8_t pal[16][3] = {{0, 0, 0},       {205, 0, 0},   {0, 205, 0},   {205, 205, 0},
-                                       {0, 0, 238},     {205, 0, 205}, {0, 205, 205}, {229, 229, 229},
-                                       {127, 127, 127}, {255, 0, 0},   {0, 255, 0},   {255, 255, 0},
-                                       {92, 92, 255},   {255, 0, 255}, {0, 255, 255}, {255, 255, 255}};
-    int best = 0;
-    long bd = -1;
-    for (int i = 0; i < n; i++) {
-        long d = 0;
-        for (int k = 0; k < 3; k++)
-            d += (long)(pal[i][k] - c[k]) * (pal[i][k] - c[k]);
-        if (bd < 0 || d < bd)
-            bd = d, best = i;
+    double r = c[0] / 255.0, g = c[1] / 255.0, b = c[2] / 255.0;
+    double mx = fmax(r, fmax(g, b)), mn = fmin(r, fmin(g, b)), ch = mx - mn;
+    if (ch < 0.12 || mx < 0.12) { /* grey */
+        double l = 0.3 * r + 0.59 * g + 0.11 * b;
+        if (n < 16)
+            return l < 0.3 ? 0 : 7;
+        return l < 0.2 ? 0 : l < 0.5 ? 8 : l < 0.8 ? 7 : 15;
     }
-    return best;
+    double h; /* hue in [0, 6) */
+    if (mx == r)
+        h = fmod((g - b) / ch + 6.0, 6.0);
+    else if (mx == g)
+        h = (b - r) / ch + 2.0;
+    else
+        h = (r - g) / ch + 4.0;
+    /* ANSI order: 1 red (h 0), 3 yellow (1), 2 green (2), 6 cyan (3), 4 blue (4), 5 magenta (5) */
+    static const int by_hue[6] = {1, 3, 2, 6, 4, 5};
+    int k = by_hue[(int)floor(h + 0.5) % 6];
+    return n >= 16 && mx > 0.6 ? k + 8 : k;
 }
 
 typedef struct sbuf {

@@ -8,14 +8,12 @@ bash scripts/setup-debian.sh
 ninja -C build >/dev/null
 P=build/tui/peakseg
 out=build/demo
+# the demo category: 20 generated creatures in the PSB layout
 "$P" -q demo-data "$out" --count 20 --seed 1
-mkdir -p "$out/features"
-start=$(date +%s.%N)
-for m in "$out"/data/off/*.off; do
-  id=$(basename "$m" .off)
-  "$P" -q features "$m" -o "$out/features/$id.tsv"
-done
-end=$(date +%s.%N)
-"$P" info "$out/data/off/1.off"
-faces=$(cat "$out"/data/off/*.off | awk 'FNR==2 && $1 ~ /^[0-9]+$/ {} /^OFF$/ {getline; s += $2} END {print s}')
-printf 'demo: 20 meshes, %s faces, features in %.1f s -> %s/features/<id>.tsv\n' "$faces" "$(echo "$end - $start" | bc -l 2>/dev/null || echo 0)" "$out"
+# the main job: a simulated user picks centres on the decision graph of 15 training creatures, the model
+# is trained, and the 5 others are segmented with no ground truth in sight, then scored
+"$P" bench category "$out" --out "$out/predictions" --json "$out/bench.json"
+"$P" render "$out/data/off/$(grep -o '"test_ids": \[[0-9]*' "$out/bench.json" | grep -o '[0-9]*$').off" \
+  --seg "$out/predictions/Category/$(grep -o '"test_ids": \[[0-9]*' "$out/bench.json" | grep -o '[0-9]*$').seg" \
+  --term --cols 60 --rows 20
+echo "demo: predictions in $out/predictions/Category/<id>.seg, scores in $out/bench.json"

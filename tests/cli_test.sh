@@ -108,7 +108,7 @@ head -c 100 "$T/m.psm" >"$T/trunc.psm"
 check segment-truncated-model 3 "trunc.psm: truncated model" -- "$P" segment -m "$T/trunc.psm" "$m" -o "$T/segd"
 check segment-foreign-model 3 "not a peakseg model" -- "$P" segment -m "$m" "$m" -o "$T/segd"
 check segment-bad-shard 2 "--shard: expected K/N" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --shard 3/2
-check bench-no-category 3 "no PSB category found" -- "$P" bench psb "$T/demo"
+check bench-no-category 3 "no category found" -- "$P" bench psb "$T/demo"
 check bench-usage 2 "usage: peakseg bench" -- "$P" bench coseg "$T/demo"
 echo "cli: $fails failed"
 [ "$fails" = 0 ]

@@ -252,6 +252,15 @@ static void terminal_cells(void)
     t = ps_cells_encode(cells, 2, 1, PS_TERM_8, &len);
     CHECK(t && strcmp(t, "\033[31m\033[42m\xe2\x96\x80\033[34m\033[47m\xe2\x96\x80\033[0m\n") == 0);
     free(t);
+    /* muted palette colours keep their hue in 16 colours instead of turning grey */
+    ps_cell muted[3] = {{{0x44, 0x77, 0xAA}, {0xEE, 0x66, 0x77}}, {{0x22, 0x88, 0x33}, {0xCC, 0xBB, 0x44}},
+                        {{0x22, 0x24, 0x2A}, {0xC8, 0xCC, 0xD2}}};
+    t = ps_cells_encode(muted, 3, 1, PS_TERM_16, &len);
+    CHECK(t && strcmp(t, "\033[94m\033[101m\xe2\x96\x80\033[32m\033[103m\xe2\x96\x80\033[30m\033[47m\xe2\x96\x80\033[0m\n") == 0);
+    if (t && strcmp(t, "\033[94m\033[101m\xe2\x96\x80\033[32m\033[103m\xe2\x96\x80\033[30m\033[47m\xe2\x96\x80\033[0m\n"))
+        for (char *q = t; *q; q++)
+            fprintf(stderr, "%c", *q == 27 ? 'E' : *q);
+    free(t);
     t = ps_cells_encode(cells, 2, 1, PS_TERM_MONO, &len);
     CHECK(t && strlen(t) == 3 && t[0] != ' ' && t[1] != ' ' && t[2] == '\n' && t[1] > t[0] - 100);
     free(t);

@@ -137,7 +137,9 @@ static int bench_category(const char *root, const struct cat *c, int oracle, int
 {
     memset(r, 0, sizeof *r);
     r->c = c;
-    for (int id = c->first; id < c->first + 20; id++) {
+    for (int id = c->first; c->first == 0 ? id < 1 << 20 && r->nids < 20 : id < c->first + 20; id++) {
+        if (c->first == 0 && id == 0)
+            continue; /* a folder category: the first 20 ids present */
         char p[4096];
         snprintf(p, sizeof p, "%s/data/off/%d.off", root, id);
         struct stat st;
@@ -309,23 +311,28 @@ static int run(int argc, char **argv, const ps_globals *g)
             return cli_usage(&cmd_bench, 0);
         }
     }
-    if (!what || strcmp(what, "psb") != 0 || !root)
+    if (!what || (strcmp(what, "psb") != 0 && strcmp(what, "category") != 0) || !root)
         return cli_usage(&cmd_bench, 0);
+    const struct cat folder = {"Category", 0, NAN, NAN};
+    const struct cat *list = cats;
+    size_t nlist = NCAT;
+    if (strcmp(what, "category") == 0)
+        list = &folder, nlist = 1, only = NULL;
     ps_error err;
     ps_error_clear(&err);
     result res[NCAT];
     size_t nres = 0;
     printf("%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
            "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");
-    for (size_t c = 0; c < NCAT; c++) {
+    for (size_t c = 0; c < nlist; c++) {
         if (only) {
-            const char *q = strstr(only, cats[c].name);
-            size_t l = strlen(cats[c].name);
+            const char *q = strstr(only, list[c].name);
+            size_t l = strlen(list[c].name);
             if (!q || (q != only && q[-1] != ',') || (q[l] != ',' && q[l] != 0))
                 continue;
         }
         result *r = &res[nres];
-        int rc = bench_category(root, &cats[c], oracle, intent_first, outdir, g, r, &err);
+        int rc = bench_category(root, &list[c], oracle, intent_first, outdir, g, r, &err);
         if (rc)
             return cli_report(&err);
         if (r->nids < 4)
@@ -339,7 +346,7 @@ static int run(int argc, char **argv, const ps_globals *g)
         fflush(stdout);
     }
     if (!nres) {
-        cli_error("%s: no PSB category found (expected data/off/<id>.off)", root);
+        cli_error("%s: no category found (expected at least 4 meshes data/off/<id>.off)", root);
         return EXIT_INPUT;
     }
     double mtr = 0, mte = 0, ptr = 0, pte = 0;
@@ -387,13 +394,16 @@ static int run(int argc, char **argv, const ps_globals *g)
 
 const ps_command cmd_bench = {
     "bench", "the PSB benchmark protocol of the paper's Table 2",
-    "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n\n"
+    "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n"
+    "       category DIR [same options]\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
     "preview best matches its intent (the most typical human segmentation of each training shape, or <id>_0\n"
     "with --intent first; --select auto uses automatic centres and no oracle); training; segmentation of the\n"
     "test shapes. Scores are means over each mesh's human segmentations, as PSB computes them.\n"
-    "--out writes OUT/<Category>/<id>.seg; --json the same table with train_ids and test_ids.\n",
+    "--out writes OUT/<Category>/<id>.seg; --json the same table with train_ids and test_ids.\n"
+    "'bench category DIR' runs the same protocol on one category in the PSB layout whatever its ids (the\n"
+    "first 20 present), e.g. the generated demo category.\n",
     run,
 };
