@@ -4,6 +4,7 @@
  * training shapes; training; segmentation of the 5 test shapes without their ground truth; scores. */
 #include "cli.h"
 #include "fsutil.h"
+#include "seg_output.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -245,7 +246,6 @@ static int bench_category(const char *root, const struct cat *c, int oracle, int
     }
     double t3 = now();
     for (int i = 0; rc == PS_OK && i < n; i++) {
-        size_t nf = sh[i].shape.mesh.nf;
         if (i < nt) { /* training shapes: their segmentation from training */
             ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
             rc = ps_merge_small_segments(&sh[i].shape, fl, p.min_segment, err);
@@ -255,10 +255,9 @@ static int bench_category(const char *root, const struct cat *c, int oracle, int
         if (rc == PS_OK)
             rc = score(&sh[i].shape, fl, &hum[i], i < nt ? &r->tr : &r->te, err);
         if (rc == PS_OK && outdir) {
-            char path[4200];
-            ps_segments_from_labels(&sh[i].shape, fl, sg);
-            snprintf(path, sizeof path, "%s/%d.seg", dir, r->ids[i]);
-            rc = ps_seg_write(path, sg, nf, err);
+            char stem[32];
+            snprintf(stem, sizeof stem, "%d", r->ids[i]);
+            rc = seg_output_write(&sh[i].shape, fl, dir, stem, 0, NULL, err);
         }
     }
     r->t_seg = now() - t3;

@@ -2,14 +2,13 @@
 #include "cli.h"
 #include "fsutil.h"
 #include "mesh_list.h"
+#include "seg_output.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "../core/metrics.h"
 #include "../core/model_io.h"
-#include "../core/seg_io.h"
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
@@ -69,27 +68,20 @@ static int run(int argc, char **argv, const ps_globals *g)
             rc = cli_report(&err);
             break;
         }
-        size_t nf = sh.shape.mesh.nf;
-        uint32_t *fl = malloc(nf * sizeof *fl), *sg = malloc(nf * sizeof *sg);
-        char stem[256], path[4600];
+        size_t nf = sh.shape.mesh.nf, nseg = 0;
+        uint32_t *fl = malloc(nf * sizeof *fl);
+        char stem[256];
         mesh_list_stem(ml.path[i], stem, sizeof stem);
-        if (!fl || !sg) {
+        if (!fl) {
             cli_error("out of memory");
             rc = EXIT_FAIL;
-        } else if (ps_segment(&m, &sh, NULL, NULL, fl, &err)) {
+        } else if (ps_segment(&m, &sh, NULL, NULL, fl, &err) ||
+                   seg_output_write(&sh.shape, fl, out, stem, labels_too, &nseg, &err)) {
             rc = cli_report(&err);
-        } else {
-            size_t nseg = ps_segments_from_labels(&sh.shape, fl, sg);
-            snprintf(path, sizeof path, "%s/%s.seg", out, stem);
-            if (ps_seg_write(path, sg, nf, &err))
-                rc = cli_report(&err);
-            snprintf(path, sizeof path, "%s/%s.labels", out, stem);
-            if (rc == EXIT_OK && labels_too && ps_seg_write(path, fl, nf, &err))
-                rc = cli_report(&err);
-            if (rc == EXIT_OK && !g->quiet)
-                fprintf(stderr, "segment: %s: %zu faces, %zu segments\n", ml.path[i], nf, nseg);
+        } else if (!g->quiet) {
+            fprintf(stderr, "segment: %s: %zu faces, %zu segments\n", ml.path[i], nf, nseg);
         }
-        free(fl), free(sg);
+        free(fl);
         ps_prepared_free(&sh);
     }
     mesh_list_free(&ml);

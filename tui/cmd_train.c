@@ -3,6 +3,7 @@
 #include "cli.h"
 #include "fsutil.h"
 #include "mesh_list.h"
+#include "seg_output.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -166,24 +167,19 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (fs_mkdirs(seg_out))
             rc = EXIT_FAIL;
         for (size_t i = 0; rc == EXIT_OK && i < ml.n; i++) {
-            size_t nf = sh[i].shape.mesh.nf;
-            uint32_t *fl = malloc(nf * sizeof *fl), *sg = malloc(nf * sizeof *sg);
-            char stem[256], path[4600];
+            uint32_t *fl = malloc(sh[i].shape.mesh.nf * sizeof *fl);
+            char stem[256];
             mesh_list_stem(ml.path[i], stem, sizeof stem);
-            if (!fl || !sg) {
+            if (!fl) {
                 cli_error("out of memory");
                 rc = EXIT_FAIL;
             } else {
                 ps_patch_to_faces(&sh[i], labels + j.offset[i], fl);
-                ps_segments_from_labels(&sh[i].shape, fl, sg);
-                snprintf(path, sizeof path, "%s/%s.seg", seg_out, stem);
-                if (ps_seg_write(path, sg, nf, &err))
-                    rc = cli_report(&err);
-                snprintf(path, sizeof path, "%s/%s.labels", seg_out, stem);
-                if (rc == EXIT_OK && ps_seg_write(path, fl, nf, &err))
+                if (ps_merge_small_segments(&sh[i].shape, fl, p.min_segment, &err) ||
+                    seg_output_write(&sh[i].shape, fl, seg_out, stem, 1, NULL, &err))
                     rc = cli_report(&err);
             }
-            free(fl), free(sg);
+            free(fl);
         }
     }
     ps_model_free(&m);

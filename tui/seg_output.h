@@ -1,0 +1,12 @@
+/* seg_output.h — writing one shape's result as the commands do: DIR/<stem>.seg with connected segments
+ * (PSB format) and, when asked, DIR/<stem>.labels with the semantic labels, both atomically. */
+#ifndef PS_SEG_OUTPUT_H
+#define PS_SEG_OUTPUT_H
+
+#include "../core/shape.h"
+
+/* labels: one per file face. *nseg (may be NULL) gets the segment count. */
+int seg_output_write(const ps_shape *s, const uint32_t *labels, const char *dir, const char *stem, int with_labels,
+                     size_t *nseg, ps_error *err);
+
+#endif
