@@ -3,6 +3,7 @@
  * a mesh is tessellated or over-segmented. */
 #include "segmenter.h"
 #include "alpha_expansion.h"
+#include "hungarian.h"
 #include "metrics.h"
 
 #include <math.h>
@@ -201,6 +202,118 @@ int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_shar
         free(area), free(seglab), free(border);
     }
     free(seg);
+    return PS_OK;
+}
+
+/* centres of one shape's own graph for a selection */
+static size_t shape_centers(const ps_dpc *d, const ps_selection *sel, uint32_t *c, size_t cap)
+{
+    if (sel->mode == PS_SELECT_BOX)
+        return ps_dpc_centers_box(d, sel->rho0, sel->delta0, c, cap);
+    if (sel->mode == PS_SELECT_AUTO)
+        return ps_dpc_centers_auto(d, sel->kmax ? sel->kmax : 20, c, cap);
+    size_t n = sel->ncenters < cap ? sel->ncenters : cap;
+    memcpy(c, sel->centers, n * sizeof *c);
+    return n;
+}
+
+int ps_label_per_shape(const ps_joint *j, const ps_dpc *dpc, const ps_selection *sel, uint32_t *labels, double **Pout,
+                       size_t *kout, ps_error *err)
+{
+    size_t ns = j->ns, dim = j->dim;
+    size_t *kk = calloc(ns, sizeof *kk);
+    uint32_t *local = malloc((j->n + 1) * sizeof *local);
+    double **lp = calloc(ns, sizeof *lp), **mean = calloc(ns, sizeof *mean);
+    long **map = calloc(ns, sizeof *map);
+    int rc = kk && local && lp && mean && map ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
+    for (size_t i = 0; rc == PS_OK && i < ns; i++) {
+        uint32_t c[256];
+        size_t o = j->offset[i], ni = j->offset[i + 1] - o;
+        kk[i] = shape_centers(&dpc[i], &sel[i], c, 256);
+        if (kk[i] < 2 || kk[i] > 256) {
+            rc = ps_fail(err, PS_EUSAGE, "shape %zu: the selection gives %zu centres (2..256 needed)", i + 1, kk[i]);
+            break;
+        }
+        lp[i] = malloc(ni * kk[i] * sizeof **lp), mean[i] = calloc(kk[i] * dim, sizeof **mean);
+        map[i] = malloc(kk[i] * sizeof **map);
+        if (!lp[i] || !mean[i] || !map[i]) {
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+            break;
+        }
+        if ((rc = ps_dpc_assign(&dpc[i], c, kk[i], local + o, err)) ||
+            (rc = ps_dpc_soft(&dpc[i], j->x + o * dim, local + o, kk[i], lp[i], err)))
+            break;
+        double *cnt = calloc(kk[i], sizeof *cnt);
+        for (size_t q = 0; cnt && q < ni; q++) {
+            cnt[local[o + q]] += 1;
+            for (size_t d = 0; d < dim; d++)
+                mean[i][local[o + q] * dim + d] += j->x[(o + q) * dim + d];
+        }
+        for (size_t l = 0; cnt && l < kk[i]; l++)
+            for (size_t d = 0; d < dim; d++)
+                mean[i][l * dim + d] /= cnt[l] > 0 ? cnt[l] : 1;
+        free(cnt);
+    }
+    size_t ref = 0, K = 0;
+    for (size_t i = 0; rc == PS_OK && i < ns; i++)
+        if (kk[i] > kk[ref])
+            ref = i;
+    if (rc == PS_OK) {
+        K = kk[ref];
+        double *w = malloc(256 * 256 * sizeof *w);
+        if (!w)
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        for (size_t i = 0; rc == PS_OK && i < ns; i++) {
+            /* weight = how close a cluster's mean is to a reference cluster's */
+            double far = 0;
+            for (size_t a = 0; a < kk[i]; a++)
+                for (size_t b = 0; b < K; b++) {
+                    double d2 = 0;
+                    for (size_t d = 0; d < dim; d++)
+                        d2 += pow(mean[i][a * dim + d] - mean[ref][b * dim + d], 2);
+                    w[a * K + b] = sqrt(d2);
+                    far = fmax(far, w[a * K + b]);
+                }
+            for (size_t a = 0; a < kk[i] * K; a++)
+                w[a] = far - w[a];
+            ps_hungarian_max(w, kk[i], K, map[i]);
+            for (size_t a = 0; a < kk[i]; a++)
+                if (map[i][a] < 0) { /* more clusters than the reference: the nearest label */
+                    size_t best = 0;
+                    for (size_t b = 1; b < K; b++)
+                        if (w[a * K + b] > w[a * K + best])
+                            best = b;
+                    map[i][a] = (long)best;
+                }
+        }
+        free(w);
+    }
+    double *P = rc == PS_OK ? calloc(j->n * K + 1, sizeof *P) : NULL;
+    if (rc == PS_OK && !P)
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+    for (size_t i = 0; rc == PS_OK && i < ns; i++) {
+        size_t o = j->offset[i], ni = j->offset[i + 1] - o;
+        for (size_t q = 0; q < ni; q++) {
+            labels[o + q] = (uint32_t)map[i][local[o + q]];
+            for (size_t a = 0; a < kk[i]; a++)
+                P[(o + q) * K + (size_t)map[i][a]] += lp[i][q * kk[i] + a];
+        }
+    }
+    for (size_t i = 0; i < ns; i++) {
+        if (lp)
+            free(lp[i]);
+        if (mean)
+            free(mean[i]);
+        if (map)
+            free(map[i]);
+    }
+    free(kk), free(local), free(lp), free(mean), free(map);
+    if (rc) {
+        free(P);
+        return rc;
+    }
+    *Pout = P;
+    *kout = K;
     return PS_OK;
 }
 

@@ -69,6 +69,13 @@ int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels,
  * faces. */
 int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err);
 
+/* Per-shape labelling: shape i's patches on their own decision graph (dpc[i], built by the caller from the
+ * rows of j) with their own selection sel[i]; clusters are matched to the category's labels, the clusters
+ * of the shape with the most centres, by Hungarian matching on cluster mean features (extra clusters go to
+ * the nearest). Fills labels[j->n] and P[j->n * k] (allocated) as ps_joint_label does. */
+int ps_label_per_shape(const ps_joint *j, const ps_dpc *dpc, const ps_selection *sel, uint32_t *labels, double **P,
+                       size_t *k, ps_error *err);
+
 /* Face labels (file faces) of a shape from its patch labels (a preview of a selection). */
 void ps_patch_to_faces(const ps_prepared *s, const uint32_t *patch_labels, uint32_t *face_labels);
 

@@ -133,8 +133,50 @@ typedef struct result {
     double preview, t_prep, t_user, t_train, t_seg;
 } result;
 
-static int bench_category(const char *root, const struct cat *c, int oracle, int intent_first, const char *outdir,
-                          const ps_globals *g, result *r, ps_error *err)
+/* The simulated user on one decision graph d over rows [o, o + ni) of j.x: the box of the 14 x 14 grid
+ * whose preview on the shapes [s0, s1) matches their intent best. Returns the best preview score. */
+static double user_search(const ps_dpc *d, const ps_joint *j, const ps_prepared *sh, const human *hum, size_t s0,
+                          size_t s1, int intent_first, uint32_t *lab, uint32_t *fl, uint32_t *sg, ps_selection *sel,
+                          int *moves)
+{
+    size_t n = d->n;
+    double *rs = malloc(n * sizeof *rs), *ds = malloc(n * sizeof *ds), best = INFINITY;
+    if (!rs || !ds) {
+        free(rs), free(ds);
+        return INFINITY;
+    }
+    memcpy(rs, d->rho, n * sizeof *rs), memcpy(ds, d->delta, n * sizeof *ds);
+    qsort(rs, n, sizeof *rs, cmp_double), qsort(ds, n, sizeof *ds, cmp_double);
+    ps_error e;
+    for (int a = 0; a < 14; a++)
+        for (int b = 0; b < 14; b++) {
+            double r0 = rs[(size_t)((1 - pow(0.5, a * 0.7)) * (double)(n - 1))];
+            double d0 = ds[(size_t)((1 - pow(0.5, b * 0.9 + 1)) * (double)(n - 1))];
+            uint32_t cs[256];
+            size_t k = ps_dpc_centers_box(d, r0, d0, cs, 256);
+            if (k < 2 || k > 40)
+                continue;
+            (*moves)++;
+            if (ps_dpc_assign(d, cs, k, lab, &e))
+                continue;
+            double sc = 0;
+            for (size_t i = s0; i < s1; i++) {
+                size_t nf = sh[i].shape.mesh.nf;
+                /* lab holds rows of this graph: shape i's rows start at offset[i] - offset[s0] */
+                ps_patch_to_faces(&sh[i], lab + (j->offset[i] - j->offset[s0]), fl);
+                ps_segments_from_labels(&sh[i].shape, fl, sg);
+                const uint32_t *want = intent_first ? hum[i].seg[0] : typical(&hum[i], nf);
+                sc += ps_rand_index(nf, sg, want) / (double)(s1 - s0);
+            }
+            if (sc < best)
+                best = sc, sel->mode = PS_SELECT_BOX, sel->rho0 = r0, sel->delta0 = d0;
+        }
+    free(rs), free(ds);
+    return best;
+}
+
+static int bench_category(const char *root, const struct cat *c, int oracle, int intent_first, int per_shape,
+                          const char *outdir, const ps_seg_params *base, const ps_globals *g, result *r, ps_error *err)
 {
     memset(r, 0, sizeof *r);
     r->c = c;
@@ -158,10 +200,8 @@ static int bench_category(const char *root, const struct cat *c, int oracle, int
     }
     r->ntrain = r->nids * 3 / 4;
     int n = r->nids, nt = r->ntrain;
-    ps_seg_params p;
-    ps_seg_params_default(&p);
+    ps_seg_params p = *base;
     p.threads = g->threads;
-    p.mlp.epochs = 20;
     ps_prepared *sh = calloc((size_t)n, sizeof *sh);
     human *hum = calloc((size_t)n, sizeof *hum);
     int rc = sh && hum ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
@@ -180,7 +220,7 @@ static int bench_category(const char *root, const struct cat *c, int oracle, int
     ps_joint j;
     memset(&j, 0, sizeof j);
     uint32_t *lab = NULL, *fl = NULL, *sg = NULL;
-    double *P = NULL, *rs = NULL, *ds = NULL;
+    double *P = NULL;
     ps_model m;
     memset(&m, 0, sizeof m);
     ps_dpc_params dp;
@@ -193,45 +233,39 @@ static int bench_category(const char *root, const struct cat *c, int oracle, int
         rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
     if (rc == PS_OK) {
         lab = malloc(j.n * sizeof *lab), fl = malloc(maxf * sizeof *fl), sg = malloc(maxf * sizeof *sg);
-        rs = malloc(j.n * sizeof *rs), ds = malloc(j.n * sizeof *ds);
-        if (!lab || !fl || !sg || !rs || !ds)
+        if (!lab || !fl || !sg)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
     }
     ps_selection sel = {PS_SELECT_AUTO, 0, 0, NULL, 0, 20};
     double t1 = now();
-    if (rc == PS_OK && oracle) {
-        /* the box corner over a 14 x 14 grid of rho and delta quantiles (finer near the top right, where
-         * centres are); each box is previewed on every training shape against the intended segmentation */
-        memcpy(rs, j.dpc.rho, j.n * sizeof *rs), memcpy(ds, j.dpc.delta, j.n * sizeof *ds);
-        qsort(rs, j.n, sizeof *rs, cmp_double), qsort(ds, j.n, sizeof *ds, cmp_double);
-        double best = INFINITY;
-        for (int a = 0; a < 14; a++)
-            for (int b = 0; b < 14; b++) {
-                double r0 = rs[(size_t)((1 - pow(0.5, a * 0.7)) * (double)(j.n - 1))];
-                double d0 = ds[(size_t)((1 - pow(0.5, b * 0.9 + 1)) * (double)(j.n - 1))];
-                uint32_t cs[256];
-                size_t k = ps_dpc_centers_box(&j.dpc, r0, d0, cs, 256);
-                if (k < 2 || k > 40)
-                    continue;
-                r->moves++;
-                if (ps_dpc_assign(&j.dpc, cs, k, lab, err))
-                    continue;
-                double sc = 0;
-                for (int i = 0; i < nt; i++) {
-                    size_t nf = sh[i].shape.mesh.nf;
-                    ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
-                    ps_segments_from_labels(&sh[i].shape, fl, sg);
-                    const uint32_t *want = intent_first ? hum[i].seg[0] : typical(&hum[i], nf);
-                    sc += ps_rand_index(nf, sg, want) / nt;
-                }
-                if (sc < best)
-                    best = sc, sel.mode = PS_SELECT_BOX, sel.rho0 = r0, sel.delta0 = d0;
-            }
-        r->preview = best;
-    }
     size_t k = 0;
-    if (rc == PS_OK)
+    if (rc == PS_OK && per_shape) {
+        /* every training shape on its own decision graph, its own box; labels matched across shapes */
+        ps_dpc *dpcs = calloc((size_t)nt, sizeof *dpcs);
+        ps_selection *sels = calloc((size_t)nt, sizeof *sels);
+        if (!dpcs || !sels)
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        double prev = 0;
+        for (int i = 0; rc == PS_OK && i < nt; i++) {
+            size_t o = j.offset[i], ni = j.offset[i + 1] - o;
+            sels[i] = sel;
+            if ((rc = ps_dpc_compute(j.x + o * j.dim, ni, j.dim, &dp, &dpcs[i], err)))
+                break;
+            if (oracle)
+                prev += user_search(&dpcs[i], &j, sh, hum, (size_t)i, (size_t)i + 1, intent_first, lab, fl, sg, &sels[i],
+                                    &r->moves) / nt;
+        }
+        r->preview = prev;
+        if (rc == PS_OK)
+            rc = ps_label_per_shape(&j, dpcs, sels, lab, &P, &k, err);
+        for (int i = 0; dpcs && i < nt; i++)
+            ps_dpc_free(&dpcs[i]);
+        free(dpcs), free(sels);
+    } else if (rc == PS_OK) {
+        if (oracle)
+            r->preview = user_search(&j.dpc, &j, sh, hum, 0, (size_t)nt, intent_first, lab, fl, sg, &sel, &r->moves);
         rc = ps_joint_label(&j, &sel, lab, &P, &k, err);
+    }
     r->labels = k;
     r->t_user = now() - t1;
     double t2 = now();
@@ -263,7 +297,7 @@ static int bench_category(const char *root, const struct cat *c, int oracle, int
     r->t_seg = now() - t3;
     ps_model_free(&m);
     ps_joint_free(&j);
-    free(lab), free(fl), free(sg), free(P), free(rs), free(ds);
+    free(lab), free(fl), free(sg), free(P);
     for (int i = 0; i < ready; i++)
         ps_prepared_free(&sh[i]), free_humans(&hum[i]);
     free(sh), free(hum);
@@ -275,7 +309,11 @@ static int run(int argc, char **argv, const ps_globals *g)
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
-    int is_opt, oracle = 1, intent_first = 0;
+    int is_opt, oracle = 1, intent_first = 0, per_shape = 0;
+    long n;
+    ps_seg_params base;
+    ps_seg_params_default(&base);
+    base.mlp.epochs = 20;
     while ((s = cli_next(&a, &is_opt))) {
         if (!is_opt) {
             if (!what)
@@ -284,6 +322,26 @@ static int run(int argc, char **argv, const ps_globals *g)
                 root = s;
             else
                 return cli_usage(&cmd_bench, 0);
+        } else if (strcmp(s, "--graph") == 0) {
+            if (!(v = cli_value(&a, s)) || (strcmp(v, "joint") && strcmp(v, "per-shape"))) {
+                cli_error("--graph: expected joint or per-shape");
+                return EXIT_USAGE;
+            }
+            per_shape = strcmp(v, "per-shape") == 0;
+        } else if (strcmp(s, "--iters") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 0, 50, &n))
+                return EXIT_USAGE;
+            base.iters = (int)n;
+        } else if (strcmp(s, "--patches") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 2, 100000, &n))
+                return EXIT_USAGE;
+            base.patches = (size_t)n;
+        } else if (strcmp(s, "--lambda") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 1000, &base.lambda))
+                return EXIT_USAGE;
+        } else if (strcmp(s, "--gamma") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 1000, &base.gamma))
+                return EXIT_USAGE;
         } else if (strcmp(s, "--categories") == 0) {
             if (!(only = cli_value(&a, s)))
                 return EXIT_USAGE;
@@ -331,7 +389,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 continue;
         }
         result *r = &res[nres];
-        int rc = bench_category(root, &list[c], oracle, intent_first, outdir, g, r, &err);
+        int rc = bench_category(root, &list[c], oracle, intent_first, per_shape, outdir, &base, g, r, &err);
         if (rc)
             return cli_report(&err);
         if (r->nids < 4)
@@ -394,7 +452,7 @@ static int run(int argc, char **argv, const ps_globals *g)
 const ps_command cmd_bench = {
     "bench", "the PSB benchmark protocol of the paper's Table 2",
     "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n"
-    "       category DIR [same options]\n\n"
+    "       category DIR [same options]    (and --iters N --patches N --lambda X --gamma X)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
