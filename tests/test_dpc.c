@@ -7,6 +7,7 @@
 
 #include "../core/dpc.h"
 #include "../core/metrics.h"
+#include "../core/segmenter.h"
 
 static uint64_t rs = 7;
 static double gauss(void)
@@ -132,9 +133,51 @@ static void naive_graph(void)
     ps_dpc_free(&d);
 }
 
+static void per_shape_consistent(void)
+{
+    /* two "shapes": the same blobs, the second in a shuffled order; each on its own decision graph, its
+     * clusters must be matched to the same labels point for point */
+    size_t n = BLOBS * PER;
+    double *x = malloc(2 * n * DIM * sizeof *x);
+    uint32_t truth[BLOBS * PER], perm[BLOBS * PER];
+    make_blobs(x, truth);
+    for (size_t i = 0; i < n; i++)
+        perm[i] = (uint32_t)((i * 337) % n); /* 337 is coprime with 800: a permutation */
+    for (size_t i = 0; i < n; i++)
+        memcpy(x + (n + i) * DIM, x + perm[i] * DIM, DIM * sizeof *x);
+    size_t offset[3] = {0, n, 2 * n};
+    ps_joint j = {2, 2 * n, DIM, offset, x, {0}};
+    ps_dpc d[2];
+    ps_dpc_params p;
+    ps_dpc_params_default(&p);
+    ps_error e;
+    CHECK_OK(ps_dpc_compute(x, n, DIM, &p, &d[0], &e), &e);
+    CHECK_OK(ps_dpc_compute(x + n * DIM, n, DIM, &p, &d[1], &e), &e);
+    ps_selection sel[2] = {{PS_SELECT_AUTO, 0, 0, NULL, 0, 20}, {PS_SELECT_AUTO, 0, 0, NULL, 0, 20}};
+    uint32_t *lab = malloc(2 * n * sizeof *lab);
+    double *P;
+    size_t k;
+    CHECK_OK(ps_label_per_shape(&j, d, sel, lab, &P, &k, &e), &e);
+    CHECK(k == BLOBS);
+    size_t same = 0;
+    for (size_t i = 0; i < n; i++)
+        same += lab[n + i] == lab[perm[i]];
+    CHECK(same == n);
+    CHECK(ps_rand_index(n, lab, truth) == 0);
+    for (size_t i = 0; i < 2 * n; i++) {
+        double sum = 0;
+        for (size_t l = 0; l < k; l++)
+            sum += P[i * k + l];
+        CHECK_NEAR(sum, 1.0, 1e-9);
+    }
+    free(P), free(lab), free(x);
+    ps_dpc_free(&d[0]), ps_dpc_free(&d[1]);
+}
+
 int main(void)
 {
     RUN(blobs);
+    RUN(per_shape_consistent);
     RUN(naive_graph);
     TEST_END();
 }
