@@ -20,7 +20,7 @@ void ps_patch_graph_free(ps_patch_graph *g)
 {
     if (!g)
         return;
-    free(g->patch), free(g->feat), free(g->area), free(g->edge), free(g->border), free(g->smooth);
+    free(g->patch), free(g->feat), free(g->ctx), free(g->area), free(g->edge), free(g->border), free(g->smooth);
     memset(g, 0, sizeof *g);
 }
 
@@ -125,6 +125,24 @@ int ps_patch_graph_build(const ps_shape *s, const double *tf, size_t dim, size_t
     mb /= (double)(ne ? ne : 1);
     for (size_t k = 0; k < ne; k++)
         g->border[k] /= mb > 0 ? mb : 1;
+    g->ctx = calloc(np * dim + 1, sizeof *g->ctx);
+    double *wsum = calloc(np + 1, sizeof *wsum);
+    if (!g->ctx || !wsum) {
+        free(wsum), free(best), free(kv), free(tmp);
+        ps_patch_graph_free(g);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    for (size_t k = 0; k < ne; k++)
+        for (int side = 0; side < 2; side++) {
+            uint32_t a = g->edge[2 * k + side], b = g->edge[2 * k + 1 - side];
+            wsum[a] += g->border[k];
+            for (size_t d = 0; d < dim; d++)
+                g->ctx[a * dim + d] += g->border[k] * g->feat[b * dim + d];
+        }
+    for (size_t q = 0; q < np; q++)
+        for (size_t d = 0; d < dim; d++) /* an isolated patch is its own context */
+            g->ctx[q * dim + d] = wsum[q] > 0 ? g->ctx[q * dim + d] / wsum[q] : g->feat[q * dim + d];
+    free(wsum);
     free(best), free(kv), free(tmp);
     return PS_OK;
 }

@@ -12,6 +12,7 @@ typedef struct ps_patch_graph {
     size_t np, dim;
     uint32_t *patch; /* nt: patch of each triangle */
     double *feat;    /* np*dim */
+    double *ctx;     /* np*dim: the border-weighted mean feature of each patch's neighbours (its context) */
     double *area;    /* np, relative to the mean patch area (mean 1) */
     size_t ne;
     uint32_t *edge;  /* 2*ne patch pairs (lower id first) */

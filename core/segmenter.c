@@ -22,6 +22,7 @@ void ps_seg_params_default(ps_seg_params *p)
      * distance and GC is noisy; thickness (SDF) tells parts apart best */
     p->weight[0] = 0.3, p->weight[1] = 1.0, p->weight[2] = 0.15;
     p->min_segment = 0.01;
+    p->context = 0;
     ps_feature_params_default(&p->feat);
     ps_mlp_train_params_default(&p->mlp);
     p->threads = 1;
@@ -392,9 +393,22 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
 {
     memset(out, 0, sizeof *out);
     size_t n = j->n, dim = j->dim;
-    int rc = ps_mlp_init(&out->mlp, (int)dim, 64, (int)k, p->mlp.seed, err);
+    size_t in = p->context ? 2 * dim : dim;
+    int rc = ps_mlp_init(&out->mlp, (int)in, 64, (int)k, p->mlp.seed, err);
     if (rc)
         return rc;
+    double *xm = malloc((n * in + 1) * sizeof *xm); /* the network's inputs: features (and context) */
+    if (!xm) {
+        ps_model_free(out);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    for (size_t s = 0; s < j->ns; s++)
+        for (size_t i = 0; i < sh[s].pg.np; i++) {
+            double *row = xm + (j->offset[s] + i) * in;
+            memcpy(row, sh[s].pg.feat + i * dim, dim * sizeof *row);
+            if (p->context)
+                memcpy(row + dim, sh[s].pg.ctx + i * dim, dim * sizeof *row);
+        }
     out->k = (uint32_t)k;
     out->params = *p;
     out->feat_sigma = feature_sigma(sh, j->ns);
@@ -422,12 +436,12 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         if (it > 0)
             mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
         mp.seed = p->mlp.seed + (uint64_t)it;
-        if ((rc = ps_mlp_train(&out->mlp, j->x, labels, NULL, cw, n, &mp, err))) {
+        if ((rc = ps_mlp_train(&out->mlp, xm, labels, NULL, cw, n, &mp, err))) {
             free(cw), free(larea);
             goto done;
         }
         for (size_t i = 0; i < n; i++)
-            ps_mlp_predict(&out->mlp, j->x + i * dim, pm + i * k);
+            ps_mlp_predict(&out->mlp, xm + i * in, pm + i * k);
         /* (b) graph cuts on every shape with both probability terms */
         memcpy(prev, labels, n * sizeof *prev);
         for (size_t i = 0; i < n * k; i++)
@@ -454,10 +468,10 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     /* the final labels are what the network should reproduce on new shapes */
     mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
     class_weights(labels, w, n, k, larea, cw);
-    rc = ps_mlp_train(&out->mlp, j->x, labels, NULL, cw, n, &mp, err);
+    rc = ps_mlp_train(&out->mlp, xm, labels, NULL, cw, n, &mp, err);
     free(cw), free(larea);
 done:
-    free(w), free(pm), free(un), free(prev);
+    free(w), free(pm), free(un), free(prev), free(xm);
     if (rc)
         ps_model_free(out);
     return rc;
@@ -478,8 +492,13 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
         goto done;
     }
     /* patch level: the network (and the prior, where given), as in training */
+    int ctx = (size_t)m->mlp.in == 2 * dim;
+    double in[64];
     for (size_t i = 0; i < np; i++) {
-        ps_mlp_predict(&m->mlp, g->feat + i * dim, pr);
+        memcpy(in, g->feat + i * dim, dim * sizeof *in);
+        if (ctx)
+            memcpy(in + dim, g->ctx + i * dim, dim * sizeof *in);
+        ps_mlp_predict(&m->mlp, in, pr);
         uint32_t arg = 0;
         for (size_t l = 0; l < k; l++) {
             double u = prior ? nlog(prior[i * k + l]) + nlog(pr[l]) : 2 * nlog(pr[l]);
@@ -497,7 +516,10 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
     double mean_area = s->shape.geom.total_area / (double)nt, mean_len = 0;
     size_t ne = 0;
     for (size_t f = 0; f < nt; f++) {
-        ps_mlp_predict(&m->mlp, s->tri_feat + f * dim, pr);
+        memcpy(in, s->tri_feat + f * dim, dim * sizeof *in);
+        if (ctx) /* a face's context: its patch's */
+            memcpy(in + dim, g->ctx + g->patch[f] * dim, dim * sizeof *in);
+        ps_mlp_predict(&m->mlp, in, pr);
         uint32_t lp = pl[g->patch[f]];
         double a = s->shape.geom.area[f] / mean_area;
         for (size_t l = 0; l < k; l++)

@@ -20,6 +20,7 @@ typedef struct ps_seg_params {
     ps_patch_rep rep;    /* patch feature: closest-to-mean face (default) or area mean */
     double weight[3];    /* per-descriptor scale (AGD, SDF, GC) before clustering and learning */
     double min_segment;  /* segments below this share of the area merge into their longest-border neighbour */
+    int context;         /* 1: the network also sees each patch's neighbourhood (its inputs double) */
     ps_feature_params feat;
     ps_mlp_train_params mlp;
     int threads;

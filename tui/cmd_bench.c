@@ -328,6 +328,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             }
             per_shape = strcmp(v, "per-shape") == 0;
+        } else if (strcmp(s, "--context") == 0) {
+            base.context = 1;
         } else if (strcmp(s, "--iters") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 0, 50, &n))
                 return EXIT_USAGE;
