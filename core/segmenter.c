@@ -23,6 +23,7 @@ void ps_seg_params_default(ps_seg_params *p)
     p->weight[0] = 0.3, p->weight[1] = 1.0, p->weight[2] = 0.15;
     p->min_segment = 0.01;
     p->context = 0;
+    p->self_prior = 0;
     ps_feature_params_default(&p->feat);
     ps_mlp_train_params_default(&p->mlp);
     p->threads = 1;
@@ -477,9 +478,65 @@ done:
     return rc;
 }
 
+/* The shape's own soft density peaks (auto centres), each cluster mapped to the model label the network
+ * gives most of its area (one to one where possible), as rows over the model's k labels. */
+static double *self_prior(const ps_model *m, const ps_prepared *s, ps_error *err)
+{
+    const ps_patch_graph *g = &s->pg;
+    size_t np = g->np, dim = g->dim, k = m->k;
+    ps_dpc d;
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    if (ps_dpc_compute(g->feat, np, dim, &dp, &d, err))
+        return NULL;
+    uint32_t c[256];
+    size_t kc = ps_dpc_centers_auto(&d, k + 4 < 40 ? k + 4 : 40, c, 256);
+    uint32_t *lab = malloc(np * sizeof *lab);
+    double *pc = malloc(np * (kc + 1) * sizeof *pc), *co = calloc(kc * k + 1, sizeof *co), *P = calloc(np * k + 1, sizeof *P);
+    double pr[256], in[64];
+    long map[256];
+    int ok = lab && pc && co && P && kc >= 2 && !ps_dpc_assign(&d, c, kc, lab, err) &&
+             !ps_dpc_soft(&d, g->feat, lab, kc, pc, err);
+    if (ok) {
+        int ctx = (size_t)m->mlp.in == 2 * dim;
+        for (size_t i = 0; i < np; i++) {
+            memcpy(in, g->feat + i * dim, dim * sizeof *in);
+            if (ctx)
+                memcpy(in + dim, g->ctx + i * dim, dim * sizeof *in);
+            ps_mlp_predict(&m->mlp, in, pr);
+            for (size_t l = 0; l < k; l++)
+                co[lab[i] * k + l] += g->area[i] * pr[l];
+        }
+        ps_hungarian_max(co, kc, k, map);
+        for (size_t a = 0; a < kc; a++)
+            if (map[a] < 0) {
+                size_t best = 0;
+                for (size_t l = 1; l < k; l++)
+                    if (co[a * k + l] > co[a * k + best])
+                        best = l;
+                map[a] = (long)best;
+            }
+        for (size_t i = 0; i < np; i++)
+            for (size_t a = 0; a < kc; a++)
+                P[i * k + (size_t)map[a]] += pc[i * kc + a];
+    }
+    free(lab), free(pc), free(co);
+    ps_dpc_free(&d);
+    if (!ok) {
+        free(P);
+        return NULL;
+    }
+    return P;
+}
+
 int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, const uint32_t *init, uint32_t *face_labels,
                ps_error *err)
 {
+    double *own = NULL;
+    if (!prior && m->params.self_prior) {
+        own = self_prior(m, s, err);
+        prior = own; /* when it cannot be had (one cluster), the network alone decides */
+    }
     const ps_patch_graph *g = &s->pg;
     size_t k = m->k, np = g->np, nt = s->shape.mesh.nt, dim = g->dim;
     const ps_seg_params *p = &m->params;
@@ -559,6 +616,6 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
     if (p->min_segment > 0)
         rc = ps_merge_small_segments(&s->shape, face_labels, p->min_segment, err);
 done:
-    free(un), free(pr), free(fu), free(fw), free(pl), free(tl), free(fe);
+    free(un), free(pr), free(fu), free(fw), free(pl), free(tl), free(fe), free(own);
     return rc;
 }

@@ -21,6 +21,7 @@ typedef struct ps_seg_params {
     double weight[3];    /* per-descriptor scale (AGD, SDF, GC) before clustering and learning */
     double min_segment;  /* segments below this share of the area merge into their longest-border neighbour */
     int context;         /* 1: the network also sees each patch's neighbourhood (its inputs double) */
+    int self_prior;      /* 1: a new shape's own density peaks, matched to the network's labels, act as P_sdpc */
     ps_feature_params feat;
     ps_mlp_train_params mlp;
     int threads;

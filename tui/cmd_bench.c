@@ -330,6 +330,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             per_shape = strcmp(v, "per-shape") == 0;
         } else if (strcmp(s, "--context") == 0) {
             base.context = 1;
+        } else if (strcmp(s, "--self-prior") == 0) {
+            base.self_prior = 1;
         } else if (strcmp(s, "--iters") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 0, 50, &n))
                 return EXIT_USAGE;
@@ -454,7 +456,8 @@ static int run(int argc, char **argv, const ps_globals *g)
 const ps_command cmd_bench = {
     "bench", "the PSB benchmark protocol of the paper's Table 2",
     "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n"
-    "       category DIR [same options]    (and --iters N --patches N --lambda X --gamma X)\n\n"
+    "       category DIR [same options]\n"
+    "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
