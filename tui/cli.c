@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../core/segmenter.h"
+
 void cli_error(const char *fmt, ...)
 {
     va_list ap;
@@ -103,6 +105,42 @@ int cli_reader(const char *v, ps_reader *r)
         *r = PS_READER_OPENMESH;
     else {
         cli_error("--reader: expected auto, native or openmesh, got '%s'", v);
+        return 0;
+    }
+    return 1;
+}
+
+int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
+{
+    const char *v;
+    long n;
+    if (strcmp(s, "--context") == 0) {
+        p->context = 1;
+        return 1;
+    }
+    if (strcmp(s, "--self-prior") == 0) {
+        p->self_prior = 1;
+        return 1;
+    }
+    if (strcmp(s, "--patches") == 0) {
+        if (!(v = cli_value(a, s)) || !cli_int(s, v, 2, 100000, &n))
+            return -1;
+        p->patches = (size_t)n;
+    } else if (strcmp(s, "--iters") == 0) {
+        if (!(v = cli_value(a, s)) || !cli_int(s, v, 0, 50, &n))
+            return -1;
+        p->iters = (int)n;
+    } else if (strcmp(s, "--epochs") == 0) {
+        if (!(v = cli_value(a, s)) || !cli_int(s, v, 1, 10000, &n))
+            return -1;
+        p->mlp.epochs = (int)n;
+    } else if (strcmp(s, "--lambda") == 0) {
+        if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->lambda))
+            return -1;
+    } else if (strcmp(s, "--gamma") == 0) {
+        if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->gamma))
+            return -1;
+    } else {
         return 0;
     }
     return 1;

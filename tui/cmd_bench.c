@@ -309,8 +309,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
-    int is_opt, oracle = 1, intent_first = 0, per_shape = 0;
-    long n;
+    int is_opt, oracle = 1, intent_first = 0, per_shape = 0, h;
     ps_seg_params base;
     ps_seg_params_default(&base);
     base.mlp.epochs = 20;
@@ -328,23 +327,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             }
             per_shape = strcmp(v, "per-shape") == 0;
-        } else if (strcmp(s, "--context") == 0) {
-            base.context = 1;
-        } else if (strcmp(s, "--self-prior") == 0) {
-            base.self_prior = 1;
-        } else if (strcmp(s, "--iters") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 0, 50, &n))
-                return EXIT_USAGE;
-            base.iters = (int)n;
-        } else if (strcmp(s, "--patches") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 2, 100000, &n))
-                return EXIT_USAGE;
-            base.patches = (size_t)n;
-        } else if (strcmp(s, "--lambda") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 1000, &base.lambda))
-                return EXIT_USAGE;
-        } else if (strcmp(s, "--gamma") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 1000, &base.gamma))
+        } else if ((h = cli_seg_option(&a, s, &base)) != 0) {
+            if (h < 0)
                 return EXIT_USAGE;
         } else if (strcmp(s, "--categories") == 0) {
             if (!(only = cli_value(&a, s)))

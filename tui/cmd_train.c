@@ -43,11 +43,10 @@ static int run(int argc, char **argv, const ps_globals *g)
 {
     cli_args a;
     cli_args_init(&a, argc, argv);
-    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *s, *v;
+    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *s;
     char **pos = calloc((size_t)argc, sizeof *pos);
     size_t npos = 0;
-    int is_opt;
-    long n;
+    int is_opt, h;
     ps_seg_params p;
     ps_seg_params_default(&p);
     p.threads = g->threads;
@@ -63,23 +62,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--seg-out") == 0) {
             if (!(seg_out = cli_value(&a, s)))
                 goto usage;
-        } else if (strcmp(s, "--patches") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 2, 100000, &n))
-                goto usage;
-            p.patches = (size_t)n;
-        } else if (strcmp(s, "--iters") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 50, &n))
-                goto usage;
-            p.iters = (int)n;
-        } else if (strcmp(s, "--epochs") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 10000, &n))
-                goto usage;
-            p.mlp.epochs = (int)n;
-        } else if (strcmp(s, "--lambda") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 1000, &p.lambda))
-                goto usage;
-        } else if (strcmp(s, "--gamma") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 1000, &p.gamma))
+        } else if ((h = cli_seg_option(&a, s, &p)) != 0) {
+            if (h < 0)
                 goto usage;
         } else {
             cli_error("train: unknown option '%s'", s);
@@ -198,7 +182,7 @@ usage:
 const ps_command cmd_train = {
     "train", "learn a category's model from one selection on the joint decision graph",
     "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
-    "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13]\n\n"
+    "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--context] [--self-prior]\n\n"
     "Over-segments every training shape into patches, computes their AGD/SDF/GC features, builds one density\n"
     "peaks decision graph over all of them, takes the centres the selection gives (box: rho >= RHO0 and\n"
     "delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap in rho * delta),\n"
