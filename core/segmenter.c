@@ -5,6 +5,7 @@
 #include "alpha_expansion.h"
 #include "hungarian.h"
 #include "metrics.h"
+#include "vec3.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -185,8 +186,7 @@ int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_shar
                 uint32_t u = seg[m->tri_face[s->topo.adj_tri[j]]];
                 if (u != small) {
                     uint32_t e = s->topo.adj_edge[j];
-                    const double *a = m->v + 3 * (size_t)s->topo.edge_v[2 * e], *b = m->v + 3 * (size_t)s->topo.edge_v[2 * e + 1];
-                    border[u] += sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+                    border[u] += v3_dist(m->v + 3 * (size_t)s->topo.edge_v[2 * e], m->v + 3 * (size_t)s->topo.edge_v[2 * e + 1]);
                 }
             }
         }
@@ -597,9 +597,7 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
             if (u <= f)
                 continue;
             uint32_t me = t->adj_edge[j];
-            double len = sqrt(pow(s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me]] - s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me + 1]], 2) +
-                              pow(s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me] + 1] - s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me + 1] + 1], 2) +
-                              pow(s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me] + 2] - s->shape.mesh.v[3 * (size_t)t->edge_v[2 * me + 1] + 2], 2));
+            double len = v3_dist(s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me], s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me + 1]);
             fe[2 * e] = (uint32_t)f, fe[2 * e + 1] = u;
             fw[e] = len * ps_crease_cost(s->shape.geom.dihedral[j]);
             mean_len += len;

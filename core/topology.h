@@ -32,7 +32,7 @@ void ps_topology_free(ps_topology *topo);
 /* Number of triangles on edge e. */
 static inline uint32_t ps_edge_valence(const ps_topology *t, size_t e) { return t->edge_tstart[e + 1] - t->edge_tstart[e]; }
 
-/* Vertices no triangle uses, and vertices on a non-manifold edge, for reports. */
+/* Vertices no triangle uses, for reports. */
 size_t ps_topology_isolated_vertices(const ps_mesh *m);
 
 #endif

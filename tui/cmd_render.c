@@ -38,7 +38,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *path = NULL, *out = NULL, *seg = NULL, *s, *v;
-    int is_opt, term = 0, lab_is_seg = 0;
+    int is_opt, term = 0;
     long cols = 0, rows = 0, n;
     int mode = PS_TERM_AUTO;
     ps_render_opts o;
@@ -61,7 +61,6 @@ static int run(int argc, char **argv, const ps_globals *g)
             }
             if (!(seg = cli_value(&a, s)))
                 return EXIT_USAGE;
-            lab_is_seg = s[2] == 's';
         } else if (strcmp(s, "--view") == 0) {
             if (!(v = cli_value(&a, s)) || !parse_pair(s, v, ',', &x, &y))
                 return EXIT_USAGE;
@@ -159,7 +158,6 @@ static int run(int argc, char **argv, const ps_globals *g)
         for (size_t t = 0; t < sh.mesh.nt; t++)
             tl[t] = fl[sh.mesh.tri_face[t]];
     }
-    (void)lab_is_seg; /* segment ids and label ids are drawn alike: one palette colour per id */
     if (term) {
         if (!cols || !rows) {
             struct winsize ws;

@@ -64,29 +64,6 @@ static int parse_off(const char *buf, size_t len, const char *path, ps_polysoup 
 typedef int (*prescan_fn)(const char *, size_t, const char *, ps_declared *, ps_error *);
 static const prescan_fn prescan[] = {[PS_FMT_OBJ] = ps_prescan_obj, [PS_FMT_PLY] = ps_prescan_ply, [PS_FMT_STL] = ps_prescan_stl};
 
-int ps_mesh_parse_buffer(const char *buf, size_t len, ps_format fmt, const char *name, ps_mesh *out, ps_error *err)
-{
-    memset(out, 0, sizeof *out);
-    ps_polysoup soup;
-    ps_declared d;
-    int rc;
-    switch (fmt) {
-    case PS_FMT_OFF:
-        rc = parse_off(buf, len, name, &soup, err);
-        if (rc)
-            return rc;
-        rc = ps_mesh_from_polysoup(&soup, name, out, err);
-        ps_polysoup_free(&soup);
-        return rc;
-    case PS_FMT_OBJ:
-    case PS_FMT_PLY:
-    case PS_FMT_STL:
-        return prescan[fmt](buf, len, name, &d, err);
-    default:
-        return ps_fail(err, PS_EINPUT, "%s: unknown mesh format", name);
-    }
-}
-
 static int load_openmesh(const char *path, const ps_declared *d, ps_format fmt, ps_polysoup *soup, ps_error *err)
 {
     memset(soup, 0, sizeof *soup);

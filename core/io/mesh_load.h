@@ -23,8 +23,4 @@ const char *ps_format_name(ps_format f);
  * unsupported files; PS_EFAIL on allocation failure. */
 int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *out, ps_error *err);
 
-/* The same from a memory buffer (buf NUL-terminated at buf[len]); the OpenMesh path needs a real file and
- * is not available here. name is used in messages. For the fuzzer and tests. */
-int ps_mesh_parse_buffer(const char *buf, size_t len, ps_format fmt, const char *name, ps_mesh *out, ps_error *err);
-
 #endif

@@ -48,8 +48,7 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
     ps_scan_init(&s, buf, len, '#');
     if (!ps_scan_skip_space(&s))
         return ps_fail(err, PS_EINPUT, "%s:%zu: empty file", path, s.line);
-    int has_normals = 0, homogeneous = 0, ndim = 0;
-    const char *start = s.p;
+    int homogeneous = 0, ndim = 0;
     char word[64];
     if (!(*s.p >= '0' && *s.p <= '9')) {
         ps_scan_word(&s, word, sizeof word);
@@ -59,7 +58,7 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
         for (size_t i = 0; i + 3 < wl; i++) {
             switch (word[i]) {
             case 'S': case 'T': case 'C': break; /* texture and colour data are skipped with the line */
-            case 'N': has_normals = 1; break;
+            case 'N': break; /* vertex normals are skipped with the line */
             case '4': homogeneous = 1; break;
             case 'n': ndim = 1; break;
             default:
@@ -81,8 +80,6 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
                 return ps_fail(err, PS_EINPUT, "%s:%zu: only 3-dimensional nOFF is supported", path, s.line);
         }
     }
-    (void)start;
-    (void)has_normals;
     int64_t nv, nf, ne;
     ps_scan_skip_space(&s);
     size_t hline = s.line;
