@@ -26,6 +26,8 @@ if not embree_dep.found()
   embree_dep = cc.find_library('embree3', has_headers : ['embree3/rtcore.h'])
 endif
 
+ncurses_dep = dependency('ncursesw')
+vterm_dep = dependency('vterm')
 metis_dep = cc.find_library('metis', has_headers : ['metis.h'])  # Debian's METIS ships no pkg-config file
 subdir('core')
 subdir('render')

@@ -288,11 +288,19 @@ int ps_dpc_assign(const ps_dpc *d, const uint32_t *centers, size_t k, uint32_t *
 
 int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, double *P, ps_error *err)
 {
-    double *near = malloc(k * sizeof *near);
+    return ps_dpc_soft_rows(d, x, label, k, 0, d->n, P, err);
+}
+
+int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, size_t r0, size_t r1,
+                     double *P, ps_error *err)
+{
+    if (r0 > r1 || r1 > d->n)
+        return ps_fail(err, PS_EUSAGE, "rows %zu..%zu outside 0..%zu", r0, r1, d->n);
+    double *near = malloc((k + 1) * sizeof *near);
     if (!near)
         return ps_fail(err, PS_EFAIL, "out of memory");
     double s2 = 2 * d->dc * d->dc;
-    for (size_t i = 0; i < d->n; i++) {
+    for (size_t i = r0; i < r1; i++) {
         for (size_t l = 0; l < k; l++)
             near[l] = INFINITY;
         for (size_t j = 0; j < d->n; j++) {
@@ -306,11 +314,11 @@ int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t 
             m = fmin(m, near[l]);
         for (size_t l = 0; l < k; l++) {
             double e = isfinite(near[l]) ? exp(-(near[l] * near[l] - m * m) / s2) : 0;
-            P[i * k + l] = e;
+            P[(i - r0) * k + l] = e;
             sum += e;
         }
         for (size_t l = 0; l < k; l++)
-            P[i * k + l] /= sum;
+            P[(i - r0) * k + l] /= sum;
     }
     free(near);
     return PS_OK;

@@ -51,5 +51,9 @@ int ps_dpc_assign(const ps_dpc *d, const uint32_t *centers, size_t k, uint32_t *
 /* Soft probabilities P[n*k]: P[i][l] proportional to exp(-D(i,l)^2 / (2 sigma^2)) with D(i,l) the distance
  * from i to the nearest point labelled l, sigma = d_c; rows sum to 1. */
 int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, double *P, ps_error *err);
+/* The same for rows r0..r1-1 only, into P[(r1-r0)*k] (one shape's patches of a joint graph: the same
+ * numbers as the full computation, at a fraction of its cost). */
+int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, size_t r0, size_t r1,
+                     double *P, ps_error *err);
 
 #endif

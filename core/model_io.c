@@ -1,6 +1,7 @@
 /* model_io.c — explicit little-endian fields through a growable byte buffer, so the file is the same on
  * every host and every field is checked against the bytes left when reading. */
 #include "model_io.h"
+#include "hash.h"
 #include "atomic_file.h"
 #include "io/read_file.h"
 
@@ -50,13 +51,7 @@ static uint32_t get_u32(buf *b) { uint32_t x = 0; get(b, &x, 4); return x; }
 static uint64_t get_u64(buf *b) { uint64_t x = 0; get(b, &x, 8); return x; }
 static double get_f64(buf *b) { double x = 0; get(b, &x, 8); return x; }
 
-static uint64_t fnv1a(const unsigned char *p, size_t n)
-{
-    uint64_t h = 0xcbf29ce484222325ull;
-    for (size_t i = 0; i < n; i++)
-        h = (h ^ p[i]) * 0x100000001b3ull;
-    return h;
-}
+static uint64_t fnv1a(const unsigned char *p, size_t n) { return ps_fnv1a64(PS_FNV1A_INIT, p, n); }
 
 int ps_model_write(const ps_model *m, const char *path, ps_error *err)
 {

@@ -6,8 +6,11 @@
 
 #include <math.h>
 #include <metis.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+
+static pthread_mutex_t metis_lock = PTHREAD_MUTEX_INITIALIZER;
 
 size_t ps_patches_make_connected(const ps_shape *s, uint32_t *patch, size_t npatch)
 {
@@ -125,11 +128,16 @@ int ps_overseg(const ps_shape *s, size_t n, uint32_t *patch, size_t *npatch, ps_
         opts[METIS_OPTION_SEED] = 7;
         opts[METIS_OPTION_CONTIG] = 1;
         opts[METIS_OPTION_NUMBERING] = 0;
+        /* METIS seeds one process-wide random generator (GKlib's): two partitions running at once draw
+         * from each other's sequence and lose determinism, so calls are serialised (measured: shapes
+         * prepared in parallel got different patches run to run without this). */
+        pthread_mutex_lock(&metis_lock);
         int mr = METIS_PartGraphKway(&nv, &ncon, xadj, adjncy, vw, NULL, adjw, &nparts, NULL, NULL, opts, &objval, part);
         if (mr != METIS_OK) { /* CONTIG can be refused on odd graphs: retry without, the split pass fixes it */
             opts[METIS_OPTION_CONTIG] = 0;
             mr = METIS_PartGraphKway(&nv, &ncon, xadj, adjncy, vw, NULL, adjw, &nparts, NULL, NULL, opts, &objval, part);
         }
+        pthread_mutex_unlock(&metis_lock);
         if (mr != METIS_OK) {
             rc = ps_fail(err, PS_EFAIL, "METIS failed (%d) partitioning %d triangles into %zu patches", mr, (int)nv, kc);
             goto done;

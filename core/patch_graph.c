@@ -27,17 +27,33 @@ void ps_patch_graph_free(ps_patch_graph *g)
 int ps_patch_graph_build(const ps_shape *s, const double *tf, size_t dim, size_t npatch, ps_patch_rep rep,
                          ps_patch_graph *g, ps_error *err)
 {
-    memset(g, 0, sizeof *g);
-    size_t nt = s->mesh.nt;
-    g->patch = malloc((nt + 1) * sizeof *g->patch);
-    if (!g->patch)
+    size_t nt = s->mesh.nt, np = 0;
+    uint32_t *patch = malloc((nt + 1) * sizeof *patch);
+    if (!patch) {
+        memset(g, 0, sizeof *g);
         return ps_fail(err, PS_EFAIL, "out of memory");
-    int rc = ps_overseg(s, npatch, g->patch, &g->np, err);
+    }
+    int rc = ps_overseg(s, npatch, patch, &np, err);
     if (rc) {
-        ps_patch_graph_free(g);
+        free(patch);
+        memset(g, 0, sizeof *g);
         return rc;
     }
-    size_t np = g->np;
+    return ps_patch_graph_from_patches(s, tf, dim, patch, np, rep, g, err);
+}
+
+int ps_patch_graph_from_patches(const ps_shape *s, const double *tf, size_t dim, uint32_t *patch, size_t np,
+                                ps_patch_rep rep, ps_patch_graph *g, ps_error *err)
+{
+    memset(g, 0, sizeof *g);
+    size_t nt = s->mesh.nt;
+    g->patch = patch;
+    g->np = np;
+    for (size_t t = 0; t < nt; t++)
+        if (patch[t] >= np) {
+            ps_patch_graph_free(g);
+            return ps_fail(err, PS_EINPUT, "triangle %zu is in patch %u of %zu", t, patch[t], np);
+        }
     g->dim = dim;
     g->feat = calloc(np * dim + 1, sizeof *g->feat);
     g->area = calloc(np + 1, sizeof *g->area);

@@ -27,6 +27,10 @@ double ps_crease_cost(double turn);
 /* Builds the patch graph from per-triangle features tri_feat[nt*dim]. */
 int ps_patch_graph_build(const ps_shape *s, const double *tri_feat, size_t dim, size_t npatch, ps_patch_rep rep,
                          ps_patch_graph *g, ps_error *err);
+/* The same from a given over-segmentation patch[nt] (ids 0..np-1, each patch connected); takes ownership of
+ * patch (freed on failure too). Lets a cached over-segmentation skip METIS. */
+int ps_patch_graph_from_patches(const ps_shape *s, const double *tri_feat, size_t dim, uint32_t *patch, size_t np,
+                                ps_patch_rep rep, ps_patch_graph *g, ps_error *err);
 void ps_patch_graph_free(ps_patch_graph *g);
 
 #endif

@@ -83,7 +83,7 @@ void ps_joint_free(ps_joint *j)
     memset(j, 0, sizeof *j);
 }
 
-int ps_joint_build(const ps_prepared *sh, size_t ns, const ps_dpc_params *dp, ps_joint *j, ps_error *err)
+int ps_joint_rows(const ps_prepared *sh, size_t ns, ps_joint *j, ps_error *err)
 {
     memset(j, 0, sizeof *j);
     j->ns = ns, j->dim = ps_n_descriptors;
@@ -101,7 +101,15 @@ int ps_joint_build(const ps_prepared *sh, size_t ns, const ps_dpc_params *dp, ps
     }
     for (size_t i = 0; i < ns; i++)
         memcpy(j->x + j->offset[i] * j->dim, sh[i].pg.feat, sh[i].pg.np * j->dim * sizeof *j->x);
-    int rc = ps_dpc_compute(j->x, j->n, j->dim, dp, &j->dpc, err);
+    return PS_OK;
+}
+
+int ps_joint_build(const ps_prepared *sh, size_t ns, const ps_dpc_params *dp, ps_joint *j, ps_error *err)
+{
+    int rc = ps_joint_rows(sh, ns, j, err);
+    if (rc)
+        return rc;
+    rc = ps_dpc_compute(j->x, j->n, j->dim, dp, &j->dpc, err);
     if (rc)
         ps_joint_free(j);
     return rc;

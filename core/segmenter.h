@@ -51,6 +51,9 @@ typedef struct ps_joint {
 } ps_joint;
 
 int ps_joint_build(const ps_prepared *shapes, size_t ns, const ps_dpc_params *dp, ps_joint *j, ps_error *err);
+/* Only the rows (offset, x) without the decision graph: what ps_train needs of training shapes labelled
+ * elsewhere (the workstation's accepted shapes). */
+int ps_joint_rows(const ps_prepared *shapes, size_t ns, ps_joint *j, ps_error *err);
 void ps_joint_free(ps_joint *j);
 
 /* How the user picked centres on the decision graph. */

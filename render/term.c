@@ -35,7 +35,7 @@ void ps_cells_from_image(const ps_image *img, int cols, int rows, ps_cell *cells
 static int cube_level(int v) { return v < 48 ? 0 : v < 115 ? 1 : (v - 35) / 40; }
 
 /* Nearest xterm-256 index: the 6x6x6 cube or the 24-step grey ramp, whichever is closer. */
-static int to256(const uint8_t *c)
+int ps_term_rgb256(const uint8_t c[3])
 {
     static const int lv[6] = {0, 95, 135, 175, 215, 255};
     int r = cube_level(c[0]), g = cube_level(c[1]), b = cube_level(c[2]);
@@ -49,7 +49,7 @@ static int to256(const uint8_t *c)
 /* The ANSI colour (0..7, +8 for bright when n is 16) for c. Nearest RGB distance would send muted colours
  * (most of the label palette) to grey, so saturated colours go by hue to one of the six chromatic ANSI
  * colours, greys by luminance to black, grey or white. */
-static int to_ansi(const uint8_t *c, int n)
+int ps_term_rgb_ansi(const uint8_t c[3], int n)
 {
     double r = c[0] / 255.0, g = c[1] / 255.0, b = c[2] / 255.0;
     double mx = fmax(r, fmax(g, b)), mn = fmin(r, fmin(g, b)), ch = mx - mn;
@@ -107,9 +107,9 @@ static int colour_code(const uint8_t *c, int is_fg, ps_term_mode mode, char *out
     case PS_TERM_TRUECOLOR:
         return snprintf(out, cap, "\033[%d;2;%d;%d;%dm", is_fg ? 38 : 48, c[0], c[1], c[2]);
     case PS_TERM_256:
-        return snprintf(out, cap, "\033[%d;5;%dm", is_fg ? 38 : 48, to256(c));
+        return snprintf(out, cap, "\033[%d;5;%dm", is_fg ? 38 : 48, ps_term_rgb256(c));
     default: {
-        int i = to_ansi(c, mode == PS_TERM_8 ? 8 : 16);
+        int i = ps_term_rgb_ansi(c, mode == PS_TERM_8 ? 8 : 16);
         int base = is_fg ? (i < 8 ? 30 : 90) : (i < 8 ? 40 : 100);
         return snprintf(out, cap, "\033[%dm", base + i % 8);
     }

@@ -33,6 +33,11 @@ void ps_cells_from_image(const ps_image *img, int cols, int rows, ps_cell *cells
  * Returns a malloc'd NUL-terminated string (NULL when out of memory) and its length in *len. */
 char *ps_cells_encode(const ps_cell *cells, int cols, int rows, ps_term_mode mode, size_t *len);
 
+/* One colour as an xterm-256 index (cube or grey ramp, whichever is nearer), or as an ANSI index for n = 8
+ * (0..7) or n = 16 (0..15; saturated colours by hue, so muted label colours stay apart). */
+int ps_term_rgb256(const uint8_t c[3]);
+int ps_term_rgb_ansi(const uint8_t c[3], int n);
+
 /* The mode the environment asks for: NO_COLOR -> mono; COLORTERM truecolor/24bit -> truecolor; TERM with
  * "256color" -> 256; "dumb" or unset -> mono; otherwise 16. */
 ps_term_mode ps_term_mode_detect(void);

@@ -35,6 +35,8 @@ int cli_usage(const ps_command *c, int to_stdout)
 {
     FILE *f = to_stdout ? stdout : stderr;
     fprintf(f, "usage: peakseg %s %s", c->name, c->usage);
+    if (c->more_help)
+        c->more_help(f);
     return to_stdout ? EXIT_OK : EXIT_USAGE;
 }
 

@@ -452,4 +452,5 @@ const ps_command cmd_bench = {
     "'bench category DIR' runs the same protocol on one category in the PSB layout whatever its ids (the\n"
     "first 20 present), e.g. the generated demo category.\n",
     run,
+    NULL,
 };

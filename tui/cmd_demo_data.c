@@ -107,4 +107,5 @@ const ps_command cmd_demo_data = {
     "  --seed S    random seed (default 1)\n"
     "  --faces N   aim every mesh at N faces (5000..30000; default: varied 8K..22K)\n",
     run,
+    NULL,
 };

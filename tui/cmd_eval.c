@@ -153,4 +153,5 @@ const ps_command cmd_eval = {
     "(a label on four legs becomes four segments) and areas weigh; without it faces weigh alike and CD is\n"
     "not computed. Every file needs one line per face of the mesh.\n",
     run,
+    NULL,
 };

@@ -111,4 +111,5 @@ const ps_command cmd_features = {
     "  --agd-sources K  farthest-point sources for AGD (default 64)\n"
     "  --reader R       OFF parser: auto, native or openmesh\n",
     run,
+    NULL,
 };

@@ -116,4 +116,5 @@ const ps_command cmd_info = {
     "  --json      one JSON object on stdout\n"
     "  --reader    OFF parser: native (default for OFF) or openmesh; other formats always use OpenMesh\n",
     run,
+    NULL,
 };

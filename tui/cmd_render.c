@@ -235,4 +235,5 @@ const ps_command cmd_render = {
     "  --term-mode M  auto (default: from NO_COLOR, COLORTERM, TERM), truecolor, 256, 16, 8, mono, or with\n"
     "                 libchafa: chafa, sixel, kitty\n",
     run,
+    NULL,
 };

@@ -99,4 +99,5 @@ const ps_command cmd_segment = {
     "and with --labels DIR/<name>.labels (the semantic label of each face). --shard K/N takes every N-th\n"
     "mesh starting with the K-th, so a batch scheduler can split a dataset across machines.\n",
     run,
+    NULL,
 };

@@ -190,4 +190,5 @@ const ps_command cmd_train = {
     "tree (shapes/) or a folder of meshes. --seg-out writes each training shape's segmentation (.seg) and\n"
     "labels (.labels).\n",
     run,
+    NULL,
 };

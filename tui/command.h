@@ -3,6 +3,8 @@
 #ifndef PS_COMMAND_H
 #define PS_COMMAND_H
 
+#include <stdio.h>
+
 typedef struct ps_globals {
     int quiet;
     int threads;
@@ -14,9 +16,10 @@ typedef struct ps_command {
     const char *summary;
     const char *usage; /* full help text after the "usage: peakseg NAME" line */
     int (*run)(int argc, char **argv, const ps_globals *g); /* argv[0] is the command name; returns an exit code */
+    void (*more_help)(FILE *f); /* help text kept with the code it documents (key tables), or NULL */
 } ps_command;
 
-extern const ps_command cmd_info, cmd_features, cmd_demo_data, cmd_render, cmd_eval, cmd_train, cmd_segment, cmd_bench;
+extern const ps_command cmd_info, cmd_features, cmd_demo_data, cmd_render, cmd_eval, cmd_train, cmd_segment, cmd_bench, cmd_label;
 
 /* Exit codes: the contract of every command. */
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_INPUT = 3 };

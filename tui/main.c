@@ -12,7 +12,7 @@
 #define PEAKSEG_VERSION "unknown"
 #endif
 
-static const ps_command *const commands[] = {&cmd_info, &cmd_features, &cmd_demo_data, &cmd_render, &cmd_eval, &cmd_train, &cmd_segment, &cmd_bench};
+static const ps_command *const commands[] = {&cmd_info, &cmd_features, &cmd_demo_data, &cmd_render, &cmd_eval, &cmd_train, &cmd_segment, &cmd_bench, &cmd_label};
 static const size_t ncommands = sizeof commands / sizeof commands[0];
 
 static void help(FILE *f)

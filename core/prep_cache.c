@@ -1,0 +1,200 @@
+/* prep_cache.c — see prep_cache.h. Layout (native endianness, the cache is per machine): "PEAKSEGP", u32
+ * version, u64 key, u64 nt, u64 dim, u64 np, nt*dim f64 triangle features, nt u32 patch ids, u64 FNV-1a
+ * of everything before it. */
+#include "prep_cache.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "atomic_file.h"
+#include "hash.h"
+#include "io/read_file.h"
+#include "io/mesh_load.h"
+
+#define CACHE_VERSION 1u
+
+uint64_t ps_prep_key(const char *path, const ps_seg_params *p, ps_error *err)
+{
+    char *buf;
+    size_t len;
+    if (ps_read_file(path, &buf, &len, err))
+        return 0;
+    uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, buf, len);
+    free(buf);
+    /* every parameter that changes tri_feat or the patches (threads never do) */
+    uint64_t u[6] = {CACHE_VERSION, p->patches, (uint64_t)p->rep, (uint64_t)p->feat.sdf_rays,
+                     (uint64_t)p->feat.agd_sources, (uint64_t)ps_n_descriptors};
+    h = ps_fnv1a64(h, u, sizeof u);
+    h = ps_fnv1a64(h, p->weight, sizeof p->weight);
+    h = ps_fnv1a64(h, &p->feat.sdf_cone_deg, sizeof p->feat.sdf_cone_deg);
+    return h ? h : 1;
+}
+
+static int read_entry(const char *file, uint64_t key, size_t nt, size_t dim, double **tf, uint32_t **patch,
+                      size_t *np)
+{
+    char *buf;
+    size_t len;
+    ps_error e;
+    if (ps_read_file(file, &buf, &len, &e))
+        return -1;
+    size_t head = 8 + 4 + 4 * 8, body = nt * dim * 8 + nt * 4;
+    uint64_t v[4], sum;
+    uint32_t ver;
+    int ok = len == head + body + 8 && memcmp(buf, "PEAKSEGP", 8) == 0;
+    if (ok) {
+        memcpy(&ver, buf + 8, 4);
+        memcpy(v, buf + 12, sizeof v);
+        memcpy(&sum, buf + head + body, 8);
+        ok = ver == CACHE_VERSION && v[0] == key && v[1] == nt && v[2] == dim && v[3] >= 1 && v[3] <= nt &&
+             sum == ps_fnv1a64(PS_FNV1A_INIT, buf, head + body);
+    }
+    if (ok) {
+        *tf = malloc(nt * dim * 8 + 8);
+        *patch = malloc(nt * 4 + 4);
+        ok = *tf && *patch;
+        if (ok) {
+            memcpy(*tf, buf + head, nt * dim * 8);
+            memcpy(*patch, buf + head + nt * dim * 8, nt * 4);
+            *np = (size_t)v[3];
+        } else {
+            free(*tf), free(*patch);
+        }
+    }
+    free(buf);
+    return ok ? 0 : -1;
+}
+
+static void write_entry(const char *file, uint64_t key, const ps_prepared *s, size_t dim)
+{
+    ps_afile a;
+    ps_error e;
+    if (ps_afile_open(&a, file, &e))
+        return;
+    size_t nt = s->shape.mesh.nt;
+    uint32_t ver = CACHE_VERSION;
+    uint64_t v[4] = {key, nt, dim, s->pg.np};
+    uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, "PEAKSEGP", 8);
+    h = ps_fnv1a64(h, &ver, 4);
+    h = ps_fnv1a64(h, v, sizeof v);
+    h = ps_fnv1a64(h, s->tri_feat, nt * dim * 8);
+    h = ps_fnv1a64(h, s->pg.patch, nt * 4);
+    int ok = fwrite("PEAKSEGP", 8, 1, a.f) == 1 && fwrite(&ver, 4, 1, a.f) == 1 && fwrite(v, sizeof v, 1, a.f) == 1 &&
+             fwrite(s->tri_feat, 8, nt * dim, a.f) == nt * dim && fwrite(s->pg.patch, 4, nt, a.f) == nt &&
+             fwrite(&h, 8, 1, a.f) == 1;
+    if (ok)
+        ps_afile_commit(&a, &e);
+    else
+        ps_afile_abort(&a);
+}
+
+int ps_prepare_cached(const char *path, const ps_seg_params *p, const char *dir, ps_prepared *out, int *hit,
+                      uint64_t *key_out, ps_error *err)
+{
+    memset(out, 0, sizeof *out);
+    *hit = 0;
+    uint64_t key = ps_prep_key(path, p, err);
+    if (!key)
+        return err->code;
+    if (key_out)
+        *key_out = key;
+    char file[4096];
+    snprintf(file, sizeof file, "%s/%016llx.prep", dir, (unsigned long long)key);
+    ps_mesh m;
+    int rc = ps_mesh_load(path, PS_READER_AUTO, NULL, &m, err);
+    if (rc)
+        return rc;
+    if ((rc = ps_shape_from_mesh(&m, &out->shape, err)))
+        return rc;
+    size_t nt = out->shape.mesh.nt, dim = ps_n_descriptors, np = 0;
+    double *tf = NULL;
+    uint32_t *patch = NULL;
+    if (read_entry(file, key, nt, dim, &tf, &patch, &np) == 0) {
+        out->tri_feat = tf;
+        if ((rc = ps_patch_graph_from_patches(&out->shape, tf, dim, patch, np, p->rep, &out->pg, err))) {
+            ps_prepared_free(out);
+            return rc;
+        }
+        *hit = 1;
+        return PS_OK;
+    }
+    ps_shape_free(&out->shape); /* reloaded, so a miss is exactly ps_prepare */
+    if ((rc = ps_prepare(path, p, out, err)))
+        return rc;
+    write_entry(file, key, out, dim);
+    return PS_OK;
+}
+
+/* Decision graph entry: "PEAKSEGD", u32 version, u64 key, u64 n, f64 dc, n f64 rho, n f64 delta, n u32 nh,
+ * n u32 order, u64 FNV-1a of all before. */
+static uint64_t dpc_key(uint64_t key, size_t n, size_t dim, const ps_dpc_params *dp)
+{
+    uint64_t u[5] = {CACHE_VERSION, key, n, dim, (uint64_t)dp->kernel};
+    return ps_fnv1a64(ps_fnv1a64(PS_FNV1A_INIT, u, sizeof u), &dp->neighbour_rate, sizeof dp->neighbour_rate);
+}
+
+int ps_dpc_cached(const double *x, size_t n, size_t dim, const ps_dpc_params *dp, uint64_t key, const char *dir,
+                  ps_dpc *out, int *hit, ps_error *err)
+{
+    *hit = 0;
+    uint64_t k = dpc_key(key, n, dim, dp);
+    char file[4096];
+    snprintf(file, sizeof file, "%.4000s/%016llx.dpc", dir, (unsigned long long)k);
+    char *buf;
+    size_t len, head = 8 + 4 + 8 + 8 + 8, body = n * (8 + 8 + 4 + 4);
+    ps_error e;
+    if (ps_read_file(file, &buf, &len, &e) == 0) {
+        uint32_t ver;
+        uint64_t kk, nn, sum;
+        int ok = len == head + body + 8 && memcmp(buf, "PEAKSEGD", 8) == 0;
+        if (ok) {
+            memcpy(&ver, buf + 8, 4), memcpy(&kk, buf + 12, 8), memcpy(&nn, buf + 20, 8);
+            memcpy(&sum, buf + head + body, 8);
+            ok = ver == CACHE_VERSION && kk == k && nn == n && sum == ps_fnv1a64(PS_FNV1A_INIT, buf, head + body);
+        }
+        if (ok) {
+            memset(out, 0, sizeof *out);
+            out->n = n, out->dim = dim;
+            memcpy(&out->dc, buf + 28, 8);
+            out->rho = malloc(n * 8 + 8), out->delta = malloc(n * 8 + 8);
+            out->nh = malloc(n * 4 + 4), out->order = malloc(n * 4 + 4);
+            ok = out->rho && out->delta && out->nh && out->order;
+            if (ok) {
+                const char *p = buf + head;
+                memcpy(out->rho, p, n * 8), p += n * 8;
+                memcpy(out->delta, p, n * 8), p += n * 8;
+                memcpy(out->nh, p, n * 4), p += n * 4;
+                memcpy(out->order, p, n * 4);
+            } else {
+                ps_dpc_free(out);
+            }
+        }
+        free(buf);
+        if (ok) {
+            *hit = 1;
+            return PS_OK;
+        }
+    }
+    int rc = ps_dpc_compute(x, n, dim, dp, out, err);
+    if (rc)
+        return rc;
+    ps_afile a;
+    if (ps_afile_open(&a, file, &e))
+        return PS_OK;
+    uint32_t ver = CACHE_VERSION;
+    uint64_t nn = n;
+    uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, "PEAKSEGD", 8);
+    h = ps_fnv1a64(h, &ver, 4), h = ps_fnv1a64(h, &k, 8), h = ps_fnv1a64(h, &nn, 8), h = ps_fnv1a64(h, &out->dc, 8);
+    h = ps_fnv1a64(h, out->rho, n * 8), h = ps_fnv1a64(h, out->delta, n * 8);
+    h = ps_fnv1a64(h, out->nh, n * 4), h = ps_fnv1a64(h, out->order, n * 4);
+    int ok = fwrite("PEAKSEGD", 8, 1, a.f) == 1 && fwrite(&ver, 4, 1, a.f) == 1 && fwrite(&k, 8, 1, a.f) == 1 &&
+             fwrite(&nn, 8, 1, a.f) == 1 && fwrite(&out->dc, 8, 1, a.f) == 1 && fwrite(out->rho, 8, n, a.f) == n &&
+             fwrite(out->delta, 8, n, a.f) == n && fwrite(out->nh, 4, n, a.f) == n && fwrite(out->order, 4, n, a.f) == n &&
+             fwrite(&h, 8, 1, a.f) == 1;
+    if (ok)
+        ps_afile_commit(&a, &e);
+    else
+        ps_afile_abort(&a);
+    return PS_OK;
+}

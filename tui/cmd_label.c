@@ -1,0 +1,399 @@
+/* cmd_label.c — `peakseg label`: the keyboard-only labeling workstation. This file owns the terminal's
+ * life (open, signals, restore), the event loop and the key bindings; label/app.c owns the state and
+ * label/view.c the drawing (tmux's split of input, state and output). */
+#define _XOPEN_SOURCE_EXTENDED 1
+#include "cli.h"
+#include "mesh_list.h"
+
+#include <curses.h>
+#include <langinfo.h>
+#include <locale.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "../core/io/read_file.h"
+#include "../render/palette.h"
+#include "../render/png.h"
+#include "label/app.h"
+#include "label/keys.h"
+#include "label/term_io.h"
+#include "label/view.h"
+
+static volatile sig_atomic_t got_signal;
+static void on_signal(int s) { got_signal = s; }
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
+}
+
+typedef struct loop {
+    lb_app *a;
+    lb_view *v;
+    lb_term *t;
+    int quit;
+    int png_serial;
+} loop;
+
+static void write_png(loop *L, int sheet)
+{
+    lb_app *a = L->a;
+    size_t i = a->doc.cur;
+    if (atomic_load(&a->ready[i]) != 1) {
+        snprintf(a->message, sizeof a->message, "the shape is not ready yet");
+        return;
+    }
+    const ps_prepared *s = &a->prep[i];
+    const uint32_t *face = lb_app_preview(a);
+    uint32_t *tl = malloc((s->shape.mesh.nt + 1) * sizeof *tl);
+    if (!tl)
+        return;
+    for (size_t t = 0; t < s->shape.mesh.nt; t++)
+        tl[t] = face ? face[s->shape.mesh.tri_face[t]] : PS_UNLABELED;
+    ps_render_opts o;
+    ps_render_opts_default(&o);
+    o.width = o.height = 1024, o.view = a->doc.view, o.sheet = sheet;
+    ps_image img = {0, 0, NULL};
+    ps_error e;
+    char path[4400];
+    do
+        snprintf(path, sizeof path, "%s/png/%s-%s-%d.png", a->ses.dir, a->ses.stem[i], sheet ? "sheet" : "view", ++L->png_serial);
+    while (access(path, F_OK) == 0);
+    if (ps_render(&s->shape.mesh, tl, &o, &img, &e) || ps_png_write(&img, path, &e))
+        snprintf(a->message, sizeof a->message, "PNG: %.400s", e.msg);
+    else
+        snprintf(a->message, sizeof a->message, "wrote %.400s", path);
+    ps_image_free(&img);
+    free(tl);
+}
+
+/* Returns 1 for keys that move the box (timed for the benchmark). */
+static int handle(loop *L, lb_key k)
+{
+    lb_app *a = L->a;
+    lb_view *v = L->v;
+    int c = k.code;
+    if (c == LB_K_RESIZE) {
+        lb_term_resize(L->t, k.w, k.h);
+        return 0;
+    }
+    if (v->help) {
+        v->help = 0;
+        return 0;
+    }
+    if (v->confirm) {
+        v->confirm = 0;
+        if (c == 'y' || c == 'Y')
+            L->quit = 1;
+        else
+            snprintf(a->message, sizeof a->message, "not quitting");
+        return 0;
+    }
+    int big = c >= LB_K_BASE && (c & LB_K_SHIFT);
+    if (big)
+        c -= LB_K_SHIFT;
+    switch (c) {
+    case LB_K_LEFT: case 'h': case 'H': lb_app_move_box(a, -1, 0, big || c == 'H'); return 1;
+    case LB_K_RIGHT: case 'l': case 'L': lb_app_move_box(a, 1, 0, big || c == 'L'); return 1;
+    case LB_K_UP: case 'k': case 'K': lb_app_move_box(a, 0, 1, big || c == 'K'); return 1;
+    case LB_K_DOWN: case 'j': case 'J': lb_app_move_box(a, 0, -1, big || c == 'J'); return 1;
+    case 'n': case LB_K_TAB: case LB_K_PGDN: lb_app_set_shape(a, 1); break;
+    case 'p': case LB_K_BTAB: case LB_K_PGUP: lb_app_set_shape(a, -1); break;
+    case LB_K_HOME: lb_app_set_shape(a, -(long)a->doc.cur); break;
+    case LB_K_END: lb_app_set_shape(a, (long)(a->ses.ns - 1 - a->doc.cur)); break;
+    case ' ': case LB_K_ENTER: lb_app_accept(a, 0); break;
+    case 'A': lb_app_accept(a, 1); break;
+    case 'g': lb_app_toggle_mode(a); break;
+    case 'x': lb_app_toggle_axes(a); break;
+    case 'u': lb_app_undo(a); break;
+    case 18: lb_app_redo(a); break; /* C-r */
+    case 'r': lb_app_view(a, 15, 0, 1, 0); break;
+    case 'R': lb_app_view(a, -15, 0, 1, 0); break;
+    case 'e': lb_app_view(a, 0, 10, 1, 0); break;
+    case 'E': lb_app_view(a, 0, -10, 1, 0); break;
+    case '+': case '=': lb_app_view(a, 0, 0, 1.25, 0); break;
+    case '-': lb_app_view(a, 0, 0, 0.8, 0); break;
+    case '0': lb_app_view(a, 0, 0, 1, 1); break;
+    case 'w': write_png(L, 0); break;
+    case 'W': write_png(L, 1); break;
+    case 'm': lb_app_train(a); break;
+    case 's': lb_app_segment(a); break;
+    case 'c': case LB_K_ESC: lb_app_cancel(a); break;
+    case '?': case LB_K_F1: v->help = 1; break;
+    case 12: clearok(curscr, TRUE); break; /* C-l */
+    case 'q':
+        if (lb_app_busy(a) || a->box_dirty)
+            v->confirm = 1;
+        else
+            L->quit = 1;
+        break;
+    default: {
+        char n[32];
+        snprintf(a->message, sizeof a->message, "%s does nothing here; ? lists the keys", lb_key_name(k, n, sizeof n));
+    }
+    }
+    return 0;
+}
+
+static void draw(loop *L)
+{
+    lb_view_draw(L->v, L->a);
+    refresh();
+    lb_term_flush(L->t);
+}
+
+static int read_keys(const char *path, lb_keys *k)
+{
+    char *text, msg[300];
+    size_t len;
+    ps_error e;
+    if (ps_read_file(path, &text, &len, &e)) {
+        cli_report(&e);
+        return -1;
+    }
+    int rc = lb_keys_parse(text, len, k, msg, sizeof msg);
+    free(text);
+    if (rc)
+        cli_error("%s:%s", path, msg);
+    return rc;
+}
+
+static long peak_rss_kb(void)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    char line[256];
+    long kb = -1;
+    while (f && fgets(line, sizeof line, f))
+        if (sscanf(line, "VmHWM: %ld", &kb) == 1)
+            break;
+    if (f)
+        fclose(f);
+    return kb;
+}
+
+static int run(int argc, char **argv, const ps_globals *g)
+{
+    double t_start = now_ms();
+    cli_args ca;
+    cli_args_init(&ca, argc, argv);
+    const char *session = "peakseg-session", *keys_path = NULL, *record = NULL, *dump = NULL, *headless = NULL, *s;
+    int ascii = 0, timing = 0, is_opt, h;
+    char **pos = calloc((size_t)argc + 1, sizeof *pos);
+    size_t npos = 0;
+    ps_seg_params p;
+    ps_seg_params_default(&p);
+    while ((s = cli_next(&ca, &is_opt))) {
+        if (!is_opt)
+            pos[npos++] = (char *)s;
+        else if (strcmp(s, "--session") == 0) {
+            if (!(session = cli_value(&ca, s)))
+                goto usage;
+        } else if (strcmp(s, "--keys") == 0) {
+            if (!(keys_path = cli_value(&ca, s)))
+                goto usage;
+        } else if (strcmp(s, "--record") == 0) {
+            if (!(record = cli_value(&ca, s)))
+                goto usage;
+        } else if (strcmp(s, "--dump-screen") == 0) {
+            if (!(dump = cli_value(&ca, s)))
+                goto usage;
+        } else if (strcmp(s, "--headless") == 0) {
+            if (!(headless = cli_value(&ca, s)))
+                goto usage;
+        } else if (strcmp(s, "--ascii") == 0) {
+            ascii = 1;
+        } else if (strcmp(s, "--timing") == 0) {
+            timing = 1;
+        } else if ((h = cli_seg_option(&ca, s, &p)) != 0) {
+            if (h < 0)
+                goto usage;
+        } else {
+            cli_error("label: unknown option '%s'", s);
+            goto usage;
+        }
+    }
+    int hw = 0, hh = 0;
+    if (headless) {
+        int used = 0;
+        if (sscanf(headless, "%dx%d%n", &hw, &hh, &used) != 2 || headless[used] || hw < 20 || hh < 10 || hw > 1000 || hh > 500) {
+            cli_error("--headless: expected WxH (20x10 to 1000x500), got '%s'", headless);
+            goto usage;
+        }
+    }
+    if (dump && !headless) {
+        cli_error("--dump-screen needs --headless WxH");
+        goto usage;
+    }
+    lb_keys keys = {NULL, 0};
+    if (keys_path && read_keys(keys_path, &keys)) {
+        free(pos);
+        return EXIT_INPUT;
+    }
+    mesh_list ml = {NULL, 0};
+    if (npos && mesh_list_expand(pos, npos, &ml)) {
+        free(pos), lb_keys_free(&keys);
+        return EXIT_INPUT;
+    }
+    free(pos);
+    pos = NULL;
+    FILE *rec = NULL;
+    if (record && !(rec = fopen(record, "w"))) {
+        cli_error("%s: cannot write the key record", record);
+        mesh_list_free(&ml), lb_keys_free(&keys);
+        return EXIT_FAIL;
+    }
+    /* locale: braille and box drawing need UTF-8; the in-memory terminal always has it */
+    setlocale(LC_ALL, "");
+    int utf8 = strcmp(nl_langinfo(CODESET), "UTF-8") == 0;
+    if (!utf8 && headless && setlocale(LC_CTYPE, "C.UTF-8"))
+        utf8 = 1;
+    if (ascii)
+        utf8 = 0;
+    lb_app a;
+    ps_error e;
+    ps_error_clear(&e);
+    if (lb_app_open(&a, session, ml.path, ml.n, &p, g->threads, &e)) {
+        mesh_list_free(&ml), lb_keys_free(&keys);
+        if (rec)
+            fclose(rec);
+        return cli_report(&e);
+    }
+    mesh_list_free(&ml);
+    /* before ncurses starts, so it leaves these to us: the loop ends, the terminal is restored */
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGHUP, &sa, NULL), sigaction(SIGTERM, &sa, NULL), sigaction(SIGINT, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+    lb_term t;
+    char msg[300];
+    if (headless ? lb_term_open_headless(&t, hw, hh, msg, sizeof msg) : lb_term_open_tty(&t, msg, sizeof msg)) {
+        cli_error("%s", msg);
+        lb_app_close(&a), lb_keys_free(&keys);
+        if (rec)
+            fclose(rec);
+        return EXIT_FAIL;
+    }
+    lb_view v;
+    if (lb_view_init(&v, utf8)) {
+        lb_term_close(&t);
+        cli_error("out of memory");
+        lb_app_close(&a), lb_keys_free(&keys);
+        return EXIT_FAIL;
+    }
+    loop L = {&a, &v, &t, 0, 0};
+    size_t ki = 0, last_np = (size_t)-1, last_step = (size_t)-1, moves = 0;
+    int last_js = -2, last_job = -1, need = 1;
+    double t_first = -1, t_ready = -1, move_sum = 0, move_max = 0;
+    while (!L.quit && !got_signal) {
+        if (lb_app_poll(&a))
+            need = 1;
+        size_t np = atomic_load(&a.nprepared), st = atomic_load(&a.job_step);
+        int js = atomic_load(&a.joint_state), jb = atomic_load(&a.job);
+        if (np != last_np || js != last_js || st != last_step || jb != last_job) {
+            if (js == 1 && last_js != 1)
+                lb_app_relabel(&a);
+            last_np = np, last_js = js, last_step = st, last_job = jb, need = 1;
+        }
+        if (need) {
+            draw(&L);
+            need = 0;
+            if (t_first < 0)
+                t_first = now_ms() - t_start;
+            if (t_ready < 0 && js != 0)
+                t_ready = now_ms() - t_start;
+        }
+        lb_key k;
+        int have = 0;
+        if (ki < keys.n || headless) {
+            if (lb_app_busy(&a)) { /* scripts see the same state on any machine: keys wait for idle */
+                usleep(5000);
+                continue;
+            }
+            if (ki >= keys.n) {
+                lb_app_poll(&a);
+                if (atomic_load(&a.joint_state) == 1 && last_js != 1)
+                    lb_app_relabel(&a);
+                draw(&L);
+                if (t_ready < 0)
+                    t_ready = now_ms() - t_start;
+                break;
+            }
+            k = keys.k[ki++], have = 1;
+        } else {
+            have = lb_term_key(&t, 50, &k);
+        }
+        if (!have)
+            continue;
+        if (rec) {
+            char n[32];
+            fputs(lb_key_name(k, n, sizeof n), rec);
+            if (k.code == LB_K_ENTER)
+                fputc('\n', rec);
+            fflush(rec);
+        }
+        double t0 = now_ms();
+        int is_move = handle(&L, k);
+        draw(&L);
+        if (is_move) {
+            double dt = now_ms() - t0;
+            move_sum += dt, moves++;
+            move_max = dt > move_max ? dt : move_max;
+        }
+    }
+    int rc = EXIT_OK;
+    if (dump && lb_term_dump(&t, dump, msg, sizeof msg))
+        rc = EXIT_FAIL;
+    lb_view_free(&v);
+    lb_term_close(&t);
+    if (rc)
+        cli_error("%s", msg);
+    if (got_signal && !g->quiet)
+        fprintf(stderr, "peakseg: label: signal %d; the session is saved in %s\n", (int)got_signal, session);
+    if (timing)
+        fprintf(stderr, "label timing: first frame %.1f ms, graph ready %.1f ms, %zu box moves mean %.2f ms max %.2f ms, "
+                        "peak RSS %ld MB, %zu of %zu shapes from the cache\n",
+                t_first, t_ready, moves, moves ? move_sum / (double)moves : 0, move_max, peak_rss_kb() / 1024,
+                atomic_load(&a.ncached), a.ses.ns);
+    lb_app_close(&a);
+    lb_keys_free(&keys);
+    if (rec)
+        fclose(rec);
+    return rc ? rc : got_signal ? 128 + (int)got_signal : EXIT_OK;
+usage:
+    free(pos);
+    return cli_usage(&cmd_label, 0);
+}
+
+static void more_help(FILE *f)
+{
+    fprintf(f, "\nKeys (also on ? in the workstation):\n%s\n%s", lb_view_keys_help, lb_keys_syntax);
+}
+
+const ps_command cmd_label = {
+    "label", "the keyboard-only labeling workstation (ncurses; works over SSH)",
+    "DIR|MESHES... [--session DIR] [--keys FILE] [--record FILE] [--headless WxH --dump-screen FILE]\n"
+    "       [--ascii] [--timing] [--patches 750] [--lambda 1.0] [--gamma 0.13] ...\n\n"
+    "Label a category's shapes by moving a selection box on the density-peaks decision graph: the box\n"
+    "(anchored top right) picks the cluster centres, the preview shows the labels it gives, Space accepts\n"
+    "them. Train on the accepted shapes, segment the rest, review. Everything is saved in the session\n"
+    "folder (default ./peakseg-session) after every action; reopening resumes exactly. DIR may be a PSB\n"
+    "tree (data/off), a COSEG tree (shapes/) or a folder of meshes; without meshes the session's own list\n"
+    "is used. Engine options apply to a new session and are stored in it.\n\n"
+    "  --session DIR      the session folder\n"
+    "  --keys FILE        replay a keystroke script, then go on interactively (or end, when headless)\n"
+    "  --record FILE      write the keys typed as a script\n"
+    "  --headless WxH     run on an in-memory terminal of W x H cells (no TTY needed)\n"
+    "  --dump-screen FILE with --headless: write the final screen as text\n"
+    "  --ascii            ASCII plot and frames even in a UTF-8 locale\n"
+    "  --timing           print first-frame and redraw times and peak memory at exit\n",
+    run,
+    more_help,
+};

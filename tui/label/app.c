@@ -1,0 +1,870 @@
+/* app.c — see app.h. */
+#include "app.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../../core/hash.h"
+#include "../../core/hungarian.h"
+#include "../../core/metrics.h"
+#include "../../core/parallel.h"
+#include "../../core/prep_cache.h"
+#include "../seg_output.h"
+
+static void note(lb_app *a, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void note(lb_app *a, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(a->message, sizeof a->message, fmt, ap);
+    va_end(ap);
+}
+
+/* --- background preparation ------------------------------------------------------------------------ */
+
+static void prep_range(void *ctx, size_t begin, size_t end, int w)
+{
+    (void)w;
+    lb_app *a = ctx;
+    char cache[4200];
+    snprintf(cache, sizeof cache, "%s/cache", a->ses.dir);
+    ps_seg_params p = a->ses.params;
+    p.threads = 1; /* parallel over shapes instead: the results never depend on it */
+    for (size_t i = begin; i < end && !atomic_load(&a->stop); i++) {
+        ps_error e;
+        int hit = 0;
+        ps_error_clear(&e);
+        if (ps_prepare_cached(a->ses.path[i], &p, cache, &a->prep[i], &hit, &a->key[i], &e)) {
+            a->fail[i] = strdup(e.msg);
+            atomic_store(&a->ready[i], -1);
+        } else {
+            if (hit)
+                atomic_fetch_add(&a->ncached, 1);
+            atomic_store(&a->ready[i], 1);
+        }
+        atomic_fetch_add(&a->nprepared, 1);
+    }
+}
+
+static void *worker(void *arg)
+{
+    lb_app *a = arg;
+    char cache[4200];
+    snprintf(cache, sizeof cache, "%s/cache", a->ses.dir);
+    ps_parallel_for(a->threads, a->ses.ns, 1, prep_range, a);
+    uint64_t jkey = PS_FNV1A_INIT; /* the joint graph's input: the ready shapes' content keys in order */
+    for (size_t i = 0; i < a->ses.ns; i++)
+        if (atomic_load(&a->ready[i]) == 1)
+            jkey = ps_fnv1a64(jkey, &a->key[i], sizeof a->key[i]);
+    if (atomic_load(&a->stop))
+        return NULL;
+    size_t m = 0;
+    ps_prepared *sub = malloc((a->ses.ns + 1) * sizeof *sub);
+    for (size_t i = 0; sub && i < a->ses.ns; i++) {
+        a->joint_of[i] = -1;
+        if (atomic_load(&a->ready[i]) == 1)
+            a->joint_of[i] = (long)m, sub[m++] = a->prep[i];
+    }
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    dp.threads = a->threads;
+    ps_error e;
+    int hit = 0, rc = !sub || m < 1 ? PS_EFAIL : ps_joint_rows(sub, m, &a->joint, &e);
+    if (!rc && (rc = ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, jkey, cache, &a->joint.dpc, &hit, &e)))
+        ps_joint_free(&a->joint);
+    if (rc) {
+        snprintf(a->joint_fail, sizeof a->joint_fail, "%.250s", !sub ? "out of memory" : m < 1 ? "no shape could be read" : e.msg);
+        atomic_store(&a->joint_state, -1);
+    } else if (!(a->jlabel = malloc((a->joint.n + 1) * sizeof *a->jlabel))) {
+        snprintf(a->joint_fail, sizeof a->joint_fail, "out of memory");
+        atomic_store(&a->joint_state, -1);
+    } else {
+        atomic_store(&a->joint_state, 1);
+    }
+    free(sub);
+    return NULL;
+}
+
+int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg_params *p, int threads, ps_error *err)
+{
+    memset(a, 0, sizeof *a);
+    int resumed;
+    int rc = lb_session_open(&a->ses, &a->doc, dir, paths, n, p, &resumed, err);
+    if (rc)
+        return rc;
+    size_t ns = a->ses.ns;
+    a->threads = threads;
+    a->ses.params.threads = threads;
+    a->prep = calloc(ns + 1, sizeof *a->prep);
+    a->fail = calloc(ns + 1, sizeof *a->fail);
+    a->ready = calloc(ns + 1, sizeof *a->ready);
+    a->joint_of = calloc(ns + 1, sizeof *a->joint_of);
+    a->own = calloc(ns + 1, sizeof *a->own);
+    a->own_ok = calloc(ns + 1, sizeof *a->own_ok);
+    a->job_pred = calloc(ns + 1, sizeof *a->job_pred);
+    a->key = calloc(ns + 1, sizeof *a->key);
+    if (!a->key || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
+        lb_app_close(a);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    for (size_t i = 0; i < ns; i++)
+        atomic_init(&a->ready[i], 0);
+    if (pthread_create(&a->worker, NULL, worker, a)) {
+        lb_app_close(a);
+        return ps_fail(err, PS_EFAIL, "cannot start the feature worker");
+    }
+    a->worker_started = 1;
+    note(a, resumed ? "resumed the session in %s" : "new session in %s", dir);
+    return PS_OK;
+}
+
+static void clear_stack(lb_doc *s, size_t *n)
+{
+    for (size_t i = 0; i < *n; i++)
+        lb_doc_free(&s[i]);
+    *n = 0;
+}
+
+void lb_app_close(lb_app *a)
+{
+    atomic_store(&a->stop, 1);
+    if (atomic_load(&a->job) != LB_JOB_NONE) {
+        atomic_store(&a->job_cancel, 1);
+        pthread_join(a->job_thread, NULL);
+        ps_model_free(&a->job_model);
+        for (size_t i = 0; a->job_pred && i < a->ses.ns; i++)
+            lb_blob_unref(a->job_pred[i]);
+    }
+    if (a->worker_started)
+        pthread_join(a->worker, NULL);
+    for (size_t i = 0; a->prep && i < a->ses.ns; i++) {
+        if (a->ready[i] == 1)
+            ps_prepared_free(&a->prep[i]);
+        free(a->fail[i]);
+        if (a->own_ok && a->own_ok[i] == 1)
+            ps_dpc_free(&a->own[i]);
+    }
+    ps_joint_free(&a->joint);
+    clear_stack(a->undo, &a->nundo);
+    clear_stack(a->redo, &a->nredo);
+    free(a->undo), free(a->redo);
+    free(a->prep), free(a->fail), free((void *)a->ready), free(a->joint_of), free(a->own), free(a->own_ok);
+    free(a->job_pred), free(a->key), free(a->jlabel), free(a->olabel), free(a->map), free(a->face);
+    lb_doc_free(&a->doc);
+    lb_session_close(&a->ses);
+    memset(a, 0, sizeof *a);
+}
+
+int lb_app_busy(const lb_app *a)
+{
+    return atomic_load(&a->joint_state) == 0 || atomic_load(&a->job) != LB_JOB_NONE;
+}
+
+lb_state lb_app_state(const lb_app *a, size_t i)
+{
+    int r = atomic_load(&a->ready[i]);
+    if (r < 0)
+        return LB_FAILED;
+    if (a->doc.lab[i])
+        return LB_LABELED;
+    if (a->doc.pred[i])
+        return LB_PREDICTED;
+    return r ? LB_UNLABELED : LB_PENDING;
+}
+
+/* --- axes and graphs -------------------------------------------------------------------------------- */
+
+void lb_graph_range(const ps_dpc *d, double *rlo, double *rhi, double *dlo, double *dhi)
+{
+    *rlo = *dlo = INFINITY, *rhi = *dhi = -INFINITY;
+    for (size_t i = 0; i < d->n; i++) {
+        *rlo = fmin(*rlo, d->rho[i]), *rhi = fmax(*rhi, d->rho[i]);
+        *dlo = fmin(*dlo, d->delta[i]), *dhi = fmax(*dhi, d->delta[i]);
+    }
+    *rlo = fmin(*rlo, 0), *dlo = fmin(*dlo, 0); /* the axes start at 0: thresholds read as absolute values */
+    if (!(*rhi > *rlo))
+        *rhi = *rlo + 1;
+    if (!(*dhi > *dlo))
+        *dhi = *dlo + 1;
+}
+
+/* log axes: log(1 + v / s) with s a thousandth of the range, so 0 stays at the origin */
+double lb_axis(const lb_app *a, double v, double lo, double hi)
+{
+    if (!a->doc.log_axes)
+        return (v - lo) / (hi - lo);
+    double s = (hi - lo) * 1e-3;
+    return log1p(fmax(v - lo, 0) / s) / log1p((hi - lo) / s);
+}
+
+double lb_axis_inv(const lb_app *a, double u, double lo, double hi)
+{
+    if (!a->doc.log_axes)
+        return lo + u * (hi - lo);
+    double s = (hi - lo) * 1e-3;
+    return lo + s * expm1(u * log1p((hi - lo) / s));
+}
+
+static int own_graph(lb_app *a, size_t i)
+{
+    if (a->own_ok[i])
+        return a->own_ok[i] == 1;
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    dp.threads = a->threads;
+    ps_error e;
+    const ps_patch_graph *pg = &a->prep[i].pg;
+    if (ps_dpc_compute(pg->feat, pg->np, pg->dim, &dp, &a->own[i], &e)) {
+        a->own_ok[i] = -1;
+        note(a, "%s: own decision graph: %s", a->ses.stem[i], e.msg);
+        return 0;
+    }
+    a->own_ok[i] = 1;
+    return 1;
+}
+
+/* A box that starts where the automatic choice would: just below its weakest centre. */
+static void initial_box(const ps_dpc *d, lb_box *b)
+{
+    uint32_t c[32];
+    size_t k = ps_dpc_centers_auto(d, 20, c, 32);
+    b->rho0 = INFINITY, b->delta0 = INFINITY;
+    for (size_t i = 0; i < k; i++)
+        b->rho0 = fmin(b->rho0, d->rho[c[i]]), b->delta0 = fmin(b->delta0, d->delta[c[i]]);
+    if (!isfinite(b->rho0))
+        b->rho0 = b->delta0 = 0;
+}
+
+int lb_app_graph(lb_app *a, lb_graph *g)
+{
+    memset(g, 0, sizeof *g);
+    size_t i = a->doc.cur;
+    if (!a->doc.per_shape) {
+        if (atomic_load(&a->joint_state) != 1)
+            return 0;
+        if (a->doc.joint.rho0 < 0)
+            initial_box(&a->joint.dpc, &a->doc.joint);
+        g->dpc = &a->joint.dpc;
+        g->box = a->doc.joint;
+        g->label = a->jlabel;
+        if (a->joint_of[i] >= 0)
+            g->r0 = a->joint.offset[a->joint_of[i]], g->r1 = a->joint.offset[a->joint_of[i] + 1];
+    } else {
+        if (atomic_load(&a->ready[i]) != 1 || !own_graph(a, i))
+            return 0;
+        if (a->doc.own[i].rho0 < 0)
+            initial_box(&a->own[i], &a->doc.own[i]);
+        g->dpc = &a->own[i];
+        g->box = a->doc.own[i];
+        g->label = a->olabel;
+        g->r0 = 0, g->r1 = a->own[i].n;
+    }
+    g->centers = a->centers, g->ncenters = a->ncenters;
+    return 1;
+}
+
+/* --- the labelling of the box ----------------------------------------------------------------------- */
+
+/* Category label means (dim each) over the accepted shapes other than skip; returns their count K. */
+static size_t category_means(const lb_app *a, size_t skip, double **mean)
+{
+    size_t K = 0, dim = 0;
+    for (size_t i = 0; i < a->ses.ns; i++)
+        if (i != skip && a->doc.lab[i] && a->ready[i] == 1) {
+            K = a->doc.lab[i]->k > K ? a->doc.lab[i]->k : K;
+            dim = a->prep[i].pg.dim;
+        }
+    *mean = NULL;
+    if (!K)
+        return 0;
+    double *m = calloc(K * dim + 1, sizeof *m), *w = calloc(K + 1, sizeof *w);
+    if (!m || !w) {
+        free(m), free(w);
+        return 0;
+    }
+    for (size_t i = 0; i < a->ses.ns; i++) {
+        const lb_blob *b = a->doc.lab[i];
+        if (i == skip || !b || a->ready[i] != 1 || b->np != a->prep[i].pg.np)
+            continue;
+        for (size_t q = 0; q < b->np; q++) {
+            uint32_t l = b->patch[q];
+            w[l] += 1;
+            for (size_t d = 0; d < dim; d++)
+                m[l * dim + d] += a->prep[i].pg.feat[q * dim + d];
+        }
+    }
+    for (size_t l = 0; l < K; l++)
+        for (size_t d = 0; d < dim; d++)
+            m[l * dim + d] = w[l] > 0 ? m[l * dim + d] / w[l] : INFINITY;
+    free(w);
+    *mean = m;
+    return K;
+}
+
+/* Per-shape clusters (local[np], kl of them) onto the category's labels: Hungarian on cluster means, extra
+ * clusters to the nearest label; the identity before anything is accepted. */
+static void match_clusters(lb_app *a, size_t i, const uint32_t *local, size_t kl, uint32_t *map)
+{
+    double *cat;
+    size_t K = category_means(a, i, &cat), dim = a->prep[i].pg.dim, np = a->prep[i].pg.np;
+    for (size_t l = 0; l < kl; l++)
+        map[l] = (uint32_t)l;
+    if (!K)
+        return;
+    double *m = calloc(kl * dim + 1, sizeof *m), *w = calloc(kl + 1, sizeof *w), *cost = malloc((kl * K + 1) * sizeof *cost);
+    long *match = malloc((kl + 1) * sizeof *match);
+    if (m && w && cost && match) {
+        for (size_t q = 0; q < np; q++) {
+            w[local[q]] += 1;
+            for (size_t d = 0; d < dim; d++)
+                m[local[q] * dim + d] += a->prep[i].pg.feat[q * dim + d];
+        }
+        for (size_t l = 0; l < kl; l++)
+            for (size_t c = 0; c < K; c++) {
+                double s = 0;
+                for (size_t d = 0; d < dim; d++) {
+                    double x = (w[l] > 0 ? m[l * dim + d] / w[l] : 0) - cat[c * dim + d];
+                    s += x * x;
+                }
+                cost[l * K + c] = isfinite(s) ? -sqrt(s) : -1e30;
+            }
+        ps_hungarian_max(cost, kl, K, match);
+        for (size_t l = 0; l < kl; l++) {
+            size_t best = 0;
+            for (size_t c = 1; c < K; c++)
+                if (cost[l * K + c] > cost[l * K + best])
+                    best = c;
+            map[l] = match[l] >= 0 ? (uint32_t)match[l] : (uint32_t)best;
+        }
+    }
+    free(m), free(w), free(cost), free(match), free(cat);
+}
+
+void lb_app_relabel(lb_app *a)
+{
+    lb_graph g;
+    a->preview_ok = 0;
+    a->ncenters = a->nclusters = a->nsegments = 0;
+    if (!lb_app_graph(a, &g))
+        return;
+    size_t i = a->doc.cur;
+    a->ncenters = ps_dpc_centers_box(g.dpc, g.box.rho0, g.box.delta0, a->centers, 256);
+    if (a->ncenters > 256)
+        a->ncenters = 256;
+    if (a->ncenters < 1)
+        return;
+    ps_error e;
+    uint32_t *lab = a->doc.per_shape ? NULL : a->jlabel;
+    if (a->doc.per_shape) {
+        free(a->olabel);
+        if (!(a->olabel = malloc((g.dpc->n + 1) * sizeof *a->olabel)))
+            return;
+        lab = a->olabel;
+    }
+    if (ps_dpc_assign(g.dpc, a->centers, a->ncenters, lab, &e))
+        return;
+    if (atomic_load(&a->ready[i]) != 1 || (!a->doc.per_shape && a->joint_of[i] < 0))
+        return;
+    const ps_prepared *s = &a->prep[i];
+    uint32_t *patch = malloc((s->pg.np + 1) * sizeof *patch);
+    if (!patch)
+        return;
+    if (a->doc.per_shape) {
+        free(a->map);
+        a->map = malloc((a->ncenters + 1) * sizeof *a->map);
+        if (!a->map) {
+            free(patch);
+            return;
+        }
+        match_clusters(a, i, lab, a->ncenters, a->map);
+        for (size_t q = 0; q < s->pg.np; q++)
+            patch[q] = a->map[lab[q]];
+    } else {
+        memcpy(patch, lab + g.r0, s->pg.np * sizeof *patch);
+    }
+    if (a->face_n != s->shape.mesh.nf) {
+        free(a->face);
+        a->face_n = 0;
+        if (!(a->face = malloc((s->shape.mesh.nf + 1) * sizeof *a->face))) {
+            free(patch);
+            return;
+        }
+        a->face_n = s->shape.mesh.nf;
+    }
+    ps_patch_to_faces(s, patch, a->face);
+    free(patch);
+    a->preview_ok = 1;
+}
+
+static void count_preview(lb_app *a, const uint32_t *face)
+{
+    const ps_prepared *s = &a->prep[a->doc.cur];
+    size_t nf = s->shape.mesh.nf;
+    uint32_t *tmp = malloc((nf + 1) * sizeof *tmp);
+    unsigned char seen[256] = {0};
+    a->nclusters = 0;
+    for (size_t f = 0; f < nf; f++)
+        if (face[f] < 256 && !seen[face[f]])
+            seen[face[f]] = 1, a->nclusters++;
+    a->nsegments = tmp ? ps_segments_from_labels(&s->shape, face, tmp) : 0;
+    free(tmp);
+}
+
+const uint32_t *lb_app_preview(lb_app *a)
+{
+    size_t i = a->doc.cur;
+    if (atomic_load(&a->ready[i]) != 1)
+        return NULL;
+    const uint32_t *f = NULL;
+    if (!a->box_dirty && a->doc.lab[i] && a->doc.lab[i]->nf == a->prep[i].shape.mesh.nf)
+        f = a->doc.lab[i]->face;
+    else if (!a->box_dirty && a->doc.pred[i] && a->doc.pred[i]->nf == a->prep[i].shape.mesh.nf)
+        f = a->doc.pred[i]->face;
+    else if (a->preview_ok)
+        f = a->face;
+    if (f)
+        count_preview(a, f);
+    return f;
+}
+
+/* --- actions ---------------------------------------------------------------------------------------- */
+
+static int push(lb_doc **st, size_t *n, size_t *cap, const lb_doc *d)
+{
+    if (*n == *cap) {
+        size_t c = *cap ? 2 * *cap : 64;
+        lb_doc *p = realloc(*st, c * sizeof *p);
+        if (!p)
+            return -1;
+        *st = p, *cap = c;
+    }
+    if (lb_doc_copy(&(*st)[*n], d))
+        return -1;
+    (*n)++;
+    return 0;
+}
+
+static int begin(lb_app *a)
+{
+    if (push(&a->undo, &a->nundo, &a->capundo, &a->doc)) {
+        note(a, "out of memory");
+        return -1;
+    }
+    clear_stack(a->redo, &a->nredo);
+    return 0;
+}
+
+static void commit(lb_app *a, const char *what)
+{
+    ps_error e;
+    char line[700];
+    time_t t = time(NULL);
+    struct tm tm;
+    gmtime_r(&t, &tm);
+    size_t o = strftime(line, sizeof line, "%Y-%m-%dT%H:%M:%SZ ", &tm);
+    snprintf(line + o, sizeof line - o, "%s", what);
+    if (lb_session_save(&a->ses, &a->doc, &e) || lb_session_log(&a->ses, line, &e))
+        note(a, "NOT SAVED: %s", e.msg);
+}
+
+int lb_app_move_box(lb_app *a, int dx, int dy, int big)
+{
+    lb_graph g;
+    if (!lb_app_graph(a, &g)) {
+        note(a, "the decision graph is not ready yet");
+        return -1;
+    }
+    double rlo, rhi, dlo, dhi, step = big ? 0.1 : 0.02;
+    lb_graph_range(g.dpc, &rlo, &rhi, &dlo, &dhi);
+    double u = lb_axis(a, g.box.rho0, rlo, rhi) + dx * step, v = lb_axis(a, g.box.delta0, dlo, dhi) + dy * step;
+    u = fmin(fmax(u, 0), 1), v = fmin(fmax(v, 0), 1);
+    lb_box nb = {lb_axis_inv(a, u, rlo, rhi), lb_axis_inv(a, v, dlo, dhi)};
+    if (nb.rho0 == g.box.rho0 && nb.delta0 == g.box.delta0)
+        return 0;
+    if (begin(a))
+        return -1;
+    if (a->doc.per_shape)
+        a->doc.own[a->doc.cur] = nb;
+    else
+        a->doc.joint = nb;
+    a->box_dirty = 1;
+    lb_app_relabel(a);
+    char w[160];
+    snprintf(w, sizeof w, "box %s %.6g %.6g", a->doc.per_shape ? a->ses.stem[a->doc.cur] : "joint", nb.rho0, nb.delta0);
+    commit(a, w);
+    return 0;
+}
+
+int lb_app_set_shape(lb_app *a, long delta)
+{
+    long ns = (long)a->ses.ns, c = ((long)a->doc.cur + delta % ns + ns) % ns;
+    if ((size_t)c == a->doc.cur || begin(a))
+        return 0;
+    a->doc.cur = (size_t)c;
+    a->box_dirty = 0;
+    lb_app_relabel(a);
+    char w[300];
+    snprintf(w, sizeof w, "shape %s", a->ses.stem[c]);
+    commit(a, w);
+    return 0;
+}
+
+/* The accepted labelling of shape i from the current graph (joint: its rows; per-shape: its own graph). */
+static lb_blob *make_accepted(lb_app *a, size_t i, ps_error *e)
+{
+    const ps_prepared *s = &a->prep[i];
+    size_t np = s->pg.np, nf = s->shape.mesh.nf, k = a->ncenters;
+    double *P = NULL;
+    lb_blob *b = NULL;
+    if (!a->doc.per_shape) {
+        size_t r0 = a->joint.offset[a->joint_of[i]];
+        if (!(b = lb_blob_new(np, k, nf, 1, a->ses.next_serial))) {
+            ps_fail(e, PS_EFAIL, "out of memory");
+            return NULL;
+        }
+        memcpy(b->patch, a->jlabel + r0, np * sizeof *b->patch);
+        if (ps_dpc_soft_rows(&a->joint.dpc, a->joint.x, a->jlabel, k, r0, r0 + np, b->P, e)) {
+            lb_blob_unref(b);
+            return NULL;
+        }
+    } else {
+        size_t K = 0;
+        for (size_t l = 0; l < k; l++)
+            K = a->map[l] + 1u > K ? a->map[l] + 1u : K;
+        if (!(P = malloc((np * k + 1) * sizeof *P)) || !(b = lb_blob_new(np, K, nf, 1, a->ses.next_serial))) {
+            free(P);
+            ps_fail(e, PS_EFAIL, "out of memory");
+            return NULL;
+        }
+        if (ps_dpc_soft(&a->own[i], s->pg.feat, a->olabel, k, P, e)) {
+            free(P), lb_blob_unref(b);
+            return NULL;
+        }
+        for (size_t q = 0; q < np; q++) {
+            b->patch[q] = a->map[a->olabel[q]];
+            for (size_t l = 0; l < K; l++)
+                b->P[q * K + l] = 0;
+            for (size_t l = 0; l < k; l++)
+                b->P[q * K + a->map[l]] += P[q * k + l];
+        }
+        free(P);
+    }
+    ps_patch_to_faces(s, b->patch, b->face);
+    if (ps_merge_small_segments(&s->shape, b->face, a->ses.params.min_segment, e)) {
+        lb_blob_unref(b);
+        return NULL;
+    }
+    a->ses.next_serial++;
+    return b;
+}
+
+int lb_app_accept(lb_app *a, int all)
+{
+    size_t cur = a->doc.cur;
+    if (atomic_load(&a->ready[cur]) != 1 || (!a->doc.per_shape && atomic_load(&a->joint_state) != 1)) {
+        note(a, "not ready: features are still being computed");
+        return -1;
+    }
+    if (all && a->doc.per_shape) {
+        note(a, "accept-all ('A') works on the joint graph; press g to switch");
+        return -1;
+    }
+    lb_app_relabel(a);
+    if (a->ncenters < 2) {
+        note(a, "the box selects %zu centre%s; at least 2 are needed (move it left or down)", a->ncenters,
+             a->ncenters == 1 ? "" : "s");
+        return -1;
+    }
+    if (begin(a))
+        return -1;
+    ps_error e;
+    size_t done = 0;
+    char labdir[4200];
+    snprintf(labdir, sizeof labdir, "%s/labels", a->ses.dir);
+    for (size_t i = all ? 0 : cur; i < (all ? a->ses.ns : cur + 1); i++) {
+        if (atomic_load(&a->ready[i]) != 1 || (all && a->doc.lab[i]) || (!a->doc.per_shape && a->joint_of[i] < 0))
+            continue;
+        lb_blob *b = make_accepted(a, i, &e);
+        if (!b || seg_output_write(&a->prep[i].shape, b->face, labdir, a->ses.stem[i], 1, NULL, &e)) {
+            lb_blob_unref(b);
+            note(a, "accept %s: %s", a->ses.stem[i], e.msg);
+            break;
+        }
+        lb_blob_unref(a->doc.lab[i]);
+        a->doc.lab[i] = b;
+        done++;
+    }
+    if (!done) {
+        lb_doc_free(&a->doc);
+        a->doc = a->undo[--a->nundo];
+        return -1;
+    }
+    a->box_dirty = 0;
+    char w[300];
+    if (all)
+        snprintf(w, sizeof w, "accept-all %zu shapes %zu labels", done, a->ncenters);
+    else
+        snprintf(w, sizeof w, "accept %s %zu labels", a->ses.stem[cur], a->ncenters);
+    if (!all) { /* on to the next shape that still needs labels */
+        for (size_t d = 1; d < a->ses.ns; d++) {
+            size_t j = (cur + d) % a->ses.ns;
+            if (!a->doc.lab[j]) {
+                a->doc.cur = j;
+                break;
+            }
+        }
+    }
+    lb_app_relabel(a);
+    commit(a, w);
+    size_t nl = 0;
+    for (size_t i = 0; i < a->ses.ns; i++)
+        nl += a->doc.lab[i] != NULL;
+    note(a, "accepted %s (%zu labels); %zu of %zu shapes labeled", all ? "all shapes" : a->ses.stem[cur], a->ncenters,
+         nl, a->ses.ns);
+    return 0;
+}
+
+int lb_app_toggle_mode(lb_app *a)
+{
+    if (begin(a))
+        return -1;
+    a->doc.per_shape = !a->doc.per_shape;
+    a->box_dirty = 0;
+    lb_app_relabel(a);
+    commit(a, a->doc.per_shape ? "mode per-shape" : "mode joint");
+    note(a, "%s decision graph", a->doc.per_shape ? "per-shape" : "joint");
+    return 0;
+}
+
+int lb_app_toggle_axes(lb_app *a)
+{
+    if (begin(a))
+        return -1;
+    a->doc.log_axes = !a->doc.log_axes;
+    commit(a, a->doc.log_axes ? "axes log" : "axes linear");
+    return 0;
+}
+
+static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t *nto, size_t *capto, const char *what)
+{
+    if (atomic_load(&a->job) != LB_JOB_NONE) {
+        note(a, "wait for the running job (or cancel it with c) before %s", what);
+        return -1;
+    }
+    if (!*nfrom) {
+        note(a, "nothing to %s", what);
+        return -1;
+    }
+    if (push(to, nto, capto, &a->doc))
+        return -1;
+    ps_view v = a->doc.view;
+    lb_doc_free(&a->doc);
+    a->doc = (*from)[--*nfrom];
+    a->doc.view = v;
+    a->box_dirty = 0;
+    lb_app_relabel(a);
+    commit(a, what);
+    note(a, "%s (%zu more to %s)", what, *nfrom, what);
+    return 0;
+}
+
+int lb_app_undo(lb_app *a) { return swap_doc(a, &a->undo, &a->nundo, &a->redo, &a->nredo, &a->capredo, "undo"); }
+int lb_app_redo(lb_app *a) { return swap_doc(a, &a->redo, &a->nredo, &a->undo, &a->nundo, &a->capundo, "redo"); }
+
+void lb_app_view(lb_app *a, double daz, double del, double zoom, int reset)
+{
+    ps_view *v = &a->doc.view;
+    if (reset) {
+        v->azimuth = 30, v->elevation = 20, v->zoom = 1;
+    } else {
+        v->azimuth = fmod(v->azimuth + daz + 360.0, 360.0);
+        v->elevation = fmin(fmax(v->elevation + del, -89), 89);
+        v->zoom = fmin(fmax(v->zoom * zoom, 0.25), 8);
+    }
+}
+
+/* --- jobs ------------------------------------------------------------------------------------------- */
+
+typedef struct job_ctx {
+    lb_app *a;
+    lb_doc snap; /* the document the job works from; the user may go on labelling meanwhile */
+} job_ctx;
+
+static int job_progress(void *ctx, int iter, size_t changed)
+{
+    (void)changed;
+    lb_app *a = ctx;
+    atomic_store(&a->job_step, (size_t)iter + 1);
+    return atomic_load(&a->job_cancel);
+}
+
+static void *job_main(void *arg)
+{
+    job_ctx *c = arg;
+    lb_app *a = c->a;
+    ps_error e;
+    ps_error_clear(&e);
+    int rc = PS_OK;
+    if (atomic_load(&a->job) == LB_JOB_TRAIN) {
+        rc = lb_session_train(&a->ses, a->prep, &c->snap, job_progress, a, &a->job_model, &e);
+    } else {
+        const ps_model *m = &c->snap.model->m;
+        for (size_t i = 0; i < a->ses.ns && rc == PS_OK; i++) {
+            if (c->snap.lab[i] || atomic_load(&a->ready[i]) != 1)
+                continue;
+            if (atomic_load(&a->job_cancel)) {
+                rc = ps_fail(&e, PS_EFAIL, "cancelled");
+                break;
+            }
+            const ps_prepared *s = &a->prep[i];
+            lb_blob *b = lb_blob_new(s->pg.np, m->k, s->shape.mesh.nf, 0, 0);
+            if (!b)
+                rc = ps_fail(&e, PS_EFAIL, "out of memory");
+            else if ((rc = ps_segment(m, s, NULL, NULL, b->face, &e)))
+                lb_blob_unref(b);
+            else
+                a->job_pred[i] = b;
+            atomic_fetch_add(&a->job_step, 1);
+        }
+    }
+    snprintf(a->job_msg, sizeof a->job_msg, "%s", e.msg);
+    atomic_store(&a->job_rc, rc);
+    lb_doc_free(&c->snap);
+    free(c);
+    atomic_store(&a->job_done, 1);
+    return NULL;
+}
+
+static int start_job(lb_app *a, lb_job kind, size_t steps)
+{
+    job_ctx *c = calloc(1, sizeof *c);
+    if (!c || lb_doc_copy(&c->snap, &a->doc)) {
+        free(c);
+        note(a, "out of memory");
+        return -1;
+    }
+    c->a = a;
+    atomic_store(&a->job_done, 0), atomic_store(&a->job_cancel, 0), atomic_store(&a->job_step, 0);
+    atomic_store(&a->job_steps, steps);
+    atomic_store(&a->job, kind);
+    memset(&a->job_model, 0, sizeof a->job_model);
+    if (pthread_create(&a->job_thread, NULL, job_main, c)) {
+        atomic_store(&a->job, LB_JOB_NONE);
+        lb_doc_free(&c->snap);
+        free(c);
+        note(a, "cannot start a thread");
+        return -1;
+    }
+    return 0;
+}
+
+int lb_app_train(lb_app *a)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < a->ses.ns; i++)
+        n += a->doc.lab[i] != NULL;
+    if (atomic_load(&a->job) != LB_JOB_NONE || atomic_load(&a->joint_state) == 0) {
+        note(a, "busy: wait for the features and the running job");
+        return -1;
+    }
+    if (n < 2) {
+        note(a, "%zu shape%s accepted; accept at least 2 (Space) before training", n, n == 1 ? "" : "s");
+        return -1;
+    }
+    note(a, "training on %zu shapes (c cancels)", n);
+    return start_job(a, LB_JOB_TRAIN, (size_t)(a->ses.params.iters > 0 ? a->ses.params.iters : 1));
+}
+
+int lb_app_segment(lb_app *a)
+{
+    if (atomic_load(&a->job) != LB_JOB_NONE || atomic_load(&a->joint_state) == 0) {
+        note(a, "busy: wait for the features and the running job");
+        return -1;
+    }
+    if (!a->doc.model) {
+        note(a, "no model yet: accept shapes and train (m) first");
+        return -1;
+    }
+    size_t n = 0;
+    for (size_t i = 0; i < a->ses.ns; i++)
+        n += !a->doc.lab[i] && a->ready[i] == 1;
+    if (!n) {
+        note(a, "every shape is labeled; nothing to segment");
+        return -1;
+    }
+    note(a, "segmenting %zu shapes (c cancels)", n);
+    return start_job(a, LB_JOB_SEGMENT, n);
+}
+
+void lb_app_cancel(lb_app *a)
+{
+    if (atomic_load(&a->job) != LB_JOB_NONE) {
+        atomic_store(&a->job_cancel, 1);
+        note(a, "cancelling...");
+    }
+}
+
+static void finish_job(lb_app *a)
+{
+    pthread_join(a->job_thread, NULL);
+    lb_job kind = (lb_job)atomic_load(&a->job);
+    int rc = atomic_load(&a->job_rc);
+    atomic_store(&a->job, LB_JOB_NONE);
+    if (rc) {
+        note(a, "%s: %s", kind == LB_JOB_TRAIN ? "training" : "segmentation", a->job_msg);
+        ps_model_free(&a->job_model);
+        for (size_t i = 0; i < a->ses.ns; i++)
+            lb_blob_unref(a->job_pred[i]), a->job_pred[i] = NULL;
+        return;
+    }
+    if (begin(a))
+        return;
+    if (kind == LB_JOB_TRAIN) {
+        lb_modelref *m = calloc(1, sizeof *m);
+        if (!m) {
+            ps_model_free(&a->job_model);
+            note(a, "out of memory");
+            return;
+        }
+        m->refs = 1, m->serial = a->ses.next_serial++, m->m = a->job_model;
+        memset(&a->job_model, 0, sizeof a->job_model);
+        lb_model_unref(a->doc.model);
+        a->doc.model = m;
+        commit(a, "train");
+        note(a, "trained: %u labels; s segments the remaining shapes", m->m.k);
+        return;
+    }
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s/predicted", a->ses.dir);
+    size_t n = 0;
+    for (size_t i = 0; i < a->ses.ns; i++) {
+        lb_blob *b = a->job_pred[i];
+        if (!b)
+            continue;
+        a->job_pred[i] = NULL;
+        b->serial = a->ses.next_serial++;
+        ps_error e;
+        if (seg_output_write(&a->prep[i].shape, b->face, dir, a->ses.stem[i], 1, NULL, &e))
+            note(a, "%s", e.msg);
+        lb_blob_unref(a->doc.pred[i]);
+        a->doc.pred[i] = b;
+        n++;
+    }
+    a->box_dirty = 0;
+    commit(a, "segment");
+    note(a, "segmented %zu shapes into %s; n / p to review them", n, dir);
+}
+
+int lb_app_poll(lb_app *a)
+{
+    int changed = 0;
+    if (atomic_load(&a->job) != LB_JOB_NONE && atomic_load(&a->job_done)) {
+        finish_job(a);
+        changed = 1;
+    }
+    return changed;
+}

@@ -1,0 +1,105 @@
+/* app.h — the workstation's state and actions, with no terminal in sight: the session and its document,
+ * shapes prepared by a background worker (through the content cache), the joint and per-shape decision
+ * graphs, the labelling the current box gives, undo/redo snapshots, and training or segmentation running
+ * as a cancellable job. Only the main thread calls these; workers publish through atomics. */
+#ifndef LB_APP_H
+#define LB_APP_H
+
+#include <pthread.h>
+#include <stdatomic.h>
+
+#include "session.h"
+
+typedef enum lb_state { LB_PENDING = 0, LB_UNLABELED, LB_LABELED, LB_PREDICTED, LB_FAILED } lb_state;
+typedef enum lb_job { LB_JOB_NONE = 0, LB_JOB_TRAIN, LB_JOB_SEGMENT } lb_job;
+
+typedef struct lb_graph { /* what the decision graph panel shows: a view of a ps_dpc and its rows */
+    const ps_dpc *dpc;
+    size_t r0, r1;         /* rows of the current shape (all rows are drawn, these are highlighted) */
+    const uint32_t *label; /* dpc->n cluster of each point under the box, or NULL */
+    const uint32_t *centers;
+    size_t ncenters;
+    lb_box box;
+} lb_graph;
+
+typedef struct lb_app {
+    lb_session ses;
+    lb_doc doc;
+    int threads;
+    /* preparation (worker thread) */
+    ps_prepared *prep;
+    char **fail;            /* ns: why a shape could not be prepared */
+    uint64_t *key;          /* ns: content keys (see prep_cache.h) */
+    atomic_int *ready;      /* ns: 0 pending, 1 ready, -1 failed */
+    atomic_size_t nprepared, ncached;
+    atomic_int joint_state; /* 0 pending, 1 ready, -1 failed */
+    char joint_fail[256];
+    ps_joint joint;         /* over the ready shapes, in order */
+    long *joint_of;         /* ns: the shape's index in the joint, or -1 */
+    pthread_t worker;
+    int worker_started;
+    atomic_int stop;
+    /* per-shape graphs, built on first use */
+    ps_dpc *own;
+    int *own_ok;
+    /* the labelling the current box gives */
+    uint32_t *jlabel;       /* joint.n */
+    uint32_t *olabel;       /* the current shape's own graph */
+    uint32_t centers[256];
+    size_t ncenters;
+    uint32_t *map;          /* per-shape clusters -> category labels */
+    uint32_t *face;         /* the current shape's face labels (preview) */
+    size_t face_n, nclusters, nsegments;
+    int preview_ok;         /* face[] holds a labelling of the current shape */
+    /* undo / redo */
+    lb_doc *undo, *redo;
+    size_t nundo, nredo, capundo, capredo;
+    int box_dirty;          /* the box moved since the last accept */
+    /* job */
+    pthread_t job_thread;
+    atomic_int job;         /* lb_job running, or NONE */
+    atomic_int job_done, job_cancel, job_rc;
+    atomic_size_t job_step, job_steps;
+    ps_model job_model;
+    lb_blob **job_pred;
+    char job_msg[768];
+    char message[512];      /* the status line's last note */
+} lb_app;
+
+/* Opens the session and starts preparing shapes in the background. */
+int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg_params *p, int threads, ps_error *err);
+void lb_app_close(lb_app *a);
+
+/* Called by the main loop: folds finished background work into the state. Returns 1 if something changed. */
+int lb_app_poll(lb_app *a);
+/* 1 while features, the joint graph or a job are still running. */
+int lb_app_busy(const lb_app *a);
+
+lb_state lb_app_state(const lb_app *a, size_t i);
+/* The graph to draw for the current mode and shape, or 0 when it is not ready. */
+int lb_app_graph(lb_app *a, lb_graph *g);
+/* Recomputes the labelling of the box (cheap: centres + one pass along the density order). */
+void lb_app_relabel(lb_app *a);
+/* The face labels to preview for the current shape (accepted, predicted or the box's), or NULL. */
+const uint32_t *lb_app_preview(lb_app *a);
+
+/* Actions (each undoable, saved and logged; they return 0 or set a->message and return -1). */
+int lb_app_move_box(lb_app *a, int dx, int dy, int big);
+int lb_app_set_shape(lb_app *a, long delta);
+int lb_app_accept(lb_app *a, int all);
+int lb_app_toggle_mode(lb_app *a);
+int lb_app_toggle_axes(lb_app *a);
+int lb_app_undo(lb_app *a);
+int lb_app_redo(lb_app *a);
+int lb_app_train(lb_app *a);   /* starts the job */
+int lb_app_segment(lb_app *a); /* starts the job */
+void lb_app_cancel(lb_app *a);
+/* Not undoable (the view): */
+void lb_app_view(lb_app *a, double dazimuth, double delevation, double zoom_factor, int reset);
+
+/* Axis transform of the graph: value -> [0, 1] along the axis (linear or log). */
+double lb_axis(const lb_app *a, double v, double lo, double hi);
+double lb_axis_inv(const lb_app *a, double u, double lo, double hi);
+void lb_graph_range(const ps_dpc *d, double *rlo, double *rhi, double *dlo, double *dhi);
+
+#endif

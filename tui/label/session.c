@@ -1,0 +1,592 @@
+/* session.c — see session.h. Blob file: "PEAKSEGL", u32 version, u64 np, k, nf, u32 accepted, then np u32
+ * patch labels and np*k f64 probabilities (accepted only), nf u32 face labels, u64 FNV-1a of all before. */
+#include "session.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "../../core/atomic_file.h"
+#include "../../core/hash.h"
+#include "../../core/io/read_file.h"
+#include "../../core/model_io.h"
+#include "../fsutil.h"
+#include "../mesh_list.h"
+
+#define BLOB_VERSION 1u
+#define SESSION_MAGIC "peakseg-session 1"
+
+lb_blob *lb_blob_new(size_t np, size_t k, size_t nf, int accepted, uint64_t serial)
+{
+    lb_blob *b = calloc(1, sizeof *b);
+    if (!b)
+        return NULL;
+    b->refs = 1, b->serial = serial, b->np = np, b->k = k, b->nf = nf;
+    b->face = malloc((nf + 1) * sizeof *b->face);
+    if (accepted) {
+        b->patch = malloc((np + 1) * sizeof *b->patch);
+        b->P = malloc((np * k + 1) * sizeof *b->P);
+    }
+    if (!b->face || (accepted && (!b->patch || !b->P))) {
+        lb_blob_unref(b);
+        return NULL;
+    }
+    return b;
+}
+
+lb_blob *lb_blob_ref(lb_blob *b)
+{
+    if (b)
+        b->refs++;
+    return b;
+}
+
+void lb_blob_unref(lb_blob *b)
+{
+    if (b && --b->refs <= 0) {
+        free(b->patch), free(b->P), free(b->face);
+        free(b);
+    }
+}
+
+lb_modelref *lb_model_ref(lb_modelref *m)
+{
+    if (m)
+        m->refs++;
+    return m;
+}
+
+void lb_model_unref(lb_modelref *m)
+{
+    if (m && --m->refs <= 0) {
+        ps_model_free(&m->m);
+        free(m);
+    }
+}
+
+int lb_doc_init(lb_doc *d, size_t ns)
+{
+    memset(d, 0, sizeof *d);
+    d->ns = ns;
+    d->own = malloc((ns + 1) * sizeof *d->own);
+    d->lab = calloc(ns + 1, sizeof *d->lab);
+    d->pred = calloc(ns + 1, sizeof *d->pred);
+    if (!d->own || !d->lab || !d->pred) {
+        lb_doc_free(d);
+        return -1;
+    }
+    for (size_t i = 0; i < ns; i++)
+        d->own[i].rho0 = d->own[i].delta0 = -1;
+    d->joint.rho0 = d->joint.delta0 = -1;
+    d->view.azimuth = 30, d->view.elevation = 20, d->view.zoom = 1;
+    d->log_axes = 1; /* rho and delta are heavy-tailed: on linear axes nearly every point sits in one corner */
+    return 0;
+}
+
+int lb_doc_copy(lb_doc *dst, const lb_doc *src)
+{
+    if (lb_doc_init(dst, src->ns))
+        return -1;
+    lb_box *own = dst->own;
+    lb_blob **lab = dst->lab, **pred = dst->pred;
+    *dst = *src;
+    dst->own = own, dst->lab = lab, dst->pred = pred;
+    memcpy(own, src->own, src->ns * sizeof *own);
+    for (size_t i = 0; i < src->ns; i++) {
+        lab[i] = lb_blob_ref(src->lab[i]);
+        pred[i] = lb_blob_ref(src->pred[i]);
+    }
+    lb_model_ref(src->model);
+    return 0;
+}
+
+void lb_doc_free(lb_doc *d)
+{
+    for (size_t i = 0; d->lab && i < d->ns; i++)
+        lb_blob_unref(d->lab[i]);
+    for (size_t i = 0; d->pred && i < d->ns; i++)
+        lb_blob_unref(d->pred[i]);
+    lb_model_unref(d->model);
+    free(d->own), free(d->lab), free(d->pred);
+    memset(d, 0, sizeof *d);
+}
+
+/* --- files ------------------------------------------------------------------------------------------ */
+
+static void sub(const lb_session *s, char *out, size_t cap, const char *fmt, unsigned long long n)
+{
+    char name[64];
+    snprintf(name, sizeof name, fmt, n);
+    snprintf(out, cap, "%.4000s/%s", s->dir, name);
+}
+
+static int blob_write(const lb_session *s, lb_blob *b, ps_error *err)
+{
+    char path[4200];
+    sub(s, path, sizeof path, "blobs/%llu.lab", (unsigned long long)b->serial);
+    ps_afile a;
+    if (ps_afile_open(&a, path, err))
+        return err->code;
+    uint32_t ver = BLOB_VERSION, acc = b->patch != NULL;
+    uint64_t v[3] = {b->np, b->k, b->nf};
+    uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, "PEAKSEGL", 8);
+    h = ps_fnv1a64(h, &ver, 4), h = ps_fnv1a64(h, v, sizeof v), h = ps_fnv1a64(h, &acc, 4);
+    int ok = fwrite("PEAKSEGL", 8, 1, a.f) == 1 && fwrite(&ver, 4, 1, a.f) == 1 && fwrite(v, sizeof v, 1, a.f) == 1 &&
+             fwrite(&acc, 4, 1, a.f) == 1;
+    if (acc) {
+        h = ps_fnv1a64(h, b->patch, b->np * 4), h = ps_fnv1a64(h, b->P, b->np * b->k * 8);
+        ok = ok && fwrite(b->patch, 4, b->np, a.f) == b->np && fwrite(b->P, 8, b->np * b->k, a.f) == b->np * b->k;
+    }
+    h = ps_fnv1a64(h, b->face, b->nf * 4);
+    ok = ok && fwrite(b->face, 4, b->nf, a.f) == b->nf && fwrite(&h, 8, 1, a.f) == 1;
+    if (!ok) {
+        ps_afile_abort(&a);
+        return ps_fail(err, PS_EFAIL, "%s: write failed", path);
+    }
+    if (ps_afile_commit(&a, err))
+        return err->code;
+    b->saved = 1;
+    return PS_OK;
+}
+
+static lb_blob *blob_read(const lb_session *s, uint64_t serial, ps_error *err)
+{
+    char path[4200];
+    sub(s, path, sizeof path, "blobs/%llu.lab", (unsigned long long)serial);
+    char *buf;
+    size_t len;
+    if (ps_read_file(path, &buf, &len, err))
+        return NULL;
+    lb_blob *b = NULL;
+    uint32_t ver, acc;
+    uint64_t v[3];
+    size_t head = 8 + 4 + 24 + 4;
+    if (len < head + 8 || memcmp(buf, "PEAKSEGL", 8) != 0) {
+        ps_fail(err, PS_EINPUT, "%s: not a peakseg labelling", path);
+        goto done;
+    }
+    memcpy(&ver, buf + 8, 4), memcpy(v, buf + 12, 24), memcpy(&acc, buf + 36, 4);
+    if (ver != BLOB_VERSION || acc > 1 || v[0] > (1u << 30) || v[1] > 256 || v[2] > (1u << 30)) {
+        ps_fail(err, PS_EINPUT, "%s: unknown version or impossible sizes", path);
+        goto done;
+    }
+    size_t body = (acc ? v[0] * 4 + v[0] * v[1] * 8 : 0) + v[2] * 4;
+    uint64_t sum;
+    if (len != head + body + 8 || (memcpy(&sum, buf + head + body, 8), sum != ps_fnv1a64(PS_FNV1A_INIT, buf, head + body))) {
+        ps_fail(err, PS_EINPUT, "%s: truncated or corrupt (checksum mismatch)", path);
+        goto done;
+    }
+    if (!(b = lb_blob_new(v[0], v[1], v[2], (int)acc, serial))) {
+        ps_fail(err, PS_EFAIL, "out of memory");
+        goto done;
+    }
+    const char *p = buf + head;
+    if (acc) {
+        memcpy(b->patch, p, v[0] * 4), p += v[0] * 4;
+        memcpy(b->P, p, v[0] * v[1] * 8), p += v[0] * v[1] * 8;
+    }
+    memcpy(b->face, p, v[2] * 4);
+    b->saved = 1;
+done:
+    free(buf);
+    return b;
+}
+
+static int mkdir_sub(const lb_session *s, const char *name, ps_error *err)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", s->dir, name);
+    if (mkdir(path, 0777) && errno != EEXIST)
+        return ps_fail(err, PS_EFAIL, "%s: cannot create folder: %s", path, strerror(errno));
+    return PS_OK;
+}
+
+/* --- session.txt ------------------------------------------------------------------------------------ */
+
+typedef struct pdesc {
+    const char *name;
+    int type; /* 0 size_t, 1 int, 2 double, 3 uint64 */
+    size_t off;
+} pdesc;
+
+#define P_(n, t, f) {n, t, offsetof(ps_seg_params, f)}
+static const pdesc params[] = {
+    P_("patches", 0, patches), P_("lambda", 2, lambda), P_("gamma", 2, gamma), P_("face-gamma", 2, face_gamma),
+    P_("iters", 1, iters), P_("rep", 1, rep), P_("weight-agd", 2, weight[0]), P_("weight-sdf", 2, weight[1]),
+    P_("weight-gc", 2, weight[2]), P_("min-segment", 2, min_segment), P_("context", 1, context),
+    P_("self-prior", 1, self_prior), P_("sdf-cone", 2, feat.sdf_cone_deg), P_("sdf-rays", 1, feat.sdf_rays),
+    P_("agd-sources", 1, feat.agd_sources), P_("epochs", 1, mlp.epochs), P_("batch", 1, mlp.batch),
+    P_("lr", 2, mlp.lr), P_("l2", 2, mlp.l2), P_("seed", 3, mlp.seed),
+};
+
+static void put_param(FILE *f, const ps_seg_params *p, const pdesc *d)
+{
+    const char *b = (const char *)p + d->off;
+    switch (d->type) {
+    case 0: fprintf(f, "param %s %zu\n", d->name, *(const size_t *)b); break;
+    case 1: fprintf(f, "param %s %d\n", d->name, *(const int *)b); break;
+    case 2: fprintf(f, "param %s %.17g\n", d->name, *(const double *)b); break;
+    default: fprintf(f, "param %s %llu\n", d->name, (unsigned long long)*(const uint64_t *)b);
+    }
+}
+
+static int get_param(ps_seg_params *p, const char *name, const char *val)
+{
+    for (size_t i = 0; i < sizeof params / sizeof params[0]; i++)
+        if (strcmp(params[i].name, name) == 0) {
+            char *b = (char *)p + params[i].off, *end;
+            errno = 0;
+            if (params[i].type == 2) {
+                double x = strtod(val, &end);
+                if (*end || errno)
+                    return -1;
+                *(double *)b = x;
+            } else {
+                unsigned long long x = strtoull(val, &end, 10);
+                if (*end || errno || val[0] == '-')
+                    return -1;
+                if (params[i].type == 0)
+                    *(size_t *)b = (size_t)x;
+                else if (params[i].type == 1)
+                    *(int *)b = (int)x;
+                else
+                    *(uint64_t *)b = x;
+            }
+            return 0;
+        }
+    return -1;
+}
+
+static void serial_or_dash(FILE *f, const lb_blob *b)
+{
+    if (b)
+        fprintf(f, " %llu", (unsigned long long)b->serial);
+    else
+        fputs(" -", f);
+}
+
+int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
+{
+    for (size_t i = 0; i < d->ns; i++) {
+        if (d->lab[i] && !d->lab[i]->saved && blob_write(s, d->lab[i], err))
+            return err->code;
+        if (d->pred[i] && !d->pred[i]->saved && blob_write(s, d->pred[i], err))
+            return err->code;
+    }
+    char path[4200];
+    if (d->model && !d->model->saved) {
+        sub(s, path, sizeof path, "models/%llu.psm", (unsigned long long)d->model->serial);
+        if (ps_model_write(&d->model->m, path, err))
+            return err->code;
+        snprintf(path, sizeof path, "%s/model.psm", s->dir);
+        if (ps_model_write(&d->model->m, path, err))
+            return err->code;
+        d->model->saved = 1;
+    }
+    if (!d->model) { /* an undone training: model.psm must not outlive the document that had it */
+        snprintf(path, sizeof path, "%s/model.psm", s->dir);
+        unlink(path);
+    }
+    snprintf(path, sizeof path, "%s/session.txt", s->dir);
+    ps_afile a;
+    if (ps_afile_open(&a, path, err))
+        return err->code;
+    FILE *f = a.f;
+    fprintf(f, "%s\n", SESSION_MAGIC);
+    for (size_t i = 0; i < sizeof params / sizeof params[0]; i++)
+        put_param(f, &s->params, &params[i]);
+    fprintf(f, "mode %s\naxes %s\ncurrent %zu\nbox %.17g %.17g\nview %.17g %.17g %.17g\n",
+            d->per_shape ? "per-shape" : "joint", d->log_axes ? "log" : "linear", d->cur, d->joint.rho0,
+            d->joint.delta0, d->view.azimuth, d->view.elevation, d->view.zoom);
+    if (d->model)
+        fprintf(f, "model %llu\n", (unsigned long long)d->model->serial);
+    else
+        fprintf(f, "model -\n");
+    fprintf(f, "next %llu\n", (unsigned long long)s->next_serial);
+    for (size_t i = 0; i < s->ns; i++) {
+        fprintf(f, "shape %zu %.17g %.17g", i, d->own[i].rho0, d->own[i].delta0);
+        serial_or_dash(f, d->lab[i]);
+        serial_or_dash(f, d->pred[i]);
+        fprintf(f, " %s %s\n", s->stem[i], s->path[i]);
+    }
+    return ps_afile_commit(&a, err);
+}
+
+int lb_session_log(lb_session *s, const char *line, ps_error *err)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/history.log", s->dir);
+    int fd = open(path, O_WRONLY | O_CREAT | O_APPEND, 0666);
+    if (fd < 0)
+        return ps_fail(err, PS_EFAIL, "%s: %s", path, strerror(errno));
+    size_t n = strlen(line);
+    int ok = write(fd, line, n) == (ssize_t)n && write(fd, "\n", 1) == 1 && fsync(fd) == 0;
+    close(fd);
+    return ok ? PS_OK : ps_fail(err, PS_EFAIL, "%s: write failed: %s", path, strerror(errno));
+}
+
+static void make_stems(lb_session *s)
+{
+    for (size_t i = 0; i < s->ns; i++) {
+        char st[200];
+        mesh_list_stem(s->path[i], st, sizeof st);
+        for (char *c = st; *c; c++)
+            if (*c == ' ' || *c == '/' || *c == '\t')
+                *c = '_';
+        char name[240];
+        snprintf(name, sizeof name, "%s", st[0] ? st : "shape");
+        for (int k = 2;; k++) {
+            int clash = 0;
+            for (size_t j = 0; j < i; j++)
+                clash |= strcmp(s->stem[j], name) == 0;
+            if (!clash)
+                break;
+            snprintf(name, sizeof name, "%s-%d", st, k);
+        }
+        s->stem[i] = strdup(name);
+    }
+}
+
+static int alloc_shapes(lb_session *s, size_t n)
+{
+    s->ns = n;
+    s->path = calloc(n + 1, sizeof *s->path);
+    s->stem = calloc(n + 1, sizeof *s->stem);
+    return s->path && s->stem ? 0 : -1;
+}
+
+static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file, ps_error *err)
+{
+    size_t line = 0, nshape = 0, cap = 0;
+    char *save = NULL;
+    int model = -1;
+    unsigned long long model_serial = 0;
+    typedef struct row { double r, dl; long long lab, pred; } row;
+    row *rows = NULL;
+    ps_seg_params_default(&s->params);
+    for (char *ln = strtok_r(text, "\n", &save); ln; ln = strtok_r(NULL, "\n", &save)) {
+        line++;
+        char key[32], a[64], b[64], c[64];
+        int used = 0;
+        if (line == 1) {
+            if (strcmp(ln, SESSION_MAGIC) != 0) {
+                free(rows);
+                return ps_fail(err, PS_EINPUT, "%s:1: not a peakseg session (or a newer version)", file);
+            }
+            continue;
+        }
+        if (sscanf(ln, "%31s%n", key, &used) != 1)
+            continue;
+        const char *rest = ln + used;
+        int ok = 1;
+        if (strcmp(key, "param") == 0) {
+            ok = sscanf(rest, "%63s %63s", a, b) == 2 && get_param(&s->params, a, b) == 0;
+        } else if (strcmp(key, "mode") == 0) {
+            ok = sscanf(rest, "%63s", a) == 1 && (strcmp(a, "joint") == 0 || strcmp(a, "per-shape") == 0);
+            d->per_shape = ok && strcmp(a, "per-shape") == 0;
+        } else if (strcmp(key, "axes") == 0) {
+            ok = sscanf(rest, "%63s", a) == 1;
+            d->log_axes = ok && strcmp(a, "log") == 0;
+        } else if (strcmp(key, "current") == 0) {
+            ok = sscanf(rest, "%zu", &d->cur) == 1;
+        } else if (strcmp(key, "box") == 0) {
+            ok = sscanf(rest, "%lf %lf", &d->joint.rho0, &d->joint.delta0) == 2;
+        } else if (strcmp(key, "view") == 0) {
+            ok = sscanf(rest, "%lf %lf %lf", &d->view.azimuth, &d->view.elevation, &d->view.zoom) == 3;
+        } else if (strcmp(key, "model") == 0) {
+            ok = sscanf(rest, "%63s", a) == 1;
+            if (ok && strcmp(a, "-") != 0)
+                ok = sscanf(a, "%llu", &model_serial) == 1, model = 1;
+        } else if (strcmp(key, "next") == 0) {
+            unsigned long long nx;
+            ok = sscanf(rest, "%llu", &nx) == 1;
+            s->next_serial = nx;
+        } else if (strcmp(key, "shape") == 0) {
+            size_t idx;
+            row r;
+            int pos = 0;
+            ok = sscanf(rest, " %zu %lf %lf %63s %63s %63s %n", &idx, &r.r, &r.dl, a, b, c, &pos) == 6 && pos > 0 &&
+                 idx == nshape && rest[pos];
+            if (ok) {
+                r.lab = strcmp(a, "-") ? atoll(a) : -1;
+                r.pred = strcmp(b, "-") ? atoll(b) : -1;
+                if (nshape == cap) {
+                    cap = cap ? 2 * cap : 64;
+                    row *nr = realloc(rows, cap * sizeof *nr);
+                    char **np_ = realloc(s->path, cap * sizeof *np_), **ns_ = NULL;
+                    if (np_)
+                        s->path = np_;
+                    ns_ = realloc(s->stem, cap * sizeof *ns_);
+                    if (ns_)
+                        s->stem = ns_;
+                    if (!nr || !np_ || !ns_) {
+                        free(nr ? nr : rows);
+                        return ps_fail(err, PS_EFAIL, "out of memory");
+                    }
+                    rows = nr;
+                }
+                rows[nshape] = r;
+                s->stem[nshape] = strdup(c);
+                s->path[nshape] = strdup(rest + pos);
+                s->ns = ++nshape;
+            }
+        } else {
+            ok = 0;
+        }
+        if (!ok) {
+            free(rows);
+            return ps_fail(err, PS_EINPUT, "%s:%zu: cannot read '%.60s'", file, line, ln);
+        }
+    }
+    if (nshape < 1) {
+        free(rows);
+        return ps_fail(err, PS_EINPUT, "%s: the session lists no shapes", file);
+    }
+    lb_box joint = d->joint;
+    int per = d->per_shape, logx = d->log_axes;
+    size_t cur = d->cur;
+    ps_view view = d->view;
+    if (lb_doc_init(d, nshape)) {
+        free(rows);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    d->joint = joint, d->per_shape = per, d->log_axes = logx, d->cur = cur < nshape ? cur : 0, d->view = view;
+    int rc = PS_OK;
+    for (size_t i = 0; i < nshape && !rc; i++) {
+        d->own[i].rho0 = rows[i].r, d->own[i].delta0 = rows[i].dl;
+        if (rows[i].lab >= 0 && !(d->lab[i] = blob_read(s, (uint64_t)rows[i].lab, err)))
+            rc = err->code;
+        if (!rc && rows[i].pred >= 0 && !(d->pred[i] = blob_read(s, (uint64_t)rows[i].pred, err)))
+            rc = err->code;
+    }
+    free(rows);
+    if (!rc && model > 0) {
+        char path[4200];
+        sub(s, path, sizeof path, "models/%llu.psm", model_serial);
+        lb_modelref *m = calloc(1, sizeof *m);
+        if (!m)
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        else if ((rc = ps_model_read(path, &m->m, err)))
+            free(m);
+        else
+            m->refs = 1, m->serial = model_serial, m->saved = 1, d->model = m;
+    }
+    return rc;
+}
+
+int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, size_t n, const ps_seg_params *params,
+                    int *resumed, ps_error *err)
+{
+    memset(s, 0, sizeof *s);
+    memset(d, 0, sizeof *d);
+    *resumed = 0;
+    if (strlen(dir) >= sizeof s->dir - 64)
+        return ps_fail(err, PS_EUSAGE, "%s: session path too long", dir);
+    snprintf(s->dir, sizeof s->dir, "%s", dir);
+    if (fs_mkdirs(dir))
+        return ps_fail(err, PS_EFAIL, "%s: cannot create the session folder", dir);
+    int rc;
+    if ((rc = mkdir_sub(s, "blobs", err)) || (rc = mkdir_sub(s, "models", err)) || (rc = mkdir_sub(s, "cache", err)) ||
+        (rc = mkdir_sub(s, "labels", err)) || (rc = mkdir_sub(s, "predicted", err)) || (rc = mkdir_sub(s, "png", err)))
+        return rc;
+    char file[4200];
+    snprintf(file, sizeof file, "%s/session.txt", dir);
+    if (access(file, F_OK) == 0) {
+        char *text;
+        size_t len;
+        if ((rc = ps_read_file(file, &text, &len, err)))
+            return rc;
+        rc = parse_session(s, d, text, file, err);
+        free(text);
+        if (!rc && n) {
+            int same = n == s->ns;
+            for (size_t i = 0; same && i < n; i++)
+                same = strcmp(paths[i], s->path[i]) == 0;
+            if (!same)
+                rc = ps_fail(err, PS_EUSAGE, "%s holds a session over %zu other shape%s; open it without meshes or use "
+                             "another --session folder", dir, s->ns, s->ns == 1 ? "" : "s");
+        }
+        if (rc) {
+            lb_doc_free(d);
+            lb_session_close(s);
+            return rc;
+        }
+        *resumed = 1;
+        return PS_OK;
+    }
+    if (!n)
+        return ps_fail(err, PS_EUSAGE, "%s holds no session yet: give the meshes to label", dir);
+    if (alloc_shapes(s, n) || lb_doc_init(d, n)) {
+        lb_session_close(s);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    for (size_t i = 0; i < n; i++)
+        s->path[i] = strdup(paths[i]);
+    make_stems(s);
+    s->params = *params;
+    s->next_serial = 1;
+    return lb_session_save(s, d, err);
+}
+
+void lb_session_close(lb_session *s)
+{
+    for (size_t i = 0; s->path && i < s->ns; i++)
+        free(s->path[i]), free(s->stem[i]);
+    free(s->path), free(s->stem);
+    memset(s, 0, sizeof *s);
+}
+
+int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_doc *d, ps_progress_fn progress,
+                     void *pctx, ps_model *out, ps_error *err)
+{
+    size_t m = 0, K = 0, n = 0;
+    for (size_t i = 0; i < d->ns; i++)
+        if (d->lab[i]) {
+            if (d->lab[i]->np != shapes[i].pg.np)
+                return ps_fail(err, PS_EINPUT, "%s: its accepted labels are for %zu patches, it has %zu", s->path[i],
+                               d->lab[i]->np, shapes[i].pg.np);
+            m++, n += d->lab[i]->np;
+            K = d->lab[i]->k > K ? d->lab[i]->k : K;
+        }
+    if (m < 2)
+        return ps_fail(err, PS_EUSAGE, "%zu accepted shape%s; training needs at least 2", m, m == 1 ? "" : "s");
+    if (K < 2)
+        return ps_fail(err, PS_EUSAGE, "the accepted shapes hold one label; training needs at least 2");
+    ps_prepared *sub_ = malloc(m * sizeof *sub_);
+    uint32_t *labels = malloc((n + 1) * sizeof *labels);
+    double *P = malloc((n * K + 1) * sizeof *P);
+    ps_joint j;
+    memset(&j, 0, sizeof j);
+    int rc = PS_OK;
+    if (!sub_ || !labels || !P) {
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+        goto done;
+    }
+    size_t at = 0, t = 0;
+    for (size_t i = 0; i < d->ns; i++) {
+        const lb_blob *b = d->lab[i];
+        if (!b)
+            continue;
+        sub_[t++] = shapes[i]; /* a shallow view: ps_train only reads */
+        for (size_t q = 0; q < b->np; q++, at++) {
+            labels[at] = b->patch[q];
+            /* shapes accepted with fewer centres than the most: their missing labels get a tiny share,
+             * so -log P stays finite and the row still sums to 1 */
+            double sum = 0;
+            for (size_t l = 0; l < K; l++)
+                sum += P[at * K + l] = l < b->k ? b->P[q * b->k + l] + 1e-9 : 1e-9;
+            for (size_t l = 0; l < K; l++)
+                P[at * K + l] /= sum;
+        }
+    }
+    if (!(rc = ps_joint_rows(sub_, m, &j, err)))
+        rc = ps_train(sub_, &j, labels, P, K, &s->params, progress, pctx, out, err);
+done:
+    ps_joint_free(&j);
+    free(sub_), free(labels), free(P);
+    return rc;
+}

@@ -1,0 +1,86 @@
+/* session.h — a labeling session as data and as a folder. The document (lb_doc) is everything undo restores:
+ * graph mode, boxes, current shape, view, and per shape its accepted labelling and prediction (immutable,
+ * reference-counted blobs, so a snapshot costs a few bytes a shape). The folder holds session.txt (the
+ * document; written last, atomically, so it is the commit point), blobs, .seg/.labels, the model, history. */
+#ifndef LB_SESSION_H
+#define LB_SESSION_H
+
+#include <stdint.h>
+
+#include "../../core/segmenter.h"
+#include "../../render/camera.h"
+
+/* A labelling of one shape: accepted (patch labels, their SDPC probabilities and face labels) or
+ * predicted by the model (face labels only). Never changed once made. */
+typedef struct lb_blob {
+    int refs;
+    uint64_t serial; /* names its file: blobs/<serial>.lab */
+    size_t np, k, nf;
+    uint32_t *patch; /* np, or NULL for a prediction */
+    double *P;       /* np*k, or NULL */
+    uint32_t *face;  /* nf */
+    int saved;
+} lb_blob;
+
+typedef struct lb_modelref {
+    int refs;
+    uint64_t serial; /* models/<serial>.psm; the current one is also model.psm */
+    ps_model m;
+    int saved;
+} lb_modelref;
+
+typedef struct lb_box {
+    double rho0, delta0;
+} lb_box;
+
+typedef struct lb_doc {
+    size_t ns;
+    int per_shape; /* 0: the joint decision graph of all shapes; 1: the current shape's own */
+    int log_axes;
+    size_t cur;
+    lb_box joint;
+    lb_box *own;       /* ns; rho0 < 0 means not set yet */
+    lb_blob **lab;     /* ns accepted labellings or NULL */
+    lb_blob **pred;    /* ns predictions or NULL */
+    lb_modelref *model;
+    ps_view view;
+} lb_doc;
+
+typedef struct lb_session {
+    char dir[4000];
+    size_t ns;
+    char **path; /* mesh files as given */
+    char **stem; /* unique names for the session's files */
+    ps_seg_params params;
+    uint64_t next_serial;
+} lb_session;
+
+lb_blob *lb_blob_new(size_t np, size_t k, size_t nf, int accepted, uint64_t serial);
+lb_blob *lb_blob_ref(lb_blob *b);
+void lb_blob_unref(lb_blob *b);
+lb_modelref *lb_model_ref(lb_modelref *m);
+void lb_model_unref(lb_modelref *m);
+
+int lb_doc_init(lb_doc *d, size_t ns);
+/* A copy sharing the blobs (their counts raised). */
+int lb_doc_copy(lb_doc *dst, const lb_doc *src);
+void lb_doc_free(lb_doc *d);
+
+/* Opens dir: resumes session.txt when it exists (the meshes given, if any, must be the same list), else
+ * starts one over paths with params. *resumed says which. Errors name the file and line. */
+int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, size_t n, const ps_seg_params *params,
+                    int *resumed, ps_error *err);
+void lb_session_close(lb_session *s);
+
+/* Writes what is new in d (blobs, model), then session.txt atomically. */
+int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err);
+/* Appends one line to history.log and fsyncs it. */
+int lb_session_log(lb_session *s, const char *line, ps_error *err);
+
+/* The model a session's accepted shapes give (the workstation's 'm' and `peakseg train --session` both
+ * call this, so their models are identical): shapes[ns] prepared, d->lab[i] non-NULL for training shapes.
+ * Errors: PS_EUSAGE with fewer than 2 accepted shapes or one label in all. */
+int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_doc *d, ps_progress_fn progress,
+                     void *pctx, ps_model *out, ps_error *err);
+
+#endif

@@ -1,0 +1,379 @@
+/* view.c — see view.h. */
+#define _XOPEN_SOURCE_EXTENDED 1
+#include "view.h"
+
+#include <curses.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../render/palette.h"
+#include "../../render/term.h"
+
+const char lb_view_keys_help[] =
+    "  arrows  h j k l   move the box corner (shifted, or H J K L: 5x steps)\n"
+    "  n p  Tab S-Tab    next / previous shape\n"
+    "  Space  Enter      accept the box's labels for this shape\n"
+    "  A                 accept them for every unlabeled shape (joint graph)\n"
+    "  g                 joint graph of all shapes / this shape's own graph\n"
+    "  x                 linear / log axes\n"
+    "  u  C-r            undo / redo (every action)\n"
+    "  r R e E + - 0     rotate, tilt, zoom, reset the preview\n"
+    "  w  W              write the preview / a 2x2 sheet to PNG\n"
+    "  m                 train on the accepted shapes\n"
+    "  s                 segment the other shapes with the model\n"
+    "  c                 cancel training or segmentation\n"
+    "  ?  F1             this help (any key closes it)\n"
+    "  q                 quit (asks only when the box is not accepted or a job runs)\n";
+
+enum { PAIR_LABEL = 1, PAIR_GREY = 30, PAIR_BOX, PAIR_TITLE, PAIR_CELLS };
+
+static int colour_index(const lb_view *v, const uint8_t rgb[3])
+{
+    return v->colours >= 256 ? ps_term_rgb256(rgb) : ps_term_rgb_ansi(rgb, v->colours);
+}
+
+int lb_view_init(lb_view *v, int utf8)
+{
+    memset(v, 0, sizeof *v);
+    v->utf8 = utf8, v->rshape = -1;
+    if (!(v->r = ps_renderer_new()))
+        return -1;
+    const char *nc = getenv("NO_COLOR");
+    if (has_colors() && !(nc && nc[0])) {
+        start_color();
+        use_default_colors();
+        v->colours = COLORS >= 256 ? 256 : COLORS >= 16 ? 16 : COLORS >= 8 ? 8 : 0;
+    }
+    if (v->colours) {
+        for (int l = 0; l < PS_PALETTE_SIZE; l++) {
+            uint8_t c[3];
+            ps_palette_rgb((uint32_t)l, c);
+            init_pair((short)(PAIR_LABEL + l), (short)colour_index(v, c), -1);
+        }
+        init_pair(PAIR_GREY, v->colours >= 256 ? 244 : 7, -1);
+        init_pair(PAIR_BOX, v->colours >= 256 ? 226 : 3, -1);
+        init_pair(PAIR_TITLE, v->colours >= 256 ? 81 : 6, -1);
+        v->pair_of = calloc(65536, sizeof *v->pair_of);
+        if (!v->pair_of)
+            return -1;
+    }
+    return 0;
+}
+
+void lb_view_free(lb_view *v)
+{
+    ps_renderer_free(v->r);
+    ps_image_free(&v->img);
+    lb_braille_free(&v->br);
+    free(v->pair_of);
+    memset(v, 0, sizeof *v);
+}
+
+static void frame(const lb_view *v, int y, int x, int h, int w, const char *title)
+{
+    if (h < 2 || w < 2)
+        return;
+    if (v->utf8) {
+        mvhline(y, x + 1, ACS_HLINE, w - 2);
+        mvhline(y + h - 1, x + 1, ACS_HLINE, w - 2);
+        mvvline(y + 1, x, ACS_VLINE, h - 2);
+        mvvline(y + 1, x + w - 1, ACS_VLINE, h - 2);
+        mvaddch(y, x, ACS_ULCORNER), mvaddch(y, x + w - 1, ACS_URCORNER);
+        mvaddch(y + h - 1, x, ACS_LLCORNER), mvaddch(y + h - 1, x + w - 1, ACS_LRCORNER);
+    } else {
+        mvhline(y, x, '-', w), mvhline(y + h - 1, x, '-', w);
+        mvvline(y + 1, x, '|', h - 2), mvvline(y + 1, x + w - 1, '|', h - 2);
+        mvaddch(y, x, '+'), mvaddch(y, x + w - 1, '+'), mvaddch(y + h - 1, x, '+'), mvaddch(y + h - 1, x + w - 1, '+');
+    }
+    if (title && w > 6) {
+        attron(A_BOLD);
+        mvaddnstr(y, x + 2, title, w - 4);
+        attroff(A_BOLD);
+    }
+}
+
+static void bar(int y, int x, int w, size_t done, size_t total)
+{
+    if (w < 3)
+        return;
+    int fill = total ? (int)((double)(w - 2) * (double)done / (double)total) : 0;
+    mvaddch(y, x, '[');
+    for (int i = 0; i < w - 2; i++)
+        addch(i < fill ? '#' : '.');
+    addch(']');
+}
+
+static char marker(size_t l)
+{
+    static const char m[] = "0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
+    return l < sizeof m - 1 ? m[l] : '*';
+}
+
+static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
+{
+    lb_graph g;
+    char title[200];
+    int ok = lb_app_graph(a, &g);
+    if (ok)
+        snprintf(title, sizeof title, " %s graph %s%zu pts  rho>=%.4g delta>=%.4g ", a->doc.per_shape ? "shape" : "joint",
+                 a->doc.log_axes ? "log " : "", g.dpc->n, g.box.rho0, g.box.delta0);
+    else
+        snprintf(title, sizeof title, " decision graph ");
+    frame(v, y, x, h, w, title);
+    int pw = w - 2, ph = h - 2;
+    if (pw < 2 || ph < 2)
+        return;
+    if (!ok) {
+        size_t np = atomic_load(&a->nprepared);
+        if (atomic_load(&a->joint_state) < 0)
+            mvaddnstr(y + 1 + ph / 2, x + 2, a->joint_fail, pw - 2);
+        else if (np < a->ses.ns) {
+            char s[96];
+            snprintf(s, sizeof s, "features %zu/%zu (%zu cached)", np, a->ses.ns, atomic_load(&a->ncached));
+            mvaddnstr(y + ph / 2, x + 2, s, pw - 2);
+            bar(y + 1 + ph / 2, x + 2, pw - 2, np, a->ses.ns);
+        } else {
+            mvaddnstr(y + 1 + ph / 2, x + 2, "building the decision graph...", pw - 2);
+        }
+        return;
+    }
+    if (v->br.cols != pw || v->br.rows != ph) {
+        lb_braille_free(&v->br);
+        if (lb_braille_init(&v->br, pw, ph))
+            return;
+    }
+    lb_braille_clear(&v->br);
+    double rlo, rhi, dlo, dhi;
+    lb_graph_range(g.dpc, &rlo, &rhi, &dlo, &dhi);
+    const ps_dpc *d = g.dpc;
+    int W = 2 * pw, H = 4 * ph;
+    for (size_t i = 0; i < d->n; i++) {
+        double u = lb_axis(a, d->rho[i], rlo, rhi), t = lb_axis(a, d->delta[i], dlo, dhi);
+        int px = (int)lround(u * (W - 1)), py = (int)lround((1 - t) * (H - 1));
+        int c = g.label && a->ncenters ? (int)(g.label[i] % PS_PALETTE_SIZE) : LB_BRAILLE_COLOURS - 1;
+        lb_braille_set(&v->br, px, py, c);
+    }
+    for (int cy = 0; cy < ph; cy++)
+        for (int cx = 0; cx < pw; cx++) {
+            int c = lb_braille_colour(&v->br, cx, cy);
+            if (c < 0)
+                continue;
+            char gl[4];
+            lb_braille_glyph(&v->br, cx, cy, !v->utf8, gl);
+            int pair = c == LB_BRAILLE_COLOURS - 1 ? PAIR_GREY : PAIR_LABEL + c;
+            if (v->colours)
+                attron(COLOR_PAIR(pair));
+            mvaddstr(y + 1 + cy, x + 1 + cx, gl);
+            if (v->colours)
+                attroff(COLOR_PAIR(pair));
+        }
+    /* the box: its corner at the thresholds, anchored at the top right */
+    int bx = (int)floor(lb_axis(a, g.box.rho0, rlo, rhi) * pw), by = (int)floor((1 - lb_axis(a, g.box.delta0, dlo, dhi)) * ph);
+    bx = bx < 0 ? 0 : bx >= pw ? pw - 1 : bx;
+    by = by < 0 ? 0 : by >= ph ? ph - 1 : by;
+    attron(A_BOLD | (v->colours ? COLOR_PAIR(PAIR_BOX) : 0));
+    for (int r = 0; r < by; r++)
+        mvaddch(y + 1 + r, x + 1 + bx, v->utf8 ? ACS_VLINE : '|');
+    for (int c = bx + 1; c < pw; c++)
+        mvaddch(y + 1 + by, x + 1 + c, v->utf8 ? ACS_HLINE : '-');
+    mvaddch(y + 1 + by, x + 1 + bx, v->utf8 ? ACS_LLCORNER : '+');
+    attroff(A_BOLD | (v->colours ? COLOR_PAIR(PAIR_BOX) : 0));
+    /* centres: their label's marker, so monochrome and 8-colour terminals tell them apart too */
+    for (size_t c = 0; c < a->ncenters; c++) {
+        uint32_t p = a->centers[c];
+        double u = lb_axis(a, d->rho[p], rlo, rhi), t = lb_axis(a, d->delta[p], dlo, dhi);
+        int cx = (int)lround(u * (W - 1)) / 2, cy = (int)lround((1 - t) * (H - 1)) / 4;
+        int pair = PAIR_LABEL + (int)(c % PS_PALETTE_SIZE);
+        attron(A_BOLD | A_REVERSE | (v->colours ? COLOR_PAIR(pair) : 0));
+        mvaddch(y + 1 + cy, x + 1 + cx, (chtype)marker(c));
+        attroff(A_BOLD | A_REVERSE | (v->colours ? COLOR_PAIR(pair) : 0));
+    }
+    char ax[64];
+    snprintf(ax, sizeof ax, " rho %.3g ", rhi);
+    if ((int)strlen(ax) + 2 < w)
+        mvaddstr(y + h - 1, x + w - 1 - (int)strlen(ax), ax);
+    snprintf(ax, sizeof ax, " delta %.3g ", dhi);
+    if ((int)strlen(ax) + 20 < w && h > 2)
+        mvaddstr(y + h - 1, x + 1, ax);
+}
+
+static const char *state_name(lb_state s)
+{
+    static const char *n[] = {"pending", "unlabeled", "labeled", "predicted", "failed"};
+    return n[s];
+}
+
+static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w)
+{
+    char title[64];
+    size_t nl = 0;
+    for (size_t i = 0; i < a->ses.ns; i++)
+        nl += a->doc.lab[i] != NULL;
+    snprintf(title, sizeof title, " shapes %zu/%zu labeled ", nl, a->ses.ns);
+    frame(v, y, x, h, w, title);
+    int rows = h - 2;
+    if (rows < 1 || w < 8)
+        return;
+    size_t first = a->doc.cur >= (size_t)rows ? a->doc.cur - (size_t)rows + 1 : 0;
+    for (int r = 0; r < rows && first + (size_t)r < a->ses.ns; r++) {
+        size_t i = first + (size_t)r;
+        lb_state s = lb_app_state(a, i);
+        char line[256], faces[32] = "";
+        if (s != LB_PENDING && s != LB_FAILED)
+            snprintf(faces, sizeof faces, "%zu f", a->prep[i].shape.mesh.nf);
+        snprintf(line, sizeof line, "%c %-10.10s %9s %s", i == a->doc.cur ? '>' : ' ', a->ses.stem[i], faces, state_name(s));
+        int attr = i == a->doc.cur ? A_REVERSE : s == LB_LABELED ? A_BOLD : 0;
+        attron(attr);
+        mvaddnstr(y + 1 + r, x + 1, line, w - 2);
+        attroff(attr);
+    }
+}
+
+static int cell_pair(lb_view *v, int fg, int bg)
+{
+    int key = fg * 256 + bg;
+    if (v->pair_of[key])
+        return v->pair_of[key];
+    int limit = (COLOR_PAIRS < 32767 ? COLOR_PAIRS : 32767) - 1;
+    if (PAIR_CELLS + v->npairs > limit)
+        return 0;
+    int p = PAIR_CELLS + v->npairs++;
+    init_pair((short)p, (short)fg, (short)bg);
+    return v->pair_of[key] = p;
+}
+
+static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
+{
+    size_t i = a->doc.cur;
+    const uint32_t *face = lb_app_preview(a);
+    char title[200];
+    const char *what = !face ? "surface" : (face == a->face ? "box labels" : a->doc.lab[i] && !a->box_dirty ? "accepted" : "predicted");
+    snprintf(title, sizeof title, " %s: %s ", a->ses.stem[i], what);
+    frame(v, y, x, h, w, title);
+    int cw = w - 2, ch = h - 2;
+    if (cw < 2 || ch < 2)
+        return;
+    if (atomic_load(&a->ready[i]) != 1) {
+        mvaddnstr(y + 1 + ch / 2, x + 2, atomic_load(&a->ready[i]) < 0 ? a->fail[i] : "features pending...", cw - 2);
+        return;
+    }
+    const ps_prepared *s = &a->prep[i];
+    ps_error e;
+    if (v->rshape != (long)i) {
+        if (ps_renderer_set_mesh(v->r, &s->shape.mesh, &e))
+            return;
+        v->rshape = (long)i;
+    }
+    uint32_t *tl = malloc((s->shape.mesh.nt + 1) * sizeof *tl);
+    if (!tl)
+        return;
+    for (size_t t = 0; t < s->shape.mesh.nt; t++)
+        tl[t] = face ? face[s->shape.mesh.tri_face[t]] : PS_UNLABELED;
+    ps_render_opts o;
+    ps_render_opts_default(&o);
+    o.width = cw, o.height = 2 * ch, o.view = a->doc.view, o.ssaa = 2;
+    int rc = ps_renderer_draw(v->r, tl, &o, &v->img, &e);
+    free(tl);
+    if (rc)
+        return;
+    ps_cell *cells = malloc((size_t)cw * (size_t)ch * sizeof *cells);
+    if (!cells)
+        return;
+    ps_cells_from_image(&v->img, cw, ch, cells);
+    if (v->colours && v->npairs > (COLOR_PAIRS < 32767 ? COLOR_PAIRS : 32767) - PAIR_CELLS - cw * ch) {
+        memset(v->pair_of, 0, 65536 * sizeof *v->pair_of); /* room for a whole frame of new pairs */
+        v->npairs = 0;
+    }
+    static const char ramp[] = " .:-=+*#%@";
+    for (int r = 0; r < ch; r++)
+        for (int c = 0; c < cw; c++) {
+            const ps_cell *q = &cells[r * cw + c];
+            if (!v->colours) {
+                double l = (0.3 * (q->fg[0] + q->bg[0]) + 0.59 * (q->fg[1] + q->bg[1]) + 0.11 * (q->fg[2] + q->bg[2])) / 510.0;
+                mvaddch(y + 1 + r, x + 1 + c, (chtype)ramp[(int)(l * 9.99)]);
+                continue;
+            }
+            int p = cell_pair(v, colour_index(v, q->fg), colour_index(v, q->bg));
+            attron(COLOR_PAIR(p));
+            mvaddstr(y + 1 + r, x + 1 + c, v->utf8 ? "\xe2\x96\x80" : " ");
+            attroff(COLOR_PAIR(p));
+        }
+    free(cells);
+}
+
+static void draw_status(lb_view *v, lb_app *a, int y, int w)
+{
+    (void)v;
+    char s[512];
+    size_t n = 0;
+    lb_job job = (lb_job)atomic_load(&a->job);
+    n += (size_t)snprintf(s + n, sizeof s - n, " %zu/%zu %s | centres %zu clusters %zu segments %zu | %s%s", a->doc.cur + 1,
+                          a->ses.ns, a->ses.stem[a->doc.cur], a->ncenters, a->nclusters, a->nsegments,
+                          a->doc.per_shape ? "per-shape" : "joint", a->doc.model ? " | model" : "");
+    if (job != LB_JOB_NONE)
+        snprintf(s + n, sizeof s - n, " | %s %zu/%zu  c cancels", job == LB_JOB_TRAIN ? "training" : "segmenting",
+                 atomic_load(&a->job_step), atomic_load(&a->job_steps));
+    else
+        snprintf(s + n, sizeof s - n, " | Space accept  m train  s segment  ? help");
+    attron(A_REVERSE);
+    mvhline(y, 0, ' ', w);
+    mvaddnstr(y, 0, s, w);
+    attroff(A_REVERSE);
+    if (job != LB_JOB_NONE && w > 60) {
+        int bw = w / 4;
+        bar(y - 1, w - bw - 1, bw, atomic_load(&a->job_step), atomic_load(&a->job_steps));
+    }
+}
+
+static void draw_overlay(const lb_view *v, const char *title, const char *text)
+{
+    int lines = 1, width = (int)strlen(title) + 4;
+    for (const char *p = text, *q; *p; p = q + 1) {
+        q = strchr(p, '\n');
+        if (!q)
+            q = p + strlen(p);
+        width = (int)(q - p) + 4 > width ? (int)(q - p) + 4 : width;
+        lines++;
+        if (!*q)
+            break;
+    }
+    int h = lines + 2 < LINES ? lines + 2 : LINES, w = width < COLS ? width : COLS;
+    int y = (LINES - h) / 2, x = (COLS - w) / 2;
+    for (int r = 0; r < h; r++)
+        mvhline(y + r, x, ' ', w);
+    frame(v, y, x, h, w, title);
+    int r = 1;
+    for (const char *p = text; *p && r < h - 1; r++) {
+        const char *q = strchr(p, '\n');
+        int n = q ? (int)(q - p) : (int)strlen(p);
+        mvaddnstr(y + r, x + 1, p, n < w - 2 ? n : w - 2);
+        if (!q)
+            break;
+        p = q + 1;
+    }
+}
+
+void lb_view_draw(lb_view *v, lb_app *a)
+{
+    erase();
+    int W = COLS, H = LINES;
+    if (W < 40 || H < 12) {
+        mvaddnstr(0, 0, "peakseg label: the terminal is too small (40x12 at least)", W);
+        return;
+    }
+    int body = H - 2, lw = W * 9 / 20 < 30 ? 30 : W * 9 / 20, gh = body * 3 / 5;
+    if (lw > W - 12)
+        lw = W - 12;
+    draw_graph(v, a, 0, 0, gh, lw);
+    draw_list(v, a, gh, 0, body - gh, lw);
+    draw_preview(v, a, 0, lw, body, W - lw);
+    mvaddnstr(H - 2, 0, a->message, W);
+    draw_status(v, a, H - 1, W);
+    if (v->help)
+        draw_overlay(v, " keys ", lb_view_keys_help);
+    else if (v->confirm)
+        draw_overlay(v, " quit? ", a->job != LB_JOB_NONE ? "A job is running and would be cancelled.\ny quits, any other key stays."
+                                                     : "The box moved since the last accept (its labels are not accepted).\n"
+                                                       "y quits, any other key stays.");
+}
