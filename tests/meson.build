@@ -7,6 +7,10 @@ foreach t : ['topology', 'gc', 'sdf', 'agd', 'io', 'demo', 'features', 'metrics'
 endforeach
 render_test = executable('test_render', files('test_render.c'), dependencies : [core_dep, render_dep], link_with : test_shapes)
 test('render', render_test, env : test_env, timeout : 300, suite : 'render', depends : [png_plugin])
+label_test = executable('test_label', files('test_label.c', '../tui/label/braille.c', '../tui/label/keys.c'),
+  dependencies : [core_dep], link_with : test_shapes)
+test('label', label_test, env : test_env, timeout : 300, suite : 'tui')
 psb = executable('test_psb', files('test_psb.c'), dependencies : [core_dep])
 test('psb', psb, env : test_env, timeout : 300, suite : 'data')
+test('label-ui', find_program('label_test.sh'), env : test_env, timeout : 600, suite : 'tui', depends : [peakseg_exe])
 test('cli', find_program('cli_test.sh'), env : test_env, timeout : 300, suite : 'cli', depends : [peakseg_exe])

@@ -13,6 +13,10 @@
 #include "../core/metrics.h"
 #include "../core/model_io.h"
 #include "../core/seg_io.h"
+#include "../core/prep_cache.h"
+#include "label/session.h"
+
+#include <unistd.h>
 
 static double now(void)
 {
@@ -39,11 +43,66 @@ static int read_centers(const char *path, uint32_t **c, size_t *n)
     return 0;
 }
 
+/* The workstation's training, outside it: the session's accepted shapes and labels, its stored engine
+ * parameters, and lb_session_train, so the model is the one 'm' in `peakseg label` writes, bit for bit. */
+static int train_session(const char *dir, const char *out, const ps_globals *g)
+{
+    lb_session ses;
+    lb_doc doc;
+    ps_error err;
+    int resumed, rc = EXIT_OK;
+    ps_error_clear(&err);
+    char file[4200];
+    snprintf(file, sizeof file, "%.4000s/session.txt", dir);
+    if (access(file, F_OK) != 0) {
+        cli_error("%s: no session here (expected %s)", dir, file);
+        return EXIT_INPUT;
+    }
+    if (lb_session_open(&ses, &doc, dir, NULL, 0, NULL, &resumed, &err))
+        return cli_report(&err);
+    ps_seg_params p = ses.params;
+    p.threads = g->threads;
+    ses.params.threads = g->threads;
+    ps_prepared *sh = calloc(ses.ns + 1, sizeof *sh);
+    char cache[4200];
+    snprintf(cache, sizeof cache, "%.4000s/cache", dir);
+    size_t n = 0;
+    for (size_t i = 0; sh && rc == EXIT_OK && i < ses.ns; i++) {
+        int hit;
+        if (doc.lab[i] && ps_prepare_cached(ses.path[i], &p, cache, &sh[i], &hit, NULL, &err))
+            rc = cli_report(&err);
+        n += doc.lab[i] != NULL;
+    }
+    if (!sh) {
+        cli_error("out of memory");
+        rc = EXIT_FAIL;
+    }
+    ps_model m;
+    memset(&m, 0, sizeof m);
+    if (rc == EXIT_OK) {
+        if (!g->quiet)
+            fprintf(stderr, "train: session %s: %zu accepted shapes of %zu\n", dir, n, ses.ns);
+        double t0 = now();
+        if (lb_session_train(&ses, sh, &doc, progress, (void *)g, &m, &err) || ps_model_write(&m, out, &err))
+            rc = cli_report(&err);
+        else if (!g->quiet)
+            fprintf(stderr, "train: model written to %s (%.1f s)\n", out, now() - t0);
+    }
+    ps_model_free(&m);
+    for (size_t i = 0; sh && i < ses.ns; i++)
+        if (doc.lab[i])
+            ps_prepared_free(&sh[i]);
+    free(sh);
+    lb_doc_free(&doc);
+    lb_session_close(&ses);
+    return rc;
+}
+
 static int run(int argc, char **argv, const ps_globals *g)
 {
     cli_args a;
     cli_args_init(&a, argc, argv);
-    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *s;
+    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *session = NULL, *s;
     char **pos = calloc((size_t)argc, sizeof *pos);
     size_t npos = 0;
     int is_opt, h;
@@ -59,6 +118,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--select") == 0) {
             if (!(sel_s = cli_value(&a, s)))
                 goto usage;
+        } else if (strcmp(s, "--session") == 0) {
+            if (!(session = cli_value(&a, s)))
+                goto usage;
         } else if (strcmp(s, "--seg-out") == 0) {
             if (!(seg_out = cli_value(&a, s)))
                 goto usage;
@@ -69,6 +131,18 @@ static int run(int argc, char **argv, const ps_globals *g)
             cli_error("train: unknown option '%s'", s);
             goto usage;
         }
+    }
+    if (session) {
+        if (npos || sel_s || seg_out) {
+            cli_error("train --session takes the shapes and labels from the session: no meshes, --select or --seg-out");
+            goto usage;
+        }
+        free(pos);
+        if (!out) {
+            cli_error("train --session needs -o MODEL");
+            return cli_usage(&cmd_train, 0);
+        }
+        return train_session(session, out, g);
     }
     if (!npos || !out || !sel_s)
         goto usage;
@@ -182,13 +256,15 @@ usage:
 const ps_command cmd_train = {
     "train", "learn a category's model from one selection on the joint decision graph",
     "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
+    "       --session DIR -o MODEL\n"
     "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--context] [--self-prior]\n\n"
     "Over-segments every training shape into patches, computes their AGD/SDF/GC features, builds one density\n"
     "peaks decision graph over all of them, takes the centres the selection gives (box: rho >= RHO0 and\n"
     "delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap in rho * delta),\n"
     "and alternates MLP training with alpha-expansion graph cuts. DIR may be a PSB tree (data/off), a COSEG\n"
     "tree (shapes/) or a folder of meshes. --seg-out writes each training shape's segmentation (.seg) and\n"
-    "labels (.labels).\n",
+    "labels (.labels). --session trains on a workstation session's accepted shapes with the session's own\n"
+    "parameters: the same model, bit for bit, as training from the workstation.\n",
     run,
     NULL,
 };

@@ -1,0 +1,160 @@
+#!/usr/bin/env bash
+# label_test.sh — the workstation driven by keystroke scripts on an in-memory terminal (--headless), and in
+# a real terminal through tmux: label three shapes by box moves, accept, train, segment the rest, quit, then
+# check the session's files and the model (bit for bit against `train --session`); resume; undo / redo;
+# resizes to 60x20 and 200x60; ASCII and NO_COLOR; malformed scripts; kill -9 and SIGTERM. Needs $PEAKSEG.
+set -u
+P=${PEAKSEG:?}
+T=$(mktemp -d /tmp/peakseg-label.XXXXXX)
+SOCK="peakseg-test-$$"
+cleanup() { tmux -L "$SOCK" kill-server 2>/dev/null; rm -rf "$T"; }
+trap cleanup EXIT
+fails=0
+ok() { echo "ok   $1"; }
+bad() { echo "FAIL $1: $2"; fails=$((fails + 1)); }
+expect() { if eval "$2"; then ok "$1"; else bad "$1" "$2"; fi; }
+export LANG=C.UTF-8
+unset NO_COLOR
+ENGINE="--patches 120 --epochs 8 --iters 2"
+"$P" -q demo-data "$T/cat" --count 6 --seed 5 || { bad demo-data "demo-data failed"; exit 1; }
+faces() { awk 'NR==1 && $1=="OFF"{next} !h && NF>=2 {print $2; exit}' "$1"; }
+lines() { wc -l <"$1" | tr -d ' '; }
+braille() { LC_ALL=C grep -q $'\xe2[\xa0-\xa3]' "$1"; } # any of U+2800..U+28FF
+label() { # label SESSION KEYS DUMP [args...]
+    local s=$1 k=$2 d=$3
+    shift 3
+    printf '%s' "$k" >"$T/keys"
+    "$P" -q label "$@" --session "$s" --headless 100x30 --keys "$T/keys" --dump-screen "$d"
+}
+
+# --- the whole job: three shapes labelled by box moves, train, segment the rest, quit -------------------
+S=$T/s1
+label "$S" '<S-Left><S-Down><S-Down><S-Down><Space><Left><Space><Space>ms<Tab>q' "$T/d1" "$T/cat" $ENGINE
+expect e2e-exit "[ $? = 0 ]"
+nlab=$(grep -c '^shape [0-9]* [^ ]* [^ ]* [0-9]' "$S/session.txt")
+npred=$(awk '$1=="shape" && $5!="-"' "$S/session.txt" | wc -l)
+expect e2e-three-labeled "[ '$nlab' = 3 ]"
+expect e2e-rest-predicted "[ '$npred' = 3 ]"
+ok_files=1
+for i in 1 2 3; do
+    n=$(faces "$T/cat/data/off/$i.off")
+    [ -s "$S/labels/$i.seg" ] && [ "$(lines "$S/labels/$i.seg")" = "$n" ] && [ "$(lines "$S/labels/$i.labels")" = "$n" ] || ok_files=0
+done
+for i in 4 5 6; do
+    n=$(faces "$T/cat/data/off/$i.off")
+    [ ! -e "$S/labels/$i.seg" ] && [ "$(lines "$S/predicted/$i.seg")" = "$n" ] || ok_files=0
+done
+expect e2e-seg-files "[ $ok_files = 1 ]"
+expect e2e-history "grep -c ' accept ' '$S/history.log' | grep -qx 3 && grep -q ' train$' '$S/history.log' && grep -q ' segment$' '$S/history.log'"
+expect e2e-screen "grep -q '3/6 labeled' '$T/d1' && grep -q 'model' '$T/d1' && grep -q 'predicted' '$T/d1' && braille '$T/d1'"
+"$P" -q eval "$S/predicted/4.seg" "$T/cat/data/seg/Benchmark/4/4_0.seg" >"$T/eval" 2>&1
+expect e2e-eval "awk '\$1==\"mean\" && \$2 >= 0 && \$2 < 0.5 {f=1} END {exit !f}' '$T/eval'"
+"$P" -q --threads 1 train --session "$S" -o "$T/m1.psm"
+expect train-session-bit-identical "cmp -s '$T/m1.psm' '$S/model.psm'"
+"$P" -q --threads 2 train --session "$S" -o "$T/m2.psm"
+expect train-session-any-threads "cmp -s '$T/m2.psm' '$S/model.psm'"
+
+# --- resume: reopening shows the same state and changes nothing -----------------------------------------
+cp "$S/session.txt" "$T/before.txt"
+label "$S" '' "$T/d2"
+expect resume-exit "[ $? = 0 ]"
+expect resume-state "grep -q '3/6 labeled' '$T/d2' && grep -q 'model' '$T/d2'"
+expect resume-unchanged "cmp -s '$T/before.txt' '$S/session.txt'"
+"$P" -q label "$T/cat/data/off/1.off" --session "$S" --headless 80x24 >"$T/out" 2>&1
+expect resume-other-meshes "[ $? = 2 ] && grep -q 'holds a session over 6 other shapes' '$T/out'"
+
+# --- undo / redo -------------------------------------------------------------------------------------
+U=$T/u
+cp -r "$S/cache" "$T/cache-keep"
+boxline() { grep '^box ' "$1/session.txt"; }
+fresh() { rm -rf "$U"; mkdir -p "$U"; cp -r "$T/cache-keep" "$U/cache"; }
+fresh; label "$U" '<Left>' "$T/du" "$T/cat" $ENGINE; b1=$(boxline "$U")
+fresh; label "$U" '<Left><Left>u' "$T/du" "$T/cat" $ENGINE; b2=$(boxline "$U")
+expect undo-box "[ '$b1' = '$b2' ]"
+fresh; label "$U" '<Left><Left>' "$T/du" "$T/cat" $ENGINE; b3=$(boxline "$U")
+fresh; label "$U" '<Left><Left>uu<C-r><C-r>' "$T/du" "$T/cat" $ENGINE; b4=$(boxline "$U")
+expect redo-box "[ '$b3' = '$b4' ] && [ '$b3' != '$b1' ]"
+fresh; label "$U" '<Space>u' "$T/du" "$T/cat" $ENGINE
+expect undo-accept "grep -q '0/6 labeled' '$T/du' && ! grep -q '^shape [0-9]* [^ ]* [^ ]* [0-9]' '$U/session.txt'"
+fresh; label "$U" '<Space>u<C-r>' "$T/du" "$T/cat" $ENGINE
+expect redo-accept "grep -q '1/6 labeled' '$T/du' && grep -q '^shape 0 [^ ]* [^ ]* [0-9]' '$U/session.txt'"
+fresh; label "$U" 'u' "$T/du" "$T/cat" $ENGINE
+expect undo-nothing "grep -q 'nothing to undo' '$T/du'"
+
+# --- terminal sizes, glyphs, colours ------------------------------------------------------------------------
+maxw() { wc -L <"$1" | tr -d ' '; } # display width in the UTF-8 locale
+label "$S" '<Resize:60x20>' "$T/r1"
+expect resize-60x20 "[ \$(lines '$T/r1') = 20 ] && [ \$(maxw '$T/r1') -le 60 ] && grep -q 'centres' '$T/r1'"
+label "$S" '<Resize:200x60>' "$T/r2"
+expect resize-200x60 "[ \$(lines '$T/r2') = 60 ] && [ \$(maxw '$T/r2') -le 200 ] && [ \$(maxw '$T/r2') -gt 150 ] && grep -q 'shapes' '$T/r2'"
+"$P" -q label --session "$S" --headless 60x20 --dump-screen "$T/r3"
+expect headless-60x20 "[ \$(lines '$T/r3') = 20 ] && grep -q 'joint graph' '$T/r3'"
+"$P" -q label --session "$S" --headless 100x30 --ascii --dump-screen "$T/a1"
+expect ascii-plot "! braille '$T/a1' && grep -q '^+-' '$T/a1' && grep -q 'joint graph' '$T/a1'"
+NO_COLOR=1 "$P" -q label --session "$S" --headless 100x30 --dump-screen "$T/n1"
+expect no-color-preview "! grep -q '▀' '$T/n1' && braille '$T/n1'"
+label "$S" '?' "$T/h1"
+expect help-overlay "grep -q 'undo / redo' '$T/h1'"
+
+# --- bad scripts and options -------------------------------------------------------------------------------
+printf 'jj\n  <Foo>' >"$T/badkeys"
+"$P" label "$T/cat" --session "$T/never" --headless 80x24 --keys "$T/badkeys" >"$T/out" 2>&1
+expect bad-key-name "[ $? = 3 ] && grep -q 'badkeys:2:3: unknown key <Foo>' '$T/out' && [ ! -e '$T/never' ]"
+printf '<Left' >"$T/badkeys2"
+"$P" label "$T/cat" --session "$T/never" --headless 80x24 --keys "$T/badkeys2" >"$T/out" 2>&1
+expect bad-key-unclosed "[ $? = 3 ] && grep -q \"without a closing '>'\" '$T/out'"
+"$P" label "$T/cat" --session "$T/never" --headless 8x3 >"$T/out" 2>&1
+expect bad-headless-size "[ $? = 2 ] && grep -q 'expected WxH' '$T/out'"
+"$P" label --session "$T/never" --headless 80x24 >"$T/out" 2>&1
+expect session-without-meshes "[ $? = 2 ] && grep -q 'holds no session yet' '$T/out'"
+"$P" label "$T/cat" --session "$T/never" </dev/null >"$T/out" 2>&1
+expect no-tty "[ $? = 1 ] && grep -q 'needs a terminal' '$T/out'"
+fresh; label "$U" '' "$T/du" "$T/cat" $ENGINE
+"$P" -q train --session "$U" -o "$T/x.psm" >"$T/out" 2>&1
+expect train-session-none-accepted "[ $? = 2 ] && grep -q '0 accepted shapes; training needs at least 2' '$T/out' && [ ! -e '$T/x.psm' ]"
+label "$U" 'm' "$T/du"
+expect train-key-needs-two "grep -q 'accept at least 2' '$T/du'"
+
+# --- a real terminal: tmux -------------------------------------------------------------------------------
+if ! command -v tmux >/dev/null; then
+    echo "skip tmux: tmux is not installed"
+elif [ ! -c /dev/null ]; then
+    echo "skip tmux: /dev/null is not a character device here, and tmux's daemon() refuses to start"
+else
+    R=$T/tm
+    rm -rf "$R"; mkdir -p "$R"; cp -r "$T/cache-keep" "$R/cache"
+    tm() { tmux -L "$SOCK" "$@"; }
+    waitfor() { # waitfor PATTERN: up to 20 s for the pane to show it
+        for _ in $(seq 200); do tm capture-pane -p -t t >"$T/pane" 2>/dev/null; grep -q "$1" "$T/pane" && return 0; sleep 0.1; done
+        return 1
+    }
+    tm -f /dev/null new-session -d -s t -x 120 -y 40 "env LANG=C.UTF-8 TERM=tmux-256color $P label $T/cat --session $R $ENGINE; echo EXITED \$?; sleep 30"
+    expect tmux-first-frame "waitfor 'joint graph' && braille '$T/pane' && grep -q 'shapes 0/6' '$T/pane'"
+    tm send-keys -t t '?'
+    expect tmux-help "waitfor 'undo / redo'"
+    tm send-keys -t t Escape
+    tm send-keys -t t S-Left
+    tm send-keys -t t Space
+    expect tmux-accept "waitfor 'shapes 1/6 labeled'"
+    pid=$(pgrep -f "^$P label $T/cat --session $R" | head -1)
+    kill -9 "$pid"
+    expect tmux-kill9 "waitfor 'EXITED 137'"
+    label "$R" '' "$T/k1"
+    expect resume-after-kill "grep -q '1/6 labeled' '$T/k1' && grep -q ' accept ' '$R/history.log'"
+    tm kill-session -t t
+    tm -f /dev/null new-session -d -s t -x 100 -y 30 "env LANG=C.UTF-8 TERM=tmux-256color $P label --session $R; echo EXITED \$?; sleep 30"
+    waitfor 'joint graph' >/dev/null
+    pid=$(pgrep -f "^$P label --session $R" | head -1)
+    kill -TERM "$pid"
+    expect tmux-sigterm-restores "waitfor 'EXITED 143' && ! grep -q 'joint graph' '$T/pane'"
+    tm kill-session -t t
+    tm -f /dev/null new-session -d -s t -x 100 -y 30 "env LANG=C.UTF-8 TERM=tmux-256color $P label --session $R; echo EXITED \$?; sleep 30"
+    waitfor 'joint graph' >/dev/null
+    tm send-keys -t t Left
+    tm send-keys -t t q
+    expect tmux-quit-asks "waitfor 'y quits'"
+    tm send-keys -t t y
+    expect tmux-quit-yes "waitfor 'EXITED 0'"
+fi
+echo "label: $fails failed"
+[ "$fails" = 0 ]

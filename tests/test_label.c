@@ -1,0 +1,212 @@
+/* test_label.c — the workstation's pieces that need no terminal: the braille plotter (dot layout against
+ * Unicode's numbering, clipping, one colour per cell by majority), keystroke scripts (names, round trip
+ * through --record's names, errors with line and column), the prepared-shape cache (a hit equals a fresh
+ * preparation bit for bit; a corrupt entry is recomputed) and soft probabilities of a row range. */
+#include "testlib.h"
+
+#include <string.h>
+#include <unistd.h>
+
+#include "../core/dpc.h"
+#include "../core/prep_cache.h"
+#include "../core/io/mesh_write.h"
+#include "../tui/label/braille.h"
+#include "../tui/label/keys.h"
+#include "shapes.h"
+
+static void braille_layout(void)
+{
+    /* Unicode braille: dots 1-3 down the left column (bits 0-2), 4-6 down the right (bits 3-5), 7 and 8
+     * below (bits 6, 7). U+28FF is all eight. */
+    CHECK(lb_braille_bit(0, 0) == 0x01 && lb_braille_bit(0, 1) == 0x02 && lb_braille_bit(0, 2) == 0x04);
+    CHECK(lb_braille_bit(1, 0) == 0x08 && lb_braille_bit(1, 1) == 0x10 && lb_braille_bit(1, 2) == 0x20);
+    CHECK(lb_braille_bit(0, 3) == 0x40 && lb_braille_bit(1, 3) == 0x80);
+    lb_braille b;
+    CHECK(lb_braille_init(&b, 3, 2) == 0);
+    for (int y = 0; y < 4; y++)
+        for (int x = 0; x < 2; x++)
+            lb_braille_set(&b, 2 + x, 4 + y, 5); /* all of cell (1, 1) */
+    char g[4];
+    lb_braille_glyph(&b, 1, 1, 0, g);
+    CHECK(strcmp(g, "\xe2\xa3\xbf") == 0); /* U+28FF */
+    lb_braille_set(&b, 0, 0, 1);
+    lb_braille_glyph(&b, 0, 0, 0, g);
+    CHECK(strcmp(g, "\xe2\xa0\x81") == 0); /* U+2801: dot 1 only */
+    lb_braille_set(&b, 5, 7, 2);            /* bottom-right dot of the last cell: dot 8 */
+    CHECK(lb_braille_mask(&b, 2, 1) == 0x80);
+    lb_braille_glyph(&b, 2, 0, 0, g);
+    CHECK(strcmp(g, " ") == 0);
+    lb_braille_glyph(&b, 1, 1, 1, g); /* ASCII fallback by dot count */
+    CHECK(strcmp(g, "#") == 0);
+    lb_braille_glyph(&b, 0, 0, 1, g);
+    CHECK(strcmp(g, ".") == 0);
+    lb_braille_free(&b);
+}
+
+static void braille_clipping(void)
+{
+    lb_braille b;
+    CHECK(lb_braille_init(&b, 2, 2) == 0);
+    int pts[][2] = {{-1, 0}, {0, -1}, {4, 0}, {0, 8}, {1000000, 5}, {-7, -7}};
+    for (size_t i = 0; i < sizeof pts / sizeof pts[0]; i++)
+        lb_braille_set(&b, pts[i][0], pts[i][1], 0);
+    for (int y = 0; y < 2; y++)
+        for (int x = 0; x < 2; x++)
+            CHECK(lb_braille_mask(&b, x, y) == 0 && lb_braille_colour(&b, x, y) == -1);
+    lb_braille_set(&b, 3, 7, 0); /* the last dot inside */
+    CHECK(lb_braille_mask(&b, 1, 1) == 0x80);
+    CHECK(lb_braille_mask(&b, 9, 9) == 0); /* out-of-range queries are empty, not a crash */
+    lb_braille_free(&b);
+}
+
+static void braille_colour(void)
+{
+    lb_braille b;
+    CHECK(lb_braille_init(&b, 1, 1) == 0);
+    lb_braille_set(&b, 0, 0, 7);
+    lb_braille_set(&b, 1, 0, 3);
+    lb_braille_set(&b, 0, 1, 3);
+    CHECK(lb_braille_colour(&b, 0, 0) == 3); /* the majority */
+    lb_braille_set(&b, 1, 1, 7);
+    CHECK(lb_braille_colour(&b, 0, 0) == 3); /* a tie goes to the lower index */
+    lb_braille_set(&b, 0, 2, 7);
+    CHECK(lb_braille_colour(&b, 0, 0) == 7);
+    lb_braille_set(&b, 0, 3, 999); /* out-of-range colours are clamped, never written out of bounds */
+    CHECK(lb_braille_colour(&b, 0, 0) == 7);
+    lb_braille_clear(&b);
+    CHECK(lb_braille_colour(&b, 0, 0) == -1 && lb_braille_mask(&b, 0, 0) == 0);
+    lb_braille_free(&b);
+}
+
+static void keys_parse(void)
+{
+    const char *s = "ab<Left><S-Up><C-r><Esc>\n<Space><Enter><lt><Resize:60x20><s-tab><PageDown>";
+    lb_keys k;
+    char msg[200];
+    CHECK(lb_keys_parse(s, strlen(s), &k, msg, sizeof msg) == 0);
+    int want[] = {'a', 'b', LB_K_LEFT, LB_K_UP + LB_K_SHIFT, 18, LB_K_ESC, ' ', LB_K_ENTER, '<', LB_K_RESIZE,
+                  LB_K_BTAB, LB_K_PGDN};
+    CHECK(k.n == sizeof want / sizeof want[0]);
+    for (size_t i = 0; i < k.n && i < sizeof want / sizeof want[0]; i++)
+        CHECK(k.k[i].code == want[i]);
+    CHECK(k.n > 9 && k.k[9].w == 60 && k.k[9].h == 20);
+    /* names round-trip: what --record writes parses back to the same keys */
+    char buf[2000] = "";
+    for (size_t i = 0; i < k.n; i++) {
+        char n[32];
+        strcat(buf, lb_key_name(k.k[i], n, sizeof n));
+    }
+    lb_keys k2;
+    CHECK(lb_keys_parse(buf, strlen(buf), &k2, msg, sizeof msg) == 0);
+    CHECK(k2.n == k.n);
+    for (size_t i = 0; i < k.n && i < k2.n; i++)
+        CHECK(k.k[i].code == k2.k[i].code && k.k[i].w == k2.k[i].w && k.k[i].h == k2.k[i].h);
+    lb_keys_free(&k), lb_keys_free(&k2);
+}
+
+static void keys_errors(void)
+{
+    lb_keys k;
+    char msg[200];
+    const char *bad[] = {"ab\n <Foo>", "<Left", "<C-1>", "<Resize:5x5>", "x\ty", "<S-a>"};
+    const char *where[] = {"2:2:", "1:1:", "1:1:", "1:1:", "1:2:", "1:1:"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        msg[0] = 0;
+        CHECK(lb_keys_parse(bad[i], strlen(bad[i]), &k, msg, sizeof msg) == -1);
+        CHECK(strncmp(msg, where[i], strlen(where[i])) == 0);
+        CHECK(k.n == 0 && k.k == NULL);
+    }
+    lb_keys_parse("<Foo>", 5, &k, msg, sizeof msg);
+    CHECK(strstr(msg, "unknown key <Foo>") != NULL);
+}
+
+static void prep_cache_equals_fresh(void)
+{
+    char dir[] = "/tmp/peakseg-test-cacheXXXXXX";
+    CHECK(mkdtemp(dir) != NULL);
+    char mesh[256];
+    snprintf(mesh, sizeof mesh, "%s/torus.off", dir);
+    ps_mesh m;
+    ps_error e;
+    shape_torus(&m, 1.0, 0.35, 48, 24);
+    CHECK_OK(ps_mesh_write(&m, mesh, &e), &e);
+    ps_mesh_free(&m);
+    ps_seg_params p;
+    ps_seg_params_default(&p);
+    p.patches = 60;
+    ps_prepared a, b, c;
+    int hit = -1;
+    uint64_t k1 = 0, k2 = 0;
+    CHECK_OK(ps_prepare(mesh, &p, &a, &e), &e);
+    CHECK_OK(ps_prepare_cached(mesh, &p, dir, &b, &hit, &k1, &e), &e);
+    CHECK(hit == 0);
+    CHECK_OK(ps_prepare_cached(mesh, &p, dir, &c, &hit, &k2, &e), &e);
+    CHECK(hit == 1 && k1 == k2 && k1 != 0);
+    size_t nt = a.shape.mesh.nt, nd = ps_n_descriptors;
+    CHECK(b.pg.np == a.pg.np && c.pg.np == a.pg.np && c.pg.ne == a.pg.ne);
+    CHECK(memcmp(a.tri_feat, c.tri_feat, nt * nd * sizeof *a.tri_feat) == 0);
+    CHECK(memcmp(a.pg.patch, c.pg.patch, nt * sizeof *a.pg.patch) == 0);
+    CHECK(memcmp(a.pg.feat, c.pg.feat, a.pg.np * nd * sizeof *a.pg.feat) == 0);
+    CHECK(memcmp(a.pg.smooth, c.pg.smooth, a.pg.ne * sizeof *a.pg.smooth) == 0);
+    ps_prepared_free(&c);
+    /* another parameter is another key */
+    p.patches = 61;
+    CHECK(ps_prep_key(mesh, &p, &e) != k1);
+    p.patches = 60;
+    /* corrupt the entry: it must be recomputed (hit 0), and the result still equal */
+    char entry[400];
+    snprintf(entry, sizeof entry, "%s/%016llx.prep", dir, (unsigned long long)k1);
+    FILE *f = fopen(entry, "r+b");
+    CHECK(f != NULL);
+    if (f) {
+        fseek(f, 100, SEEK_SET);
+        fputc(0x5a, f);
+        fclose(f);
+    }
+    CHECK_OK(ps_prepare_cached(mesh, &p, dir, &c, &hit, NULL, &e), &e);
+    CHECK(hit == 0);
+    CHECK(memcmp(a.tri_feat, c.tri_feat, nt * nd * sizeof *a.tri_feat) == 0);
+    ps_prepared_free(&a), ps_prepared_free(&b), ps_prepared_free(&c);
+    unlink(entry), unlink(mesh);
+    rmdir(dir);
+}
+
+static void soft_rows_equal_full(void)
+{
+    enum { N = 300, D = 3 };
+    double x[N * D];
+    uint64_t s = 11;
+    for (int i = 0; i < N * D; i++) {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        x[i] = (double)(s >> 11) * 0x1.0p-53 + (i / D < N / 2 ? 0 : 3);
+    }
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    ps_dpc d;
+    ps_error e;
+    CHECK_OK(ps_dpc_compute(x, N, D, &dp, &d, &e), &e);
+    uint32_t c[8], lab[N];
+    size_t k = ps_dpc_centers_auto(&d, 8, c, 8);
+    CHECK(k >= 2);
+    CHECK_OK(ps_dpc_assign(&d, c, k, lab, &e), &e);
+    double *full = malloc(N * k * sizeof *full), *part = malloc(100 * k * sizeof *part);
+    CHECK_OK(ps_dpc_soft(&d, x, lab, k, full, &e), &e);
+    CHECK_OK(ps_dpc_soft_rows(&d, x, lab, k, 120, 220, part, &e), &e);
+    CHECK(memcmp(full + 120 * k, part, 100 * k * sizeof *part) == 0);
+    CHECK(ps_dpc_soft_rows(&d, x, lab, k, 220, 120, part, &e) == PS_EUSAGE);
+    CHECK(ps_dpc_soft_rows(&d, x, lab, k, 0, N + 1, part, &e) == PS_EUSAGE);
+    free(full), free(part);
+    ps_dpc_free(&d);
+}
+
+int main(void)
+{
+    RUN(braille_layout);
+    RUN(braille_clipping);
+    RUN(braille_colour);
+    RUN(keys_parse);
+    RUN(keys_errors);
+    RUN(prep_cache_equals_fresh);
+    RUN(soft_rows_equal_full);
+    TEST_END();
+}
