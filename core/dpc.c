@@ -213,18 +213,23 @@ static gam *gammas(const ps_dpc *d)
 
 size_t ps_dpc_centers_box(const ps_dpc *d, double rho0, double delta0, uint32_t *centers, size_t cap)
 {
-    gam *g = gammas(d);
+    /* only the points in the box are sorted: the workstation calls this on every key press */
+    double mr = 0, md = 0;
+    size_t k = 0;
+    for (size_t i = 0; i < d->n; i++) {
+        mr = fmax(mr, d->rho[i]), md = fmax(md, d->delta[i]);
+        k += d->rho[i] >= rho0 && d->delta[i] >= delta0;
+    }
+    gam *g = malloc((k + 1) * sizeof *g);
     if (!g)
         return 0;
-    size_t k = 0;
-    for (size_t r = 0; r < d->n; r++) {
-        uint32_t i = g[r].i;
-        if (d->rho[i] >= rho0 && d->delta[i] >= delta0) {
-            if (k < cap)
-                centers[k] = i;
-            k++;
-        }
-    }
+    k = 0;
+    for (size_t i = 0; i < d->n; i++)
+        if (d->rho[i] >= rho0 && d->delta[i] >= delta0)
+            g[k++] = (gam){(mr > 0 ? d->rho[i] / mr : 0) * (md > 0 ? d->delta[i] / md : 0), (uint32_t)i};
+    qsort(g, k, sizeof *g, by_gamma);
+    for (size_t c = 0; c < k && c < cap; c++)
+        centers[c] = g[c].i;
     free(g);
     /* the densest point must lead a cluster: every chain ends there */
     uint32_t top = d->order[0];

@@ -99,8 +99,39 @@ int ps_prepare_cached(const char *path, const ps_seg_params *p, const char *dir,
         return err->code;
     if (key_out)
         *key_out = key;
+    return ps_prepare_cached_key(path, p, dir, key, out, hit, err);
+}
+
+static void entry_path(char *file, size_t cap, const char *dir, uint64_t key, const char *ext)
+{
+    snprintf(file, cap, "%.4000s/%016llx.%s", dir, (unsigned long long)key, ext);
+}
+
+size_t ps_prep_cache_patches(const char *dir, uint64_t key)
+{
     char file[4096];
-    snprintf(file, sizeof file, "%s/%016llx.prep", dir, (unsigned long long)key);
+    entry_path(file, sizeof file, dir, key, "prep");
+    FILE *f = fopen(file, "rb");
+    if (!f)
+        return 0;
+    char head[44];
+    size_t n = fread(head, 1, sizeof head, f);
+    fclose(f);
+    uint32_t ver;
+    uint64_t v[4];
+    if (n != sizeof head || memcmp(head, "PEAKSEGP", 8) != 0)
+        return 0;
+    memcpy(&ver, head + 8, 4), memcpy(v, head + 12, sizeof v);
+    return ver == CACHE_VERSION && v[0] == key && v[3] >= 1 && v[3] <= v[1] ? (size_t)v[3] : 0;
+}
+
+int ps_prepare_cached_key(const char *path, const ps_seg_params *p, const char *dir, uint64_t key, ps_prepared *out,
+                          int *hit, ps_error *err)
+{
+    memset(out, 0, sizeof *out);
+    *hit = 0;
+    char file[4096];
+    entry_path(file, sizeof file, dir, key, "prep");
     ps_mesh m;
     int rc = ps_mesh_load(path, PS_READER_AUTO, NULL, &m, err);
     if (rc)
@@ -134,48 +165,57 @@ static uint64_t dpc_key(uint64_t key, size_t n, size_t dim, const ps_dpc_params 
     return ps_fnv1a64(ps_fnv1a64(PS_FNV1A_INIT, u, sizeof u), &dp->neighbour_rate, sizeof dp->neighbour_rate);
 }
 
+int ps_dpc_cache_read(size_t n, size_t dim, const ps_dpc_params *dp, uint64_t key, const char *dir, ps_dpc *out)
+{
+    uint64_t k = dpc_key(key, n, dim, dp);
+    char file[4096];
+    entry_path(file, sizeof file, dir, k, "dpc");
+    char *buf;
+    size_t len, head = 8 + 4 + 8 + 8 + 8, body = n * (8 + 8 + 4 + 4);
+    ps_error e;
+    if (ps_read_file(file, &buf, &len, &e))
+        return 0;
+    uint32_t ver;
+    uint64_t kk, nn, sum;
+    int ok = len == head + body + 8 && memcmp(buf, "PEAKSEGD", 8) == 0;
+    if (ok) {
+        memcpy(&ver, buf + 8, 4), memcpy(&kk, buf + 12, 8), memcpy(&nn, buf + 20, 8);
+        memcpy(&sum, buf + head + body, 8);
+        ok = ver == CACHE_VERSION && kk == k && nn == n && sum == ps_fnv1a64(PS_FNV1A_INIT, buf, head + body);
+    }
+    if (ok) {
+        memset(out, 0, sizeof *out);
+        out->n = n, out->dim = dim;
+        memcpy(&out->dc, buf + 28, 8);
+        out->rho = malloc(n * 8 + 8), out->delta = malloc(n * 8 + 8);
+        out->nh = malloc(n * 4 + 4), out->order = malloc(n * 4 + 4);
+        ok = out->rho && out->delta && out->nh && out->order;
+        if (ok) {
+            const char *p = buf + head;
+            memcpy(out->rho, p, n * 8), p += n * 8;
+            memcpy(out->delta, p, n * 8), p += n * 8;
+            memcpy(out->nh, p, n * 4), p += n * 4;
+            memcpy(out->order, p, n * 4);
+        } else {
+            ps_dpc_free(out);
+        }
+    }
+    free(buf);
+    return ok;
+}
+
 int ps_dpc_cached(const double *x, size_t n, size_t dim, const ps_dpc_params *dp, uint64_t key, const char *dir,
                   ps_dpc *out, int *hit, ps_error *err)
 {
     *hit = 0;
+    if (ps_dpc_cache_read(n, dim, dp, key, dir, out)) {
+        *hit = 1;
+        return PS_OK;
+    }
     uint64_t k = dpc_key(key, n, dim, dp);
     char file[4096];
-    snprintf(file, sizeof file, "%.4000s/%016llx.dpc", dir, (unsigned long long)k);
-    char *buf;
-    size_t len, head = 8 + 4 + 8 + 8 + 8, body = n * (8 + 8 + 4 + 4);
+    entry_path(file, sizeof file, dir, k, "dpc");
     ps_error e;
-    if (ps_read_file(file, &buf, &len, &e) == 0) {
-        uint32_t ver;
-        uint64_t kk, nn, sum;
-        int ok = len == head + body + 8 && memcmp(buf, "PEAKSEGD", 8) == 0;
-        if (ok) {
-            memcpy(&ver, buf + 8, 4), memcpy(&kk, buf + 12, 8), memcpy(&nn, buf + 20, 8);
-            memcpy(&sum, buf + head + body, 8);
-            ok = ver == CACHE_VERSION && kk == k && nn == n && sum == ps_fnv1a64(PS_FNV1A_INIT, buf, head + body);
-        }
-        if (ok) {
-            memset(out, 0, sizeof *out);
-            out->n = n, out->dim = dim;
-            memcpy(&out->dc, buf + 28, 8);
-            out->rho = malloc(n * 8 + 8), out->delta = malloc(n * 8 + 8);
-            out->nh = malloc(n * 4 + 4), out->order = malloc(n * 4 + 4);
-            ok = out->rho && out->delta && out->nh && out->order;
-            if (ok) {
-                const char *p = buf + head;
-                memcpy(out->rho, p, n * 8), p += n * 8;
-                memcpy(out->delta, p, n * 8), p += n * 8;
-                memcpy(out->nh, p, n * 4), p += n * 4;
-                memcpy(out->order, p, n * 4);
-            } else {
-                ps_dpc_free(out);
-            }
-        }
-        free(buf);
-        if (ok) {
-            *hit = 1;
-            return PS_OK;
-        }
-    }
     int rc = ps_dpc_compute(x, n, dim, dp, out, err);
     if (rc)
         return rc;

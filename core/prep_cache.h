@@ -15,9 +15,19 @@ uint64_t ps_prep_key(const char *path, const ps_seg_params *p, ps_error *err);
 int ps_prepare_cached(const char *path, const ps_seg_params *p, const char *dir, ps_prepared *out, int *hit,
                       uint64_t *key, ps_error *err);
 
+/* The same with the key already known (ps_prep_key of this path and p). */
+int ps_prepare_cached_key(const char *path, const ps_seg_params *p, const char *dir, uint64_t key, ps_prepared *out,
+                          int *hit, ps_error *err);
+
+/* The patch count of a valid-looking cached entry, or 0 when there is none (reads the header only). */
+size_t ps_prep_cache_patches(const char *dir, uint64_t key);
+
 /* ps_dpc_compute through the cache: key names the input (the workstation hashes its shapes' keys; the
  * caller guarantees x is what key stands for), the parameters are hashed in here. */
 int ps_dpc_cached(const double *x, size_t n, size_t dim, const ps_dpc_params *dp, uint64_t key, const char *dir,
                   ps_dpc *out, int *hit, ps_error *err);
+
+/* Only the lookup: 1 with *out filled when a valid entry for (key, n, dim, dp) exists, else 0. */
+int ps_dpc_cache_read(size_t n, size_t dim, const ps_dpc_params *dp, uint64_t key, const char *dir, ps_dpc *out);
 
 #endif

@@ -141,8 +141,11 @@ static int handle(loop *L, lb_key k)
     return 0;
 }
 
+static int last_gs_drawn, last_js_drawn;
+
 static void draw(loop *L)
 {
+    last_gs_drawn = atomic_load(&L->a->graph_state), last_js_drawn = atomic_load(&L->a->joint_state);
     lb_view_draw(L->v, L->a);
     refresh();
     lb_term_flush(L->t);
@@ -290,25 +293,34 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     loop L = {&a, &v, &t, 0, 0};
     size_t ki = 0, last_np = (size_t)-1, last_step = (size_t)-1, moves = 0;
-    int last_js = -2, last_job = -1, need = 1;
-    double t_first = -1, t_ready = -1, move_sum = 0, move_max = 0;
+    int last_js = -2, last_job = -1, last_gs = -2, need = 1, background = 0;
+    double t_drawn = 0;
+    double t_first = -1, t_graph = -1, t_ready = -1, move_sum = 0, move_max = 0;
     while (!L.quit && !got_signal) {
         if (lb_app_poll(&a))
             need = 1;
+        lb_app_flush(&a);
         size_t np = atomic_load(&a.nprepared), st = atomic_load(&a.job_step);
-        int js = atomic_load(&a.joint_state), jb = atomic_load(&a.job);
-        if (np != last_np || js != last_js || st != last_step || jb != last_job) {
-            if (js == 1 && last_js != 1)
-                lb_app_relabel(&a);
-            last_np = np, last_js = js, last_step = st, last_job = jb, need = 1;
+        int js = atomic_load(&a.joint_state), jb = atomic_load(&a.job), gs = atomic_load(&a.graph_state);
+        if (np != last_np || js != last_js || st != last_step || jb != last_job || gs != last_gs) {
+            if (gs == 1 && (last_gs != 1 || np != last_np))
+                lb_app_relabel(&a); /* the graph appeared, or the current shape may have loaded */
+            last_np = np, last_js = js, last_step = st, last_job = jb, last_gs = gs, need = 1, background = 1;
         }
-        if (need) {
+        /* background progress redraws at most every 40 ms, so loading does not steal the cores it waits for */
+        if (need && (!background || now_ms() - t_drawn >= 40)) {
             draw(&L);
+            t_drawn = now_ms();
+            background = 0;
             need = 0;
+        }
+        if (t_drawn > 0) { /* what the user could see by the last frame */
             if (t_first < 0)
-                t_first = now_ms() - t_start;
-            if (t_ready < 0 && js != 0)
-                t_ready = now_ms() - t_start;
+                t_first = t_drawn - t_start;
+            if (t_graph < 0 && last_gs_drawn != 0)
+                t_graph = t_drawn - t_start;
+            if (t_ready < 0 && last_js_drawn != 0)
+                t_ready = t_drawn - t_start;
         }
         lb_key k;
         int have = 0;
@@ -319,11 +331,13 @@ static int run(int argc, char **argv, const ps_globals *g)
             }
             if (ki >= keys.n) {
                 lb_app_poll(&a);
-                if (atomic_load(&a.joint_state) == 1 && last_js != 1)
-                    lb_app_relabel(&a);
+                lb_app_relabel(&a);
                 draw(&L);
+                t_drawn = now_ms();
+                if (t_graph < 0)
+                    t_graph = t_drawn - t_start;
                 if (t_ready < 0)
-                    t_ready = now_ms() - t_start;
+                    t_ready = t_drawn - t_start;
                 break;
             }
             k = keys.k[ki++], have = 1;
@@ -342,8 +356,10 @@ static int run(int argc, char **argv, const ps_globals *g)
         double t0 = now_ms();
         int is_move = handle(&L, k);
         draw(&L);
+        t_drawn = now_ms(), need = 0;
+        double dt = now_ms() - t0;
+        lb_app_flush(&a);
         if (is_move) {
-            double dt = now_ms() - t0;
             move_sum += dt, moves++;
             move_max = dt > move_max ? dt : move_max;
         }
@@ -358,9 +374,9 @@ static int run(int argc, char **argv, const ps_globals *g)
     if (got_signal && !g->quiet)
         fprintf(stderr, "peakseg: label: signal %d; the session is saved in %s\n", (int)got_signal, session);
     if (timing)
-        fprintf(stderr, "label timing: first frame %.1f ms, graph ready %.1f ms, %zu box moves mean %.2f ms max %.2f ms, "
+        fprintf(stderr, "label timing: first frame %.1f ms, graph drawn %.1f ms, all shapes loaded %.1f ms, %zu box moves mean %.2f ms max %.2f ms, "
                         "peak RSS %ld MB, %zu of %zu shapes from the cache\n",
-                t_first, t_ready, moves, moves ? move_sum / (double)moves : 0, move_max, peak_rss_kb() / 1024,
+                t_first, t_graph, t_ready, moves, moves ? move_sum / (double)moves : 0, move_max, peak_rss_kb() / 1024,
                 atomic_load(&a.ncached), a.ses.ns);
     lb_app_close(&a);
     lb_keys_free(&keys);

@@ -26,6 +26,16 @@ static void note(lb_app *a, const char *fmt, ...)
 
 /* --- background preparation ------------------------------------------------------------------------ */
 
+static void key_range(void *ctx, size_t begin, size_t end, int w)
+{
+    (void)w;
+    lb_app *a = ctx;
+    for (size_t i = begin; i < end && !atomic_load(&a->stop); i++) {
+        ps_error e;
+        a->key[i] = ps_prep_key(a->ses.path[i], &a->ses.params, &e); /* 0: unreadable, reported below */
+    }
+}
+
 static void prep_range(void *ctx, size_t begin, size_t end, int w)
 {
     (void)w;
@@ -38,7 +48,9 @@ static void prep_range(void *ctx, size_t begin, size_t end, int w)
         ps_error e;
         int hit = 0;
         ps_error_clear(&e);
-        if (ps_prepare_cached(a->ses.path[i], &p, cache, &a->prep[i], &hit, &a->key[i], &e)) {
+        int rc = a->key[i] ? ps_prepare_cached_key(a->ses.path[i], &p, cache, a->key[i], &a->prep[i], &hit, &e)
+                           : ps_prepare_cached(a->ses.path[i], &p, cache, &a->prep[i], &hit, &a->key[i], &e);
+        if (rc) {
             a->fail[i] = strdup(e.msg);
             atomic_store(&a->ready[i], -1);
         } else {
@@ -50,42 +62,88 @@ static void prep_range(void *ctx, size_t begin, size_t end, int w)
     }
 }
 
+/* The decision graph straight from the cache, before any shape is loaded: the content keys name the
+ * shapes, the cached entries' headers give their patch counts. Only an entry written for exactly these
+ * shapes (all of them prepared) can match, so the shapes loaded afterwards agree with it. */
+static int early_graph(lb_app *a, const char *cache, const ps_dpc_params *dp)
+{
+    uint64_t k = PS_FNV1A_INIT;
+    size_t m = 0;
+    a->goff[0] = 0;
+    for (size_t i = 0; i < a->ses.ns; i++) {
+        size_t np = a->key[i] ? ps_prep_cache_patches(cache, a->key[i]) : 0;
+        if (!np)
+            return 0;
+        a->joint_of[i] = (long)m;
+        a->goff[m + 1] = a->goff[m] + np;
+        m++;
+        k = ps_fnv1a64(k, &a->key[i], sizeof a->key[i]);
+    }
+    if (!ps_dpc_cache_read(a->goff[m], ps_n_descriptors, dp, k, cache, &a->jdpc))
+        return 0;
+    if (!(a->jlabel = malloc((a->goff[m] + 1) * sizeof *a->jlabel))) {
+        ps_dpc_free(&a->jdpc);
+        return 0;
+    }
+    atomic_store(&a->graph_state, 1);
+    return 1;
+}
+
+static void joint_failed(lb_app *a, const char *why)
+{
+    snprintf(a->joint_fail, sizeof a->joint_fail, "%.250s", why);
+    if (atomic_load(&a->graph_state) != 1)
+        atomic_store(&a->graph_state, -1);
+    atomic_store(&a->joint_state, -1);
+}
+
 static void *worker(void *arg)
 {
     lb_app *a = arg;
     char cache[4200];
     snprintf(cache, sizeof cache, "%s/cache", a->ses.dir);
-    ps_parallel_for(a->threads, a->ses.ns, 1, prep_range, a);
-    uint64_t jkey = PS_FNV1A_INIT; /* the joint graph's input: the ready shapes' content keys in order */
-    for (size_t i = 0; i < a->ses.ns; i++)
-        if (atomic_load(&a->ready[i]) == 1)
-            jkey = ps_fnv1a64(jkey, &a->key[i], sizeof a->key[i]);
-    if (atomic_load(&a->stop))
-        return NULL;
-    size_t m = 0;
-    ps_prepared *sub = malloc((a->ses.ns + 1) * sizeof *sub);
-    for (size_t i = 0; sub && i < a->ses.ns; i++) {
-        a->joint_of[i] = -1;
-        if (atomic_load(&a->ready[i]) == 1)
-            a->joint_of[i] = (long)m, sub[m++] = a->prep[i];
-    }
     ps_dpc_params dp;
     ps_dpc_params_default(&dp);
     dp.threads = a->threads;
-    ps_error e;
-    int hit = 0, rc = !sub || m < 1 ? PS_EFAIL : ps_joint_rows(sub, m, &a->joint, &e);
-    if (!rc && (rc = ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, jkey, cache, &a->joint.dpc, &hit, &e)))
-        ps_joint_free(&a->joint);
-    if (rc) {
-        snprintf(a->joint_fail, sizeof a->joint_fail, "%.250s", !sub ? "out of memory" : m < 1 ? "no shape could be read" : e.msg);
-        atomic_store(&a->joint_state, -1);
-    } else if (!(a->jlabel = malloc((a->joint.n + 1) * sizeof *a->jlabel))) {
-        snprintf(a->joint_fail, sizeof a->joint_fail, "out of memory");
-        atomic_store(&a->joint_state, -1);
-    } else {
-        atomic_store(&a->joint_state, 1);
+    ps_parallel_for(a->threads, a->ses.ns, 1, key_range, a);
+    int early = !atomic_load(&a->stop) && early_graph(a, cache, &dp);
+    ps_parallel_for(a->threads, a->ses.ns, 1, prep_range, a);
+    if (atomic_load(&a->stop))
+        return NULL;
+    uint64_t jkey = PS_FNV1A_INIT; /* the joint graph's input: the ready shapes' content keys in order */
+    size_t m = 0;
+    ps_prepared *sub = malloc((a->ses.ns + 1) * sizeof *sub);
+    long *of = malloc((a->ses.ns + 1) * sizeof *of);
+    for (size_t i = 0; sub && of && i < a->ses.ns; i++) {
+        of[i] = -1;
+        if (atomic_load(&a->ready[i]) == 1) {
+            jkey = ps_fnv1a64(jkey, &a->key[i], sizeof a->key[i]);
+            of[i] = (long)m, sub[m++] = a->prep[i];
+        }
     }
-    free(sub);
+    ps_error e;
+    if (!sub || !of || m < 1 || ps_joint_rows(sub, m, &a->joint, &e)) {
+        joint_failed(a, !sub || !of ? "out of memory" : m < 1 ? "no shape could be read" : e.msg);
+    } else if (early) {
+        int same = m == a->ses.ns && a->joint.n == a->jdpc.n;
+        for (size_t i = 0; same && i <= m; i++)
+            same = a->joint.offset[i] == a->goff[i];
+        if (same)
+            atomic_store(&a->joint_state, 1);
+        else
+            joint_failed(a, "the cached decision graph does not match the shapes: remove the session's cache/");
+    } else {
+        int hit = 0;
+        memcpy(a->joint_of, of, a->ses.ns * sizeof *of);
+        memcpy(a->goff, a->joint.offset, (m + 1) * sizeof *a->goff);
+        if (ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, jkey, cache, &a->jdpc, &hit, &e))
+            joint_failed(a, e.msg);
+        else if (!(a->jlabel = malloc((a->joint.n + 1) * sizeof *a->jlabel)))
+            joint_failed(a, "out of memory");
+        else
+            atomic_store(&a->graph_state, 1), atomic_store(&a->joint_state, 1);
+    }
+    free(sub), free(of);
     return NULL;
 }
 
@@ -107,7 +165,8 @@ int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg
     a->own_ok = calloc(ns + 1, sizeof *a->own_ok);
     a->job_pred = calloc(ns + 1, sizeof *a->job_pred);
     a->key = calloc(ns + 1, sizeof *a->key);
-    if (!a->key || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
+    a->goff = calloc(ns + 2, sizeof *a->goff);
+    if (!a->goff || !a->key || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
         lb_app_close(a);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
@@ -131,6 +190,8 @@ static void clear_stack(lb_doc *s, size_t *n)
 
 void lb_app_close(lb_app *a)
 {
+    if (a->ses.ns)
+        lb_app_flush(a);
     atomic_store(&a->stop, 1);
     if (atomic_load(&a->job) != LB_JOB_NONE) {
         atomic_store(&a->job_cancel, 1);
@@ -149,6 +210,8 @@ void lb_app_close(lb_app *a)
             ps_dpc_free(&a->own[i]);
     }
     ps_joint_free(&a->joint);
+    ps_dpc_free(&a->jdpc);
+    free(a->goff);
     clear_stack(a->undo, &a->nundo);
     clear_stack(a->redo, &a->nredo);
     free(a->undo), free(a->redo);
@@ -244,15 +307,15 @@ int lb_app_graph(lb_app *a, lb_graph *g)
     memset(g, 0, sizeof *g);
     size_t i = a->doc.cur;
     if (!a->doc.per_shape) {
-        if (atomic_load(&a->joint_state) != 1)
+        if (atomic_load(&a->graph_state) != 1)
             return 0;
         if (a->doc.joint.rho0 < 0)
-            initial_box(&a->joint.dpc, &a->doc.joint);
-        g->dpc = &a->joint.dpc;
+            initial_box(&a->jdpc, &a->doc.joint);
+        g->dpc = &a->jdpc;
         g->box = a->doc.joint;
         g->label = a->jlabel;
         if (a->joint_of[i] >= 0)
-            g->r0 = a->joint.offset[a->joint_of[i]], g->r1 = a->joint.offset[a->joint_of[i] + 1];
+            g->r0 = a->goff[a->joint_of[i]], g->r1 = a->goff[a->joint_of[i] + 1];
     } else {
         if (atomic_load(&a->ready[i]) != 1 || !own_graph(a, i))
             return 0;
@@ -458,17 +521,37 @@ static int begin(lb_app *a)
     return 0;
 }
 
+/* Records the action; lb_app_flush writes it (after the frame is drawn, so a slow fsync never delays the
+ * screen; before the next key is read, so a kill loses at most this action). */
 static void commit(lb_app *a, const char *what)
 {
-    ps_error e;
     char line[700];
     time_t t = time(NULL);
     struct tm tm;
     gmtime_r(&t, &tm);
     size_t o = strftime(line, sizeof line, "%Y-%m-%dT%H:%M:%SZ ", &tm);
     snprintf(line + o, sizeof line - o, "%s", what);
-    if (lb_session_save(&a->ses, &a->doc, &e) || lb_session_log(&a->ses, line, &e))
+    size_t n = strlen(a->pending), m = strlen(line);
+    if (n + m + 2 < sizeof a->pending) {
+        if (n)
+            a->pending[n++] = '\n';
+        memcpy(a->pending + n, line, m + 1);
+    }
+    a->unsaved = 1;
+}
+
+int lb_app_flush(lb_app *a)
+{
+    if (!a->unsaved)
+        return 0;
+    ps_error e;
+    if (lb_session_save(&a->ses, &a->doc, &e) || (a->pending[0] && lb_session_log(&a->ses, a->pending, &e))) {
         note(a, "NOT SAVED: %s", e.msg);
+        return -1;
+    }
+    a->pending[0] = 0;
+    a->unsaved = 0;
+    return 0;
 }
 
 int lb_app_move_box(lb_app *a, int dx, int dy, int big)
@@ -527,7 +610,7 @@ static lb_blob *make_accepted(lb_app *a, size_t i, ps_error *e)
             return NULL;
         }
         memcpy(b->patch, a->jlabel + r0, np * sizeof *b->patch);
-        if (ps_dpc_soft_rows(&a->joint.dpc, a->joint.x, a->jlabel, k, r0, r0 + np, b->P, e)) {
+        if (ps_dpc_soft_rows(&a->jdpc, a->joint.x, a->jlabel, k, r0, r0 + np, b->P, e)) {
             lb_blob_unref(b);
             return NULL;
         }

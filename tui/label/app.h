@@ -32,7 +32,10 @@ typedef struct lb_app {
     uint64_t *key;          /* ns: content keys (see prep_cache.h) */
     atomic_int *ready;      /* ns: 0 pending, 1 ready, -1 failed */
     atomic_size_t nprepared, ncached;
-    atomic_int joint_state; /* 0 pending, 1 ready, -1 failed */
+    atomic_int graph_state; /* the joint decision graph can be drawn: 0 pending, 1 ready, -1 failed */
+    atomic_int joint_state; /* ... and every shape is loaded (accept, train): 0 pending, 1 ready, -1 failed */
+    ps_dpc jdpc;            /* the joint decision graph (from the cache before the shapes are loaded) */
+    size_t *goff;           /* its rows per joint shape: goff[joint_of[i]] .. goff[joint_of[i] + 1] */
     char joint_fail[256];
     ps_joint joint;         /* over the ready shapes, in order */
     long *joint_of;         /* ns: the shape's index in the joint, or -1 */
@@ -64,11 +67,16 @@ typedef struct lb_app {
     lb_blob **job_pred;
     char job_msg[768];
     char message[512];      /* the status line's last note */
+    char pending[4096];     /* history lines of actions not yet written */
+    int unsaved;
 } lb_app;
 
 /* Opens the session and starts preparing shapes in the background. */
 int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg_params *p, int threads, ps_error *err);
 void lb_app_close(lb_app *a);
+
+/* Writes the document and the history of the actions since the last call (atomic, fsync'd). */
+int lb_app_flush(lb_app *a);
 
 /* Called by the main loop: folds finished background work into the state. Returns 1 if something changed. */
 int lb_app_poll(lb_app *a);

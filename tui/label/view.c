@@ -67,6 +67,7 @@ void lb_view_free(lb_view *v)
     ps_image_free(&v->img);
     lb_braille_free(&v->br);
     free(v->pair_of);
+    free(v->pos);
     memset(v, 0, sizeof *v);
 }
 
@@ -126,7 +127,7 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
         return;
     if (!ok) {
         size_t np = atomic_load(&a->nprepared);
-        if (atomic_load(&a->joint_state) < 0)
+        if (atomic_load(&a->graph_state) < 0)
             mvaddnstr(y + 1 + ph / 2, x + 2, a->joint_fail, pw - 2);
         else if (np < a->ses.ns) {
             char s[96];
@@ -148,11 +149,21 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
     lb_graph_range(g.dpc, &rlo, &rhi, &dlo, &dhi);
     const ps_dpc *d = g.dpc;
     int W = 2 * pw, H = 4 * ph;
+    /* dot positions change only with the graph, the axes or the panel size, not with the box */
+    if (v->pos_dpc != d || v->pos_n != d->n || v->pos_log != a->doc.log_axes || v->pos_w != W || v->pos_h != H) {
+        free(v->pos);
+        v->pos_dpc = NULL;
+        if (!(v->pos = malloc((2 * d->n + 1) * sizeof *v->pos)))
+            return;
+        for (size_t i = 0; i < d->n; i++) {
+            double u = lb_axis(a, d->rho[i], rlo, rhi), t = lb_axis(a, d->delta[i], dlo, dhi);
+            v->pos[2 * i] = (int)lround(u * (W - 1)), v->pos[2 * i + 1] = (int)lround((1 - t) * (H - 1));
+        }
+        v->pos_dpc = d, v->pos_n = d->n, v->pos_log = a->doc.log_axes, v->pos_w = W, v->pos_h = H;
+    }
     for (size_t i = 0; i < d->n; i++) {
-        double u = lb_axis(a, d->rho[i], rlo, rhi), t = lb_axis(a, d->delta[i], dlo, dhi);
-        int px = (int)lround(u * (W - 1)), py = (int)lround((1 - t) * (H - 1));
         int c = g.label && a->ncenters ? (int)(g.label[i] % PS_PALETTE_SIZE) : LB_BRAILLE_COLOURS - 1;
-        lb_braille_set(&v->br, px, py, c);
+        lb_braille_set(&v->br, v->pos[2 * i], v->pos[2 * i + 1], c);
     }
     for (int cy = 0; cy < ph; cy++)
         for (int cx = 0; cx < pw; cx++) {

@@ -19,6 +19,10 @@ typedef struct lb_view {
     lb_braille br;
     int npairs;      /* colour pairs in use for preview cells */
     int *pair_of;    /* (fg * 256 + bg) -> pair, 0 = none */
+    int *pos;        /* 2n dot positions of the graph's points, for: */
+    const ps_dpc *pos_dpc;
+    size_t pos_n;
+    int pos_log, pos_w, pos_h;
 } lb_view;
 
 /* After the terminal is open: picks glyphs and colours (utf8 from the locale; colours from the terminal,
