@@ -88,13 +88,21 @@ expect resize-60x20 "[ \$(lines '$T/r1') = 20 ] && [ \$(maxw '$T/r1') -le 60 ] &
 label "$S" '<Resize:200x60>' "$T/r2"
 expect resize-200x60 "[ \$(lines '$T/r2') = 60 ] && [ \$(maxw '$T/r2') -le 200 ] && [ \$(maxw '$T/r2') -gt 150 ] && grep -q 'shapes' '$T/r2'"
 "$P" -q label --session "$S" --headless 60x20 --dump-screen "$T/r3"
-expect headless-60x20 "[ \$(lines '$T/r3') = 20 ] && grep -q 'joint graph' '$T/r3'"
+expect headless-60x20 "[ \$(lines '$T/r3') = 20 ] && grep -q 'ρ≥' '$T/r3' && grep -q 'shapes' '$T/r3'"
 "$P" -q label --session "$S" --headless 100x30 --ascii --dump-screen "$T/a1"
 expect ascii-plot "! braille '$T/a1' && grep -q '^+-' '$T/a1' && grep -q 'joint graph' '$T/a1'"
 NO_COLOR=1 "$P" -q label --session "$S" --headless 100x30 --dump-screen "$T/n1"
 expect no-color-preview "! grep -q '▀' '$T/n1' && braille '$T/n1'"
 label "$S" '?' "$T/h1"
 expect help-overlay "grep -q 'undo / redo' '$T/h1'"
+
+# --- per-shape graphs, PNG export ------------------------------------------------------------------------
+fresh; label "$U" 'g<Space><S-Down><Space>' "$T/dp" "$T/cat" $ENGINE
+expect per-shape-mode "grep -q 'shape graph' '$T/dp' && grep -q '^mode per-shape' '$U/session.txt' && grep -q '2/6 labeled' '$T/dp'"
+expect per-shape-files "[ -s '$U/labels/1.seg' ] && [ -s '$U/labels/2.seg' ] && [ \$(grep -c ' accept ' '$U/history.log') = 2 ]"
+label "$U" 'gw' "$T/dw"
+png=$(ls "$U"/png/*.png 2>/dev/null | head -1)
+expect png-export "[ -n '$png' ] && head -c 8 '$png' | od -An -c | grep -q 'P   N   G' && grep -q 'wrote ' '$T/dw'"
 
 # --- bad scripts and options -------------------------------------------------------------------------------
 printf 'jj\n  <Foo>' >"$T/badkeys"

@@ -12,5 +12,5 @@ label_test = executable('test_label', files('test_label.c', '../tui/label/braill
 test('label', label_test, env : test_env, timeout : 300, suite : 'tui')
 psb = executable('test_psb', files('test_psb.c'), dependencies : [core_dep])
 test('psb', psb, env : test_env, timeout : 300, suite : 'data')
-test('label-ui', find_program('label_test.sh'), env : test_env, timeout : 600, suite : 'tui', depends : [peakseg_exe])
+test('label-ui', find_program('label_test.sh'), env : test_env, timeout : 600, suite : 'tui', depends : [peakseg_exe, png_plugin])
 test('cli', find_program('cli_test.sh'), env : test_env, timeout : 300, suite : 'cli', depends : [peakseg_exe])

@@ -117,8 +117,9 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
     char title[200];
     int ok = lb_app_graph(a, &g);
     if (ok)
-        snprintf(title, sizeof title, " %s graph %s%zu pts  rho>=%.4g delta>=%.4g ", a->doc.per_shape ? "shape" : "joint",
-                 a->doc.log_axes ? "log " : "", g.dpc->n, g.box.rho0, g.box.delta0);
+        snprintf(title, sizeof title, v->utf8 ? " \xcf\x81\xe2\x89\xa5%.4g \xce\xb4\xe2\x89\xa5%.3g  %s graph%s %zu pts "
+                                              : " rho>=%.4g delta>=%.3g  %s graph%s %zu pts ",
+                 g.box.rho0, g.box.delta0, a->doc.per_shape ? "shape" : "joint", a->doc.log_axes ? " log" : "", g.dpc->n);
     else
         snprintf(title, sizeof title, " decision graph ");
     frame(v, y, x, h, w, title);
@@ -200,12 +201,14 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
         mvaddch(y + 1 + cy, x + 1 + cx, (chtype)marker(c));
         attroff(A_BOLD | A_REVERSE | (v->colours ? COLOR_PAIR(pair) : 0));
     }
+    /* axis ends on the bottom border: delta's top at the left, rho's right end at the right */
     char ax[64];
-    snprintf(ax, sizeof ax, " rho %.3g ", rhi);
-    if ((int)strlen(ax) + 2 < w)
-        mvaddstr(y + h - 1, x + w - 1 - (int)strlen(ax), ax);
-    snprintf(ax, sizeof ax, " delta %.3g ", dhi);
-    if ((int)strlen(ax) + 20 < w && h > 2)
+    int n = snprintf(ax, sizeof ax, v->utf8 ? " \xcf\x81 \xe2\x86\x92 %.3g " : " rho -> %.3g ", rhi);
+    int cols = v->utf8 ? n - 3 : n; /* rho (2 bytes) and the arrow (3) take one column each */
+    if (cols + 2 < w)
+        mvaddstr(y + h - 1, x + w - 1 - cols, ax);
+    n = snprintf(ax, sizeof ax, v->utf8 ? " \xce\xb4 \xe2\x86\x91 %.3g " : " delta ^ %.3g ", dhi);
+    if ((v->utf8 ? n - 3 : n) + cols + 4 < w)
         mvaddstr(y + h - 1, x + 1, ax);
 }
 
@@ -297,12 +300,18 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
         v->npairs = 0;
     }
     static const char ramp[] = " .:-=+*#%@";
+    uint8_t bgc[3];
+    ps_palette_background(bgc);
     for (int r = 0; r < ch; r++)
         for (int c = 0; c < cw; c++) {
             const ps_cell *q = &cells[r * cw + c];
             if (!v->colours) {
                 double l = (0.3 * (q->fg[0] + q->bg[0]) + 0.59 * (q->fg[1] + q->bg[1]) + 0.11 * (q->fg[2] + q->bg[2])) / 510.0;
                 mvaddch(y + 1 + r, x + 1 + c, (chtype)ramp[(int)(l * 9.99)]);
+                continue;
+            }
+            if (!memcmp(q->fg, bgc, 3) && !memcmp(q->bg, bgc, 3)) {
+                mvaddch(y + 1 + r, x + 1 + c, ' '); /* empty space takes the terminal's own background */
                 continue;
             }
             int p = cell_pair(v, colour_index(v, q->fg), colour_index(v, q->bg));
@@ -319,7 +328,7 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
     char s[512];
     size_t n = 0;
     lb_job job = (lb_job)atomic_load(&a->job);
-    n += (size_t)snprintf(s + n, sizeof s - n, " %zu/%zu %s | centres %zu clusters %zu segments %zu | %s%s", a->doc.cur + 1,
+    n += (size_t)snprintf(s + n, sizeof s - n, " [%zu/%zu] %s | centres %zu clusters %zu segments %zu | %s%s", a->doc.cur + 1,
                           a->ses.ns, a->ses.stem[a->doc.cur], a->ncenters, a->nclusters, a->nsegments,
                           a->doc.per_shape ? "per-shape" : "joint", a->doc.model ? " | model" : "");
     if (job != LB_JOB_NONE)
