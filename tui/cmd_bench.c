@@ -13,25 +13,14 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "psb_categories.h"
+
 #include "../core/atomic_file.h"
 #include "../core/metrics.h"
 #include "../core/seg_io.h"
 #include "../core/segmenter.h"
 
-static const struct cat {
-    const char *name;
-    int first;
-    double paper_train, paper_test; /* the paper's Table 2 */
-} cats[] = {
-    {"Human", 1, 0.120, 0.128},    {"Cup", 21, 0.097, 0.112},      {"Glasses", 41, 0.154, 0.165},
-    {"Airplane", 61, 0.084, 0.123}, {"Ant", 81, 0.017, 0.019},      {"Chair", 101, 0.062, 0.103},
-    {"Octopus", 121, 0.018, 0.031}, {"Table", 141, 0.062, 0.096},   {"Teddy", 161, 0.036, 0.045},
-    {"Hand", 181, 0.096, 0.111},    {"Plier", 201, 0.084, 0.106},   {"Fish", 221, 0.160, 0.166},
-    {"Bird", 241, 0.077, 0.079},    {"Armadillo", 281, 0.098, 0.106}, {"Bust", 301, 0.223, 0.233},
-    {"Mech", 321, 0.110, 0.116},    {"Bearing", 341, 0.070, 0.103}, {"Vase", 361, 0.141, 0.163},
-    {"Fourleg", 381, 0.148, 0.154},
-};
-#define NCAT (sizeof cats / sizeof cats[0])
+
 
 static double now(void)
 {
@@ -125,7 +114,7 @@ static int cmp_double(const void *a, const void *b)
 }
 
 typedef struct result {
-    const struct cat *c;
+    const psb_category *c;
     int ids[20], nids, ntrain;
     tally tr, te;
     int moves;
@@ -175,7 +164,7 @@ static double user_search(const ps_dpc *d, const ps_joint *j, const ps_prepared 
     return best;
 }
 
-static int bench_category(const char *root, const struct cat *c, int oracle, int intent_first, int per_shape,
+static int bench_category(const char *root, const psb_category *c, int oracle, int intent_first, int per_shape,
                           const char *outdir, const ps_seg_params *base, const ps_globals *g, result *r, ps_error *err)
 {
     memset(r, 0, sizeof *r);
@@ -358,14 +347,14 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     if (!what || (strcmp(what, "psb") != 0 && strcmp(what, "category") != 0) || !root)
         return cli_usage(&cmd_bench, 0);
-    const struct cat folder = {"Category", 0, NAN, NAN};
-    const struct cat *list = cats;
-    size_t nlist = NCAT;
+    const psb_category folder = {"Category", 0, NAN, NAN};
+    const psb_category *list = psb_categories;
+    size_t nlist = PSB_NCATEGORIES;
     if (strcmp(what, "category") == 0)
         list = &folder, nlist = 1, only = NULL;
     ps_error err;
     ps_error_clear(&err);
-    result res[NCAT];
+    result res[PSB_NCATEGORIES];
     size_t nres = 0;
     printf("%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
            "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");

@@ -4,6 +4,7 @@
 #define _XOPEN_SOURCE_EXTENDED 1
 #include "cli.h"
 #include "mesh_list.h"
+#include "psb_categories.h"
 
 #include <curses.h>
 #include <langinfo.h>
@@ -185,7 +186,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     double t_start = now_ms();
     cli_args ca;
     cli_args_init(&ca, argc, argv);
-    const char *session = "peakseg-session", *keys_path = NULL, *record = NULL, *dump = NULL, *headless = NULL, *s;
+    const char *session = "peakseg-session", *category = NULL, *keys_path = NULL, *record = NULL, *dump = NULL, *headless = NULL, *s;
     int ascii = 0, timing = 0, is_opt, h;
     char **pos = calloc((size_t)argc + 1, sizeof *pos);
     size_t npos = 0;
@@ -208,6 +209,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                 goto usage;
         } else if (strcmp(s, "--headless") == 0) {
             if (!(headless = cli_value(&ca, s)))
+                goto usage;
+        } else if (strcmp(s, "--category") == 0) {
+            if (!(category = cli_value(&ca, s)))
                 goto usage;
         } else if (strcmp(s, "--ascii") == 0) {
             ascii = 1;
@@ -239,7 +243,31 @@ static int run(int argc, char **argv, const ps_globals *g)
         return EXIT_INPUT;
     }
     mesh_list ml = {NULL, 0};
-    if (npos && mesh_list_expand(pos, npos, &ml)) {
+    if (category) { /* one category of a PSB tree: its 20 ids, those present */
+        const psb_category *c = psb_category_find(category);
+        if (!c || npos != 1) {
+            if (!c)
+                cli_error("--category: no PSB category '%s' (Human, Cup, Glasses, Airplane, Ant, Chair, ...)", category);
+            else
+                cli_error("--category needs the PSB folder (the one holding data/off) as its one argument");
+            free(pos), lb_keys_free(&keys);
+            return EXIT_USAGE;
+        }
+        char **files = calloc(21, sizeof *files);
+        size_t nf = 0;
+        for (int id = c->first; files && id < c->first + 20; id++) {
+            char path[4200];
+            snprintf(path, sizeof path, "%.4000s/data/off/%d.off", pos[0], id);
+            if (access(path, R_OK) == 0)
+                files[nf++] = strdup(path);
+        }
+        if (!nf) {
+            cli_error("%s: no meshes of %s (expected data/off/%d.off ... %d.off)", pos[0], c->name, c->first, c->first + 19);
+            free(files), free(pos), lb_keys_free(&keys);
+            return EXIT_INPUT;
+        }
+        ml.path = files, ml.n = nf;
+    } else if (npos && mesh_list_expand(pos, npos, &ml)) {
         free(pos), lb_keys_free(&keys);
         return EXIT_INPUT;
     }
@@ -395,14 +423,15 @@ static void more_help(FILE *f)
 
 const ps_command cmd_label = {
     "label", "the keyboard-only labeling workstation (ncurses; works over SSH)",
-    "DIR|MESHES... [--session DIR] [--keys FILE] [--record FILE] [--headless WxH --dump-screen FILE]\n"
+    "DIR|MESHES...|PSB --category NAME [--session DIR] [--keys FILE] [--record FILE] [--headless WxH --dump-screen FILE]\n"
     "       [--ascii] [--timing] [--patches 750] [--lambda 1.0] [--gamma 0.13] ...\n\n"
     "Label a category's shapes by moving a selection box on the density-peaks decision graph: the box\n"
     "(anchored top right) picks the cluster centres, the preview shows the labels it gives, Space accepts\n"
     "them. Train on the accepted shapes, segment the rest, review. Everything is saved in the session\n"
     "folder (default ./peakseg-session) after every action; reopening resumes exactly. DIR may be a PSB\n"
     "tree (data/off), a COSEG tree (shapes/) or a folder of meshes; without meshes the session's own list\n"
-    "is used. Engine options apply to a new session and are stored in it.\n\n"
+    "is used; --category NAME takes one category's 20 meshes from a PSB tree. Engine options apply to a new\n"
+    "session and are stored in it.\n\n"
     "  --session DIR      the session folder\n"
     "  --keys FILE        replay a keystroke script, then go on interactively (or end, when headless)\n"
     "  --record FILE      write the keys typed as a script\n"
