@@ -160,7 +160,8 @@ int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_shar
     uint32_t *seg = malloc((nf + 1) * sizeof *seg);
     if (!seg)
         return ps_fail(err, PS_EFAIL, "out of memory");
-    for (int round = 0; round < 64; round++) {
+    /* one merge a round, smallest first; each round removes a segment, so this ends */
+    for (;;) {
         size_t ns = ps_segments_from_labels(s, labels, seg);
         double *area = calloc(ns + 1, sizeof *area);
         uint32_t *seglab = malloc((ns + 1) * sizeof *seglab);

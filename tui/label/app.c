@@ -460,6 +460,8 @@ void lb_app_relabel(lb_app *a)
     }
     ps_patch_to_faces(s, patch, a->face);
     free(patch);
+    /* as accept will write it: the same small-segment merge, so the preview is the result */
+    ps_merge_small_segments(&s->shape, a->face, a->ses.params.min_segment, &e);
     a->preview_ok = 1;
 }
 
