@@ -153,6 +153,41 @@ int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels,
     return rc;
 }
 
+/* Segments as union-find sets with their area, label, first triangle (the order segment ids follow) and
+ * outgoing border lengths; merging small into best also absorbs small's neighbours of best's label, which
+ * the relabelling connects. Each round is then proportional to the segments, not to the mesh: the
+ * workstation runs this on every box move. Equal to recomputing segments every round (tested against
+ * that, in tests/test_merge.c). */
+typedef struct seg_nb {
+    uint32_t to;
+    double len;
+} seg_nb;
+
+typedef struct seg_set {
+    seg_nb *nb;
+    size_t n, cap;
+} seg_set;
+
+static uint32_t seg_find(uint32_t *parent, uint32_t x)
+{
+    while (parent[x] != x)
+        x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+static int seg_push(seg_set *s, uint32_t to, double len)
+{
+    if (s->n == s->cap) {
+        size_t c = s->cap ? 2 * s->cap : 4;
+        seg_nb *p = realloc(s->nb, c * sizeof *p);
+        if (!p)
+            return -1;
+        s->nb = p, s->cap = c;
+    }
+    s->nb[s->n++] = (seg_nb){to, len};
+    return 0;
+}
+
 int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err)
 {
     const ps_mesh *m = &s->mesh;
@@ -160,60 +195,106 @@ int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_shar
     uint32_t *seg = malloc((nf + 1) * sizeof *seg);
     if (!seg)
         return ps_fail(err, PS_EFAIL, "out of memory");
-    /* one merge a round, smallest first; each round removes a segment, so this ends */
-    for (;;) {
-        size_t ns = ps_segments_from_labels(s, labels, seg);
-        double *area = calloc(ns + 1, sizeof *area);
-        uint32_t *seglab = malloc((ns + 1) * sizeof *seglab);
-        if (!area || !seglab) {
-            free(area), free(seglab), free(seg);
-            return ps_fail(err, PS_EFAIL, "out of memory");
-        }
-        for (size_t t = 0; t < nt; t++) {
-            area[seg[m->tri_face[t]]] += s->geom.area[t];
-            seglab[seg[m->tri_face[t]]] = labels[m->tri_face[t]];
-        }
-        /* the smallest piece under the threshold */
-        size_t small = ns;
-        for (size_t k = 0; k < ns; k++)
-            if (area[k] < min_share * s->geom.total_area && (small == ns || area[k] < area[small]))
-                small = k;
-        if (small == ns || ns < 2) {
-            free(area), free(seglab);
-            break;
-        }
-        /* its neighbours by shared border length */
-        double *border = calloc(ns + 1, sizeof *border);
-        if (!border) {
-            free(area), free(seglab), free(seg);
-            return ps_fail(err, PS_EFAIL, "out of memory");
-        }
-        for (size_t t = 0; t < nt; t++) {
-            if (seg[m->tri_face[t]] != small)
-                continue;
-            for (uint32_t j = s->topo.adj_start[t]; j < s->topo.adj_start[t + 1]; j++) {
-                uint32_t u = seg[m->tri_face[s->topo.adj_tri[j]]];
-                if (u != small) {
-                    uint32_t e = s->topo.adj_edge[j];
-                    border[u] += v3_dist(m->v + 3 * (size_t)s->topo.edge_v[2 * e], m->v + 3 * (size_t)s->topo.edge_v[2 * e + 1]);
+    size_t ns = ps_segments_from_labels(s, labels, seg);
+    double *area = calloc(ns + 1, sizeof *area), *acc = calloc(ns + 1, sizeof *acc);
+    uint32_t *lab = malloc((ns + 1) * sizeof *lab), *first = malloc((ns + 1) * sizeof *first);
+    uint32_t *parent = malloc((ns + 1) * sizeof *parent), *touched = malloc((ns + 1) * sizeof *touched);
+    unsigned char *done = calloc(ns + 1, 1);
+    seg_set *set = calloc(ns + 1, sizeof *set);
+    int rc = PS_OK;
+    if (!area || !acc || !lab || !first || !parent || !touched || !done || !set) {
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+        goto out;
+    }
+    for (size_t k = 0; k < ns; k++)
+        parent[k] = (uint32_t)k, first[k] = UINT32_MAX, lab[k] = UINT32_MAX;
+    for (size_t t = 0; t < nt; t++) {
+        uint32_t k = seg[m->tri_face[t]];
+        area[k] += s->geom.area[t];
+        lab[k] = labels[m->tri_face[t]];
+        if (first[k] == UINT32_MAX)
+            first[k] = (uint32_t)t;
+        for (uint32_t j = s->topo.adj_start[t]; j < s->topo.adj_start[t + 1]; j++) {
+            uint32_t u = seg[m->tri_face[s->topo.adj_tri[j]]];
+            if (u != k) {
+                uint32_t e = s->topo.adj_edge[j];
+                double len = v3_dist(m->v + 3 * (size_t)s->topo.edge_v[2 * e], m->v + 3 * (size_t)s->topo.edge_v[2 * e + 1]);
+                if (seg_push(&set[k], u, len)) {
+                    rc = ps_fail(err, PS_EFAIL, "out of memory");
+                    goto out;
                 }
             }
         }
-        size_t best = ns;
-        for (size_t k = 0; k < ns; k++)
-            if (border[k] > 0 && (best == ns || border[k] > border[best]))
-                best = k;
-        if (best == ns) { /* an isolated component: nothing to merge into */
-            free(area), free(seglab), free(border);
-            break;
-        }
-        for (size_t f = 0; f < nf; f++)
-            if (seg[f] == small)
-                labels[f] = seglab[best];
-        free(area), free(seglab), free(border);
     }
-    free(seg);
-    return PS_OK;
+    double thr = min_share * s->geom.total_area;
+    size_t live = ns;
+    for (;;) {
+        /* the smallest live piece under the threshold (ties: the first in mesh order) */
+        size_t small = ns;
+        for (size_t k = 0; k < ns; k++)
+            if (parent[k] == k && !done[k] && first[k] != UINT32_MAX && area[k] < thr &&
+                (small == ns || area[k] < area[small] || (area[k] == area[small] && first[k] < first[small])))
+                small = k;
+        if (small == ns || live < 2)
+            break;
+        /* its neighbours by shared border length */
+        size_t nt_ = 0;
+        for (size_t q = 0; q < set[small].n; q++) {
+            uint32_t r = seg_find(parent, set[small].nb[q].to);
+            if (r == small)
+                continue;
+            if (acc[r] == 0)
+                touched[nt_++] = r;
+            acc[r] += set[small].nb[q].len;
+        }
+        size_t best = ns;
+        for (size_t q = 0; q < nt_; q++) {
+            uint32_t r = touched[q];
+            if (acc[r] > 0 && (best == ns || acc[r] > acc[best] || (acc[r] == acc[best] && first[r] < first[best])))
+                best = r;
+        }
+        if (best == ns) { /* an isolated component: nothing to merge into, but others may still merge */
+            done[small] = 1;
+            for (size_t q = 0; q < nt_; q++)
+                acc[touched[q]] = 0;
+            continue;
+        }
+        /* small takes best's label; it then also joins its other neighbours of that label */
+        uint32_t L = lab[best];
+        for (size_t q = 0; q <= nt_; q++) {
+            uint32_t x = q < nt_ ? touched[q] : (uint32_t)small;
+            if (x == best || (q < nt_ && lab[x] != L))
+                continue;
+            parent[x] = (uint32_t)best;
+            area[best] += area[x];
+            first[best] = first[x] < first[best] ? first[x] : first[best];
+            for (size_t z = 0; z < set[x].n; z++)
+                if (seg_push(&set[best], set[x].nb[z].to, set[x].nb[z].len)) {
+                    rc = ps_fail(err, PS_EFAIL, "out of memory");
+                    goto out;
+                }
+            free(set[x].nb);
+            set[x] = (seg_set){NULL, 0, 0};
+            live--;
+        }
+        for (size_t q = 0; q < nt_; q++)
+            acc[touched[q]] = 0;
+        /* drop best's entries that became internal, so lists stay as short as the borders */
+        size_t w = 0;
+        for (size_t z = 0; z < set[best].n; z++)
+            if (seg_find(parent, set[best].nb[z].to) != best)
+                set[best].nb[w++] = set[best].nb[z];
+        set[best].n = w;
+        done[best] = 0;
+    }
+    for (size_t f = 0; f < nf; f++)
+        if (seg[f] < ns)
+            labels[f] = lab[seg_find(parent, seg[f])];
+out:
+    for (size_t k = 0; set && k < ns; k++)
+        free(set[k].nb);
+    free(set), free(done), free(touched), free(parent), free(first), free(lab), free(acc), free(area), free(seg);
+    return rc;
 }
 
 /* centres of one shape's own graph for a selection */

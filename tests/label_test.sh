@@ -104,6 +104,11 @@ label "$U" 'gw' "$T/dw"
 png=$(ls "$U"/png/*.png 2>/dev/null | head -1)
 expect png-export "[ -n '$png' ] && head -c 8 '$png' | od -An -c | grep -q 'P   N   G' && grep -q 'wrote ' '$T/dw'"
 
+# --- --record writes what was typed, in the script syntax ------------------------------------------------
+printf '<S-Left>x<Space>\n<lt>u<C-r>' >"$T/rk"
+"$P" -q label --session "$S" --headless 80x24 --keys "$T/rk" --record "$T/rec"
+expect record-round-trip "[ \"\$(tr -d '\n' <'$T/rec')\" = '<S-Left>x<Space><lt>u<C-r>' ]"
+
 # --- bad scripts and options -------------------------------------------------------------------------------
 printf 'jj\n  <Foo>' >"$T/badkeys"
 "$P" label "$T/cat" --session "$T/never" --headless 80x24 --keys "$T/badkeys" >"$T/out" 2>&1
@@ -163,6 +168,20 @@ else
     expect tmux-quit-asks "waitfor 'y quits'"
     tm send-keys -t t y
     expect tmux-quit-yes "waitfor 'EXITED 0'"
+    tm kill-session -t t
+    # cancelling a long training: a session whose network trains for many epochs
+    C=$T/cancel
+    rm -rf "$C"; mkdir -p "$C"; cp -r "$T/cache-keep" "$C/cache"
+    tm -f /dev/null new-session -d -s t -x 120 -y 40 "env LANG=C.UTF-8 TERM=tmux-256color $P label $T/cat --session $C --patches 120 --epochs 5000 --iters 4; echo EXITED \$?; sleep 30"
+    waitfor 'joint graph' >/dev/null
+    tm send-keys -t t S-Left Space Space
+    waitfor 'shapes 2/6 labeled' >/dev/null
+    tm send-keys -t t m
+    expect tmux-training-progress "waitfor 'training 0/4'"
+    tm send-keys -t t c
+    expect tmux-training-cancelled "waitfor 'training: cancelled' && [ ! -e '$C/model.psm' ]"
+    tm send-keys -t t q
+    expect tmux-quit-after-cancel "waitfor 'EXITED 0'"
 fi
 echo "label: $fails failed"
 [ "$fails" = 0 ]
