@@ -163,11 +163,21 @@ else
     tm kill-session -t t
     tm -f /dev/null new-session -d -s t -x 100 -y 30 "env LANG=C.UTF-8 TERM=tmux-256color $P label --session $R; echo EXITED \$?; sleep 30"
     waitfor 'joint graph' >/dev/null
+    tm resize-window -t t -x 70 -y 22
+    expect tmux-follows-resize "waitfor 'shapes' && [ \$(wc -L <'$T/pane') -le 70 ] && [ \$(wc -l <'$T/pane') -le 22 ] && waitfor 'centres'"
     tm send-keys -t t Left
     tm send-keys -t t q
     expect tmux-quit-asks "waitfor 'y quits'"
     tm send-keys -t t y
     expect tmux-quit-yes "waitfor 'EXITED 0'"
+    tm kill-session -t t
+    # a non-UTF-8 locale gets ASCII; an 8-colour terminal gets only the 8 ANSI colours
+    tm -f /dev/null new-session -d -s t -x 100 -y 30 "env LANG=C LC_ALL=C TERM=screen $P label --session $R; echo EXITED \$?; sleep 30"
+    expect tmux-ascii-locale "waitfor 'joint graph' && ! braille '$T/pane' && grep -q '^+-' '$T/pane'"
+    tm capture-pane -p -e -t t >"$T/pane-e"
+    expect tmux-8-colours "grep -q \$'\\e\\[3[0-7]m' '$T/pane-e' && ! grep -q '38;5;' '$T/pane-e'"
+    tm send-keys -t t q
+    waitfor 'EXITED 0' >/dev/null
     tm kill-session -t t
     # cancelling a long training: a session whose network trains for many epochs
     C=$T/cancel
