@@ -109,6 +109,15 @@ printf '<S-Left>x<Space>\n<lt>u<C-r>' >"$T/rk"
 "$P" -q label --session "$S" --headless 80x24 --keys "$T/rk" --record "$T/rec"
 expect record-round-trip "[ \"\$(tr -d '\n' <'$T/rec')\" = '<S-Left>x<Space><lt>u<C-r>' ]"
 
+# --- a bad mesh among good ones: the others can still be labeled, the bad one says why ------------------------
+mkdir -p "$T/mixed"
+cp "$T/cat/data/off/1.off" "$T/cat/data/off/2.off" "$T/mixed/"
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' >"$T/mixed/3.off"
+"$P" -q label "$T/mixed" --session "$T/mx" --headless 100x30 --keys <(printf '<End>') --dump-screen "$T/dm" $ENGINE
+expect bad-mesh-listed "[ $? = 0 ] && grep -q 'failed' '$T/dm' && tr -d '\n│ ' <'$T/dm' | grep -q '3.off:6:face0referstovertex7'"
+"$P" -q label --session "$T/mx" --headless 100x30 --keys <(printf '<Home><Space>') --dump-screen "$T/dm2"
+expect bad-mesh-others-label "grep -q '1/3 labeled' '$T/dm2'"
+
 # --- bad scripts and options -------------------------------------------------------------------------------
 printf 'jj\n  <Foo>' >"$T/badkeys"
 "$P" label "$T/cat" --session "$T/never" --headless 80x24 --keys "$T/badkeys" >"$T/out" 2>&1

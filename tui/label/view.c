@@ -269,7 +269,10 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
     if (cw < 2 || ch < 2)
         return;
     if (atomic_load(&a->ready[i]) != 1) {
-        mvaddnstr(y + 1 + ch / 2, x + 2, atomic_load(&a->ready[i]) < 0 ? a->fail[i] : "features pending...", cw - 2);
+        const char *m = atomic_load(&a->ready[i]) < 0 ? a->fail[i] : "features pending...";
+        int lw = cw - 2 > 1 ? cw - 2 : 1, len = (int)strlen(m), rows = (len + lw - 1) / lw;
+        for (int r = 0; r < rows && r < ch; r++) /* wrapped: the message names the file and line */
+            mvaddnstr(y + 1 + (ch - rows) / 2 + r, x + 2, m + r * lw, lw);
         return;
     }
     const ps_prepared *s = &a->prep[i];
@@ -334,8 +337,17 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
     if (job != LB_JOB_NONE)
         snprintf(s + n, sizeof s - n, " | %s %zu/%zu  c cancels", job == LB_JOB_TRAIN ? "training" : "segmenting",
                  atomic_load(&a->job_step), atomic_load(&a->job_steps));
-    else
-        snprintf(s + n, sizeof s - n, " | Space accept  m train  s segment  ? help");
+    else {
+        /* the next useful keys for where the user is */
+        size_t nl = 0, np = 0;
+        for (size_t i = 0; i < a->ses.ns; i++)
+            nl += a->doc.lab[i] != NULL, np += a->doc.pred[i] != NULL;
+        const char *hint = a->ncenters < 2 ? "arrows move the box" :
+                           nl < 2 ? "Space accept  A accept all" :
+                           !a->doc.model ? "Space accept  m train" :
+                           np ? "n/p review  Space accept  m retrain" : "s segment the rest  m retrain";
+        snprintf(s + n, sizeof s - n, " | %s  ? help", hint);
+    }
     attron(A_REVERSE);
     mvhline(y, 0, ' ', w);
     mvaddnstr(y, 0, s, w);
