@@ -332,7 +332,7 @@ int lb_session_log(lb_session *s, const char *line, ps_error *err)
 static void make_stems(lb_session *s)
 {
     for (size_t i = 0; i < s->ns; i++) {
-        char st[200];
+        char st[48]; /* short, so session.txt lines stay readable and parse back */
         mesh_list_stem(s->path[i], st, sizeof st);
         for (char *c = st; *c; c++)
             if (*c == ' ' || *c == '/' || *c == '\t')
@@ -504,8 +504,11 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
         free(text);
         if (!rc && n) {
             int same = n == s->ns;
-            for (size_t i = 0; same && i < n; i++)
-                same = strcmp(paths[i], s->path[i]) == 0;
+            for (size_t i = 0; same && i < n; i++) {
+                char *abs = realpath(paths[i], NULL);
+                same = strcmp(abs ? abs : paths[i], s->path[i]) == 0;
+                free(abs);
+            }
             if (!same)
                 rc = ps_fail(err, PS_EUSAGE, "%s holds a session over %zu other shape%s; open it without meshes or use "
                              "another --session folder", dir, s->ns, s->ns == 1 ? "" : "s");
@@ -524,8 +527,18 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
         lb_session_close(s);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
-    for (size_t i = 0; i < n; i++)
-        s->path[i] = strdup(paths[i]);
+    for (size_t i = 0; i < n; i++) {
+        /* absolute, so the session reopens from any folder */
+        char *abs = realpath(paths[i], NULL);
+        s->path[i] = abs ? abs : strdup(paths[i]);
+        if (!s->path[i] || strchr(s->path[i], '\n')) {
+            int oom = !s->path[i];
+            lb_doc_free(d);
+            lb_session_close(s);
+            return oom ? ps_fail(err, PS_EFAIL, "out of memory")
+                       : ps_fail(err, PS_EUSAGE, "%s: a mesh path with a line break cannot be kept in a session", paths[i]);
+        }
+    }
     make_stems(s);
     s->params = *params;
     s->next_serial = 1;

@@ -234,7 +234,7 @@ static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w)
         size_t i = first + (size_t)r;
         lb_state s = lb_app_state(a, i);
         char line[256], faces[32] = "";
-        if (s != LB_PENDING && s != LB_FAILED)
+        if (atomic_load(&a->ready[i]) == 1) /* prep[i] belongs to the worker until then */
             snprintf(faces, sizeof faces, "%zu f", a->prep[i].shape.mesh.nf);
         snprintf(line, sizeof line, "%c %-10.10s %9s %s", i == a->doc.cur ? '>' : ' ', a->ses.stem[i], faces, state_name(s));
         int attr = i == a->doc.cur ? A_REVERSE : s == LB_LABELED ? A_BOLD : 0;
