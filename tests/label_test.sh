@@ -81,6 +81,15 @@ expect redo-accept "grep -q '1/6 labeled' '$T/du' && grep -q '^shape 0 [^ ]* [^ 
 fresh; label "$U" 'u' "$T/du" "$T/cat" $ENGINE
 expect undo-nothing "grep -q 'nothing to undo' '$T/du'"
 
+# --- growing the box never loses a centre (the automatic start sits exactly on its weakest centre) ----------
+centres() { grep -o 'centres [0-9]*' "$1" | grep -o '[0-9]*'; }
+prev=0; grow_ok=1
+for k in '' '<S-Down>' '<S-Down><S-Down>' '<S-Down><S-Down><S-Left>' '<S-Down><S-Down><S-Left><S-Left>'; do
+    fresh; label "$U" "$k" "$T/dg" "$T/cat" $ENGINE
+    c=$(centres "$T/dg"); [ -n "$c" ] && [ "$c" -ge "$prev" ] || grow_ok=0; prev=${c:-0}
+done
+expect box-grows-monotone "[ $grow_ok = 1 ] && [ $prev -ge 2 ]"
+
 # --- terminal sizes, glyphs, colours ------------------------------------------------------------------------
 maxw() { wc -L <"$1" | tr -d ' '; } # display width in the UTF-8 locale
 label "$S" '<Resize:60x20>' "$T/r1"

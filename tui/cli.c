@@ -155,6 +155,17 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
             q = end + 1;
         }
         memcpy(p->weight, w, sizeof w);
+    } else if (strcmp(s, "--rep") == 0) { /* a patch's feature: the face closest to its mean, or the mean */
+        if (!(v = cli_value(a, s)))
+            return -1;
+        if (strcmp(v, "closest") == 0)
+            p->rep = PS_REP_CLOSEST_TO_MEAN;
+        else if (strcmp(v, "mean") == 0)
+            p->rep = PS_REP_AREA_MEAN;
+        else {
+            cli_error("--rep: expected closest or mean, got '%s'", v);
+            return -1;
+        }
     } else if (strcmp(s, "--gamma") == 0) {
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->gamma))
             return -1;

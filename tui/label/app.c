@@ -567,7 +567,9 @@ int lb_app_move_box(lb_app *a, int dx, int dy, int big)
     lb_graph_range(g.dpc, &rlo, &rhi, &dlo, &dhi);
     double u = lb_axis(a, g.box.rho0, rlo, rhi) + dx * step, v = lb_axis(a, g.box.delta0, dlo, dhi) + dy * step;
     u = fmin(fmax(u, 0), 1), v = fmin(fmax(v, 0), 1);
-    lb_box nb = {lb_axis_inv(a, u, rlo, rhi), lb_axis_inv(a, v, dlo, dhi)};
+    /* only the coordinate that moved changes: the axis round trip is not exact, and a threshold sitting on
+     * a point (the automatic start does) must not drop it */
+    lb_box nb = {dx ? lb_axis_inv(a, u, rlo, rhi) : g.box.rho0, dy ? lb_axis_inv(a, v, dlo, dhi) : g.box.delta0};
     if (nb.rho0 == g.box.rho0 && nb.delta0 == g.box.delta0)
         return 0;
     if (begin(a))
