@@ -120,6 +120,7 @@ typedef struct result {
     int moves;
     size_t labels;
     double preview, t_prep, t_user, t_train, t_seg;
+    int variant; /* the descriptor weighting kept (--try-weights) */
 } result;
 
 /* The simulated user on one decision graph d over rows [o, o + ni) of j.x: the box of the 14 x 14 grid
@@ -164,48 +165,37 @@ static double user_search(const ps_dpc *d, const ps_joint *j, const ps_prepared 
     return best;
 }
 
-static int bench_category(const char *root, const psb_category *c, int oracle, int intent_first, int per_shape,
-                          const char *outdir, const ps_seg_params *base, const ps_globals *g, result *r, ps_error *err)
+/* Rescales the descriptors of prepared shapes from weights w0 to w1 and rebuilds their patch graphs on the
+ * same patches (the over-segmentation does not depend on the descriptors). */
+static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w1, ps_patch_rep rep, ps_error *err)
 {
-    memset(r, 0, sizeof *r);
-    r->c = c;
-    for (int id = c->first; c->first == 0 ? id < 1 << 20 && r->nids < 20 : id < c->first + 20; id++) {
-        if (c->first == 0 && id == 0)
-            continue; /* a folder category: the first 20 ids present */
-        char p[4096];
-        snprintf(p, sizeof p, "%s/data/off/%d.off", root, id);
-        struct stat st;
-        if (stat(p, &st) == 0)
-            r->ids[r->nids++] = id;
-    }
-    if (r->nids < 4)
-        return PS_OK; /* category absent */
-    /* the split: a Fisher-Yates shuffle seeded by the category's first id, the same on every run */
-    uint64_t s = 0x9E3779B97F4A7C15ull * (uint64_t)c->first;
-    for (int i = r->nids - 1; i > 0; i--) {
-        s = s * 6364136223846793005ull + 1442695040888963407ull;
-        int k = (int)((s >> 33) % (uint64_t)(i + 1)), t = r->ids[i];
-        r->ids[i] = r->ids[k], r->ids[k] = t;
-    }
-    r->ntrain = r->nids * 3 / 4;
-    int n = r->nids, nt = r->ntrain;
-    ps_seg_params p = *base;
-    p.threads = g->threads;
-    ps_prepared *sh = calloc((size_t)n, sizeof *sh);
-    human *hum = calloc((size_t)n, sizeof *hum);
-    int rc = sh && hum ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
-    double t0 = now();
-    int ready = 0;
-    for (; rc == PS_OK && ready < n; ready++) {
-        char path[4096];
-        snprintf(path, sizeof path, "%s/data/off/%d.off", root, r->ids[ready]);
-        rc = ps_prepare(path, &p, &sh[ready], err);
-        if (rc == PS_OK)
-            rc = load_humans(root, r->ids[ready], sh[ready].shape.mesh.nf, &hum[ready], err);
+    size_t nd = ps_n_descriptors;
+    for (size_t i = 0; i < n; i++) {
+        size_t nt = sh[i].shape.mesh.nt, np = sh[i].pg.np;
+        for (size_t t = 0; t < nt; t++)
+            for (size_t d = 0; d < nd && d < 3; d++)
+                sh[i].tri_feat[t * nd + d] *= w1[d] / w0[d];
+        uint32_t *patch = malloc((nt + 1) * sizeof *patch);
+        if (!patch)
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        memcpy(patch, sh[i].pg.patch, nt * sizeof *patch);
+        ps_patch_graph_free(&sh[i].pg);
+        int rc = ps_patch_graph_from_patches(&sh[i].shape, sh[i].tri_feat, nd, patch, np, rep, &sh[i].pg, err);
         if (rc)
-            break;
+            return rc;
     }
-    r->t_prep = now() - t0;
+    return PS_OK;
+}
+
+/* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
+ * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. */
+static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t maxf, int oracle, int intent_first,
+                       int per_shape, const ps_seg_params *pp, const ps_globals *g, result *r, uint32_t **fl_out,
+                       double *intent, ps_error *err)
+{
+    int rc = PS_OK;
+    ps_seg_params p = *pp;
+    *intent = 0;
     ps_joint j;
     memset(&j, 0, sizeof j);
     uint32_t *lab = NULL, *fl = NULL, *sg = NULL;
@@ -215,9 +205,6 @@ static int bench_category(const char *root, const psb_category *c, int oracle, i
     ps_dpc_params dp;
     ps_dpc_params_default(&dp);
     dp.threads = g->threads;
-    size_t maxf = 0;
-    for (int i = 0; i < ready; i++)
-        maxf = sh[i].shape.mesh.nf > maxf ? sh[i].shape.mesh.nf : maxf;
     if (rc == PS_OK)
         rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
     if (rc == PS_OK) {
@@ -261,12 +248,6 @@ static int bench_category(const char *root, const psb_category *c, int oracle, i
     if (rc == PS_OK)
         rc = ps_train(sh, &j, lab, P, k, &p, NULL, NULL, &m, err);
     r->t_train = now() - t2;
-    char dir[4096];
-    if (rc == PS_OK && outdir) {
-        snprintf(dir, sizeof dir, "%s/%s", outdir, c->name);
-        if (fs_mkdirs(dir))
-            rc = ps_fail(err, PS_EFAIL, "%s: cannot create", dir);
-    }
     double t3 = now();
     for (int i = 0; rc == PS_OK && i < n; i++) {
         if (i < nt) { /* training shapes: their segmentation from training */
@@ -277,16 +258,110 @@ static int bench_category(const char *root, const psb_category *c, int oracle, i
         }
         if (rc == PS_OK)
             rc = score(&sh[i].shape, fl, &hum[i], i < nt ? &r->tr : &r->te, err);
-        if (rc == PS_OK && outdir) {
-            char stem[32];
-            snprintf(stem, sizeof stem, "%d", r->ids[i]);
-            rc = seg_output_write(&sh[i].shape, fl, dir, stem, 0, NULL, err);
+        if (rc == PS_OK) {
+            size_t nf = sh[i].shape.mesh.nf;
+            memcpy(fl_out[i], fl, nf * sizeof *fl);
+            if (i < nt) {
+                ps_segments_from_labels(&sh[i].shape, fl, sg);
+                *intent += ps_rand_index(nf, sg, intent_first ? hum[i].seg[0] : typical(&hum[i], nf)) / nt;
+            }
         }
     }
     r->t_seg = now() - t3;
     ps_model_free(&m);
     ps_joint_free(&j);
     free(lab), free(fl), free(sg), free(P);
+    return rc;
+}
+
+static int bench_category(const char *root, const psb_category *c, int oracle, int intent_first, int per_shape,
+                          const char *outdir, const ps_seg_params *base, const double (*wlist)[3], size_t nw,
+                          const ps_globals *g, result *r, ps_error *err)
+{
+    memset(r, 0, sizeof *r);
+    r->c = c;
+    for (int id = c->first; c->first == 0 ? id < 1 << 20 && r->nids < 20 : id < c->first + 20; id++) {
+        if (c->first == 0 && id == 0)
+            continue; /* a folder category: the first 20 ids present */
+        char p[4096];
+        snprintf(p, sizeof p, "%s/data/off/%d.off", root, id);
+        struct stat st;
+        if (stat(p, &st) == 0)
+            r->ids[r->nids++] = id;
+    }
+    if (r->nids < 4)
+        return PS_OK; /* category absent */
+    /* the split: a Fisher-Yates shuffle seeded by the category's first id, the same on every run */
+    uint64_t s = 0x9E3779B97F4A7C15ull * (uint64_t)c->first;
+    for (int i = r->nids - 1; i > 0; i--) {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        int k = (int)((s >> 33) % (uint64_t)(i + 1)), t = r->ids[i];
+        r->ids[i] = r->ids[k], r->ids[k] = t;
+    }
+    r->ntrain = r->nids * 3 / 4;
+    int n = r->nids, nt = r->ntrain;
+    ps_seg_params p = *base;
+    p.threads = g->threads;
+    if (nw)
+        memcpy(p.weight, wlist[0], sizeof p.weight);
+    ps_prepared *sh = calloc((size_t)n, sizeof *sh);
+    human *hum = calloc((size_t)n, sizeof *hum);
+    int rc = sh && hum ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
+    double t0 = now();
+    int ready = 0;
+    for (; rc == PS_OK && ready < n; ready++) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/data/off/%d.off", root, r->ids[ready]);
+        rc = ps_prepare(path, &p, &sh[ready], err);
+        if (rc == PS_OK)
+            rc = load_humans(root, r->ids[ready], sh[ready].shape.mesh.nf, &hum[ready], err);
+        if (rc)
+            break;
+    }
+    r->t_prep = now() - t0;
+    size_t maxf = 0;
+    for (int i = 0; i < ready; i++)
+        maxf = sh[i].shape.mesh.nf > maxf ? sh[i].shape.mesh.nf : maxf;
+    /* one run per descriptor weighting; the simulated user keeps the one whose trained segmentation of its
+     * training shapes agrees best with its intent (it never sees the test shapes) */
+    uint32_t **fl = calloc((size_t)n, sizeof *fl), **best_fl = calloc((size_t)n, sizeof *best_fl);
+    for (int i = 0; rc == PS_OK && i < n; i++)
+        if (!(fl[i] = malloc((sh[i].shape.mesh.nf + 1) * sizeof **fl)) ||
+            !(best_fl[i] = malloc((sh[i].shape.mesh.nf + 1) * sizeof **best_fl)))
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+    double best_intent = INFINITY;
+    result keep = *r;
+    for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
+        if (v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], p.rep, err)))
+            break;
+        result rv = keep;
+        double intent = INFINITY;
+        rc = run_variant(sh, hum, n, nt, maxf, oracle, intent_first, per_shape, &p, g, &rv, fl, &intent, err);
+        r->t_user += rv.t_user, r->t_train += rv.t_train, r->t_seg += rv.t_seg;
+        if (rc == PS_OK && intent < best_intent) {
+            double tu = r->t_user, ttr = r->t_train, tsg = r->t_seg, tp = r->t_prep;
+            *r = rv;
+            r->t_user = tu, r->t_train = ttr, r->t_seg = tsg, r->t_prep = tp;
+            r->variant = (int)v;
+            best_intent = intent;
+            for (int i = 0; i < n; i++)
+                memcpy(best_fl[i], fl[i], sh[i].shape.mesh.nf * sizeof **fl);
+        }
+    }
+    char dir[4096];
+    if (rc == PS_OK && outdir) {
+        snprintf(dir, sizeof dir, "%s/%s", outdir, c->name);
+        if (fs_mkdirs(dir))
+            rc = ps_fail(err, PS_EFAIL, "%s: cannot create", dir);
+        for (int i = 0; rc == PS_OK && i < n; i++) {
+            char stem[32];
+            snprintf(stem, sizeof stem, "%d", r->ids[i]);
+            rc = seg_output_write(&sh[i].shape, best_fl[i], dir, stem, 0, NULL, err);
+        }
+    }
+    for (int i = 0; i < n; i++)
+        free(fl ? fl[i] : NULL), free(best_fl ? best_fl[i] : NULL);
+    free(fl), free(best_fl);
     for (int i = 0; i < ready; i++)
         ps_prepared_free(&sh[i]), free_humans(&hum[i]);
     free(sh), free(hum);
@@ -299,6 +374,8 @@ static int run(int argc, char **argv, const ps_globals *g)
     cli_args_init(&a, argc, argv);
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
     int is_opt, oracle = 1, intent_first = 0, per_shape = 0, h;
+    double wlist[8][3];
+    size_t nw = 0;
     ps_seg_params base;
     ps_seg_params_default(&base);
     base.mlp.epochs = 20;
@@ -310,6 +387,30 @@ static int run(int argc, char **argv, const ps_globals *g)
                 root = s;
             else
                 return cli_usage(&cmd_bench, 0);
+        } else if (strcmp(s, "--try-weights") == 0) {
+            /* A,S,G/A,S,G/...: the simulated user tries each weighting and keeps the one whose trained result
+             * agrees best with its intent on the training shapes */
+            if (!(v = cli_value(&a, s)))
+                return EXIT_USAGE;
+            nw = 0;
+            for (const char *q = v; *q && nw < 8;) {
+                char *end;
+                for (int d = 0; d < 3; d++) {
+                    wlist[nw][d] = strtod(q, &end);
+                    if (end == q || !(wlist[nw][d] > 0 && wlist[nw][d] <= 100) || (d < 2 && *end != ',')) {
+                        cli_error("--try-weights: expected A,S,G/A,S,G/... with weights in (0, 100], got '%s'", v);
+                        return EXIT_USAGE;
+                    }
+                    q = end + (d < 2);
+                }
+                nw++;
+                if (*q == '/')
+                    q++;
+                else if (*q) {
+                    cli_error("--try-weights: expected A,S,G/A,S,G/..., got '%s'", v);
+                    return EXIT_USAGE;
+                }
+            }
         } else if (strcmp(s, "--graph") == 0) {
             if (!(v = cli_value(&a, s)) || (strcmp(v, "joint") && strcmp(v, "per-shape"))) {
                 cli_error("--graph: expected joint or per-shape");
@@ -366,7 +467,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 continue;
         }
         result *r = &res[nres];
-        int rc = bench_category(root, &list[c], oracle, intent_first, per_shape, outdir, &base, g, r, &err);
+        int rc = bench_category(root, &list[c], oracle, intent_first, per_shape, outdir, &base, (const double(*)[3])wlist,
+                                nw, g, r, &err);
         if (rc)
             return cli_report(&err);
         if (r->nids < 4)
@@ -377,6 +479,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                r->tr.ri / r->tr.n, r->te.ri / r->te.n, r->c->paper_train, r->c->paper_test,
                r->te.ncd ? r->te.cd / r->te.ncd : NAN, r->te.hd / r->te.n, r->te.gce / r->te.n, r->te.acc / r->te.n,
                r->te.segs / r->te.n, r->labels, r->moves, r->preview, tt);
+        if (nw > 1)
+            printf("%-10s weights %g,%g,%g kept\n", "", wlist[r->variant][0], wlist[r->variant][1], wlist[r->variant][2]);
         fflush(stdout);
     }
     if (!nres) {
@@ -412,6 +516,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                           "\"accuracy\": %.6f, \"segments\": %.2f}",
                     r->te.ri / r->te.n, r->te.ncd ? r->te.cd / r->te.ncd : 0, r->te.hd / r->te.n, r->te.gce / r->te.n,
                     r->te.acc / r->te.n, r->te.segs / r->te.n);
+            if (nw)
+                fprintf(af.f, ", \"weights\": [%g, %g, %g]", wlist[r->variant][0], wlist[r->variant][1], wlist[r->variant][2]);
             fprintf(af.f, ", \"paper\": {\"train\": %.3f, \"test\": %.3f}, \"labels\": %zu, \"box_moves\": %d, "
                           "\"preview_rand_index\": %.6f, \"seconds\": {\"features\": %.2f, \"labeling\": %.2f, "
                           "\"training\": %.2f, \"segmentation\": %.2f}}",
@@ -430,7 +536,9 @@ const ps_command cmd_bench = {
     "bench", "the PSB benchmark protocol of the paper's Table 2",
     "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n"
     "       category DIR [same options]\n"
-    "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X\n\n"
+    "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
+    "       --weights A,S,G, --rep closest|mean, --try-weights A,S,G/A,S,G/... (the simulated user trains with each\n"
+    "       descriptor weighting and keeps the one whose training result agrees best with its intent)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
