@@ -155,12 +155,20 @@ else
     R=$T/tm
     rm -rf "$R"; mkdir -p "$R"; cp -r "$T/cache-keep" "$R/cache"
     tm() { tmux -L "$SOCK" "$@"; }
-    waitfor() { # waitfor PATTERN: up to 20 s for the pane to show it
-        for _ in $(seq 200); do tm capture-pane -p -t t >"$T/pane" 2>/dev/null; grep -q "$1" "$T/pane" && return 0; sleep 0.1; done
+    waitfor() { # waitfor PATTERN: up to 60 s for the pane to show it
+        for _ in $(seq 600); do tm capture-pane -p -t t >"$T/pane" 2>/dev/null; grep -q "$1" "$T/pane" && return 0; sleep 0.1; done
+        echo "waited 60 s for '$1'; the pane shows:"; cat "$T/pane"
+        return 1
+    }
+    loaded() { # the graph is up and every shape is loaded (accept and train wait for that)
+        waitfor 'joint graph' >/dev/null && for _ in $(seq 600); do
+            tm capture-pane -p -t t >"$T/pane"; grep -q 'loading [0-9]' "$T/pane" || return 0; sleep 0.1
+        done
         return 1
     }
     tm -f /dev/null new-session -d -s t -x 120 -y 40 "env LANG=C.UTF-8 TERM=tmux-256color $P label $T/cat --session $R $ENGINE; echo EXITED \$?; sleep 30"
     expect tmux-first-frame "waitfor 'joint graph' && braille '$T/pane' && grep -q 'shapes 0/6' '$T/pane'"
+    loaded
     tm send-keys -t t '?'
     expect tmux-help "waitfor 'undo / redo'"
     tm send-keys -t t Escape
@@ -201,7 +209,7 @@ else
     C=$T/cancel
     rm -rf "$C"; mkdir -p "$C"; cp -r "$T/cache-keep" "$C/cache"
     tm -f /dev/null new-session -d -s t -x 120 -y 40 "env LANG=C.UTF-8 TERM=tmux-256color $P label $T/cat --session $C --patches 120 --epochs 5000 --iters 4; echo EXITED \$?; sleep 30"
-    waitfor 'joint graph' >/dev/null
+    loaded
     tm send-keys -t t S-Left Space Space
     waitfor 'shapes 2/6 labeled' >/dev/null
     tm send-keys -t t m

@@ -334,6 +334,10 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
     n += (size_t)snprintf(s + n, sizeof s - n, " [%zu/%zu] %s | centres %zu clusters %zu segments %zu | %s%s", a->doc.cur + 1,
                           a->ses.ns, a->ses.stem[a->doc.cur], a->ncenters, a->nclusters, a->nsegments,
                           a->doc.per_shape ? "per-shape" : "joint", a->doc.model ? " | model" : "");
+    if (atomic_load(&a->joint_state) == 0) /* accept and train wait for every shape */
+        n += (size_t)snprintf(s + n, sizeof s - n, " | loading %zu/%zu", atomic_load(&a->nprepared), a->ses.ns);
+    if (n >= sizeof s)
+        n = sizeof s - 1;
     if (job != LB_JOB_NONE)
         snprintf(s + n, sizeof s - n, " | %s %zu/%zu  c cancels", job == LB_JOB_TRAIN ? "training" : "segmenting",
                  atomic_load(&a->job_step), atomic_load(&a->job_steps));
