@@ -275,8 +275,8 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
 }
 
 static int bench_category(const char *root, const psb_category *c, int oracle, int intent_first, int per_shape,
-                          const char *outdir, const ps_seg_params *base, const double (*wlist)[3], size_t nw,
-                          const ps_globals *g, result *r, ps_error *err)
+                          const char *outdir, const ps_seg_params *base, const double (*wlist)[3],
+                          const ps_patch_rep *wrep, size_t nw, const ps_globals *g, result *r, ps_error *err)
 {
     memset(r, 0, sizeof *r);
     r->c = c;
@@ -303,7 +303,7 @@ static int bench_category(const char *root, const psb_category *c, int oracle, i
     ps_seg_params p = *base;
     p.threads = g->threads;
     if (nw)
-        memcpy(p.weight, wlist[0], sizeof p.weight);
+        memcpy(p.weight, wlist[0], sizeof p.weight), p.rep = wrep[0];
     ps_prepared *sh = calloc((size_t)n, sizeof *sh);
     human *hum = calloc((size_t)n, sizeof *hum);
     int rc = sh && hum ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
@@ -332,11 +332,14 @@ static int bench_category(const char *root, const psb_category *c, int oracle, i
     double best_intent = INFINITY;
     result keep = *r;
     for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
-        if (v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], p.rep, err)))
+        if (v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], wrep[v], err)))
             break;
         result rv = keep;
         double intent = INFINITY;
-        rc = run_variant(sh, hum, n, nt, maxf, oracle, intent_first, per_shape, &p, g, &rv, fl, &intent, err);
+        ps_seg_params pv = p; /* what the model of this variant records */
+        if (nw)
+            memcpy(pv.weight, wlist[v], sizeof pv.weight), pv.rep = wrep[v];
+        rc = run_variant(sh, hum, n, nt, maxf, oracle, intent_first, per_shape, &pv, g, &rv, fl, &intent, err);
         r->t_user += rv.t_user, r->t_train += rv.t_train, r->t_seg += rv.t_seg;
         if (rc == PS_OK && intent < best_intent) {
             double tu = r->t_user, ttr = r->t_train, tsg = r->t_seg, tp = r->t_prep;
@@ -375,6 +378,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
     int is_opt, oracle = 1, intent_first = 0, per_shape = 0, h;
     double wlist[8][3];
+    ps_patch_rep wrep[8];
     size_t nw = 0;
     ps_seg_params base;
     ps_seg_params_default(&base);
@@ -403,6 +407,11 @@ static int run(int argc, char **argv, const ps_globals *g)
                     }
                     q = end + (d < 2);
                 }
+                wrep[nw] = base.rep;
+                if (strncmp(q, ":mean", 5) == 0)
+                    wrep[nw] = PS_REP_AREA_MEAN, q += 5;
+                else if (strncmp(q, ":closest", 8) == 0)
+                    wrep[nw] = PS_REP_CLOSEST_TO_MEAN, q += 8;
                 nw++;
                 if (*q == '/')
                     q++;
@@ -468,7 +477,7 @@ static int run(int argc, char **argv, const ps_globals *g)
         }
         result *r = &res[nres];
         int rc = bench_category(root, &list[c], oracle, intent_first, per_shape, outdir, &base, (const double(*)[3])wlist,
-                                nw, g, r, &err);
+                                wrep, nw, g, r, &err);
         if (rc)
             return cli_report(&err);
         if (r->nids < 4)
@@ -480,7 +489,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                r->te.ncd ? r->te.cd / r->te.ncd : NAN, r->te.hd / r->te.n, r->te.gce / r->te.n, r->te.acc / r->te.n,
                r->te.segs / r->te.n, r->labels, r->moves, r->preview, tt);
         if (nw > 1)
-            printf("%-10s weights %g,%g,%g kept\n", "", wlist[r->variant][0], wlist[r->variant][1], wlist[r->variant][2]);
+            printf("%-10s weights %g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1], wlist[r->variant][2],
+                   wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
         fflush(stdout);
     }
     if (!nres) {
@@ -517,7 +527,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                     r->te.ri / r->te.n, r->te.ncd ? r->te.cd / r->te.ncd : 0, r->te.hd / r->te.n, r->te.gce / r->te.n,
                     r->te.acc / r->te.n, r->te.segs / r->te.n);
             if (nw)
-                fprintf(af.f, ", \"weights\": [%g, %g, %g]", wlist[r->variant][0], wlist[r->variant][1], wlist[r->variant][2]);
+                fprintf(af.f, ", \"weights\": [%g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0], wlist[r->variant][1],
+                        wlist[r->variant][2], wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
             fprintf(af.f, ", \"paper\": {\"train\": %.3f, \"test\": %.3f}, \"labels\": %zu, \"box_moves\": %d, "
                           "\"preview_rand_index\": %.6f, \"seconds\": {\"features\": %.2f, \"labeling\": %.2f, "
                           "\"training\": %.2f, \"segmentation\": %.2f}}",
@@ -537,8 +548,8 @@ const ps_command cmd_bench = {
     "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n"
     "       category DIR [same options]\n"
     "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
-    "       --weights A,S,G, --rep closest|mean, --try-weights A,S,G/A,S,G/... (the simulated user trains with each\n"
-    "       descriptor weighting and keeps the one whose training result agrees best with its intent)\n\n"
+    "       --weights A,S,G, --rep closest|mean, --try-weights A,S,G[:mean|:closest]/... (the simulated user trains\n"
+    "       with each descriptor weighting and keeps the one whose training result agrees best with its intent)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
