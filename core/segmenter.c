@@ -18,7 +18,9 @@ void ps_seg_params_default(ps_seg_params *p)
     p->gamma = 0.13;
     p->face_gamma = 0.5;
     p->iters = 4;
-    p->rep = PS_REP_CLOSEST_TO_MEAN;
+    /* measured over the 13 PSB categories (BENCHMARKS.md): the area-weighted mean gives train 0.149 /
+     * test 0.157 against 0.152 / 0.165 for the paper's closest-to-mean face */
+    p->rep = PS_REP_AREA_MEAN;
     /* measured on the demo category: AGD at full weight splits limbs into bands of equal geodesic
      * distance and GC is noisy; thickness (SDF) tells parts apart best */
     p->weight[0] = 0.3, p->weight[1] = 1.0, p->weight[2] = 0.15;

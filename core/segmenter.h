@@ -17,7 +17,7 @@ typedef struct ps_seg_params {
     double gamma;        /* smoothness weight, default 0.13 */
     double face_gamma;   /* smoothness of the face-level refinement, default 0.5 */
     int iters;           /* MLP / graph-cut alternations, default 4 */
-    ps_patch_rep rep;    /* patch feature: closest-to-mean face (default) or area mean */
+    ps_patch_rep rep;    /* patch feature: area-weighted mean (default, measured) or the face closest to it */
     double weight[3];    /* per-descriptor scale (AGD, SDF, GC) before clustering and learning */
     double min_segment;  /* segments below this share of the area merge into their longest-border neighbour */
     int context;         /* 1: the network also sees each patch's neighbourhood (its inputs double) */
