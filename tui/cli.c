@@ -166,6 +166,9 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
             cli_error("--rep: expected closest or mean, got '%s'", v);
             return -1;
         }
+    } else if (strcmp(s, "--min-segment") == 0) { /* share of the area under which pieces are merged */
+        if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 0.5, &p->min_segment))
+            return -1;
     } else if (strcmp(s, "--gamma") == 0) {
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->gamma))
             return -1;
