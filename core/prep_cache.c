@@ -150,8 +150,7 @@ int ps_prepare_cached_key(const char *path, const ps_seg_params *p, const char *
         *hit = 1;
         return PS_OK;
     }
-    ps_shape_free(&out->shape); /* reloaded, so a miss is exactly ps_prepare */
-    if ((rc = ps_prepare(path, p, out, err)))
+    if ((rc = ps_prepare_shape(p, out, err))) /* the same steps as ps_prepare, on the shape loaded above */
         return rc;
     write_entry(file, key, out, dim);
     return PS_OK;

@@ -48,8 +48,12 @@ int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_err
 {
     memset(out, 0, sizeof *out);
     int rc = ps_shape_from_mesh(m, &out->shape, err);
-    if (rc)
-        return rc;
+    return rc ? rc : ps_prepare_shape(p, out, err);
+}
+
+int ps_prepare_shape(const ps_seg_params *p, ps_prepared *out, ps_error *err)
+{
+    int rc;
     size_t nt = out->shape.mesh.nt, nd = ps_n_descriptors;
     out->tri_feat = malloc((nt * nd + 1) * sizeof *out->tri_feat);
     if (!out->tri_feat) {

@@ -39,6 +39,8 @@ typedef struct ps_prepared {
 int ps_prepare(const char *path, const ps_seg_params *p, ps_prepared *out, ps_error *err);
 /* Takes ownership of *m. */
 int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_error *err);
+/* The features and patch graph of out->shape, already built (the rest of out zeroed); frees out on failure. */
+int ps_prepare_shape(const ps_seg_params *p, ps_prepared *out, ps_error *err);
 void ps_prepared_free(ps_prepared *s);
 
 /* The joint decision graph over the patches of ns shapes (rows in shape order; shape i's patches start at

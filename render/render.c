@@ -32,6 +32,14 @@ void ps_render_opts_default(ps_render_opts *o)
     o->sheet = 0;
 }
 
+uint32_t *ps_tri_labels(const ps_mesh *m, const uint32_t *face_labels)
+{
+    uint32_t *tl = malloc((m->nt + 1) * sizeof *tl);
+    for (size_t t = 0; tl && t < m->nt; t++)
+        tl[t] = face_labels ? face_labels[m->tri_face[t]] : PS_UNLABELED;
+    return tl;
+}
+
 void ps_image_free(ps_image *img)
 {
     free(img->rgb);

@@ -39,6 +39,10 @@ int ps_renderer_set_mesh(ps_renderer *r, const ps_mesh *m, ps_error *err);
  * an image of the requested size, allocated otherwise. */
 int ps_renderer_draw(ps_renderer *r, const uint32_t *tri_label, const ps_render_opts *o, ps_image *img, ps_error *err);
 
+/* Per-triangle labels from per-file-face ones (face_labels NULL: all PS_UNLABELED), malloc'd; NULL when out
+ * of memory. */
+uint32_t *ps_tri_labels(const ps_mesh *m, const uint32_t *face_labels);
+
 /* One-shot: renders m into *img (allocated here). tri_label: one label per triangle (PS_UNLABELED for none), or NULL
  * for an unlabelled grey surface. Errors: PS_EUSAGE for sizes outside 1..PS_RENDER_MAX_SIDE or more than
  * PS_RENDER_MAX_PIXELS, PS_EINPUT for a mesh without triangles, PS_EFAIL when out of memory. */

@@ -41,6 +41,7 @@ typedef struct loop {
     lb_term *t;
     int quit;
     int png_serial;
+    int gs_drawn, js_drawn; /* graph and load state as of the last frame (for --timing) */
 } loop;
 
 static void write_png(loop *L, int sheet)
@@ -53,11 +54,9 @@ static void write_png(loop *L, int sheet)
     }
     const ps_prepared *s = &a->prep[i];
     const uint32_t *face = lb_app_preview(a);
-    uint32_t *tl = malloc((s->shape.mesh.nt + 1) * sizeof *tl);
+    uint32_t *tl = ps_tri_labels(&s->shape.mesh, face);
     if (!tl)
         return;
-    for (size_t t = 0; t < s->shape.mesh.nt; t++)
-        tl[t] = face ? face[s->shape.mesh.tri_face[t]] : PS_UNLABELED;
     ps_render_opts o;
     ps_render_opts_default(&o);
     o.width = o.height = 1024, o.view = a->doc.view, o.sheet = sheet;
@@ -143,11 +142,9 @@ static int handle(loop *L, lb_key k)
     return 0;
 }
 
-static int last_gs_drawn, last_js_drawn;
-
 static void draw(loop *L)
 {
-    last_gs_drawn = atomic_load(&L->a->graph_state), last_js_drawn = atomic_load(&L->a->joint_state);
+    L->gs_drawn = atomic_load(&L->a->graph_state), L->js_drawn = atomic_load(&L->a->joint_state);
     lb_view_draw(L->v, L->a);
     refresh();
     lb_term_flush(L->t);
@@ -341,7 +338,7 @@ static int run(int argc, char **argv, const ps_globals *g)
         lb_app_close(&a), lb_keys_free(&keys);
         return EXIT_FAIL;
     }
-    loop L = {&a, &v, &t, 0, 0};
+    loop L = {&a, &v, &t, 0, 0, 0, 0};
     size_t ki = 0, last_np = (size_t)-1, last_step = (size_t)-1, moves = 0;
     int last_js = -2, last_job = -1, last_gs = -2, need = 1, background = 0;
     double t_drawn = 0;
@@ -367,9 +364,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (t_drawn > 0) { /* what the user could see by the last frame */
             if (t_first < 0)
                 t_first = t_drawn - t_start;
-            if (t_graph < 0 && last_gs_drawn != 0)
+            if (t_graph < 0 && L.gs_drawn != 0)
                 t_graph = t_drawn - t_start;
-            if (t_ready < 0 && last_js_drawn != 0)
+            if (t_ready < 0 && L.js_drawn != 0)
                 t_ready = t_drawn - t_start;
         }
         lb_key k;

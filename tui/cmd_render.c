@@ -149,14 +149,11 @@ static int run(int argc, char **argv, const ps_globals *g)
             ps_shape_free(&sh);
             return cli_report(&err);
         }
-        tl = malloc(sh.mesh.nt * sizeof *tl + 1);
-        if (!tl) {
+        if (!(tl = ps_tri_labels(&sh.mesh, fl))) {
             free(fl), ps_shape_free(&sh);
             cli_error("out of memory");
             return EXIT_FAIL;
         }
-        for (size_t t = 0; t < sh.mesh.nt; t++)
-            tl[t] = fl[sh.mesh.tri_face[t]];
     }
     if (term) {
         if (!cols || !rows) {

@@ -282,11 +282,9 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
             return;
         v->rshape = (long)i;
     }
-    uint32_t *tl = malloc((s->shape.mesh.nt + 1) * sizeof *tl);
+    uint32_t *tl = ps_tri_labels(&s->shape.mesh, face);
     if (!tl)
         return;
-    for (size_t t = 0; t < s->shape.mesh.nt; t++)
-        tl[t] = face ? face[s->shape.mesh.tri_face[t]] : PS_UNLABELED;
     ps_render_opts o;
     ps_render_opts_default(&o);
     o.width = cw, o.height = 2 * ch, o.view = a->doc.view, o.ssaa = 2;
