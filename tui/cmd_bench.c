@@ -17,6 +17,7 @@
 
 #include "../core/atomic_file.h"
 #include "../core/metrics.h"
+#include "../core/patch_rand.h"
 #include "../core/seg_io.h"
 #include "../core/segmenter.h"
 
@@ -113,6 +114,12 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* How the simulated user works: with the oracle or automatic centres, which intent, the joint or per-shape
+ * graph, and the grid of box corners it tries. */
+typedef struct bench_opts {
+    int oracle, intent_first, per_shape, grid;
+} bench_opts;
+
 typedef struct result {
     const psb_category *c;
     int ids[20], nids, ntrain;
@@ -123,11 +130,11 @@ typedef struct result {
     int variant; /* the descriptor weighting kept (--try-weights) */
 } result;
 
-/* The simulated user on one decision graph d over rows [o, o + ni) of j.x: the box of the 14 x 14 grid
- * whose preview on the shapes [s0, s1) matches their intent best. Returns the best preview score. */
-static double user_search(const ps_dpc *d, const ps_joint *j, const ps_prepared *sh, const human *hum, size_t s0,
-                          size_t s1, int intent_first, uint32_t *lab, uint32_t *fl, uint32_t *sg, ps_selection *sel,
-                          int *moves)
+/* The simulated user on one decision graph d over rows [o, o + ni) of j.x: the box of the grid x grid
+ * corner positions whose preview on the shapes [s0, s1) matches their intent best (each shape's intent as a
+ * patch-level scorer in pr[]). Returns the best preview score. */
+static double user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, size_t s0, size_t s1, int grid,
+                          uint32_t *lab, ps_selection *sel, int *moves)
 {
     size_t n = d->n;
     double *rs = malloc(n * sizeof *rs), *ds = malloc(n * sizeof *ds), best = INFINITY;
@@ -138,10 +145,13 @@ static double user_search(const ps_dpc *d, const ps_joint *j, const ps_prepared 
     memcpy(rs, d->rho, n * sizeof *rs), memcpy(ds, d->delta, n * sizeof *ds);
     qsort(rs, n, sizeof *rs, cmp_double), qsort(ds, n, sizeof *ds, cmp_double);
     ps_error e;
-    for (int a = 0; a < 14; a++)
-        for (int b = 0; b < 14; b++) {
-            double r0 = rs[(size_t)((1 - pow(0.5, a * 0.7)) * (double)(n - 1))];
-            double d0 = ds[(size_t)((1 - pow(0.5, b * 0.9 + 1)) * (double)(n - 1))];
+    /* corners on quantiles of rho and delta that halve the points above them every few steps, as the
+     * workstation's arrow keys do; the 14-step grid of the first version scaled to `grid` steps */
+    double step = 14.0 / grid;
+    for (int a = 0; a < grid; a++)
+        for (int b = 0; b < grid; b++) {
+            double r0 = rs[(size_t)((1 - pow(0.5, a * step * 0.7)) * (double)(n - 1))];
+            double d0 = ds[(size_t)((1 - pow(0.5, b * step * 0.9 + 1)) * (double)(n - 1))];
             uint32_t cs[256];
             size_t k = ps_dpc_centers_box(d, r0, d0, cs, 256);
             if (k < 2 || k > 40)
@@ -150,14 +160,8 @@ static double user_search(const ps_dpc *d, const ps_joint *j, const ps_prepared 
             if (ps_dpc_assign(d, cs, k, lab, &e))
                 continue;
             double sc = 0;
-            for (size_t i = s0; i < s1; i++) {
-                size_t nf = sh[i].shape.mesh.nf;
-                /* lab holds rows of this graph: shape i's rows start at offset[i] - offset[s0] */
-                ps_patch_to_faces(&sh[i], lab + (j->offset[i] - j->offset[s0]), fl);
-                ps_segments_from_labels(&sh[i].shape, fl, sg);
-                const uint32_t *want = intent_first ? hum[i].seg[0] : typical(&hum[i], nf);
-                sc += ps_rand_index(nf, sg, want) / (double)(s1 - s0);
-            }
+            for (size_t i = s0; i < s1; i++) /* lab holds rows of this graph: shape i's start at offset[i] - offset[s0] */
+                sc += ps_patch_rand_score(&pr[i], lab + (j->offset[i] - j->offset[s0]), NULL) / (double)(s1 - s0);
             if (sc < best)
                 best = sc, sel->mode = PS_SELECT_BOX, sel->rho0 = r0, sel->delta0 = d0;
         }
@@ -189,11 +193,12 @@ static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w
 
 /* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
  * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. */
-static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t maxf, int oracle, int intent_first,
-                       int per_shape, const ps_seg_params *pp, const ps_globals *g, result *r, uint32_t **fl_out,
-                       double *intent, ps_error *err)
+static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t maxf, const bench_opts *bo,
+                       const ps_seg_params *pp, const ps_globals *g, result *r, uint32_t **fl_out, double *intent,
+                       ps_error *err)
 {
     int rc = PS_OK;
+    int oracle = bo->oracle, intent_first = bo->intent_first, per_shape = bo->per_shape;
     ps_seg_params p = *pp;
     *intent = 0;
     ps_joint j;
@@ -207,6 +212,13 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
     dp.threads = g->threads;
     if (rc == PS_OK)
         rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
+    /* each training shape's intent, scored on its patches */
+    ps_patch_rand *pr = calloc((size_t)nt, sizeof *pr);
+    if (!pr && rc == PS_OK)
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+    for (int i = 0; rc == PS_OK && oracle && i < nt; i++)
+        rc = ps_patch_rand_init(&pr[i], &sh[i].shape, &sh[i].pg,
+                                intent_first ? hum[i].seg[0] : typical(&hum[i], sh[i].shape.mesh.nf), err);
     if (rc == PS_OK) {
         lab = malloc(j.n * sizeof *lab), fl = malloc(maxf * sizeof *fl), sg = malloc(maxf * sizeof *sg);
         if (!lab || !fl || !sg)
@@ -228,8 +240,7 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
             if ((rc = ps_dpc_compute(j.x + o * j.dim, ni, j.dim, &dp, &dpcs[i], err)))
                 break;
             if (oracle)
-                prev += user_search(&dpcs[i], &j, sh, hum, (size_t)i, (size_t)i + 1, intent_first, lab, fl, sg, &sels[i],
-                                    &r->moves) / nt;
+                prev += user_search(&dpcs[i], &j, pr, (size_t)i, (size_t)i + 1, bo->grid, lab, &sels[i], &r->moves) / nt;
         }
         r->preview = prev;
         if (rc == PS_OK)
@@ -239,7 +250,7 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
         free(dpcs), free(sels);
     } else if (rc == PS_OK) {
         if (oracle)
-            r->preview = user_search(&j.dpc, &j, sh, hum, 0, (size_t)nt, intent_first, lab, fl, sg, &sel, &r->moves);
+            r->preview = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, lab, &sel, &r->moves);
         rc = ps_joint_label(&j, &sel, lab, &P, &k, err);
     }
     r->labels = k;
@@ -268,14 +279,16 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
         }
     }
     r->t_seg = now() - t3;
+    for (int i = 0; pr && i < nt; i++)
+        ps_patch_rand_free(&pr[i]);
+    free(pr);
     ps_model_free(&m);
     ps_joint_free(&j);
     free(lab), free(fl), free(sg), free(P);
     return rc;
 }
 
-static int bench_category(const char *root, const psb_category *c, int oracle, int intent_first, int per_shape,
-                          const char *outdir, const ps_seg_params *base, const double (*wlist)[3],
+static int bench_category(const char *root, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base, const double (*wlist)[3],
                           const ps_patch_rep *wrep, size_t nw, const ps_globals *g, result *r, ps_error *err)
 {
     memset(r, 0, sizeof *r);
@@ -339,7 +352,7 @@ static int bench_category(const char *root, const psb_category *c, int oracle, i
         ps_seg_params pv = p; /* what the model of this variant records */
         if (nw)
             memcpy(pv.weight, wlist[v], sizeof pv.weight), pv.rep = wrep[v];
-        rc = run_variant(sh, hum, n, nt, maxf, oracle, intent_first, per_shape, &pv, g, &rv, fl, &intent, err);
+        rc = run_variant(sh, hum, n, nt, maxf, o, &pv, g, &rv, fl, &intent, err);
         r->t_user += rv.t_user, r->t_train += rv.t_train, r->t_seg += rv.t_seg;
         if (rc == PS_OK && intent < best_intent) {
             double tu = r->t_user, ttr = r->t_train, tsg = r->t_seg, tp = r->t_prep;
@@ -376,7 +389,8 @@ static int run(int argc, char **argv, const ps_globals *g)
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
-    int is_opt, oracle = 1, intent_first = 0, per_shape = 0, h;
+    int is_opt, h;
+    bench_opts o = {1, 0, 0, 14};
     double wlist[8][3];
     ps_patch_rep wrep[8];
     size_t nw = 0;
@@ -425,7 +439,15 @@ static int run(int argc, char **argv, const ps_globals *g)
                 cli_error("--graph: expected joint or per-shape");
                 return EXIT_USAGE;
             }
-            per_shape = strcmp(v, "per-shape") == 0;
+            o.per_shape = strcmp(v, "per-shape") == 0;
+        } else if (strcmp(s, "--grid") == 0) {
+            char *end;
+            long n_ = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : 0;
+            if (!v || *end || n_ < 2 || n_ > 200) {
+                cli_error("--grid: expected an integer from 2 to 200");
+                return EXIT_USAGE;
+            }
+            o.grid = (int)n_;
         } else if ((h = cli_seg_option(&a, s, &base)) != 0) {
             if (h < 0)
                 return EXIT_USAGE;
@@ -443,13 +465,13 @@ static int run(int argc, char **argv, const ps_globals *g)
                 cli_error("--select: expected oracle or auto");
                 return EXIT_USAGE;
             }
-            oracle = strcmp(v, "oracle") == 0;
+            o.oracle = strcmp(v, "oracle") == 0;
         } else if (strcmp(s, "--intent") == 0) {
             if (!(v = cli_value(&a, s)) || (strcmp(v, "typical") && strcmp(v, "first"))) {
                 cli_error("--intent: expected typical or first");
                 return EXIT_USAGE;
             }
-            intent_first = strcmp(v, "first") == 0;
+            o.intent_first = strcmp(v, "first") == 0;
         } else {
             cli_error("bench: unknown option '%s'", s);
             return cli_usage(&cmd_bench, 0);
@@ -476,7 +498,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 continue;
         }
         result *r = &res[nres];
-        int rc = bench_category(root, &list[c], oracle, intent_first, per_shape, outdir, &base, (const double(*)[3])wlist,
+        int rc = bench_category(root, &list[c], &o, outdir, &base, (const double(*)[3])wlist,
                                 wrep, nw, g, r, &err);
         if (rc)
             return cli_report(&err);
@@ -508,8 +530,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         ps_afile af;
         if (ps_afile_open(&af, json, &err))
             return cli_report(&err);
-        fprintf(af.f, "{\"select\": \"%s\", \"intent\": \"%s\", \"categories\": [", oracle ? "oracle" : "auto",
-                intent_first ? "first" : "typical");
+        fprintf(af.f, "{\"select\": \"%s\", \"intent\": \"%s\", \"categories\": [", o.oracle ? "oracle" : "auto",
+                o.intent_first ? "first" : "typical");
         for (size_t i = 0; i < nres; i++) {
             result *r = &res[i];
             fprintf(af.f, "%s{\"name\": \"%s\", \"train_ids\": [", i ? ", " : "", r->c->name);

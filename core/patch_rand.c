@@ -1,0 +1,137 @@
+/* patch_rand.c — segments are found by a flood over patch adjacency (patches are connected, so a segment of
+ * patches is a segment of faces); the contingency of one segment is gathered while it is flooded, so no
+ * segment-by-label table is ever stored. */
+#include "patch_rand.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+void ps_patch_rand_free(ps_patch_rand *r)
+{
+    if (!r)
+        return;
+    free(r->cstart), free(r->cref), free(r->ccount), free(r->psize), free(r->astart), free(r->adj);
+    free(r->seen), free(r->stack), free(r->acc), free(r->touched);
+    memset(r, 0, sizeof *r);
+}
+
+static double pairs(double x) { return x * (x - 1) / 2; }
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+int ps_patch_rand_init(ps_patch_rand *r, const ps_shape *s, const ps_patch_graph *g, const uint32_t *ref, ps_error *err)
+{
+    memset(r, 0, sizeof *r);
+    const ps_mesh *m = &s->mesh;
+    size_t nf = m->nf, np = g->np;
+    r->np = np, r->nf = nf;
+    uint32_t *fpatch = malloc((nf + 1) * sizeof *fpatch);
+    uint64_t *key = malloc((nf + 1) * sizeof *key);
+    uint32_t *rid = malloc((nf + 1) * sizeof *rid);
+    r->cstart = calloc(np + 1, sizeof *r->cstart);
+    r->psize = calloc(np + 1, sizeof *r->psize);
+    r->astart = calloc(np + 1, sizeof *r->astart);
+    r->adj = malloc((2 * g->ne + 1) * sizeof *r->adj);
+    r->seen = malloc((np + 1) * sizeof *r->seen), r->stack = malloc((np + 1) * sizeof *r->stack);
+    int ok = fpatch && key && rid && r->cstart && r->psize && r->astart && r->adj && r->seen && r->stack;
+    if (ok) {
+        for (size_t t = 0; t < m->nt; t++)
+            fpatch[m->tri_face[t]] = g->patch[t];
+        /* compress reference ids: sort (id, face) */
+        for (size_t f = 0; f < nf; f++)
+            key[f] = (uint64_t)ref[f] << 32 | (uint64_t)f;
+        qsort(key, nf, sizeof *key, cmp_u64);
+        double cnt = 0;
+        for (size_t i = 0; i < nf; i++) {
+            if (i > 0 && key[i] >> 32 != key[i - 1] >> 32) {
+                r->ref_pairs += pairs(cnt), cnt = 0;
+                r->nref++;
+            }
+            rid[(uint32_t)key[i]] = (uint32_t)r->nref;
+            cnt++;
+        }
+        r->ref_pairs += pairs(cnt);
+        r->nref += nf > 0;
+        /* cells: sort (patch, ref) */
+        for (size_t f = 0; f < nf; f++)
+            key[f] = (uint64_t)fpatch[f] << 32 | rid[f];
+        qsort(key, nf, sizeof *key, cmp_u64);
+        size_t nc = 0;
+        for (size_t i = 0; i < nf; i++)
+            nc += i == 0 || key[i] != key[i - 1];
+        r->cref = malloc((nc + 1) * sizeof *r->cref), r->ccount = calloc(nc + 1, sizeof *r->ccount);
+        r->acc = calloc(r->nref + 1, sizeof *r->acc), r->touched = malloc((r->nref + 1) * sizeof *r->touched);
+        ok = r->cref && r->ccount && r->acc && r->touched;
+        for (size_t i = 0, c = (size_t)-1; ok && i < nf; i++) {
+            uint32_t p = (uint32_t)(key[i] >> 32);
+            if (i == 0 || key[i] != key[i - 1]) {
+                c++;
+                r->cref[c] = (uint32_t)key[i];
+                r->cstart[p + 1] = (uint32_t)(c + 1);
+            }
+            r->ccount[c] += 1, r->psize[p] += 1;
+        }
+        for (size_t p = 0; ok && p < np; p++) /* patches without a face of their own */
+            if (r->cstart[p + 1] < r->cstart[p])
+                r->cstart[p + 1] = r->cstart[p];
+        for (size_t e = 0; ok && e < g->ne; e++)
+            r->astart[g->edge[2 * e] + 1]++, r->astart[g->edge[2 * e + 1] + 1]++;
+        for (size_t p = 0; ok && p < np; p++)
+            r->astart[p + 1] += r->astart[p];
+        for (size_t p = 0; ok && p < np; p++)
+            r->seen[p] = r->astart[p];
+        for (size_t e = 0; ok && e < g->ne; e++) {
+            uint32_t a = g->edge[2 * e], b = g->edge[2 * e + 1];
+            r->adj[r->seen[a]++] = b, r->adj[r->seen[b]++] = a;
+        }
+    }
+    free(fpatch), free(key), free(rid);
+    if (!ok) {
+        ps_patch_rand_free(r);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    return PS_OK;
+}
+
+double ps_patch_rand_score(ps_patch_rand *r, const uint32_t *labels, size_t *nseg)
+{
+    size_t np = r->np, ns = 0;
+    double sa = 0, sab = 0;
+    for (size_t p = 0; p < np; p++)
+        r->seen[p] = 0;
+    for (size_t p0 = 0; p0 < np; p0++) {
+        if (r->seen[p0])
+            continue;
+        size_t sp = 0, nt = 0;
+        double size = 0;
+        r->stack[sp++] = (uint32_t)p0;
+        r->seen[p0] = 1;
+        while (sp) {
+            uint32_t p = r->stack[--sp];
+            size += r->psize[p];
+            for (uint32_t c = r->cstart[p]; c < r->cstart[p + 1]; c++) {
+                if (r->acc[r->cref[c]] == 0)
+                    r->touched[nt++] = r->cref[c];
+                r->acc[r->cref[c]] += r->ccount[c];
+            }
+            for (uint32_t q = r->astart[p]; q < r->astart[p + 1]; q++) {
+                uint32_t u = r->adj[q];
+                if (!r->seen[u] && labels[u] == labels[p])
+                    r->seen[u] = 1, r->stack[sp++] = u;
+            }
+        }
+        for (size_t i = 0; i < nt; i++) {
+            sab += pairs(r->acc[r->touched[i]]);
+            r->acc[r->touched[i]] = 0;
+        }
+        sa += pairs(size);
+        ns += size > 0;
+    }
+    if (nseg)
+        *nseg = ns;
+    return (sa + r->ref_pairs - 2 * sab) / pairs((double)r->nf);
+}

@@ -1,0 +1,29 @@
+/* patch_rand.h — 1 - Rand index of the segments of a patch labelling against a reference face labelling,
+ * computed on the patch graph: the faces of each (patch, reference label) pair are counted once, so a score
+ * costs O(patches + patch borders), not O(faces). Exact (to rounding) when every file face lies in one patch,
+ * which always holds for triangle meshes; otherwise a face counts in the patch of its last triangle. */
+#ifndef PS_PATCH_RAND_H
+#define PS_PATCH_RAND_H
+
+#include "patch_graph.h"
+
+typedef struct ps_patch_rand {
+    size_t np, nf, nref;
+    uint32_t *cstart;          /* np + 1: patch p's cells are [cstart[p], cstart[p+1]) */
+    uint32_t *cref;            /* reference label (compressed to 0..nref-1) of each cell */
+    double *ccount;            /* faces of each cell */
+    double *psize;             /* faces of each patch */
+    double ref_pairs;          /* sum over reference labels of C(faces, 2) */
+    uint32_t *astart, *adj;    /* patch adjacency, both directions */
+    uint32_t *seen, *stack;    /* scratch, np each */
+    double *acc;               /* scratch, nref */
+    uint32_t *touched;         /* scratch, nref */
+} ps_patch_rand;
+
+/* ref[nf] (file faces of s, any ids). Errors: PS_EFAIL when out of memory. */
+int ps_patch_rand_init(ps_patch_rand *r, const ps_shape *s, const ps_patch_graph *g, const uint32_t *ref, ps_error *err);
+/* 1 - RI of the connected segments of labels[np] against the reference; *nseg (may be NULL) their count. */
+double ps_patch_rand_score(ps_patch_rand *r, const uint32_t *labels, size_t *nseg);
+void ps_patch_rand_free(ps_patch_rand *r);
+
+#endif
