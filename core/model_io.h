@@ -6,7 +6,7 @@
 
 #include "segmenter.h"
 
-#define PS_MODEL_VERSION 1
+#define PS_MODEL_VERSION 2 /* 2: merge_flat after min_segment */
 
 /* Writes m atomically. */
 int ps_model_write(const ps_model *m, const char *path, ps_error *err);

@@ -4,6 +4,7 @@
 #include "segmenter.h"
 #include "alpha_expansion.h"
 #include "hungarian.h"
+#include "merge_flat.h"
 #include "metrics.h"
 #include "vec3.h"
 
@@ -27,6 +28,7 @@ void ps_seg_params_default(ps_seg_params *p)
     /* 0.1 %: at 1 % every table leg and many fingers were merged away (Table train 0.332 -> 0.091 with
      * 1,1,1 weights); over the 13 PSB categories 0.001 gives 0.145 / 0.153 against 0.149 / 0.157 */
     p->min_segment = 0.001;
+    p->merge_flat = 0;
     p->context = 0;
     p->self_prior = 0;
     ps_feature_params_default(&p->feat);
@@ -302,6 +304,14 @@ out:
     for (size_t k = 0; set && k < ns; k++)
         free(set[k].nb);
     free(set), free(done), free(touched), free(parent), free(first), free(lab), free(acc), free(area), free(seg);
+    return rc;
+}
+
+int ps_finish_labels(const ps_shape *s, uint32_t *labels, const ps_seg_params *p, ps_error *err)
+{
+    int rc = p->merge_flat > 0 ? ps_merge_flat_borders(s, labels, p->merge_flat, err) : PS_OK;
+    if (rc == PS_OK && p->min_segment > 0)
+        rc = ps_merge_small_segments(s, labels, p->min_segment, err);
     return rc;
 }
 
@@ -709,8 +719,7 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
         goto done;
     for (size_t f = 0; f < nt; f++)
         face_labels[s->shape.mesh.tri_face[f]] = tl[f];
-    if (p->min_segment > 0)
-        rc = ps_merge_small_segments(&s->shape, face_labels, p->min_segment, err);
+    rc = ps_finish_labels(&s->shape, face_labels, p, err);
 done:
     free(un), free(pr), free(fu), free(fw), free(pl), free(tl), free(fe), free(own);
     return rc;

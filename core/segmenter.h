@@ -20,6 +20,7 @@ typedef struct ps_seg_params {
     ps_patch_rep rep;    /* patch feature: area-weighted mean (default, measured) or the face closest to it */
     double weight[3];    /* per-descriptor scale (AGD, SDF, GC) before clustering and learning */
     double min_segment;  /* segments below this share of the area merge into their longest-border neighbour */
+    double merge_flat;   /* radians: neighbouring segments whose border is less concave than this join (0: off) */
     int context;         /* 1: the network also sees each patch's neighbourhood (its inputs double) */
     int self_prior;      /* 1: a new shape's own density peaks, matched to the network's labels, act as P_sdpc */
     ps_feature_params feat;
@@ -75,6 +76,10 @@ int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels,
  * piece they share the longest border with (relabelling them), repeatedly, smallest first. labels: file
  * faces. */
 int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err);
+
+/* What every labelling written or shown goes through: the flat-border merge (p->merge_flat), then the
+ * small-segment merge (p->min_segment). labels: file faces. */
+int ps_finish_labels(const ps_shape *s, uint32_t *labels, const ps_seg_params *p, ps_error *err);
 
 /* Per-shape labelling: shape i's patches on their own decision graph (dpc[i], built by the caller from the
  * rows of j) with their own selection sel[i]; clusters are matched to the category's labels, the clusters

@@ -5,8 +5,10 @@
  * is alone on its component. */
 #include "testlib.h"
 
+#include <math.h>
 #include <string.h>
 
+#include "../core/merge_flat.h"
 #include "../core/metrics.h"
 #include "../core/segmenter.h"
 #include "../core/shape.h"
@@ -112,8 +114,96 @@ static void merge_equals_reference(void)
     }
 }
 
+/* The flat-border merge recomputed from scratch every round: segments, then every pair's border length and
+ * concave length, then the least concave pair under the threshold (ties: lower segment ids, which follow
+ * mesh order), the smaller piece relabelled to the larger's label. */
+static void flat_reference(const ps_shape *s, uint32_t *labels, double thr)
+{
+    const ps_mesh *m = &s->mesh;
+    size_t nf = m->nf, nt = m->nt;
+    uint32_t *seg = malloc(nf * sizeof *seg);
+    for (;;) {
+        size_t ns = ps_segments_from_labels(s, labels, seg);
+        double *len = calloc(ns * ns, sizeof *len), *conc = calloc(ns * ns, sizeof *conc), *area = calloc(ns, sizeof *area);
+        uint32_t *lab = malloc(ns * sizeof *lab);
+        for (size_t t = 0; t < nt; t++) {
+            uint32_t a = seg[m->tri_face[t]];
+            area[a] += s->geom.area[t], lab[a] = labels[m->tri_face[t]];
+            for (uint32_t j = s->topo.adj_start[t]; j < s->topo.adj_start[t + 1]; j++) {
+                uint32_t u = s->topo.adj_tri[j], b = seg[m->tri_face[u]], e = s->topo.adj_edge[j];
+                if (u <= t || a == b)
+                    continue;
+                double l = v3_dist(m->v + 3 * (size_t)s->topo.edge_v[2 * e], m->v + 3 * (size_t)s->topo.edge_v[2 * e + 1]);
+                double turn = s->geom.dihedral[j];
+                size_t lo = a < b ? a : b, hi = a < b ? b : a;
+                len[lo * ns + hi] += l, conc[lo * ns + hi] += l * (turn < 0 ? -turn : 0);
+            }
+        }
+        size_t ba = ns, bb = ns;
+        double bc = INFINITY;
+        for (size_t a = 0; a < ns; a++)
+            for (size_t b = a + 1; b < ns; b++)
+                if (len[a * ns + b] > 0 && conc[a * ns + b] / len[a * ns + b] < thr && conc[a * ns + b] / len[a * ns + b] < bc)
+                    bc = conc[a * ns + b] / len[a * ns + b], ba = a, bb = b;
+        if (ba < ns) {
+            size_t big = area[ba] >= area[bb] ? ba : bb, small = big == ba ? bb : ba;
+            for (size_t f = 0; f < nf; f++)
+                if (seg[f] == small)
+                    labels[f] = lab[big];
+        }
+        free(len), free(conc), free(area), free(lab);
+        if (ba == ns)
+            break;
+    }
+    free(seg);
+}
+
+static void flat_case(ps_mesh *mesh, double thr, int mode, int expect)
+{
+    ps_shape s;
+    ps_error e;
+    /* jitter the vertices, so no two borders are equally concave but by design (flat ones: exactly 0) */
+    for (size_t v = 0; v < 3 * mesh->nv; v++)
+        mesh->v[v] += 1e-3 * ((double)rnd(1000) / 1000 - 0.5);
+    CHECK_OK(ps_shape_from_mesh(mesh, &s, &e), &e);
+    size_t nf = s.mesh.nf;
+    uint32_t *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b), *sg = malloc(nf * sizeof *sg);
+    for (size_t t = 0; t < s.mesh.nt; t++) { /* slabs across the shape (and noise) */
+        const double *c = s.geom.centroid + 3 * t;
+        a[s.mesh.tri_face[t]] = mode == 0 ? (uint32_t)(4 + floor(c[0] * 3)) : rnd(20) == 0 ? 9 : (uint32_t)(4 + floor(c[1] * 2));
+    }
+    memcpy(b, a, nf * sizeof *a);
+    size_t before = ps_segments_from_labels(&s, a, sg);
+    flat_reference(&s, a, thr);
+    CHECK_OK(ps_merge_flat_borders(&s, b, thr, &e), &e);
+    CHECK(memcmp(a, b, nf * sizeof *a) == 0);
+    size_t after = ps_segments_from_labels(&s, b, sg);
+    CHECK(after <= before);
+    /* expect: 0 unchanged, 1 one segment left, 2 fewer segments */
+    CHECK((expect == 0 ? after == before : expect == 1 ? after == 1 : after < before));
+    free(a), free(b), free(sg);
+    ps_shape_free(&s);
+}
+
+static void flat_merge_equals_reference(void)
+{
+    ps_mesh m;
+    /* a box: its faces meet at convex edges (no concavity), so with any threshold every slab joins */
+    shape_box_grid(&m, 3, 2, 1, 4);
+    flat_case(&m, 0.05, 0, 1);
+    shape_icosphere(&m, 1.0, 3);
+    flat_case(&m, 0.05, 1, 1);
+    shape_torus(&m, 1.0, 0.4, 40, 16); /* the inner ring is concave: borders there are not flat */
+    flat_case(&m, 0.02, 0, 2);
+    shape_torus(&m, 1.0, 0.4, 40, 16);
+    flat_case(&m, 0.2, 1, 2);
+    shape_torus(&m, 1.0, 0.4, 40, 16);
+    flat_case(&m, 0, 1, 0); /* nothing is below 0: unchanged */
+}
+
 int main(void)
 {
     RUN(merge_equals_reference);
+    RUN(flat_merge_equals_reference);
     TEST_END();
 }

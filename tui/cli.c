@@ -169,6 +169,11 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
     } else if (strcmp(s, "--min-segment") == 0) { /* share of the area under which pieces are merged */
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 0.5, &p->min_segment))
             return -1;
+    } else if (strcmp(s, "--merge-flat") == 0) { /* degrees: borders less concave than this join */
+        double deg;
+        if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 90, &deg))
+            return -1;
+        p->merge_flat = deg * M_PI / 180;
     } else if (strcmp(s, "--gamma") == 0) {
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->gamma))
             return -1;

@@ -118,6 +118,8 @@ static int cmp_double(const void *a, const void *b)
  * graph, and the grid of box corners it tries. */
 typedef struct bench_opts {
     int oracle, intent_first, per_shape, grid;
+    double flat[8]; /* --try-merge-flat candidates (radians), nflat of them */
+    size_t nflat;
 } bench_opts;
 
 typedef struct result {
@@ -128,6 +130,7 @@ typedef struct result {
     size_t labels;
     double preview, t_prep, t_user, t_train, t_seg;
     int variant; /* the descriptor weighting kept (--try-weights) */
+    double merge_flat; /* the flat-border threshold kept (--try-merge-flat) */
 } result;
 
 /* The simulated user on one decision graph d over rows [o, o + ni) of j.x: the box of the grid x grid
@@ -259,11 +262,43 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
     if (rc == PS_OK)
         rc = ps_train(sh, &j, lab, P, k, &p, NULL, NULL, &m, err);
     r->t_train = now() - t2;
+    /* the flat-border merge: the user tries each threshold on the trained result of its training shapes and
+     * keeps the one that agrees best with its intent, as with a slider over the training preview */
+    double best_flat = INFINITY;
+    for (size_t c = 0; rc == PS_OK && oracle && c < bo->nflat; c++) {
+        ps_seg_params q = p;
+        q.merge_flat = bo->flat[c];
+        double sc = 0;
+        for (int i = 0; rc == PS_OK && i < nt; i++) {
+            size_t nf = sh[i].shape.mesh.nf;
+            ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
+            if ((rc = ps_finish_labels(&sh[i].shape, fl, &q, err)))
+                break;
+            ps_segments_from_labels(&sh[i].shape, fl, sg);
+            sc += ps_rand_index(nf, sg, intent_first ? hum[i].seg[0] : typical(&hum[i], nf)) / nt;
+        }
+        if (getenv("PEAKSEG_BENCH_DEBUG")) {
+            double te = 0;
+            for (int i = nt; rc == PS_OK && i < n; i++) {
+                m.params.merge_flat = q.merge_flat;
+                if ((rc = ps_segment(&m, &sh[i], NULL, NULL, fl, err)))
+                    break;
+                tally t = {0};
+                score(&sh[i].shape, fl, &hum[i], &t, err);
+                te += t.ri / (n - nt);
+            }
+            fprintf(stderr, "merge-flat %.1f deg: train-intent %.4f test %.4f\n", q.merge_flat * 180 / M_PI, sc, te);
+        }
+        if (sc < best_flat)
+            best_flat = sc, r->merge_flat = q.merge_flat;
+    }
+    if (bo->nflat)
+        p.merge_flat = m.params.merge_flat = r->merge_flat;
     double t3 = now();
     for (int i = 0; rc == PS_OK && i < n; i++) {
         if (i < nt) { /* training shapes: their segmentation from training */
             ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
-            rc = ps_merge_small_segments(&sh[i].shape, fl, p.min_segment, err);
+            rc = ps_finish_labels(&sh[i].shape, fl, &p, err);
         } else {
             rc = ps_segment(&m, &sh[i], NULL, NULL, fl, err);
         }
@@ -390,7 +425,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     cli_args_init(&a, argc, argv);
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
     int is_opt, h;
-    bench_opts o = {1, 0, 0, 14};
+    bench_opts o = {.oracle = 1, .grid = 14};
     double wlist[8][3];
     ps_patch_rep wrep[8];
     size_t nw = 0;
@@ -440,6 +475,21 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             }
             o.per_shape = strcmp(v, "per-shape") == 0;
+        } else if (strcmp(s, "--try-merge-flat") == 0) {
+            /* D,D,...: flat-border thresholds in degrees for the simulated user to choose from */
+            if (!(v = cli_value(&a, s)))
+                return EXIT_USAGE;
+            o.nflat = 0;
+            for (const char *q = v; *q;) {
+                char *end;
+                double d = strtod(q, &end);
+                if (end == q || !(d >= 0 && d <= 90) || (*end && *end != ',') || o.nflat == 8) {
+                    cli_error("--try-merge-flat: expected up to 8 angles in degrees (0..90) separated by commas, got '%s'", v);
+                    return EXIT_USAGE;
+                }
+                o.flat[o.nflat++] = d * M_PI / 180;
+                q = *end ? end + 1 : end;
+            }
         } else if (strcmp(s, "--grid") == 0) {
             char *end;
             long n_ = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : 0;
@@ -571,7 +621,10 @@ const ps_command cmd_bench = {
     "       category DIR [same options]\n"
     "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
     "       --weights A,S,G, --rep closest|mean, --try-weights A,S,G[:mean|:closest]/... (the simulated user trains\n"
-    "       with each descriptor weighting and keeps the one whose training result agrees best with its intent)\n\n"
+    "       with each descriptor weighting and keeps the one whose training result agrees best with its intent),\n"
+    "       --try-merge-flat D,D,... (after training, the simulated user tries each flat-border merge threshold,\n"
+    "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"
+    "       --grid N (box corners tried: N x N, default 14; previews are scored exactly on patches)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"

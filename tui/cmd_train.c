@@ -233,7 +233,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 rc = EXIT_FAIL;
             } else {
                 ps_patch_to_faces(&sh[i], labels + j.offset[i], fl);
-                if (ps_merge_small_segments(&sh[i].shape, fl, p.min_segment, &err) ||
+                if (ps_finish_labels(&sh[i].shape, fl, &p, &err) ||
                     seg_output_write(&sh[i].shape, fl, seg_out, stem, 1, NULL, &err))
                     rc = cli_report(&err);
             }

@@ -460,8 +460,8 @@ void lb_app_relabel(lb_app *a)
     }
     ps_patch_to_faces(s, patch, a->face);
     free(patch);
-    /* as accept will write it: the same small-segment merge, so the preview is the result */
-    ps_merge_small_segments(&s->shape, a->face, a->ses.params.min_segment, &e);
+    /* as accept will write it: the same merges, so the preview is the result */
+    ps_finish_labels(&s->shape, a->face, &a->ses.params, &e);
     a->preview_ok = 1;
 }
 
@@ -641,7 +641,7 @@ static lb_blob *make_accepted(lb_app *a, size_t i, ps_error *e)
         free(P);
     }
     ps_patch_to_faces(s, b->patch, b->face);
-    if (ps_merge_small_segments(&s->shape, b->face, a->ses.params.min_segment, e)) {
+    if (ps_finish_labels(&s->shape, b->face, &a->ses.params, e)) {
         lb_blob_unref(b);
         return NULL;
     }
