@@ -213,6 +213,7 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
     ps_dpc_params dp;
     ps_dpc_params_default(&dp);
     dp.threads = g->threads;
+    double t1 = now(); /* labelling includes building the decision graph */
     if (rc == PS_OK)
         rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
     /* each training shape's intent, scored on its patches */
@@ -228,7 +229,6 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
             rc = ps_fail(err, PS_EFAIL, "out of memory");
     }
     ps_selection sel = {PS_SELECT_AUTO, 0, 0, NULL, 0, 20};
-    double t1 = now();
     size_t k = 0;
     if (rc == PS_OK && per_shape) {
         /* every training shape on its own decision graph, its own box; labels matched across shapes */
