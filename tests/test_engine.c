@@ -103,7 +103,7 @@ static void end_to_end(void)
     fclose(f);
     struct { long cut; long flip; unsigned version; const char *expect; } cases[] = {
         {len / 2, -1, 0, "truncated"}, {len, len / 2, 0, "corrupt"}, {len, 0, 0, "not a peakseg model"},
-        {len, -1, 2, "model format version 2"}, {10, -1, 0, "truncated"}};
+        {len, -1, 99, "model format version 99"}, {10, -1, 0, "truncated"}};
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         unsigned char *bad = malloc((size_t)len);
         memcpy(bad, raw, (size_t)len);
