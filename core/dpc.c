@@ -68,19 +68,31 @@ typedef struct job {
     ps_dpc *d;
 } job;
 
+static double dist2(const double *a, const double *b, size_t dim)
+{
+    double s = 0;
+    for (size_t k = 0; k < dim; k++)
+        s += (a[k] - b[k]) * (a[k] - b[k]);
+    return s;
+}
+
+/* The Gaussian terms beyond 6 d_c (each below e^-36 of a neighbour's) are left out: exp was most of the
+ * cost, and they cannot change which of two points is denser. */
 static void density(void *ctx, size_t b, size_t e, int w)
 {
     (void)w;
     job *j = ctx;
-    double dc2 = j->d->dc * j->d->dc;
+    double dc2 = j->d->dc * j->d->dc, far2 = 36 * dc2;
     for (size_t i = b; i < e; i++) {
         double cnt = 0, g = 0;
         for (size_t k = 0; k < j->n; k++) {
             if (k == i)
                 continue;
-            double dd = dist(j->x + i * j->dim, j->x + k * j->dim, j->dim);
-            cnt += dd < j->d->dc;
-            g += exp(-dd * dd / dc2);
+            double dd2 = dist2(j->x + i * j->dim, j->x + k * j->dim, j->dim);
+            if (dd2 >= far2)
+                continue;
+            cnt += sqrt(dd2) < j->d->dc;
+            g += exp(-dd2 / dc2);
         }
         j->d->rho[i] = j->p->kernel == PS_DPC_GAUSSIAN ? g : cnt + g / (double)(j->n + 1);
     }
@@ -97,14 +109,19 @@ static void nearest_denser(void *ctx, size_t b, size_t e, int w)
     for (size_t i = b; i < e; i++) {
         double best = INFINITY, far = 0;
         uint32_t arg = UINT32_MAX;
-        for (size_t k = 0; k < j->n; k++) {
-            if (k == i)
-                continue;
-            double dd = dist(j->x + i * j->dim, j->x + k * j->dim, j->dim);
-            far = dd > far ? dd : far;
-            if (denser(d, k, i) && dd < best)
-                best = dd, arg = (uint32_t)k;
-        }
+        for (size_t k = 0; k < j->n; k++) /* distances only to denser points: half the pairs */
+            if (k != i && denser(d, k, i)) {
+                double dd2 = dist2(j->x + i * j->dim, j->x + k * j->dim, j->dim);
+                if (dd2 < best)
+                    best = dd2, arg = (uint32_t)k;
+            }
+        best = sqrt(best);
+        if (arg == UINT32_MAX) /* the densest point: its delta is the largest distance */
+            for (size_t k = 0; k < j->n; k++)
+                if (k != i) {
+                    double dd = dist(j->x + i * j->dim, j->x + k * j->dim, j->dim);
+                    far = dd > far ? dd : far;
+                }
         d->delta[i] = arg == UINT32_MAX ? far : best;
         d->nh[i] = arg;
     }

@@ -118,6 +118,7 @@ static int cmp_double(const void *a, const void *b)
  * graph, and the grid of box corners it tries. */
 typedef struct bench_opts {
     int oracle, intent_first, per_shape, grid;
+    int pick_preview; /* --try-weights: keep the variant with the best preview instead of training each */
     double flat[8]; /* --try-merge-flat candidates (radians), nflat of them */
     size_t nflat;
 } bench_opts;
@@ -277,18 +278,6 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
             ps_segments_from_labels(&sh[i].shape, fl, sg);
             sc += ps_rand_index(nf, sg, intent_first ? hum[i].seg[0] : typical(&hum[i], nf)) / nt;
         }
-        if (getenv("PEAKSEG_BENCH_DEBUG")) {
-            double te = 0;
-            for (int i = nt; rc == PS_OK && i < n; i++) {
-                m.params.merge_flat = q.merge_flat;
-                if ((rc = ps_segment(&m, &sh[i], NULL, NULL, fl, err)))
-                    break;
-                tally t = {0};
-                score(&sh[i].shape, fl, &hum[i], &t, err);
-                te += t.ri / (n - nt);
-            }
-            fprintf(stderr, "merge-flat %.1f deg: train-intent %.4f test %.4f\n", q.merge_flat * 180 / M_PI, sc, te);
-        }
         if (sc < best_flat)
             best_flat = sc, r->merge_flat = q.merge_flat;
     }
@@ -320,6 +309,35 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
     ps_model_free(&m);
     ps_joint_free(&j);
     free(lab), free(fl), free(sg), free(P);
+    return rc;
+}
+
+/* The simulated user's best preview on the joint graph of the training shapes as they are weighted now. */
+static int variant_preview(const ps_prepared *sh, const human *hum, int nt, const bench_opts *bo, const ps_globals *g,
+                           double *score, ps_error *err)
+{
+    ps_joint j;
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    dp.threads = g->threads;
+    int rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
+    if (rc)
+        return rc;
+    ps_patch_rand *pr = calloc((size_t)nt, sizeof *pr);
+    uint32_t *lab = malloc((j.n + 1) * sizeof *lab);
+    if (!pr || !lab)
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+    for (int i = 0; rc == PS_OK && i < nt; i++)
+        rc = ps_patch_rand_init(&pr[i], &sh[i].shape, &sh[i].pg,
+                                bo->intent_first ? hum[i].seg[0] : typical(&hum[i], sh[i].shape.mesh.nf), err);
+    ps_selection sel;
+    int moves = 0;
+    if (rc == PS_OK)
+        *score = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, lab, &sel, &moves);
+    for (int i = 0; pr && i < nt; i++)
+        ps_patch_rand_free(&pr[i]);
+    free(pr), free(lab);
+    ps_joint_free(&j);
     return rc;
 }
 
@@ -379,8 +397,27 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
             rc = ps_fail(err, PS_EFAIL, "out of memory");
     double best_intent = INFINITY;
     result keep = *r;
+    size_t only_v = SIZE_MAX, cur_v = 0;
+    if (rc == PS_OK && nw > 1 && o->pick_preview && o->oracle) {
+        /* the user compares the variants' decision graphs by their best previews, and trains once */
+        double t1 = now(), bestp = INFINITY;
+        for (size_t v = 0; rc == PS_OK && v < nw; v++) {
+            double sc = INFINITY;
+            if (v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], wrep[v], err)))
+                break;
+            rc = variant_preview(sh, hum, nt, o, g, &sc, err);
+            if (rc == PS_OK && sc < bestp)
+                bestp = sc, only_v = v;
+            cur_v = v;
+        }
+        if (rc == PS_OK && only_v != cur_v)
+            rc = reweight(sh, (size_t)ready, wlist[cur_v], wlist[only_v], wrep[only_v], err);
+        r->t_user += now() - t1;
+    }
     for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
-        if (v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], wrep[v], err)))
+        if (only_v != SIZE_MAX && v != only_v)
+            continue;
+        if (only_v == SIZE_MAX && v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], wrep[v], err)))
             break;
         result rv = keep;
         double intent = INFINITY;
@@ -490,6 +527,12 @@ static int run(int argc, char **argv, const ps_globals *g)
                 o.flat[o.nflat++] = d * M_PI / 180;
                 q = *end ? end + 1 : end;
             }
+        } else if (strcmp(s, "--pick-variant") == 0) {
+            if (!(v = cli_value(&a, s)) || (strcmp(v, "trained") && strcmp(v, "preview"))) {
+                cli_error("--pick-variant: expected trained or preview");
+                return EXIT_USAGE;
+            }
+            o.pick_preview = strcmp(v, "preview") == 0;
         } else if (strcmp(s, "--grid") == 0) {
             char *end;
             long n_ = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : 0;
@@ -563,6 +606,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (nw > 1)
             printf("%-10s weights %g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1], wlist[r->variant][2],
                    wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
+        if (o.nflat)
+            printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
         fflush(stdout);
     }
     if (!nres) {
@@ -598,6 +643,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                           "\"accuracy\": %.6f, \"segments\": %.2f}",
                     r->te.ri / r->te.n, r->te.ncd ? r->te.cd / r->te.ncd : 0, r->te.hd / r->te.n, r->te.gce / r->te.n,
                     r->te.acc / r->te.n, r->te.segs / r->te.n);
+            if (o.nflat)
+                fprintf(af.f, ", \"merge_flat_degrees\": %g", r->merge_flat * 180 / M_PI);
             if (nw)
                 fprintf(af.f, ", \"weights\": [%g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0], wlist[r->variant][1],
                         wlist[r->variant][2], wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
