@@ -110,5 +110,14 @@ check segment-foreign-model 3 "not a peakseg model" -- "$P" segment -m "$m" "$m"
 check segment-bad-shard 2 "--shard: expected K/N" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --shard 3/2
 check bench-no-category 3 "no category found" -- "$P" bench psb "$T/demo"
 check bench-usage 2 "usage: peakseg bench" -- "$P" bench coseg "$T/demo"
+# the simulated user's variant picking on a small generated category (4 train, 1 test)
+"$P" -q demo-data "$T/cat5" --count 5 --seed 11 || { echo "FAIL demo-data-5"; fails=$((fails + 1)); }
+check bench-pick-preview 0 "merge-flat" -- "$P" bench category "$T/cat5" --try-weights 0.3,1,0.15/1,1,1:closest \
+    --pick-variant preview --try-merge-flat 0,4 --json "$T/b.json" --patches 200
+grep -q '"merge_flat_degrees"' "$T/b.json" && grep -q '"weights"' "$T/b.json" && grep -q "kept" "$T/out" &&
+    echo "ok   bench-pick-json" || { echo "FAIL bench-pick-json"; fails=$((fails + 1)); }
+check bench-bad-pick 2 "--pick-variant: expected trained or preview" -- "$P" bench category "$T/cat5" --pick-variant best
+check bench-bad-flat 2 "--try-merge-flat: expected" -- "$P" bench category "$T/cat5" --try-merge-flat 0,95
+check bench-bad-grid 2 "--grid: expected an integer" -- "$P" bench category "$T/cat5" --grid 1
 echo "cli: $fails failed"
 [ "$fails" = 0 ]

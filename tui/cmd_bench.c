@@ -482,6 +482,8 @@ static int run(int argc, char **argv, const ps_globals *g)
              * agrees best with its intent on the training shapes */
             if (!(v = cli_value(&a, s)))
                 return EXIT_USAGE;
+            if (strcmp(v, "standard") == 0) /* the eight variants measured in BENCHMARKS.md */
+                v = "0.3,1,0.15/1,1,1/0.3,1,1/1,1,0.15/0.3,1,0.15:closest/1,1,1:closest/0.3,1,1:closest/1,1,0.15:closest";
             nw = 0;
             for (const char *q = v; *q && nw < 8;) {
                 char *end;
@@ -669,6 +671,8 @@ const ps_command cmd_bench = {
     "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
     "       --weights A,S,G, --rep closest|mean, --try-weights A,S,G[:mean|:closest]/... (the simulated user trains\n"
     "       with each descriptor weighting and keeps the one whose training result agrees best with its intent),\n"
+    "       --try-weights standard: eight variants (AGD 0.3|1 x GC 0.15|1 x closest|mean); --pick-variant preview:\n"
+    "       compare the variants by their best previews and train only the best one (default: train each),\n"
     "       --try-merge-flat D,D,... (after training, the simulated user tries each flat-border merge threshold,\n"
     "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"
     "       --grid N (box corners tried: N x N, default 14; previews are scored exactly on patches)\n\n"
