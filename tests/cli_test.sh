@@ -114,7 +114,9 @@ check bench-usage 2 "usage: peakseg bench" -- "$P" bench coseg "$T/demo"
 "$P" -q demo-data "$T/cat5" --count 5 --seed 11 || { echo "FAIL demo-data-5"; fails=$((fails + 1)); }
 check bench-pick-preview 0 "merge-flat" -- "$P" bench category "$T/cat5" --try-weights 0.3,1,0.15/1,1,1:closest \
     --pick-variant preview --try-merge-flat 0,4 --json "$T/b.json" --patches 200
-grep -q '"merge_flat_degrees"' "$T/b.json" && grep -q '"weights"' "$T/b.json" && grep -q "kept" "$T/out" &&
+# valid JSON (a category of our own has no paper score: null, not nan); meson's python3 is always there
+python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/b.json" &&
+    grep -q '"merge_flat_degrees"' "$T/b.json" && grep -q '"weights"' "$T/b.json" && grep -q "kept" "$T/out" &&
     echo "ok   bench-pick-json" || { echo "FAIL bench-pick-json"; fails=$((fails + 1)); }
 check bench-bad-pick 2 "--pick-variant: expected trained or preview" -- "$P" bench category "$T/cat5" --pick-variant best
 check bench-bad-flat 2 "--try-merge-flat: expected" -- "$P" bench category "$T/cat5" --try-merge-flat 0,95

@@ -108,6 +108,15 @@ static int score(const ps_shape *s, const uint32_t *labels, const human *h, tall
     return PS_OK;
 }
 
+/* JSON has no NaN or infinity */
+static void json_num(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.6g", x);
+    else
+        fputs("null", f);
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -650,14 +659,21 @@ static int run(int argc, char **argv, const ps_globals *g)
             if (nw)
                 fprintf(af.f, ", \"weights\": [%g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0], wlist[r->variant][1],
                         wlist[r->variant][2], wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
-            fprintf(af.f, ", \"paper\": {\"train\": %.3f, \"test\": %.3f}, \"labels\": %zu, \"box_moves\": %d, "
-                          "\"preview_rand_index\": %.6f, \"seconds\": {\"features\": %.2f, \"labeling\": %.2f, "
-                          "\"training\": %.2f, \"segmentation\": %.2f}}",
-                    r->c->paper_train, r->c->paper_test, r->labels, r->moves, r->preview, r->t_prep, r->t_user,
-                    r->t_train, r->t_seg);
+            fputs(", \"paper\": {\"train\": ", af.f);
+            json_num(af.f, r->c->paper_train); /* null for a category of our own */
+            fputs(", \"test\": ", af.f);
+            json_num(af.f, r->c->paper_test);
+            fprintf(af.f, "}, \"labels\": %zu, \"box_moves\": %d, \"preview_rand_index\": ", r->labels, r->moves);
+            json_num(af.f, r->preview);
+            fprintf(af.f, ", \"seconds\": {\"features\": %.2f, \"labeling\": %.2f, \"training\": %.2f, "
+                          "\"segmentation\": %.2f}}",
+                    r->t_prep, r->t_user, r->t_train, r->t_seg);
         }
-        fprintf(af.f, "], \"mean\": {\"train\": %.6f, \"test\": %.6f, \"paper_train\": %.6f, \"paper_test\": %.6f}}\n", mtr,
-                mte, ptr, pte);
+        fprintf(af.f, "], \"mean\": {\"train\": %.6f, \"test\": %.6f, \"paper_train\": ", mtr, mte);
+        json_num(af.f, ptr);
+        fputs(", \"paper_test\": ", af.f);
+        json_num(af.f, pte);
+        fputs("}}\n", af.f);
         if (ps_afile_commit(&af, &err))
             return cli_report(&err);
     }
