@@ -325,8 +325,8 @@ int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, si
     for (size_t i = r0; i < r1; i++) {
         for (size_t l = 0; l < k; l++)
             near[l] = INFINITY;
-        for (size_t j = 0; j < d->n; j++) {
-            double dd = j == i ? 0 : dist(x + i * d->dim, x + j * d->dim, d->dim);
+        for (size_t j = 0; j < d->n; j++) { /* squared distances: the kernel needs no square root */
+            double dd = j == i ? 0 : dist2(x + i * d->dim, x + j * d->dim, d->dim);
             if (dd < near[label[j]])
                 near[label[j]] = dd;
         }
@@ -335,7 +335,7 @@ int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, si
         for (size_t l = 0; l < k; l++)
             m = fmin(m, near[l]);
         for (size_t l = 0; l < k; l++) {
-            double e = isfinite(near[l]) ? exp(-(near[l] * near[l] - m * m) / s2) : 0;
+            double e = isfinite(near[l]) ? exp(-(near[l] - m) / s2) : 0;
             P[(i - r0) * k + l] = e;
             sum += e;
         }

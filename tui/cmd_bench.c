@@ -128,6 +128,7 @@ static int cmp_double(const void *a, const void *b)
 typedef struct bench_opts {
     int oracle, intent_first, per_shape, grid;
     int pick_preview; /* --try-weights: keep the variant with the best preview instead of training each */
+    int refine;       /* after the joint box, each shape's own graph redraws its borders (labels stay joint) */
     double flat[8]; /* --try-merge-flat candidates (radians), nflat of them */
     size_t nflat;
 } bench_opts;
@@ -179,6 +180,55 @@ static double user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr,
                 best = sc, sel->mode = PS_SELECT_BOX, sel->rho0 = r0, sel->delta0 = d0;
         }
     free(rs), free(ds);
+    return best;
+}
+
+/* Per-shape refinement of a joint labelling: shape i's own decision graph d clusters its patches; each
+ * cluster takes the joint label most of its area has, so label ids stay the category's while borders follow
+ * the shape's own clusters. The user keeps, per shape, the box (or the joint labelling itself) whose preview
+ * matches its intent best. jl: the shape's joint labels, replaced in place. Returns the best score. */
+static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand *pr, size_t k, int grid, uint32_t *jl,
+                           int *moves)
+{
+    size_t n = d->n;
+    double best = ps_patch_rand_score(pr, jl, NULL);
+    double *rs = malloc(n * sizeof *rs), *ds = malloc(n * sizeof *ds), *vote = malloc(256 * k * sizeof *vote);
+    uint32_t *cl = malloc(n * sizeof *cl), *cand = malloc(n * sizeof *cand), *keep = malloc(n * sizeof *keep);
+    if (!rs || !ds || !vote || !cl || !cand || !keep) {
+        free(rs), free(ds), free(vote), free(cl), free(cand), free(keep);
+        return best;
+    }
+    memcpy(keep, jl, n * sizeof *keep);
+    memcpy(rs, d->rho, n * sizeof *rs), memcpy(ds, d->delta, n * sizeof *ds);
+    qsort(rs, n, sizeof *rs, cmp_double), qsort(ds, n, sizeof *ds, cmp_double);
+    ps_error e;
+    double step = 14.0 / grid;
+    for (int a = 0; a < grid; a++)
+        for (int b = 0; b < grid; b++) {
+            double r0 = rs[(size_t)((1 - pow(0.5, a * step * 0.7)) * (double)(n - 1))];
+            double d0 = ds[(size_t)((1 - pow(0.5, b * step * 0.9 + 1)) * (double)(n - 1))];
+            uint32_t cs[256];
+            size_t kc = ps_dpc_centers_box(d, r0, d0, cs, 256);
+            if (kc < 2 || kc > 200 || ps_dpc_assign(d, cs, kc, cl, &e))
+                continue;
+            (*moves)++;
+            memset(vote, 0, kc * k * sizeof *vote);
+            for (size_t q = 0; q < n; q++)
+                vote[cl[q] * k + jl[q]] += s->pg.area[q];
+            for (size_t q = 0; q < n; q++) {
+                const double *v = vote + cl[q] * k;
+                uint32_t m = 0;
+                for (uint32_t l = 1; l < k; l++)
+                    if (v[l] > v[m])
+                        m = l;
+                cand[q] = m;
+            }
+            double sc = ps_patch_rand_score(pr, cand, NULL);
+            if (sc < best)
+                best = sc, memcpy(keep, cand, n * sizeof *keep);
+        }
+    memcpy(jl, keep, n * sizeof *jl);
+    free(rs), free(ds), free(vote), free(cl), free(cand), free(keep);
     return best;
 }
 
@@ -265,6 +315,21 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
         if (oracle)
             r->preview = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, lab, &sel, &r->moves);
         rc = ps_joint_label(&j, &sel, lab, &P, &k, err);
+        if (rc == PS_OK && oracle && bo->refine) {
+            double prev = 0;
+            for (int i = 0; rc == PS_OK && i < nt; i++) {
+                size_t o = j.offset[i], ni = j.offset[i + 1] - o;
+                ps_dpc own;
+                if ((rc = ps_dpc_compute(j.x + o * j.dim, ni, j.dim, &dp, &own, err)))
+                    break;
+                prev += refine_shape(&own, &sh[i], &pr[i], k, bo->grid, lab + o, &r->moves) / nt;
+                ps_dpc_free(&own);
+            }
+            if (rc == PS_OK) { /* the soft rows of the refined labels, on the joint graph */
+                r->preview = prev;
+                rc = ps_dpc_soft(&j.dpc, j.x, lab, k, P, err);
+            }
+        }
     }
     r->labels = k;
     r->t_user = now() - t1;
@@ -544,6 +609,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             }
             o.pick_preview = strcmp(v, "preview") == 0;
+        } else if (strcmp(s, "--refine") == 0) {
+            o.refine = 1;
         } else if (strcmp(s, "--grid") == 0) {
             char *end;
             long n_ = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : 0;
@@ -691,7 +758,9 @@ const ps_command cmd_bench = {
     "       compare the variants by their best previews and train only the best one (default: train each),\n"
     "       --try-merge-flat D,D,... (after training, the simulated user tries each flat-border merge threshold,\n"
     "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"
-    "       --grid N (box corners tried: N x N, default 14; previews are scored exactly on patches)\n\n"
+    "       --grid N (box corners tried: N x N, default 14; previews are scored exactly on patches),\n"
+    "       --refine (after the joint box, the user redraws each training shape on its own graph, whose\n"
+    "       clusters take the joint label most of their area has, as the workstation's per-shape mode does)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"

@@ -407,6 +407,39 @@ static void match_clusters(lb_app *a, size_t i, const uint32_t *local, size_t kl
     free(m), free(w), free(cost), free(match), free(cat);
 }
 
+/* Per-shape clusters onto the labels the joint box gives this shape: each cluster takes the joint label
+ * most of its area has, so the shape's own graph redraws borders while label ids stay the category's
+ * (measured better than matching on cluster means: BENCHMARKS.md, "--refine"). 0 when the joint graph or
+ * its box is not there yet (the caller then matches on means). */
+static int vote_joint(lb_app *a, size_t i, const uint32_t *local, size_t kl, uint32_t *map)
+{
+    if (atomic_load(&a->graph_state) != 1 || a->joint_of[i] < 0 || a->doc.joint.rho0 < 0)
+        return 0;
+    uint32_t c[256];
+    size_t k = ps_dpc_centers_box(&a->jdpc, a->doc.joint.rho0, a->doc.joint.delta0, c, 256);
+    if (k < 2 || k > 256)
+        return 0;
+    const ps_prepared *s = &a->prep[i];
+    size_t r0 = a->goff[a->joint_of[i]], np = s->pg.np;
+    uint32_t *all = malloc((a->jdpc.n + 1) * sizeof *all);
+    double *vote = calloc(kl * k + 1, sizeof *vote);
+    ps_error e;
+    int ok = all && vote && a->goff[a->joint_of[i] + 1] - r0 == np && !ps_dpc_assign(&a->jdpc, c, k, all, &e);
+    if (ok) {
+        for (size_t q = 0; q < np; q++)
+            vote[local[q] * k + all[r0 + q]] += s->pg.area[q];
+        for (size_t l = 0; l < kl; l++) {
+            uint32_t m = 0;
+            for (uint32_t x = 1; x < k; x++)
+                if (vote[l * k + x] > vote[l * k + m])
+                    m = x;
+            map[l] = m;
+        }
+    }
+    free(all), free(vote);
+    return ok;
+}
+
 void lb_app_relabel(lb_app *a)
 {
     lb_graph g;
@@ -443,7 +476,8 @@ void lb_app_relabel(lb_app *a)
             free(patch);
             return;
         }
-        match_clusters(a, i, lab, a->ncenters, a->map);
+        if (!vote_joint(a, i, lab, a->ncenters, a->map))
+            match_clusters(a, i, lab, a->ncenters, a->map);
         for (size_t q = 0; q < s->pg.np; q++)
             patch[q] = a->map[lab[q]];
     } else {
