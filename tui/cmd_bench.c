@@ -16,6 +16,7 @@
 #include "psb_categories.h"
 
 #include "../core/atomic_file.h"
+#include "../core/label_vote.h"
 #include "../core/metrics.h"
 #include "../core/patch_rand.h"
 #include "../core/seg_io.h"
@@ -192,10 +193,11 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
 {
     size_t n = d->n;
     double best = ps_patch_rand_score(pr, jl, NULL);
-    double *rs = malloc(n * sizeof *rs), *ds = malloc(n * sizeof *ds), *vote = malloc(256 * k * sizeof *vote);
+    double *rs = malloc(n * sizeof *rs), *ds = malloc(n * sizeof *ds);
     uint32_t *cl = malloc(n * sizeof *cl), *cand = malloc(n * sizeof *cand), *keep = malloc(n * sizeof *keep);
-    if (!rs || !ds || !vote || !cl || !cand || !keep) {
-        free(rs), free(ds), free(vote), free(cl), free(cand), free(keep);
+    uint32_t map[256];
+    if (!rs || !ds || !cl || !cand || !keep) {
+        free(rs), free(ds), free(cl), free(cand), free(keep);
         return best;
     }
     memcpy(keep, jl, n * sizeof *keep);
@@ -209,26 +211,18 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
             double d0 = ds[(size_t)((1 - pow(0.5, b * step * 0.9 + 1)) * (double)(n - 1))];
             uint32_t cs[256];
             size_t kc = ps_dpc_centers_box(d, r0, d0, cs, 256);
-            if (kc < 2 || kc > 200 || ps_dpc_assign(d, cs, kc, cl, &e))
+            if (kc < 2 || kc > 200 || ps_dpc_assign(d, cs, kc, cl, &e) ||
+                ps_label_vote(cl, jl, s->pg.area, n, kc, k, map, &e))
                 continue;
             (*moves)++;
-            memset(vote, 0, kc * k * sizeof *vote);
             for (size_t q = 0; q < n; q++)
-                vote[cl[q] * k + jl[q]] += s->pg.area[q];
-            for (size_t q = 0; q < n; q++) {
-                const double *v = vote + cl[q] * k;
-                uint32_t m = 0;
-                for (uint32_t l = 1; l < k; l++)
-                    if (v[l] > v[m])
-                        m = l;
-                cand[q] = m;
-            }
+                cand[q] = map[cl[q]];
             double sc = ps_patch_rand_score(pr, cand, NULL);
             if (sc < best)
                 best = sc, memcpy(keep, cand, n * sizeof *keep);
         }
     memcpy(jl, keep, n * sizeof *jl);
-    free(rs), free(ds), free(vote), free(cl), free(cand), free(keep);
+    free(rs), free(ds), free(cl), free(cand), free(keep);
     return best;
 }
 

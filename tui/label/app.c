@@ -10,6 +10,7 @@
 
 #include "../../core/hash.h"
 #include "../../core/hungarian.h"
+#include "../../core/label_vote.h"
 #include "../../core/metrics.h"
 #include "../../core/parallel.h"
 #include "../../core/prep_cache.h"
@@ -422,21 +423,10 @@ static int vote_joint(lb_app *a, size_t i, const uint32_t *local, size_t kl, uin
     const ps_prepared *s = &a->prep[i];
     size_t r0 = a->goff[a->joint_of[i]], np = s->pg.np;
     uint32_t *all = malloc((a->jdpc.n + 1) * sizeof *all);
-    double *vote = calloc(kl * k + 1, sizeof *vote);
     ps_error e;
-    int ok = all && vote && a->goff[a->joint_of[i] + 1] - r0 == np && !ps_dpc_assign(&a->jdpc, c, k, all, &e);
-    if (ok) {
-        for (size_t q = 0; q < np; q++)
-            vote[local[q] * k + all[r0 + q]] += s->pg.area[q];
-        for (size_t l = 0; l < kl; l++) {
-            uint32_t m = 0;
-            for (uint32_t x = 1; x < k; x++)
-                if (vote[l * k + x] > vote[l * k + m])
-                    m = x;
-            map[l] = m;
-        }
-    }
-    free(all), free(vote);
+    int ok = all && a->goff[a->joint_of[i] + 1] - r0 == np && !ps_dpc_assign(&a->jdpc, c, k, all, &e) &&
+             !ps_label_vote(local, all + r0, s->pg.area, np, kl, k, map, &e);
+    free(all);
     return ok;
 }
 
