@@ -6,9 +6,8 @@
 
 #include "shape.h"
 
-/* The concavity of a border: the length-weighted mean over its mesh edges of max(0, -turn) (radians). */
-/* Repeatedly merges the adjacent pair of segments with the least concave border, while that concavity is
- * below max_concavity (radians): the smaller piece (by area) takes the larger one's label, and so joins its
+/* Repeatedly merges the adjacent pair of segments with the least concave border, while that concavity (the
+ * length-weighted mean over the border's mesh edges of max(0, -turn), radians) is below max_concavity: the smaller piece (by area) takes the larger one's label, and so joins its
  * neighbours of that label too. Ties break on segment order, so the result is deterministic.
  * Errors: PS_EFAIL when out of memory (labels then unchanged). */
 int ps_merge_flat_borders(const ps_shape *s, uint32_t *labels, double max_concavity, ps_error *err);

@@ -34,9 +34,12 @@ static double now(void)
 typedef struct human {
     uint32_t *seg[64];
     int n;
+    const uint32_t *intent; /* the simulated user's intended segmentation: one of seg */
 } human;
 
-static int load_humans(const char *root, int id, size_t nf, human *h, ps_error *err)
+static const uint32_t *typical(const human *h, size_t nf);
+
+static int load_humans(const char *root, int id, size_t nf, int intent_first, human *h, ps_error *err)
 {
     h->n = 0;
     for (int k = 0; k < 64; k++) {
@@ -51,7 +54,10 @@ static int load_humans(const char *root, int id, size_t nf, human *h, ps_error *
             return rc;
         h->n++;
     }
-    return h->n ? PS_OK : ps_fail(err, PS_EINPUT, "%s: mesh %d has no human segmentation", root, id);
+    if (!h->n)
+        return ps_fail(err, PS_EINPUT, "%s: mesh %d has no human segmentation", root, id);
+    h->intent = intent_first ? h->seg[0] : typical(h, nf);
+    return PS_OK;
 }
 
 static void free_humans(human *h)
@@ -145,28 +151,51 @@ typedef struct result {
     double merge_flat; /* the flat-border threshold kept (--try-merge-flat) */
 } result;
 
+/* The box corners the simulated user tries on a decision graph: quantiles of rho and delta that halve the
+ * points above them every few steps, as the workstation's arrow keys do (the 14-step grid of the first
+ * version, scaled to `grid` steps). */
+typedef struct corners {
+    double *rho, *delta; /* sorted copies */
+    size_t n;
+    int grid;
+} corners;
+
+static int corners_init(corners *c, const ps_dpc *d, int grid)
+{
+    c->n = d->n, c->grid = grid;
+    c->rho = malloc(d->n * sizeof *c->rho), c->delta = malloc(d->n * sizeof *c->delta);
+    if (!c->rho || !c->delta) {
+        free(c->rho), free(c->delta);
+        return -1;
+    }
+    memcpy(c->rho, d->rho, d->n * sizeof *c->rho), memcpy(c->delta, d->delta, d->n * sizeof *c->delta);
+    qsort(c->rho, d->n, sizeof *c->rho, cmp_double), qsort(c->delta, d->n, sizeof *c->delta, cmp_double);
+    return 0;
+}
+
+static void corners_at(const corners *c, int a, int b, double *rho0, double *delta0)
+{
+    double step = 14.0 / c->grid, last = (double)(c->n - 1);
+    *rho0 = c->rho[(size_t)((1 - pow(0.5, a * step * 0.7)) * last)];
+    *delta0 = c->delta[(size_t)((1 - pow(0.5, b * step * 0.9 + 1)) * last)];
+}
+
+static void corners_free(corners *c) { free(c->rho), free(c->delta); }
+
 /* The simulated user on one decision graph d over rows [o, o + ni) of j.x: the box of the grid x grid
  * corner positions whose preview on the shapes [s0, s1) matches their intent best (each shape's intent as a
  * patch-level scorer in pr[]). Returns the best preview score. */
 static double user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, size_t s0, size_t s1, int grid,
                           uint32_t *lab, ps_selection *sel, int *moves)
 {
-    size_t n = d->n;
-    double *rs = malloc(n * sizeof *rs), *ds = malloc(n * sizeof *ds), best = INFINITY;
-    if (!rs || !ds) {
-        free(rs), free(ds);
+    double best = INFINITY, r0, d0;
+    corners cn;
+    if (corners_init(&cn, d, grid))
         return INFINITY;
-    }
-    memcpy(rs, d->rho, n * sizeof *rs), memcpy(ds, d->delta, n * sizeof *ds);
-    qsort(rs, n, sizeof *rs, cmp_double), qsort(ds, n, sizeof *ds, cmp_double);
     ps_error e;
-    /* corners on quantiles of rho and delta that halve the points above them every few steps, as the
-     * workstation's arrow keys do; the 14-step grid of the first version scaled to `grid` steps */
-    double step = 14.0 / grid;
     for (int a = 0; a < grid; a++)
         for (int b = 0; b < grid; b++) {
-            double r0 = rs[(size_t)((1 - pow(0.5, a * step * 0.7)) * (double)(n - 1))];
-            double d0 = ds[(size_t)((1 - pow(0.5, b * step * 0.9 + 1)) * (double)(n - 1))];
+            corners_at(&cn, a, b, &r0, &d0);
             uint32_t cs[256];
             size_t k = ps_dpc_centers_box(d, r0, d0, cs, 256);
             if (k < 2 || k > 40)
@@ -180,7 +209,7 @@ static double user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr,
             if (sc < best)
                 best = sc, sel->mode = PS_SELECT_BOX, sel->rho0 = r0, sel->delta0 = d0;
         }
-    free(rs), free(ds);
+    corners_free(&cn);
     return best;
 }
 
@@ -192,23 +221,19 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
                            int *moves)
 {
     size_t n = d->n;
-    double best = ps_patch_rand_score(pr, jl, NULL);
-    double *rs = malloc(n * sizeof *rs), *ds = malloc(n * sizeof *ds);
+    double best = ps_patch_rand_score(pr, jl, NULL), r0, d0;
     uint32_t *cl = malloc(n * sizeof *cl), *cand = malloc(n * sizeof *cand), *keep = malloc(n * sizeof *keep);
     uint32_t map[256];
-    if (!rs || !ds || !cl || !cand || !keep) {
-        free(rs), free(ds), free(cl), free(cand), free(keep);
+    corners cn;
+    if (!cl || !cand || !keep || corners_init(&cn, d, grid)) {
+        free(cl), free(cand), free(keep);
         return best;
     }
     memcpy(keep, jl, n * sizeof *keep);
-    memcpy(rs, d->rho, n * sizeof *rs), memcpy(ds, d->delta, n * sizeof *ds);
-    qsort(rs, n, sizeof *rs, cmp_double), qsort(ds, n, sizeof *ds, cmp_double);
     ps_error e;
-    double step = 14.0 / grid;
     for (int a = 0; a < grid; a++)
         for (int b = 0; b < grid; b++) {
-            double r0 = rs[(size_t)((1 - pow(0.5, a * step * 0.7)) * (double)(n - 1))];
-            double d0 = ds[(size_t)((1 - pow(0.5, b * step * 0.9 + 1)) * (double)(n - 1))];
+            corners_at(&cn, a, b, &r0, &d0);
             uint32_t cs[256];
             size_t kc = ps_dpc_centers_box(d, r0, d0, cs, 256);
             if (kc < 2 || kc > 200 || ps_dpc_assign(d, cs, kc, cl, &e) ||
@@ -222,7 +247,8 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
                 best = sc, memcpy(keep, cand, n * sizeof *keep);
         }
     memcpy(jl, keep, n * sizeof *jl);
-    free(rs), free(ds), free(cl), free(cand), free(keep);
+    corners_free(&cn);
+    free(cl), free(cand), free(keep);
     return best;
 }
 
@@ -250,12 +276,12 @@ static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w
 
 /* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
  * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. */
-static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t maxf, const bench_opts *bo,
-                       const ps_seg_params *pp, const ps_globals *g, result *r, uint32_t **fl_out, double *intent,
-                       ps_error *err)
+static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int n, int nt, size_t maxf,
+                       const bench_opts *bo, const ps_seg_params *pp, const ps_globals *g, result *r, uint32_t **fl_out,
+                       double *intent, ps_error *err)
 {
     int rc = PS_OK;
-    int oracle = bo->oracle, intent_first = bo->intent_first, per_shape = bo->per_shape;
+    int oracle = bo->oracle, per_shape = bo->per_shape;
     ps_seg_params p = *pp;
     *intent = 0;
     ps_joint j;
@@ -270,13 +296,6 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
     double t1 = now(); /* labelling includes building the decision graph */
     if (rc == PS_OK)
         rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
-    /* each training shape's intent, scored on its patches */
-    ps_patch_rand *pr = calloc((size_t)nt, sizeof *pr);
-    if (!pr && rc == PS_OK)
-        rc = ps_fail(err, PS_EFAIL, "out of memory");
-    for (int i = 0; rc == PS_OK && oracle && i < nt; i++)
-        rc = ps_patch_rand_init(&pr[i], &sh[i].shape, &sh[i].pg,
-                                intent_first ? hum[i].seg[0] : typical(&hum[i], sh[i].shape.mesh.nf), err);
     if (rc == PS_OK) {
         lab = malloc(j.n * sizeof *lab), fl = malloc(maxf * sizeof *fl), sg = malloc(maxf * sizeof *sg);
         if (!lab || !fl || !sg)
@@ -344,7 +363,7 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
             if ((rc = ps_finish_labels(&sh[i].shape, fl, &q, err)))
                 break;
             ps_segments_from_labels(&sh[i].shape, fl, sg);
-            sc += ps_rand_index(nf, sg, intent_first ? hum[i].seg[0] : typical(&hum[i], nf)) / nt;
+            sc += ps_rand_index(nf, sg, hum[i].intent) / nt;
         }
         if (sc < best_flat)
             best_flat = sc, r->merge_flat = q.merge_flat;
@@ -366,14 +385,11 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
             memcpy(fl_out[i], fl, nf * sizeof *fl);
             if (i < nt) {
                 ps_segments_from_labels(&sh[i].shape, fl, sg);
-                *intent += ps_rand_index(nf, sg, intent_first ? hum[i].seg[0] : typical(&hum[i], nf)) / nt;
+                *intent += ps_rand_index(nf, sg, hum[i].intent) / nt;
             }
         }
     }
     r->t_seg = now() - t3;
-    for (int i = 0; pr && i < nt; i++)
-        ps_patch_rand_free(&pr[i]);
-    free(pr);
     ps_model_free(&m);
     ps_joint_free(&j);
     free(lab), free(fl), free(sg), free(P);
@@ -381,7 +397,7 @@ static int run_variant(ps_prepared *sh, const human *hum, int n, int nt, size_t 
 }
 
 /* The simulated user's best preview on the joint graph of the training shapes as they are weighted now. */
-static int variant_preview(const ps_prepared *sh, const human *hum, int nt, const bench_opts *bo, const ps_globals *g,
+static int variant_preview(const ps_prepared *sh, ps_patch_rand *pr, int nt, const bench_opts *bo, const ps_globals *g,
                            double *score, ps_error *err)
 {
     ps_joint j;
@@ -391,20 +407,14 @@ static int variant_preview(const ps_prepared *sh, const human *hum, int nt, cons
     int rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
     if (rc)
         return rc;
-    ps_patch_rand *pr = calloc((size_t)nt, sizeof *pr);
     uint32_t *lab = malloc((j.n + 1) * sizeof *lab);
-    if (!pr || !lab)
+    if (!lab)
         rc = ps_fail(err, PS_EFAIL, "out of memory");
-    for (int i = 0; rc == PS_OK && i < nt; i++)
-        rc = ps_patch_rand_init(&pr[i], &sh[i].shape, &sh[i].pg,
-                                bo->intent_first ? hum[i].seg[0] : typical(&hum[i], sh[i].shape.mesh.nf), err);
     ps_selection sel;
     int moves = 0;
     if (rc == PS_OK)
         *score = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, lab, &sel, &moves);
-    for (int i = 0; pr && i < nt; i++)
-        ps_patch_rand_free(&pr[i]);
-    free(pr), free(lab);
+    free(lab);
     ps_joint_free(&j);
     return rc;
 }
@@ -448,7 +458,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         snprintf(path, sizeof path, "%s/data/off/%d.off", root, r->ids[ready]);
         rc = ps_prepare(path, &p, &sh[ready], err);
         if (rc == PS_OK)
-            rc = load_humans(root, r->ids[ready], sh[ready].shape.mesh.nf, &hum[ready], err);
+            rc = load_humans(root, r->ids[ready], sh[ready].shape.mesh.nf, o->intent_first, &hum[ready], err);
         if (rc)
             break;
     }
@@ -463,6 +473,12 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         if (!(fl[i] = malloc((sh[i].shape.mesh.nf + 1) * sizeof **fl)) ||
             !(best_fl[i] = malloc((sh[i].shape.mesh.nf + 1) * sizeof **best_fl)))
             rc = ps_fail(err, PS_EFAIL, "out of memory");
+    /* each training shape's intent, scored on its patches: patches do not change between variants */
+    ps_patch_rand *pr = calloc((size_t)nt, sizeof *pr);
+    if (!pr && rc == PS_OK)
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+    for (int i = 0; rc == PS_OK && o->oracle && i < nt; i++)
+        rc = ps_patch_rand_init(&pr[i], &sh[i].shape, &sh[i].pg, hum[i].intent, err);
     double best_intent = INFINITY;
     result keep = *r;
     size_t only_v = SIZE_MAX, cur_v = 0;
@@ -473,7 +489,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
             double sc = INFINITY;
             if (v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], wrep[v], err)))
                 break;
-            rc = variant_preview(sh, hum, nt, o, g, &sc, err);
+            rc = variant_preview(sh, pr, nt, o, g, &sc, err);
             if (rc == PS_OK && sc < bestp)
                 bestp = sc, only_v = v;
             cur_v = v;
@@ -492,7 +508,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         ps_seg_params pv = p; /* what the model of this variant records */
         if (nw)
             memcpy(pv.weight, wlist[v], sizeof pv.weight), pv.rep = wrep[v];
-        rc = run_variant(sh, hum, n, nt, maxf, o, &pv, g, &rv, fl, &intent, err);
+        rc = run_variant(sh, hum, pr, n, nt, maxf, o, &pv, g, &rv, fl, &intent, err);
         r->t_user += rv.t_user, r->t_train += rv.t_train, r->t_seg += rv.t_seg;
         if (rc == PS_OK && intent < best_intent) {
             double tu = r->t_user, ttr = r->t_train, tsg = r->t_seg, tp = r->t_prep;
@@ -518,6 +534,9 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     for (int i = 0; i < n; i++)
         free(fl ? fl[i] : NULL), free(best_fl ? best_fl[i] : NULL);
     free(fl), free(best_fl);
+    for (int i = 0; pr && i < nt; i++)
+        ps_patch_rand_free(&pr[i]);
+    free(pr);
     for (int i = 0; i < ready; i++)
         ps_prepared_free(&sh[i]), free_humans(&hum[i]);
     free(sh), free(hum);
