@@ -131,6 +131,8 @@ static void bad_files(void)
         {"short.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", 0, ":1: vertex needs three numbers"},
         {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", 0, ":2: non-finite"},
         {"empty.obj", "# nothing\n", 0, "empty"},
+        {"ff.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf\ff /-1\n", 0, ":4: control character 0x0c"},
+        {"crkey.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf\r/-1 1 2\n", 0, ":4: face: expected a vertex index"},
         {"trunc2.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 30\nproperty float x\nproperty float y\n"
                        "property float z\nend_header\n\1\2\3\4\5\6\7\10\11\12\13\14\15\16\17\20\21\22\23\24\25\26\27\30\31\32\33\34\35\36\37\40\41\42\43\44\45\46\47\50\51\52\53\54\55\56\57\60\61\62\63\64\65\66\67\70\71\72",
          0, "truncated"},

@@ -1,10 +1,17 @@
 /* prescan_obj.c — OBJ: every "v" line has three finite numbers, every "f" line at least three
- * references to vertices already defined (1-based, or negative = relative), as the format requires. */
+ * references to vertices already defined (1-based, or negative = relative), as the format requires.
+ * Keywords end where OpenMesh's stream extraction ends them (any blank, '\r' included), and control
+ * characters are refused outright: OpenMesh asserts on a face it tokenises differently from us. */
 #include "prescan.h"
 #include "text_scan.h"
 
 #include <math.h>
 #include <string.h>
+
+static int keyword_ends(const ps_scan *s, size_t k)
+{
+    return s->p + k >= s->end || s->p[k] == ' ' || s->p[k] == '\t' || s->p[k] == '\r' || s->p[k] == '\n';
+}
 
 int ps_prescan_obj(const char *buf, size_t len, const char *path, ps_declared *d, ps_error *err)
 {
@@ -12,11 +19,20 @@ int ps_prescan_obj(const char *buf, size_t len, const char *path, ps_declared *d
     const char *nul = memchr(buf, '\0', len);
     if (nul)
         return ps_fail(err, PS_EINPUT, "%s: NUL byte at offset %zu: not a text OBJ file", path, (size_t)(nul - buf));
+    for (size_t i = 0; i < len; i++) {
+        unsigned char c = (unsigned char)buf[i];
+        if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+            size_t line = 1;
+            for (size_t j = 0; j < i; j++)
+                line += buf[j] == '\n';
+            return ps_fail(err, PS_EINPUT, "%s:%zu: control character 0x%02x: not a text OBJ file", path, line, c);
+        }
+    }
     ps_scan s;
     ps_scan_init(&s, buf, len, '#');
     while (ps_scan_skip_space(&s)) {
         size_t line = s.line;
-        if (s.p + 1 < s.end && s.p[0] == 'v' && (s.p[1] == ' ' || s.p[1] == '\t')) {
+        if (s.p[0] == 'v' && keyword_ends(&s, 1)) {
             s.p += 1;
             int got = ps_scan_vec3(&s, NULL);
             if (got == 0)
@@ -24,7 +40,7 @@ int ps_prescan_obj(const char *buf, size_t len, const char *path, ps_declared *d
             if (got < 0)
                 return ps_fail(err, PS_EINPUT, "%s:%zu: non-finite vertex coordinate", path, line);
             d->nv++;
-        } else if (s.p + 1 < s.end && s.p[0] == 'f' && (s.p[1] == ' ' || s.p[1] == '\t')) {
+        } else if (s.p[0] == 'f' && keyword_ends(&s, 1)) {
             s.p += 1;
             size_t n = 0;
             while (ps_scan_skip_blank(&s)) {

@@ -7,7 +7,7 @@ b=$1 secs=$2
 src=$(cd "$(dirname "$0")" && pwd)
 work="$b/fuzz-corpus"
 mkdir -p "$work" "$b/fuzz-crashes"
-cp -n "$src"/corpus/* "$work"/ 2>/dev/null
+cp -n "$src"/corpus/* "$src"/regressions/* "$work"/ 2>/dev/null
 "$b/tests/fuzz/fuzz_mesh" -max_total_time="$secs" -rss_limit_mb=2048 -timeout=10 -max_len=65536 \
   -artifact_prefix="$b/fuzz-crashes/" -print_final_stats=1 "$work" >"$b/fuzz.log" 2>&1
 rc=$?
