@@ -68,7 +68,7 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     put_u64(&b, p->patches), put_f64(&b, p->lambda), put_f64(&b, p->gamma), put_f64(&b, p->face_gamma);
     put_u32(&b, (uint32_t)p->iters), put_u32(&b, (uint32_t)p->rep);
     put_f64(&b, p->weight[0]), put_f64(&b, p->weight[1]), put_f64(&b, p->weight[2]), put_f64(&b, p->min_segment);
-    put_f64(&b, p->merge_flat);
+    put_f64(&b, p->merge_flat), put_f64(&b, p->prior_weight);
     put_u32(&b, (uint32_t)p->context), put_u32(&b, (uint32_t)p->self_prior);
     put_f64(&b, p->feat.sdf_cone_deg), put_u32(&b, (uint32_t)p->feat.sdf_rays), put_u32(&b, (uint32_t)p->feat.agd_sources);
     put_u32(&b, (uint32_t)p->mlp.epochs), put_u32(&b, (uint32_t)p->mlp.batch), put_f64(&b, p->mlp.lr);
@@ -147,15 +147,15 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     p->patches = (size_t)get_u64(&b), p->lambda = get_f64(&b), p->gamma = get_f64(&b), p->face_gamma = get_f64(&b);
     p->iters = (int)get_u32(&b), p->rep = (ps_patch_rep)get_u32(&b);
     p->weight[0] = get_f64(&b), p->weight[1] = get_f64(&b), p->weight[2] = get_f64(&b), p->min_segment = get_f64(&b);
-    p->merge_flat = get_f64(&b);
+    p->merge_flat = get_f64(&b), p->prior_weight = get_f64(&b);
     p->context = (int)get_u32(&b), p->self_prior = (int)get_u32(&b);
     p->feat.sdf_cone_deg = get_f64(&b), p->feat.sdf_rays = (int)get_u32(&b), p->feat.agd_sources = (int)get_u32(&b);
     p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);
     p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b);
     uint32_t in = get_u32(&b), hid = get_u32(&b), out = get_u32(&b);
-    if (b.bad || out != m->k || (in != ps_n_descriptors && in != 2 * ps_n_descriptors) || m->k < 2 || hid < 1 || hid > 4096 || p->patches < 1 ||
+    if (b.bad || out != m->k || p->context < 0 || p->context > 1 || in != ps_net_inputs(p->context, ps_n_descriptors) || m->k < 2 || hid < 1 || hid > 4096 || p->patches < 1 ||
         p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512 || p->feat.agd_sources < 1 || (p->rep != 0 && p->rep != 1) ||
-        !(p->merge_flat >= 0 && p->merge_flat <= 2) || !(p->min_segment >= 0 && p->min_segment <= 0.5)) {
+        !(p->merge_flat >= 0 && p->merge_flat <= 2) || !(p->prior_weight >= 0 && p->prior_weight <= 100) || !(p->min_segment >= 0 && p->min_segment <= 0.5)) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (bad header fields)", path);
     }

@@ -6,7 +6,7 @@
 
 #include "segmenter.h"
 
-#define PS_MODEL_VERSION 2 /* 2: merge_flat after min_segment */
+#define PS_MODEL_VERSION 3 /* 2: merge_flat after min_segment; 3: prior_weight after it */
 
 /* Writes m atomically. */
 int ps_model_write(const ps_model *m, const char *path, ps_error *err);

@@ -31,9 +31,21 @@ void ps_seg_params_default(ps_seg_params *p)
     p->merge_flat = 0;
     p->context = 0;
     p->self_prior = 0;
+    p->prior_weight = 1;
     ps_feature_params_default(&p->feat);
     ps_mlp_train_params_default(&p->mlp);
     p->threads = 1;
+}
+
+size_t ps_net_inputs(int context, size_t dim) { return context ? 2 * dim : dim; }
+
+/* One row of the network's input: own features (a patch's or a face's), then the context of its patch. */
+static void net_input(const ps_patch_graph *g, int context, const double *own, size_t patch, double *in)
+{
+    size_t dim = g->dim;
+    memcpy(in, own, dim * sizeof *in);
+    if (context)
+        memcpy(in + dim, g->ctx + patch * dim, dim * sizeof *in);
 }
 
 void ps_prepared_free(ps_prepared *s)
@@ -502,7 +514,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
 {
     memset(out, 0, sizeof *out);
     size_t n = j->n, dim = j->dim;
-    size_t in = p->context ? 2 * dim : dim;
+    size_t in = ps_net_inputs(p->context, dim);
     int rc = ps_mlp_init(&out->mlp, (int)in, 64, (int)k, p->mlp.seed, err);
     if (rc)
         return rc;
@@ -512,12 +524,8 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
     for (size_t s = 0; s < j->ns; s++)
-        for (size_t i = 0; i < sh[s].pg.np; i++) {
-            double *row = xm + (j->offset[s] + i) * in;
-            memcpy(row, sh[s].pg.feat + i * dim, dim * sizeof *row);
-            if (p->context)
-                memcpy(row + dim, sh[s].pg.ctx + i * dim, dim * sizeof *row);
-        }
+        for (size_t i = 0; i < sh[s].pg.np; i++)
+            net_input(&sh[s].pg, p->context, sh[s].pg.feat + i * dim, i, xm + (j->offset[s] + i) * in);
     out->k = (uint32_t)k;
     out->params = *p;
     out->feat_sigma = feature_sigma(sh, j->ns);
@@ -554,7 +562,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         /* (b) graph cuts on every shape with both probability terms */
         memcpy(prev, labels, n * sizeof *prev);
         for (size_t i = 0; i < n * k; i++)
-            un[i] = nlog(P[i]) + nlog(pm[i]);
+            un[i] = p->prior_weight * nlog(P[i]) + nlog(pm[i]);
         for (size_t i = 0; i < n; i++)
             for (size_t l = 0; l < k; l++)
                 un[i * k + l] *= w[i];
@@ -606,11 +614,8 @@ static double *self_prior(const ps_model *m, const ps_prepared *s, ps_error *err
     int ok = lab && pc && co && P && kc >= 2 && !ps_dpc_assign(&d, c, kc, lab, err) &&
              !ps_dpc_soft(&d, g->feat, lab, kc, pc, err);
     if (ok) {
-        int ctx = (size_t)m->mlp.in == 2 * dim;
         for (size_t i = 0; i < np; i++) {
-            memcpy(in, g->feat + i * dim, dim * sizeof *in);
-            if (ctx)
-                memcpy(in + dim, g->ctx + i * dim, dim * sizeof *in);
+            net_input(g, m->params.context, g->feat + i * dim, i, in);
             ps_mlp_predict(&m->mlp, in, pr);
             for (size_t l = 0; l < k; l++)
                 co[lab[i] * k + l] += g->area[i] * pr[l];
@@ -657,12 +662,9 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
         goto done;
     }
     /* patch level: the network (and the prior, where given), as in training */
-    int ctx = (size_t)m->mlp.in == 2 * dim;
     double in[64];
     for (size_t i = 0; i < np; i++) {
-        memcpy(in, g->feat + i * dim, dim * sizeof *in);
-        if (ctx)
-            memcpy(in + dim, g->ctx + i * dim, dim * sizeof *in);
+        net_input(g, p->context, g->feat + i * dim, i, in);
         ps_mlp_predict(&m->mlp, in, pr);
         uint32_t arg = 0;
         for (size_t l = 0; l < k; l++) {
@@ -681,9 +683,7 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
     double mean_area = s->shape.geom.total_area / (double)nt, mean_len = 0;
     size_t ne = 0;
     for (size_t f = 0; f < nt; f++) {
-        memcpy(in, s->tri_feat + f * dim, dim * sizeof *in);
-        if (ctx) /* a face's context: its patch's */
-            memcpy(in + dim, g->ctx + g->patch[f] * dim, dim * sizeof *in);
+        net_input(g, p->context, s->tri_feat + f * dim, g->patch[f], in); /* a face's context: its patch's */
         ps_mlp_predict(&m->mlp, in, pr);
         uint32_t lp = pl[g->patch[f]];
         double a = s->shape.geom.area[f] / mean_area;

@@ -22,6 +22,7 @@ typedef struct ps_seg_params {
     double min_segment;  /* segments below this share of the area merge into their longest-border neighbour */
     double merge_flat;   /* radians: neighbouring segments whose border is less concave than this join (0: off) */
     int context;         /* 1: the network also sees each patch's neighbourhood (its inputs double) */
+    double prior_weight; /* weight of -log P_sdpc against -log P_mlp in training's unary, default 1 */
     int self_prior;      /* 1: a new shape's own density peaks, matched to the network's labels, act as P_sdpc */
     ps_feature_params feat;
     ps_mlp_train_params mlp;
@@ -29,6 +30,8 @@ typedef struct ps_seg_params {
 } ps_seg_params;
 
 void ps_seg_params_default(ps_seg_params *p);
+/* The network's input width for a context level and dim descriptors. */
+size_t ps_net_inputs(int context, size_t dim);
 
 /* A shape with its features and patch graph. */
 typedef struct ps_prepared {

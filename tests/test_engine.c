@@ -38,6 +38,7 @@ static int train(int threads, ps_model *m, uint32_t **labels_out)
     p.patches = 300;
     p.mlp.epochs = 15;
     p.iters = 2;
+    p.prior_weight = 2; /* not the default, so the model file's round trip is seen to carry it */
     p.threads = threads;
     ps_dpc_params dp;
     ps_dpc_params_default(&dp);
@@ -93,6 +94,7 @@ static void end_to_end(void)
     CHECK_OK(ps_model_read(path, &r, &e), &e);
     CHECK(r.k == a.k && r.mlp.nw == a.mlp.nw && memcmp(r.mlp.w, a.mlp.w, a.mlp.nw * sizeof *a.mlp.w) == 0);
     CHECK(r.params.patches == a.params.patches && r.params.lambda == a.params.lambda && r.feat_sigma == a.feat_sigma);
+    CHECK(r.params.prior_weight == a.params.prior_weight && r.params.merge_flat == a.params.merge_flat);
     ps_model_free(&r);
     FILE *f = fopen(path, "rb");
     fseek(f, 0, SEEK_END);

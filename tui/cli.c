@@ -120,6 +120,11 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
         p->context = 1;
         return 1;
     }
+    if (strcmp(s, "--prior-weight") == 0) {
+        if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 100, &p->prior_weight))
+            return -1;
+        return 1;
+    }
     if (strcmp(s, "--self-prior") == 0) {
         p->self_prior = 1;
         return 1;

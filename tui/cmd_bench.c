@@ -136,6 +136,7 @@ typedef struct bench_opts {
     int oracle, intent_first, per_shape, grid;
     int pick_preview; /* --try-weights: keep the variant with the best preview instead of training each */
     int refine;       /* after the joint box, each shape's own graph redraws its borders (labels stay joint) */
+    int tune_post;    /* the clean-up thresholds are tuned on the model's segmentations of the training shapes */
     double flat[8]; /* --try-merge-flat candidates (radians), nflat of them */
     size_t nflat;
 } bench_opts;
@@ -148,7 +149,9 @@ typedef struct result {
     size_t labels;
     double preview, t_prep, t_user, t_train, t_seg;
     int variant; /* the descriptor weighting kept (--try-weights) */
-    double merge_flat; /* the flat-border threshold kept (--try-merge-flat) */
+    double merge_flat; /* the flat-border threshold kept (--try-merge-flat, --tune-post) */
+    double min_segment; /* the small-segment share kept (--tune-post) */
+    int tuned;
 } result;
 
 /* The box corners the simulated user tries on a decision graph: quantiles of rho and delta that halve the
@@ -216,10 +219,13 @@ static double user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr,
 /* Per-shape refinement of a joint labelling: shape i's own decision graph d clusters its patches; each
  * cluster takes the joint label most of its area has, so label ids stay the category's while borders follow
  * the shape's own clusters. The user keeps, per shape, the box (or the joint labelling itself) whose preview
- * matches its intent best. jl: the shape's joint labels, replaced in place. Returns the best score. */
+ * matches its intent best. jl: the shape's joint labels, replaced in place; the kept box's clusters and their
+ * labels go to kept_cl[n] and kept_map[*kept_kc] (*kept_kc = 0 when the joint labelling stays). Returns the
+ * best score. */
 static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand *pr, size_t k, int grid, uint32_t *jl,
-                           int *moves)
+                           uint32_t *kept_cl, uint32_t *kept_map, size_t *kept_kc, int *moves)
 {
+    *kept_kc = 0;
     size_t n = d->n;
     double best = ps_patch_rand_score(pr, jl, NULL), r0, d0;
     uint32_t *cl = malloc(n * sizeof *cl), *cand = malloc(n * sizeof *cand), *keep = malloc(n * sizeof *keep);
@@ -243,8 +249,10 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
             for (size_t q = 0; q < n; q++)
                 cand[q] = map[cl[q]];
             double sc = ps_patch_rand_score(pr, cand, NULL);
-            if (sc < best)
+            if (sc < best) {
                 best = sc, memcpy(keep, cand, n * sizeof *keep);
+                memcpy(kept_cl, cl, n * sizeof *kept_cl), memcpy(kept_map, map, kc * sizeof *kept_map), *kept_kc = kc;
+            }
         }
     memcpy(jl, keep, n * sizeof *jl);
     corners_free(&cn);
@@ -272,6 +280,49 @@ static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w
             return rc;
     }
     return PS_OK;
+}
+
+/* The user tunes the model's clean-up on what the model does to the training shapes, as a person would on
+ * its predictions for them: each shape is segmented by the model with no clean-up, then every pair of
+ * small-segment share and flat-border threshold of the grid below is applied, and the pair agreeing best
+ * with the intents is kept in the model. The segmentations are the ones new shapes get, not the training
+ * labels, so the clean-up is tuned to the network's own noise. Test shapes are never seen. */
+static int tune_post(const ps_prepared *sh, const human *hum, int nt, size_t maxf, ps_model *m, result *r, ps_error *err)
+{
+    static const double share[] = {0.001, 0.003, 0.01, 0.02}, flat_deg[] = {0, 2, 4};
+    enum { NS = sizeof share / sizeof share[0], NF = sizeof flat_deg / sizeof flat_deg[0] };
+    double sc[NS * NF] = {0};
+    ps_seg_params keep = m->params;
+    m->params.min_segment = 0, m->params.merge_flat = 0;
+    uint32_t *raw = malloc((maxf + 1) * sizeof *raw), *fl = malloc((maxf + 1) * sizeof *fl);
+    uint32_t *sg = malloc((maxf + 1) * sizeof *sg);
+    int rc = raw && fl && sg ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
+    for (int i = 0; rc == PS_OK && i < nt; i++) {
+        size_t nf = sh[i].shape.mesh.nf;
+        if ((rc = ps_segment(m, &sh[i], NULL, NULL, raw, err)))
+            break;
+        for (int a = 0; rc == PS_OK && a < NS; a++)
+            for (int b = 0; rc == PS_OK && b < NF; b++) {
+                ps_seg_params q = keep;
+                q.min_segment = share[a], q.merge_flat = flat_deg[b] * M_PI / 180;
+                memcpy(fl, raw, nf * sizeof *fl);
+                if ((rc = ps_finish_labels(&sh[i].shape, fl, &q, err)))
+                    break;
+                ps_segments_from_labels(&sh[i].shape, fl, sg);
+                sc[a * NF + b] += ps_rand_index(nf, sg, hum[i].intent) / nt;
+            }
+    }
+    m->params = keep;
+    if (rc == PS_OK) {
+        int best = 0;
+        for (int c = 1; c < NS * NF; c++)
+            if (sc[c] < sc[best])
+                best = c;
+        m->params.min_segment = share[best / NF], m->params.merge_flat = flat_deg[best % NF] * M_PI / 180;
+        r->merge_flat = m->params.merge_flat, r->min_segment = m->params.min_segment, r->tuned = 1;
+    }
+    free(raw), free(fl), free(sg);
+    return rc;
 }
 
 /* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
@@ -329,19 +380,36 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
             r->preview = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, lab, &sel, &r->moves);
         rc = ps_joint_label(&j, &sel, lab, &P, &k, err);
         if (rc == PS_OK && oracle && bo->refine) {
+            /* as the workstation's per-shape accept: a redrawn shape's soft rows come from its own graph,
+             * cluster by cluster, summed into the labels its clusters took; a shape left as it was keeps its
+             * joint rows */
             double prev = 0;
+            size_t maxn = 0;
+            for (int i = 0; i < nt; i++)
+                maxn = j.offset[i + 1] - j.offset[i] > maxn ? j.offset[i + 1] - j.offset[i] : maxn;
+            uint32_t *kcl = malloc((maxn + 1) * sizeof *kcl), kmap[256];
+            double *Pc = malloc((maxn * 200 + 1) * sizeof *Pc);
+            if (!kcl || !Pc)
+                rc = ps_fail(err, PS_EFAIL, "out of memory");
             for (int i = 0; rc == PS_OK && i < nt; i++) {
-                size_t o = j.offset[i], ni = j.offset[i + 1] - o;
+                size_t o = j.offset[i], ni = j.offset[i + 1] - o, kc = 0;
                 ps_dpc own;
                 if ((rc = ps_dpc_compute(j.x + o * j.dim, ni, j.dim, &dp, &own, err)))
                     break;
-                prev += refine_shape(&own, &sh[i], &pr[i], k, bo->grid, lab + o, &r->moves) / nt;
+                prev += refine_shape(&own, &sh[i], &pr[i], k, bo->grid, lab + o, kcl, kmap, &kc, &r->moves) / nt;
+                if (kc && (rc = ps_dpc_soft(&own, j.x + o * j.dim, kcl, kc, Pc, err)) == PS_OK)
+                    for (size_t q = 0; q < ni; q++) {
+                        double *row = P + (o + q) * k;
+                        for (size_t l = 0; l < k; l++)
+                            row[l] = 0;
+                        for (size_t c = 0; c < kc; c++)
+                            row[kmap[c]] += Pc[q * kc + c];
+                    }
                 ps_dpc_free(&own);
             }
-            if (rc == PS_OK) { /* the soft rows of the refined labels, on the joint graph */
+            free(kcl), free(Pc);
+            if (rc == PS_OK)
                 r->preview = prev;
-                rc = ps_dpc_soft(&j.dpc, j.x, lab, k, P, err);
-            }
         }
     }
     r->labels = k;
@@ -370,6 +438,10 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     }
     if (bo->nflat)
         p.merge_flat = m.params.merge_flat = r->merge_flat;
+    if (rc == PS_OK && oracle && bo->tune_post)
+        rc = tune_post(sh, hum, nt, maxf, &m, r, err);
+    if (rc == PS_OK)
+        p.min_segment = m.params.min_segment, p.merge_flat = m.params.merge_flat;
     double t3 = now();
     for (int i = 0; rc == PS_OK && i < n; i++) {
         if (i < nt) { /* training shapes: their segmentation from training */
@@ -624,6 +696,10 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.pick_preview = strcmp(v, "preview") == 0;
         } else if (strcmp(s, "--refine") == 0) {
             o.refine = 1;
+        } else if (strcmp(s, "--tune-post") == 0) {
+            o.tune_post = 1;
+
+
         } else if (strcmp(s, "--grid") == 0) {
             char *end;
             long n_ = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : 0;
@@ -699,6 +775,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                    wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
         if (o.nflat)
             printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
+        if (r->tuned)
+            printf("%-10s clean-up: min-segment %g, merge-flat %g degrees kept\n", "", r->min_segment,
+                   r->merge_flat * 180 / M_PI);
         fflush(stdout);
     }
     if (!nres) {
@@ -734,8 +813,10 @@ static int run(int argc, char **argv, const ps_globals *g)
                           "\"accuracy\": %.6f, \"segments\": %.2f}",
                     r->te.ri / r->te.n, r->te.ncd ? r->te.cd / r->te.ncd : 0, r->te.hd / r->te.n, r->te.gce / r->te.n,
                     r->te.acc / r->te.n, r->te.segs / r->te.n);
-            if (o.nflat)
+            if (o.nflat || r->tuned)
                 fprintf(af.f, ", \"merge_flat_degrees\": %g", r->merge_flat * 180 / M_PI);
+            if (r->tuned)
+                fprintf(af.f, ", \"min_segment\": %g", r->min_segment);
             if (nw)
                 fprintf(af.f, ", \"weights\": [%g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0], wlist[r->variant][1],
                         wlist[r->variant][2], wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
@@ -765,6 +846,7 @@ const ps_command cmd_bench = {
     "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n"
     "       category DIR [same options]\n"
     "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
+    "       --prior-weight X (of -log P_sdpc in training's unary, default 1),\n"
     "       --weights A,S,G, --rep closest|mean, --try-weights A,S,G[:mean|:closest]/... (the simulated user trains\n"
     "       with each descriptor weighting and keeps the one whose training result agrees best with its intent),\n"
     "       --try-weights standard: eight variants (AGD 0.3|1 x GC 0.15|1 x closest|mean); --pick-variant preview:\n"
@@ -773,7 +855,10 @@ const ps_command cmd_bench = {
     "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"
     "       --grid N (box corners tried: N x N, default 14; previews are scored exactly on patches),\n"
     "       --refine (after the joint box, the user redraws each training shape on its own graph, whose\n"
-    "       clusters take the joint label most of their area has, as the workstation's per-shape mode does)\n\n"
+    "       clusters take the joint label most of their area has, and whose soft rows come from that graph, as\n"
+    "       the workstation's per-shape mode does), --tune-post (after training, the user segments its training\n"
+    "       shapes with the model and keeps the small-segment share and flat-border threshold that agree best\n"
+    "       with its intent)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
