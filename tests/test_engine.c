@@ -1,14 +1,17 @@
 /* test_engine.c — the method end to end on generated creatures: training and segmentation are
  * deterministic (any thread count), predictions beat the trivial one-segment answer, the model file
- * round-trips and refuses truncated, corrupt, foreign and newer files. */
+ * round-trips and refuses truncated, corrupt, foreign and newer files; the clean-up tuner recovers a clean-up
+ * that produced its references exactly and leaves the network alone. */
 #include "testlib.h"
 
+#include <math.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "../core/demo/creature.h"
 #include "../core/metrics.h"
 #include "../core/model_io.h"
+#include "../core/tune_cleanup.h"
 
 enum { NTRAIN = 4, NTEST = 2 };
 
@@ -127,6 +130,53 @@ static void end_to_end(void)
     ps_model_free(&a), ps_model_free(&b);
 }
 
+static void tune_cleanup(void)
+{
+    ps_model m;
+    uint32_t *lab;
+    if (train(1, &m, &lab))
+        return;
+    free(lab);
+    ps_error e;
+    /* references: the model's own segmentations with a clean-up of the grid that is not the model's */
+    ps_model q = m;
+    q.params.min_segment = 0.02, q.params.merge_flat = 4 * M_PI / 180;
+    uint32_t *ref[NTRAIN + NTEST];
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
+        CHECK_OK(ps_segment(&q, &sh[i], NULL, NULL, ref[i], &e), &e);
+    }
+    double before = 0; /* the model's own clean-up does not reproduce them, or the test would prove nothing */
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        size_t nf = sh[i].shape.mesh.nf;
+        uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
+        CHECK_OK(ps_segment(&m, &sh[i], NULL, NULL, fl, &e), &e);
+        ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
+        before += ps_rand_index(nf, a, b);
+        free(fl), free(a), free(b);
+    }
+    CHECK(before > 1e-6);
+    double *w0 = malloc(m.mlp.nw * sizeof *w0), score = 1;
+    memcpy(w0, m.mlp.w, m.mlp.nw * sizeof *w0);
+    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, &score, &e), &e);
+    printf("  tuned clean-up: share %g, flat %g degrees, 1-RI %.2g (the model's own clean-up: %.2g)\n",
+           m.params.min_segment, m.params.merge_flat * 180 / M_PI, score, before / (NTRAIN + NTEST));
+    CHECK(score < 1e-12); /* the references' own clean-up (or one equal on these shapes) is found */
+    for (int i = 0; i < NTRAIN + NTEST; i++) { /* and what it keeps reproduces them */
+        size_t nf = sh[i].shape.mesh.nf;
+        uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
+        CHECK_OK(ps_segment(&m, &sh[i], NULL, NULL, fl, &e), &e);
+        ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
+        CHECK(ps_rand_index(nf, a, b) < 1e-12);
+        free(fl), free(a), free(b), free(ref[i]);
+    }
+    CHECK(memcmp(w0, m.mlp.w, m.mlp.nw * sizeof *w0) == 0 && m.params.lambda == q.params.lambda);
+    double ms = m.params.min_segment;
+    CHECK(ps_tune_cleanup(&m, sh, 0, NULL, NULL, &e) == PS_EUSAGE && m.params.min_segment == ms);
+    free(w0);
+    ps_model_free(&m);
+}
+
 static void bad_selection(void)
 {
     ps_dpc_params dp;
@@ -150,6 +200,7 @@ int main(void)
 {
     prepare_all();
     RUN(end_to_end);
+    RUN(tune_cleanup);
     RUN(bad_selection);
     for (int i = 0; i < NTRAIN + NTEST; i++)
         ps_prepared_free(&sh[i]), free(gt[i]);

@@ -21,6 +21,7 @@
 #include "../core/patch_rand.h"
 #include "../core/seg_io.h"
 #include "../core/segmenter.h"
+#include "../core/tune_cleanup.h"
 
 
 
@@ -136,7 +137,7 @@ typedef struct bench_opts {
     int oracle, intent_first, per_shape, grid;
     int pick_preview; /* --try-weights: keep the variant with the best preview instead of training each */
     int refine;       /* after the joint box, each shape's own graph redraws its borders (labels stay joint) */
-    int tune_post;    /* the clean-up thresholds are tuned on the model's segmentations of the training shapes */
+    int tune_post;    /* the clean-up is tuned on the model's segmentations of the training shapes (intent) */
     double flat[8]; /* --try-merge-flat candidates (radians), nflat of them */
     size_t nflat;
 } bench_opts;
@@ -282,49 +283,6 @@ static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w
     return PS_OK;
 }
 
-/* The user tunes the model's clean-up on what the model does to the training shapes, as a person would on
- * its predictions for them: each shape is segmented by the model with no clean-up, then every pair of
- * small-segment share and flat-border threshold of the grid below is applied, and the pair agreeing best
- * with the intents is kept in the model. The segmentations are the ones new shapes get, not the training
- * labels, so the clean-up is tuned to the network's own noise. Test shapes are never seen. */
-static int tune_post(const ps_prepared *sh, const human *hum, int nt, size_t maxf, ps_model *m, result *r, ps_error *err)
-{
-    static const double share[] = {0.001, 0.003, 0.01, 0.02}, flat_deg[] = {0, 2, 4};
-    enum { NS = sizeof share / sizeof share[0], NF = sizeof flat_deg / sizeof flat_deg[0] };
-    double sc[NS * NF] = {0};
-    ps_seg_params keep = m->params;
-    m->params.min_segment = 0, m->params.merge_flat = 0;
-    uint32_t *raw = malloc((maxf + 1) * sizeof *raw), *fl = malloc((maxf + 1) * sizeof *fl);
-    uint32_t *sg = malloc((maxf + 1) * sizeof *sg);
-    int rc = raw && fl && sg ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
-    for (int i = 0; rc == PS_OK && i < nt; i++) {
-        size_t nf = sh[i].shape.mesh.nf;
-        if ((rc = ps_segment(m, &sh[i], NULL, NULL, raw, err)))
-            break;
-        for (int a = 0; rc == PS_OK && a < NS; a++)
-            for (int b = 0; rc == PS_OK && b < NF; b++) {
-                ps_seg_params q = keep;
-                q.min_segment = share[a], q.merge_flat = flat_deg[b] * M_PI / 180;
-                memcpy(fl, raw, nf * sizeof *fl);
-                if ((rc = ps_finish_labels(&sh[i].shape, fl, &q, err)))
-                    break;
-                ps_segments_from_labels(&sh[i].shape, fl, sg);
-                sc[a * NF + b] += ps_rand_index(nf, sg, hum[i].intent) / nt;
-            }
-    }
-    m->params = keep;
-    if (rc == PS_OK) {
-        int best = 0;
-        for (int c = 1; c < NS * NF; c++)
-            if (sc[c] < sc[best])
-                best = c;
-        m->params.min_segment = share[best / NF], m->params.merge_flat = flat_deg[best % NF] * M_PI / 180;
-        r->merge_flat = m->params.merge_flat, r->min_segment = m->params.min_segment, r->tuned = 1;
-    }
-    free(raw), free(fl), free(sg);
-    return rc;
-}
-
 /* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
  * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. */
 static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int n, int nt, size_t maxf,
@@ -438,8 +396,20 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     }
     if (bo->nflat)
         p.merge_flat = m.params.merge_flat = r->merge_flat;
-    if (rc == PS_OK && oracle && bo->tune_post)
-        rc = tune_post(sh, hum, nt, maxf, &m, r, err);
+    if (rc == PS_OK && oracle && bo->tune_post) {
+        /* the user tunes the clean-up on the model's segmentations of its training shapes against its
+         * intent, as with a slider over the model's predictions; test shapes are never seen */
+        const uint32_t **ref = malloc((size_t)nt * sizeof *ref);
+        if (!ref)
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        for (int i = 0; rc == PS_OK && i < nt; i++)
+            ref[i] = hum[i].intent;
+        if (rc == PS_OK)
+            rc = ps_tune_cleanup(&m, sh, (size_t)nt, ref, NULL, err);
+        if (rc == PS_OK)
+            r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
+        free(ref);
+    }
     if (rc == PS_OK)
         p.min_segment = m.params.min_segment, p.merge_flat = m.params.merge_flat;
     double t3 = now();
