@@ -138,6 +138,9 @@ typedef struct bench_opts {
     int pick_preview; /* --try-weights: keep the variant with the best preview instead of training each */
     int refine;       /* after the joint box, each shape's own graph redraws its borders (labels stay joint) */
     int tune_post;    /* the clean-up is tuned on the model's segmentations of the training shapes (intent) */
+    double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
+    double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
+    size_t nrates;
     double flat[8]; /* --try-merge-flat candidates (radians), nflat of them */
     size_t nflat;
 } bench_opts;
@@ -150,6 +153,7 @@ typedef struct result {
     size_t labels;
     double preview, t_prep, t_user, t_train, t_seg;
     int variant; /* the descriptor weighting kept (--try-weights) */
+    double rate; /* the neighbour rate kept (--try-rates) */
     double merge_flat; /* the flat-border threshold kept (--try-merge-flat, --tune-post) */
     double min_segment; /* the small-segment share kept (--tune-post) */
     int tuned;
@@ -302,6 +306,8 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     ps_dpc_params dp;
     ps_dpc_params_default(&dp);
     dp.threads = g->threads;
+    if (bo->rate > 0)
+        dp.neighbour_rate = bo->rate;
     double t1 = now(); /* labelling includes building the decision graph */
     if (rc == PS_OK)
         rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
@@ -410,9 +416,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
             r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
         free(ref);
     }
-    if (rc == PS_OK)
-        p.min_segment = m.params.min_segment, p.merge_flat = m.params.merge_flat;
-    double t3 = now();
+    double t3 = now(); /* the tuned clean-up is the model's: training shapes keep the labels training gave them */
     for (int i = 0; rc == PS_OK && i < n; i++) {
         if (i < nt) { /* training shapes: their segmentation from training */
             ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
@@ -446,6 +450,8 @@ static int variant_preview(const ps_prepared *sh, ps_patch_rand *pr, int nt, con
     ps_dpc_params dp;
     ps_dpc_params_default(&dp);
     dp.threads = g->threads;
+    if (bo->rate > 0)
+        dp.neighbour_rate = bo->rate;
     int rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
     if (rc)
         return rc;
@@ -540,6 +546,24 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
             rc = reweight(sh, (size_t)ready, wlist[cur_v], wlist[only_v], wrep[only_v], err);
         r->t_user += now() - t1;
     }
+    bench_opts oo = *o; /* with the neighbour rate the user keeps */
+    if (rc == PS_OK && o->nrates && o->oracle) {
+        /* the user also redraws the kept variant's decision graph at other neighbour rates, and keeps the
+         * rate whose best preview is best */
+        double t1 = now(), bestp = INFINITY;
+        for (size_t q = 0; rc == PS_OK && q < o->nrates; q++) {
+            bench_opts t = *o;
+            t.rate = o->rates[q];
+            double sc = INFINITY;
+            rc = variant_preview(sh, pr, nt, &t, g, &sc, err);
+            if (rc == PS_OK && sc < bestp)
+                bestp = sc, oo.rate = t.rate;
+        }
+        r->t_user += now() - t1;
+    }
+    o = &oo;
+    r->rate = oo.rate;
+    keep.rate = oo.rate;
     for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
         if (only_v != SIZE_MAX && v != only_v)
             continue;
@@ -583,6 +607,21 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         ps_prepared_free(&sh[i]), free_humans(&hum[i]);
     free(sh), free(hum);
     return rc;
+}
+
+/* "X,X,...": at most cap numbers in [lo, hi], each times scale into out; 0 on anything else. */
+static int number_list(const char *v, double lo, double hi, double scale, double *out, size_t cap, size_t *n)
+{
+    *n = 0;
+    for (const char *q = v; *q;) {
+        char *end;
+        double d = strtod(q, &end);
+        if (end == q || !(d >= lo && d <= hi) || (*end && *end != ',') || *n == cap)
+            return 0;
+        out[(*n)++] = d * scale;
+        q = *end ? end + 1 : end;
+    }
+    return *n > 0;
 }
 
 static int run(int argc, char **argv, const ps_globals *g)
@@ -647,16 +686,9 @@ static int run(int argc, char **argv, const ps_globals *g)
             /* D,D,...: flat-border thresholds in degrees for the simulated user to choose from */
             if (!(v = cli_value(&a, s)))
                 return EXIT_USAGE;
-            o.nflat = 0;
-            for (const char *q = v; *q;) {
-                char *end;
-                double d = strtod(q, &end);
-                if (end == q || !(d >= 0 && d <= 90) || (*end && *end != ',') || o.nflat == 8) {
-                    cli_error("--try-merge-flat: expected up to 8 angles in degrees (0..90) separated by commas, got '%s'", v);
-                    return EXIT_USAGE;
-                }
-                o.flat[o.nflat++] = d * M_PI / 180;
-                q = *end ? end + 1 : end;
+            if (!number_list(v, 0, 90, M_PI / 180, o.flat, 8, &o.nflat)) {
+                cli_error("--try-merge-flat: expected up to 8 angles in degrees (0..90) separated by commas, got '%s'", v);
+                return EXIT_USAGE;
             }
         } else if (strcmp(s, "--pick-variant") == 0) {
             if (!(v = cli_value(&a, s)) || (strcmp(v, "trained") && strcmp(v, "preview"))) {
@@ -668,6 +700,13 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.refine = 1;
         } else if (strcmp(s, "--tune-post") == 0) {
             o.tune_post = 1;
+        } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
+            if (!(v = cli_value(&a, s)))
+                return EXIT_USAGE;
+            if (!number_list(v, 1e-9, 50, 0.01, o.rates, 4, &o.nrates)) {
+                cli_error("--try-rates: expected up to 4 percentages in (0, 50] separated by commas, got '%s'", v);
+                return EXIT_USAGE;
+            }
 
 
         } else if (strcmp(s, "--grid") == 0) {
@@ -748,6 +787,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (r->tuned)
             printf("%-10s clean-up: min-segment %g, merge-flat %g degrees kept\n", "", r->min_segment,
                    r->merge_flat * 180 / M_PI);
+        if (o.nrates)
+            printf("%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
         fflush(stdout);
     }
     if (!nres) {
@@ -787,6 +828,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"merge_flat_degrees\": %g", r->merge_flat * 180 / M_PI);
             if (r->tuned)
                 fprintf(af.f, ", \"min_segment\": %g", r->min_segment);
+            if (o.nrates)
+                fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
             if (nw)
                 fprintf(af.f, ", \"weights\": [%g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0], wlist[r->variant][1],
                         wlist[r->variant][2], wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
@@ -828,7 +871,8 @@ const ps_command cmd_bench = {
     "       clusters take the joint label most of their area has, and whose soft rows come from that graph, as\n"
     "       the workstation's per-shape mode does), --tune-post (after training, the user segments its training\n"
     "       shapes with the model and keeps the small-segment share and flat-border threshold that agree best\n"
-    "       with its intent)\n\n"
+    "       with its intent), --try-rates P,P,... (the user also redraws the kept decision graph with d_c at\n"
+    "       each neighbour rate, in percent, and keeps the one with the best preview)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
