@@ -405,6 +405,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     if (rc == PS_OK && oracle && bo->tune_post) {
         /* the user tunes the clean-up on the model's segmentations of its training shapes against its
          * intent, as with a slider over the model's predictions; test shapes are never seen */
+        double t4 = now();
         const uint32_t **ref = malloc((size_t)nt * sizeof *ref);
         if (!ref)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
@@ -415,6 +416,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         if (rc == PS_OK)
             r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
         free(ref);
+        r->t_user += now() - t4; /* the user's time, as the labelling is */
     }
     double t3 = now(); /* the tuned clean-up is the model's: training shapes keep the labels training gave them */
     for (int i = 0; rc == PS_OK && i < n; i++) {
