@@ -13,6 +13,7 @@
 /* Segments each shape with m and no clean-up, applies each pair of the grid and keeps in m->params the pair
  * whose segments agree best (mean 1 - RI) with the segments of ref[i] (file-face labels of shape i, any ids).
  * *score (may be NULL) gets that mean. Ties keep the earlier pair (smaller share, then smaller threshold).
+ * Shapes run on m->params.threads threads; the result does not depend on their number.
  * Errors: PS_EUSAGE for no shapes; those of ps_segment. m->params is unchanged on error. */
 int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, double *score,
                     ps_error *err);

@@ -158,7 +158,12 @@ static void tune_cleanup(void)
     CHECK(before > 1e-6);
     double *w0 = malloc(m.mlp.nw * sizeof *w0), score = 1;
     memcpy(w0, m.mlp.w, m.mlp.nw * sizeof *w0);
+    ps_model m2 = m; /* the same search on two threads: the same choice and score, bit for bit */
+    m2.params.threads = 2;
+    double score2 = 1;
+    CHECK_OK(ps_tune_cleanup(&m2, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, &score2, &e), &e);
     CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, &score, &e), &e);
+    CHECK(score2 == score && m2.params.min_segment == m.params.min_segment && m2.params.merge_flat == m.params.merge_flat);
     printf("  tuned clean-up: share %g, flat %g degrees, 1-RI %.2g (the model's own clean-up: %.2g)\n",
            m.params.min_segment, m.params.merge_flat * 180 / M_PI, score, before / (NTRAIN + NTEST));
     CHECK(score < 1e-12); /* the references' own clean-up (or one equal on these shapes) is found */
