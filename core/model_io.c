@@ -153,9 +153,9 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);
     p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b);
     uint32_t in = get_u32(&b), hid = get_u32(&b), out = get_u32(&b);
-    if (b.bad || out != m->k || p->context < 0 || p->context > 1 || in != ps_net_inputs(p->context, ps_n_descriptors) || m->k < 2 || hid < 1 || hid > 4096 || p->patches < 1 ||
-        p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512 || p->feat.agd_sources < 1 || (p->rep != 0 && p->rep != 1) ||
-        !(p->merge_flat >= 0 && p->merge_flat <= 2) || !(p->prior_weight >= 0 && p->prior_weight <= 100) || !(p->min_segment >= 0 && p->min_segment <= 0.5)) {
+    ps_error pe;
+    if (b.bad || ps_seg_params_check(p, &pe) || out != m->k || in != ps_net_inputs(p->context, ps_n_descriptors) ||
+        m->k < 2 || hid < 1 || hid > 4096) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (bad header fields)", path);
     }

@@ -37,6 +37,23 @@ void ps_seg_params_default(ps_seg_params *p)
     p->threads = 1;
 }
 
+int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
+{
+    const char *bad = p->patches < 1                                       ? "patches"
+                      : !(p->lambda >= 0 && p->lambda <= 1000)             ? "lambda"
+                      : !(p->gamma >= 0 && p->gamma <= 1000)               ? "gamma"
+                      : !(p->face_gamma >= 0 && p->face_gamma <= 1000)     ? "face-gamma"
+                      : p->rep != PS_REP_CLOSEST_TO_MEAN && p->rep != PS_REP_AREA_MEAN ? "rep"
+                      : !(p->min_segment >= 0 && p->min_segment <= 0.5)    ? "min-segment"
+                      : !(p->merge_flat >= 0 && p->merge_flat <= 2)        ? "merge-flat"
+                      : !(p->prior_weight >= 0 && p->prior_weight <= 100)  ? "prior-weight"
+                      : p->context < 0 || p->context > 1                   ? "context"
+                      : p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512     ? "sdf-rays"
+                      : p->feat.agd_sources < 1                            ? "agd-sources"
+                                                                           : NULL;
+    return bad ? ps_fail(err, PS_EINPUT, "parameter %s out of range", bad) : PS_OK;
+}
+
 size_t ps_net_inputs(int context, size_t dim) { return context ? 2 * dim : dim; }
 
 /* One row of the network's input: own features (a patch's or a face's), then the context of its patch. */

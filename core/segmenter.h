@@ -30,6 +30,9 @@ typedef struct ps_seg_params {
 } ps_seg_params;
 
 void ps_seg_params_default(ps_seg_params *p);
+/* PS_OK when every parameter is in the range the engine works with, else PS_EINPUT naming the first one
+ * out of range. What a model or session file read from disk must pass. */
+int ps_seg_params_check(const ps_seg_params *p, ps_error *err);
 /* The network's input width for a context level and dim descriptors. */
 size_t ps_net_inputs(int context, size_t dim);
 

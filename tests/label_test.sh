@@ -53,6 +53,12 @@ expect e2e-eval "awk '\$1==\"mean\" && \$2 >= 0 && \$2 < 0.5 {f=1} END {exit !f}
 expect train-session-bit-identical "cmp -s '$T/m1.psm' '$S/model.psm'"
 "$P" -q --threads 2 train --session "$S" -o "$T/m2.psm"
 expect train-session-any-threads "cmp -s '$T/m2.psm' '$S/model.psm'"
+# a session whose parameter is out of range is refused at its line, and nothing is written
+cp -r "$S" "$T/sbad"
+sed -i 's/^param prior-weight .*/param prior-weight -5/' "$T/sbad/session.txt"
+pl=$(grep -n '^param prior-weight' "$T/sbad/session.txt" | cut -d: -f1)
+"$P" -q train --session "$T/sbad" -o "$T/mbad.psm" >"$T/out" 2>&1
+expect session-bad-param "[ $? != 0 ] && grep -q \"session.txt:$pl: cannot read 'param prior-weight -5'\" '$T/out' && [ ! -e '$T/mbad.psm' ]"
 
 # --- resume: reopening shows the same state and changes nothing -----------------------------------------
 cp "$S/session.txt" "$T/before.txt"

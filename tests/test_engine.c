@@ -182,6 +182,30 @@ static void tune_cleanup(void)
     ps_model_free(&m);
 }
 
+/* every parameter the check knows, one out of range at a time, is named; the defaults pass */
+static void params_check(void)
+{
+    ps_seg_params d, p;
+    ps_seg_params_default(&d);
+    ps_error e;
+    CHECK_OK(ps_seg_params_check(&d, &e), &e);
+#define SPOIL(field, value, name)                                                                          \
+    p = d, p.field = value;                                                                                 \
+    CHECK(ps_seg_params_check(&p, &e) == PS_EINPUT && strstr(e.msg, "parameter " name " out of range"));
+    SPOIL(patches, 0, "patches")
+    SPOIL(lambda, -1, "lambda")
+    SPOIL(gamma, NAN, "gamma")
+    SPOIL(face_gamma, 1e9, "face-gamma")
+    SPOIL(rep, (ps_patch_rep)7, "rep")
+    SPOIL(min_segment, 0.6, "min-segment")
+    SPOIL(merge_flat, -0.1, "merge-flat")
+    SPOIL(prior_weight, INFINITY, "prior-weight")
+    SPOIL(context, 2, "context")
+    SPOIL(feat.sdf_rays, 0, "sdf-rays")
+    SPOIL(feat.agd_sources, 0, "agd-sources")
+#undef SPOIL
+}
+
 static void bad_selection(void)
 {
     ps_dpc_params dp;
@@ -206,6 +230,7 @@ int main(void)
     prepare_all();
     RUN(end_to_end);
     RUN(tune_cleanup);
+    RUN(params_check);
     RUN(bad_selection);
     for (int i = 0; i < NTRAIN + NTEST; i++)
         ps_prepared_free(&sh[i]), free(gt[i]);

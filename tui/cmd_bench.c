@@ -221,6 +221,8 @@ static double user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr,
     return best;
 }
 
+enum { REFINE_MAX_CLUSTERS = 200 }; /* a shape's own box with more centres than this is not tried */
+
 /* Per-shape refinement of a joint labelling: shape i's own decision graph d clusters its patches; each
  * cluster takes the joint label most of its area has, so label ids stay the category's while borders follow
  * the shape's own clusters. The user keeps, per shape, the box (or the joint labelling itself) whose preview
@@ -247,7 +249,7 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
             corners_at(&cn, a, b, &r0, &d0);
             uint32_t cs[256];
             size_t kc = ps_dpc_centers_box(d, r0, d0, cs, 256);
-            if (kc < 2 || kc > 200 || ps_dpc_assign(d, cs, kc, cl, &e) ||
+            if (kc < 2 || kc > REFINE_MAX_CLUSTERS || ps_dpc_assign(d, cs, kc, cl, &e) ||
                 ps_label_vote(cl, jl, s->pg.area, n, kc, k, map, &e))
                 continue;
             (*moves)++;
@@ -352,7 +354,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
             for (int i = 0; i < nt; i++)
                 maxn = j.offset[i + 1] - j.offset[i] > maxn ? j.offset[i + 1] - j.offset[i] : maxn;
             uint32_t *kcl = malloc((maxn + 1) * sizeof *kcl), kmap[256];
-            double *Pc = malloc((maxn * 200 + 1) * sizeof *Pc);
+            double *Pc = malloc((maxn * REFINE_MAX_CLUSTERS + 1) * sizeof *Pc);
             if (!kcl || !Pc)
                 rc = ps_fail(err, PS_EFAIL, "out of memory");
             for (int i = 0; rc == PS_OK && i < nt; i++) {

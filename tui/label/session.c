@@ -3,6 +3,7 @@
 #include "session.h"
 
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -243,7 +244,7 @@ static int get_param(ps_seg_params *p, const char *name, const char *val)
             errno = 0;
             if (params[i].type == 2) {
                 double x = strtod(val, &end);
-                if (*end || errno)
+                if (*end || errno || !isfinite(x))
                     return -1;
                 *(double *)b = x;
             } else {
@@ -385,7 +386,9 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
         const char *rest = ln + used;
         int ok = 1;
         if (strcmp(key, "param") == 0) {
-            ok = sscanf(rest, "%63s %63s", a, b) == 2 && get_param(&s->params, a, b) == 0;
+            /* checked one by one against the valid defaults, so a bad value is reported at its own line */
+            ok = sscanf(rest, "%63s %63s", a, b) == 2 && get_param(&s->params, a, b) == 0 &&
+                 ps_seg_params_check(&s->params, NULL) == PS_OK;
         } else if (strcmp(key, "mode") == 0) {
             ok = sscanf(rest, "%63s", a) == 1 && (strcmp(a, "joint") == 0 || strcmp(a, "per-shape") == 0);
             d->per_shape = ok && strcmp(a, "per-shape") == 0;
