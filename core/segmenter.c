@@ -668,13 +668,12 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
         prior = own; /* when it cannot be had (one cluster), the network alone decides */
     }
     const ps_patch_graph *g = &s->pg;
-    size_t k = m->k, np = g->np, nt = s->shape.mesh.nt, dim = g->dim;
+    size_t k = m->k, np = g->np, dim = g->dim;
     const ps_seg_params *p = &m->params;
     double *un = malloc((np * k + 1) * sizeof *un), *pr = malloc((k + 1) * sizeof *pr);
-    double *fu = malloc((nt * k + 1) * sizeof *fu), *fw = NULL;
-    uint32_t *pl = malloc((np + 1) * sizeof *pl), *tl = malloc((nt + 1) * sizeof *tl), *fe = NULL;
+    uint32_t *pl = malloc((np + 1) * sizeof *pl);
     int rc = PS_OK;
-    if (!un || !pr || !fu || !pl || !tl) {
+    if (!un || !pr || !pl) {
         rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
         goto done;
     }
@@ -694,7 +693,26 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
     }
     if ((rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, pl, err)))
         goto done;
-    /* face level: the patch labels, loosened by each face's own prediction, so borders can move onto
+    rc = ps_segment_faces(m, s, pl, face_labels, err);
+done:
+    free(un), free(pr), free(pl), free(own);
+    return rc;
+}
+
+int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels, ps_error *err)
+{
+    const ps_patch_graph *g = &s->pg;
+    size_t k = m->k, nt = s->shape.mesh.nt, dim = g->dim;
+    const ps_seg_params *p = &m->params;
+    double *pr = malloc((k + 1) * sizeof *pr), *fu = malloc((nt * k + 1) * sizeof *fu), *fw = NULL;
+    uint32_t *tl = malloc((nt + 1) * sizeof *tl), *fe = NULL;
+    int rc = PS_OK;
+    double in[64];
+    if (!pr || !fu || !tl) {
+        rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
+        goto done;
+    }
+    /* the patch labels, loosened by each face's own prediction, so borders can move onto
      * the concave creases inside a patch's reach */
     const ps_topology *t = &s->shape.topo;
     double mean_area = s->shape.geom.total_area / (double)nt, mean_len = 0;
@@ -738,6 +756,6 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
         face_labels[s->shape.mesh.tri_face[f]] = tl[f];
     rc = ps_finish_labels(&s->shape, face_labels, p, err);
 done:
-    free(un), free(pr), free(fu), free(fw), free(pl), free(tl), free(fe), free(own);
+    free(pr), free(fu), free(fw), free(tl), free(fe);
     return rc;
 }

@@ -119,4 +119,11 @@ int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, con
 int ps_segment(const ps_model *m, const ps_prepared *s, const double *patch_prior, const uint32_t *patch_init,
                uint32_t *face_labels, ps_error *err);
 
+/* Segmentation's face level alone: patch labels pl[np] of a prepared shape, loosened by the network's
+ * prediction for each face, cut again on the faces so borders move onto concave creases inside a patch's
+ * reach, then m->params' clean-up. What ps_segment ends with, and what a training shape's final patch
+ * labels go through to become its face labels. */
+int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels,
+                     ps_error *err);
+
 #endif

@@ -18,6 +18,7 @@
 #include "../core/atomic_file.h"
 #include "../core/label_vote.h"
 #include "../core/metrics.h"
+#include "../core/parallel.h"
 #include "../core/patch_rand.h"
 #include "../core/seg_io.h"
 #include "../core/segmenter.h"
@@ -289,6 +290,34 @@ static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w
     return PS_OK;
 }
 
+/* The final segmentation of every shape of a variant, one shape per task: training shapes from their
+ * final patch labels through the face level, test shapes by the model; each scored into its own tally. */
+typedef struct final_job {
+    const ps_prepared *sh;
+    const human *hum;
+    const ps_model *m, *mt; /* the model; the model with training's clean-up, for training shapes */
+    const uint32_t *lab;
+    const size_t *offset;
+    int nt;
+    uint32_t **fl;
+    tally *t;
+    int *rc;
+    ps_error *err;
+} final_job;
+
+static void final_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    const final_job *f = ctx;
+    for (size_t i = b; i < e; i++) {
+        int rc = (int)i < f->nt ? ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], &f->err[i])
+                                : ps_segment(f->m, &f->sh[i], NULL, NULL, f->fl[i], &f->err[i]);
+        if (rc == PS_OK)
+            rc = score(&f->sh[i].shape, f->fl[i], &f->hum[i], &f->t[i], &f->err[i]);
+        f->rc[i] = rc;
+    }
+}
+
 /* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
  * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. */
 static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int n, int nt, size_t maxf,
@@ -420,24 +449,34 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         free(ref);
         r->t_user += now() - t4; /* the user's time, as the labelling is */
     }
-    double t3 = now(); /* the tuned clean-up is the model's: training shapes keep the labels training gave them */
-    for (int i = 0; rc == PS_OK && i < n; i++) {
-        if (i < nt) { /* training shapes: their segmentation from training */
-            ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
-            rc = ps_finish_labels(&sh[i].shape, fl, &p, err);
-        } else {
-            rc = ps_segment(&m, &sh[i], NULL, NULL, fl, err);
-        }
-        if (rc == PS_OK)
-            rc = score(&sh[i].shape, fl, &hum[i], i < nt ? &r->tr : &r->te, err);
-        if (rc == PS_OK) {
-            size_t nf = sh[i].shape.mesh.nf;
-            memcpy(fl_out[i], fl, nf * sizeof *fl);
+    double t3 = now();
+    if (rc == PS_OK) {
+        /* the tuned clean-up is the model's: a training shape's final patch labels go through the face
+         * level with the parameters it was trained with */
+        ps_model mt = m; /* a shallow copy: the network is only read */
+        mt.params = p;
+        final_job fj = {sh, hum, &m, &mt, lab, j.offset, nt, fl_out, NULL, NULL, NULL};
+        fj.t = calloc((size_t)n, sizeof *fj.t), fj.rc = calloc((size_t)n, sizeof *fj.rc);
+        fj.err = calloc((size_t)n, sizeof *fj.err);
+        if (!fj.t || !fj.rc || !fj.err)
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        else
+            ps_parallel_for(g->threads, (size_t)n, 1, final_range, &fj);
+        for (int i = 0; rc == PS_OK && i < n; i++) { /* summed in shape order: the same for any thread count */
+            if (fj.rc[i]) {
+                rc = fj.rc[i], *err = fj.err[i];
+                break;
+            }
+            tally *t = i < nt ? &r->tr : &r->te;
+            t->ri += fj.t[i].ri, t->cd += fj.t[i].cd, t->hd += fj.t[i].hd, t->gce += fj.t[i].gce;
+            t->acc += fj.t[i].acc, t->segs += fj.t[i].segs, t->n += fj.t[i].n, t->ncd += fj.t[i].ncd;
             if (i < nt) {
-                ps_segments_from_labels(&sh[i].shape, fl, sg);
+                size_t nf = sh[i].shape.mesh.nf;
+                ps_segments_from_labels(&sh[i].shape, fl_out[i], sg);
                 *intent += ps_rand_index(nf, sg, hum[i].intent) / nt;
             }
         }
+        free(fj.t), free(fj.rc), free(fj.err);
     }
     r->t_seg = now() - t3;
     ps_model_free(&m);

@@ -232,8 +232,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 cli_error("out of memory");
                 rc = EXIT_FAIL;
             } else {
-                ps_patch_to_faces(&sh[i], labels + j.offset[i], fl);
-                if (ps_finish_labels(&sh[i].shape, fl, &p, &err) ||
+                if (ps_segment_faces(&m, &sh[i], labels + j.offset[i], fl, &err) ||
                     seg_output_write(&sh[i].shape, fl, seg_out, stem, 1, NULL, &err))
                     rc = cli_report(&err);
             }
