@@ -1,7 +1,8 @@
 /* test_engine.c — the method end to end on generated creatures: training and segmentation are
  * deterministic (any thread count), predictions beat the trivial one-segment answer, the model file
- * round-trips and refuses truncated, corrupt, foreign and newer files; the clean-up tuner recovers a clean-up
- * that produced its references exactly and leaves the network alone. */
+ * round-trips and refuses truncated, corrupt, foreign and newer files; a training shape's face level keeps
+ * its patch labels without smoothness and never raises the energy with it; the clean-up tuner recovers a
+ * clean-up that produced its references exactly and leaves the network alone. */
 #include "testlib.h"
 
 #include <math.h>
@@ -12,6 +13,7 @@
 #include "../core/metrics.h"
 #include "../core/model_io.h"
 #include "../core/tune_cleanup.h"
+#include "../core/vec3.h"
 
 enum { NTRAIN = 4, NTEST = 2 };
 
@@ -130,6 +132,69 @@ static void end_to_end(void)
     ps_model_free(&a), ps_model_free(&b);
 }
 
+/* The energy the face level minimises, recomputed here from its definition: each face's unary from its
+ * patch's label and the network's own prediction for the face, and the crease-weighted border. */
+static double face_energy(const ps_model *m, const ps_prepared *s, const uint32_t *pl, const uint32_t *fl)
+{
+    const ps_topology *t = &s->shape.topo;
+    size_t nt = s->shape.mesh.nt, dim = s->pg.dim;
+    double mean_area = s->shape.geom.total_area / (double)nt, un = 0, pw = 0, len_sum = 0;
+    size_t ne = 0;
+    double pr[64];
+    for (size_t f = 0; f < nt; f++) {
+        ps_mlp_predict(&m->mlp, s->tri_feat + f * dim, pr);
+        uint32_t l = fl[s->shape.mesh.tri_face[f]], lp = pl[s->pg.patch[f]];
+        double p = 0.6 * (l == lp) + 0.4 * pr[l];
+        un += s->shape.geom.area[f] / mean_area * -log(p > 1e-6 ? p : 1e-6);
+        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
+            uint32_t u = t->adj_tri[j], e = t->adj_edge[j];
+            if (u <= f)
+                continue;
+            double len = v3_dist(s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * e], s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * e + 1]);
+            len_sum += len, ne++;
+            if (fl[s->shape.mesh.tri_face[u]] != l)
+                pw += len * ps_crease_cost(s->shape.geom.dihedral[j]);
+        }
+    }
+    return un + pw * m->params.face_gamma / (len_sum / (double)ne);
+}
+
+/* A training shape's final patch labels through the face level: with no smoothness it is exactly the
+ * patch labels on the faces (a face's own patch always wins its unary); with smoothness it moves borders
+ * and never raises the energy above that of the patch labels, recomputed from the definition. */
+static void training_faces(void)
+{
+    ps_model m;
+    uint32_t *lab;
+    if (train(1, &m, &lab))
+        return;
+    ps_error e;
+    size_t off = 0, moved = 0;
+    m.params.min_segment = 0, m.params.merge_flat = 0; /* the clean-up is not part of the energy */
+    for (int i = 0; i < NTRAIN; i++) {
+        const ps_prepared *s = &sh[i];
+        size_t nf = s->shape.mesh.nf;
+        uint32_t *fl = malloc(nf * sizeof *fl), *pf = malloc(nf * sizeof *pf);
+        ps_patch_to_faces(s, lab + off, pf);
+        double g = m.params.face_gamma;
+        m.params.face_gamma = 0;
+        CHECK_OK(ps_segment_faces(&m, s, lab + off, fl, &e), &e);
+        CHECK(memcmp(fl, pf, nf * sizeof *fl) == 0);
+        m.params.face_gamma = g;
+        CHECK_OK(ps_segment_faces(&m, s, lab + off, fl, &e), &e);
+        double e0 = face_energy(&m, s, lab + off, pf), e1 = face_energy(&m, s, lab + off, fl);
+        CHECK(e1 <= e0 * (1 + 1e-12));
+        for (size_t f = 0; f < nf; f++)
+            moved += fl[f] != pf[f];
+        off += s->pg.np;
+        free(fl), free(pf);
+    }
+    printf("  face level moved %zu faces of the training shapes\n", moved);
+    CHECK(moved > 0);
+    free(lab);
+    ps_model_free(&m);
+}
+
 static void tune_cleanup(void)
 {
     ps_model m;
@@ -229,6 +294,7 @@ int main(void)
 {
     prepare_all();
     RUN(end_to_end);
+    RUN(training_faces);
     RUN(tune_cleanup);
     RUN(params_check);
     RUN(bad_selection);
