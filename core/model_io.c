@@ -77,6 +77,8 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     put(&b, m->mlp.mu, (size_t)m->mlp.in * sizeof(double));
     put(&b, m->mlp.sd, (size_t)m->mlp.in * sizeof(double));
     put(&b, m->mlp.w, m->mlp.nw * sizeof(double));
+    for (uint32_t l = 0; l < m->k; l++) /* the clean-up's label joins: each label's output label */
+        put_u32(&b, m->join ? m->join[l] : l);
     if (b.bad) {
         free(b.p);
         return ps_fail(err, PS_EFAIL, "out of memory writing the model");
@@ -167,10 +169,28 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     get(&b, m->mlp.mu, in * sizeof(double));
     get(&b, m->mlp.sd, in * sizeof(double));
     get(&b, m->mlp.w, m->mlp.nw * sizeof(double));
-    int finite = 1;
+    int finite = 1, joins_ok = 1;
     for (size_t i = 0; i < m->mlp.nw && !b.bad; i++)
         finite &= isfinite(m->mlp.w[i]) != 0;
-    if (b.bad || b.at != b.n || !finite) {
+    uint32_t *join = malloc(((size_t)m->k + 1) * sizeof *join);
+    size_t moved = 0;
+    for (uint32_t l = 0; join && l < m->k; l++) {
+        join[l] = get_u32(&b);
+        joins_ok &= join[l] < m->k;
+        moved += join[l] != l;
+    }
+    for (uint32_t l = 0; join && joins_ok && l < m->k; l++)
+        joins_ok &= join[join[l]] == join[l]; /* every label maps to a label that maps to itself */
+    if (!join) {
+        free(raw);
+        ps_model_free(m);
+        return ps_fail(err, PS_EFAIL, "out of memory reading %s", path);
+    }
+    if (moved && joins_ok)
+        m->join = join;
+    else
+        free(join);
+    if (b.bad || b.at != b.n || !finite || !joins_ok) {
         free(raw);
         ps_model_free(m);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (payload does not match its shape)", path);

@@ -1,12 +1,12 @@
 /* model_io.h — the model file: magic "PEAKSEGM", format version, payload length, payload (label count and
- * names, feature and training parameters, input standardisation, MLP weights; little-endian), FNV-1a 64
+ * names, feature and training parameters, input standardisation, MLP weights, label joins; little-endian), FNV-1a 64
  * checksum of the payload. A truncated, corrupt, foreign or newer file is refused with a clear message. */
 #ifndef PS_MODEL_IO_H
 #define PS_MODEL_IO_H
 
 #include "segmenter.h"
 
-#define PS_MODEL_VERSION 3 /* 2: merge_flat after min_segment; 3: prior_weight after it */
+#define PS_MODEL_VERSION 4 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last */
 
 /* Writes m atomically. */
 int ps_model_write(const ps_model *m, const char *path, ps_error *err);

@@ -467,6 +467,7 @@ void ps_model_free(ps_model *m)
     if (!m)
         return;
     ps_mlp_free(&m->mlp);
+    free(m->join);
     memset(m, 0, sizeof *m);
 }
 
@@ -753,7 +754,7 @@ int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl
     if ((rc = ps_alpha_expansion(&mrf, tl, 4, NULL, err)))
         goto done;
     for (size_t f = 0; f < nt; f++)
-        face_labels[s->shape.mesh.tri_face[f]] = tl[f];
+        face_labels[s->shape.mesh.tri_face[f]] = m->join ? m->join[tl[f]] : tl[f];
     rc = ps_finish_labels(&s->shape, face_labels, p, err);
 done:
     free(pr), free(fu), free(fw), free(tl), free(fe);

@@ -103,6 +103,7 @@ typedef struct ps_model {
     uint32_t k;
     double feat_sigma; /* scale of the feature term */
     ps_seg_params params;
+    uint32_t *join; /* k entries: each label's output label after the clean-up's joins; NULL: none */
 } ps_model;
 
 void ps_model_free(ps_model *m);
@@ -121,7 +122,7 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *patch_prio
 
 /* Segmentation's face level alone: patch labels pl[np] of a prepared shape, loosened by the network's
  * prediction for each face, cut again on the faces so borders move onto concave creases inside a patch's
- * reach, then m->params' clean-up. What ps_segment ends with, and what a training shape's final patch
+ * reach, then the model's clean-up (m->join, then m->params'). What ps_segment ends with, and what a training shape's final patch
  * labels go through to become its face labels. */
 int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels,
                      ps_error *err);

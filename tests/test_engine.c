@@ -226,8 +226,8 @@ static void tune_cleanup(void)
     ps_model m2 = m; /* the same search on two threads: the same choice and score, bit for bit */
     m2.params.threads = 2;
     double score2 = 1;
-    CHECK_OK(ps_tune_cleanup(&m2, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, &score2, &e), &e);
-    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, &score, &e), &e);
+    CHECK_OK(ps_tune_cleanup(&m2, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &score2, &e), &e);
+    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &score, &e), &e);
     CHECK(score2 == score && m2.params.min_segment == m.params.min_segment && m2.params.merge_flat == m.params.merge_flat);
     printf("  tuned clean-up: share %g, flat %g degrees, 1-RI %.2g (the model's own clean-up: %.2g)\n",
            m.params.min_segment, m.params.merge_flat * 180 / M_PI, score, before / (NTRAIN + NTEST));
@@ -242,8 +242,83 @@ static void tune_cleanup(void)
     }
     CHECK(memcmp(w0, m.mlp.w, m.mlp.nw * sizeof *w0) == 0 && m.params.lambda == q.params.lambda);
     double ms = m.params.min_segment;
-    CHECK(ps_tune_cleanup(&m, sh, 0, NULL, NULL, &e) == PS_EUSAGE && m.params.min_segment == ms);
+    CHECK(ps_tune_cleanup(&m, sh, 0, NULL, 0, NULL, &e) == PS_EUSAGE && m.params.min_segment == ms);
     free(w0);
+    ps_model_free(&m);
+}
+
+/* mean 1 - RI of the model's segmentations of every shape against ref */
+static double model_score(const ps_model *m, uint32_t *const *ref)
+{
+    ps_error e;
+    double sum = 0;
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        size_t nf = sh[i].shape.mesh.nf;
+        uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
+        CHECK_OK(ps_segment(m, &sh[i], NULL, NULL, fl, &e), &e);
+        ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
+        sum += ps_rand_index(nf, a, b) / (NTRAIN + NTEST);
+        free(fl), free(a), free(b);
+    }
+    return sum;
+}
+
+/* References made by the model with two touching labels joined: the tuner joins those two, scores better
+ * than without joins, reports what segmenting with the tuned model gives, on any thread count; the model
+ * file carries the joins and segments alike after a round trip. */
+static void tune_joins(void)
+{
+    ps_model m;
+    uint32_t *lab;
+    if (train(1, &m, &lab))
+        return;
+    free(lab);
+    ps_error e;
+    size_t nf0 = sh[0].shape.mesh.nf;
+    uint32_t *fl = malloc(nf0 * sizeof *fl), a = 0, b = 0;
+    CHECK_OK(ps_segment(&m, &sh[0], NULL, NULL, fl, &e), &e);
+    const ps_topology *t = &sh[0].shape.topo;
+    for (size_t x = 0; x < t->nt && a == b; x++) /* the first two labels that touch on shape 0 */
+        for (uint32_t j = t->adj_start[x]; j < t->adj_start[x + 1] && a == b; j++) {
+            uint32_t u = fl[sh[0].shape.mesh.tri_face[x]], v = fl[sh[0].shape.mesh.tri_face[t->adj_tri[j]]];
+            if (u != v)
+                a = u < v ? u : v, b = u < v ? v : u;
+        }
+    free(fl);
+    CHECK(a != b);
+    ps_model q = m;
+    q.join = malloc(m.k * sizeof *q.join);
+    for (uint32_t l = 0; l < m.k; l++)
+        q.join[l] = l == b ? a : l;
+    uint32_t *ref[NTRAIN + NTEST];
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
+        CHECK_OK(ps_segment(&q, &sh[i], NULL, NULL, ref[i], &e), &e);
+    }
+    free(q.join);
+    ps_model plain = m, two = m;
+    double s_plain = 1, s_join = 1, s_two = 1;
+    CHECK_OK(ps_tune_cleanup(&plain, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s_plain, &e), &e);
+    two.params.threads = 2;
+    CHECK_OK(ps_tune_cleanup(&two, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 1, &s_two, &e), &e);
+    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 1, &s_join, &e), &e);
+    printf("  joins: label %u into %u; 1-RI %.4f with joins, %.4f without\n", b, a, s_join, s_plain);
+    CHECK(m.join && m.join[b] == a && s_join < s_plain);
+    CHECK(two.join && memcmp(two.join, m.join, m.k * sizeof *m.join) == 0 && s_two == s_join);
+    CHECK(two.params.min_segment == m.params.min_segment && two.params.merge_flat == m.params.merge_flat);
+    free(two.join);
+    CHECK(fabs(model_score(&m, ref) - s_join) < 1e-12); /* what it reports is what segmenting gives */
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/peakseg-join-%d.psm", (int)getpid());
+    CHECK_OK(ps_model_write(&m, path, &e), &e);
+    ps_model r;
+    CHECK_OK(ps_model_read(path, &r, &e), &e);
+    CHECK(r.join && memcmp(r.join, m.join, m.k * sizeof *m.join) == 0);
+    CHECK(fabs(model_score(&r, ref) - s_join) < 1e-12);
+    unlink(path);
+    ps_model_free(&r);
+    for (int i = 0; i < NTRAIN + NTEST; i++)
+        free(ref[i]);
     ps_model_free(&m);
 }
 
@@ -296,6 +371,7 @@ int main(void)
     RUN(end_to_end);
     RUN(training_faces);
     RUN(tune_cleanup);
+    RUN(tune_joins);
     RUN(params_check);
     RUN(bad_selection);
     for (int i = 0; i < NTRAIN + NTEST; i++)

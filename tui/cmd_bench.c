@@ -139,6 +139,7 @@ typedef struct bench_opts {
     int pick_preview; /* --try-weights: keep the variant with the best preview instead of training each */
     int refine;       /* after the joint box, each shape's own graph redraws its borders (labels stay joint) */
     int tune_post;    /* the clean-up is tuned on the model's segmentations of the training shapes (intent) */
+    int tune_join;    /* that tuning also joins labels */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
     double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
     size_t nrates;
@@ -158,6 +159,7 @@ typedef struct result {
     double merge_flat; /* the flat-border threshold kept (--try-merge-flat, --tune-post) */
     double min_segment; /* the small-segment share kept (--tune-post) */
     int tuned;
+    size_t joined; /* labels the tuned clean-up joins into others (--tune-join) */
 } result;
 
 /* The box corners the simulated user tries on a decision graph: quantiles of rho and delta that halve the
@@ -443,9 +445,11 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         for (int i = 0; rc == PS_OK && i < nt; i++)
             ref[i] = hum[i].intent;
         if (rc == PS_OK)
-            rc = ps_tune_cleanup(&m, sh, (size_t)nt, ref, NULL, err);
+            rc = ps_tune_cleanup(&m, sh, (size_t)nt, ref, bo->tune_join, NULL, err);
         if (rc == PS_OK)
             r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
+        for (uint32_t l = 0; rc == PS_OK && m.join && l < m.k; l++)
+            r->joined += m.join[l] != l;
         free(ref);
         r->t_user += now() - t4; /* the user's time, as the labelling is */
     }
@@ -454,7 +458,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         /* the tuned clean-up is the model's: a training shape's final patch labels go through the face
          * level with the parameters it was trained with */
         ps_model mt = m; /* a shallow copy: the network is only read */
-        mt.params = p;
+        mt.params = p, mt.join = NULL;
         final_job fj = {sh, hum, &m, &mt, lab, j.offset, nt, fl_out, NULL, NULL, NULL};
         fj.t = calloc((size_t)n, sizeof *fj.t), fj.rc = calloc((size_t)n, sizeof *fj.rc);
         fj.err = calloc((size_t)n, sizeof *fj.err);
@@ -743,6 +747,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.refine = 1;
         } else if (strcmp(s, "--tune-post") == 0) {
             o.tune_post = 1;
+        } else if (strcmp(s, "--tune-join") == 0) {
+            o.tune_post = o.tune_join = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
             if (!(v = cli_value(&a, s)))
                 return EXIT_USAGE;
@@ -828,8 +834,10 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (o.nflat)
             printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
         if (r->tuned)
-            printf("%-10s clean-up: min-segment %g, merge-flat %g degrees kept\n", "", r->min_segment,
-                   r->merge_flat * 180 / M_PI);
+            printf("%-10s clean-up: min-segment %g, merge-flat %g degrees%s kept\n", "", r->min_segment,
+                   r->merge_flat * 180 / M_PI, o.tune_join ? (r->joined ? ", joins" : ", no join") : "");
+        if (r->tuned && o.tune_join && r->joined)
+            printf("%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
         if (o.nrates)
             printf("%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
         fflush(stdout);
@@ -871,6 +879,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"merge_flat_degrees\": %g", r->merge_flat * 180 / M_PI);
             if (r->tuned)
                 fprintf(af.f, ", \"min_segment\": %g", r->min_segment);
+            if (r->tuned && o.tune_join)
+                fprintf(af.f, ", \"labels_joined\": %zu", r->joined);
             if (o.nrates)
                 fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
             if (nw)
@@ -914,7 +924,8 @@ const ps_command cmd_bench = {
     "       clusters take the joint label most of their area has, and whose soft rows come from that graph, as\n"
     "       the workstation's per-shape mode does), --tune-post (after training, the user segments its training\n"
     "       shapes with the model and keeps the small-segment share and flat-border threshold that agree best\n"
-    "       with its intent), --try-rates P,P,... (the user also redraws the kept decision graph with d_c at\n"
+    "       with its intent), --tune-join (--tune-post that also joins labels, best join first, while the\n"
+    "       model's segmentations of the training shapes agree better with the intent), --try-rates P,P,... (the user also redraws the kept decision graph with d_c at\n"
     "       each neighbour rate, in percent, and keeps the one with the best preview)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
