@@ -660,8 +660,8 @@ static double *self_prior(const ps_model *m, const ps_prepared *s, ps_error *err
     return P;
 }
 
-int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, const uint32_t *init, uint32_t *face_labels,
-               ps_error *err)
+int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *prior, const uint32_t *init, uint32_t *pl,
+                       ps_error *err)
 {
     double *own = NULL;
     if (!prior && m->params.self_prior) {
@@ -672,9 +672,8 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
     size_t k = m->k, np = g->np, dim = g->dim;
     const ps_seg_params *p = &m->params;
     double *un = malloc((np * k + 1) * sizeof *un), *pr = malloc((k + 1) * sizeof *pr);
-    uint32_t *pl = malloc((np + 1) * sizeof *pl);
     int rc = PS_OK;
-    if (!un || !pr || !pl) {
+    if (!un || !pr) {
         rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
         goto done;
     }
@@ -692,71 +691,126 @@ int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, con
         }
         pl[i] = init ? init[i] : arg;
     }
-    if ((rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, pl, err)))
-        goto done;
-    rc = ps_segment_faces(m, s, pl, face_labels, err);
+    rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, pl, err);
 done:
-    free(un), free(pr), free(pl), free(own);
+    free(un), free(pr), free(own);
     return rc;
 }
+
+int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, const uint32_t *init, uint32_t *face_labels,
+               ps_error *err)
+{
+    uint32_t *pl = malloc((s->pg.np + 1) * sizeof *pl);
+    if (!pl)
+        return ps_fail(err, PS_EFAIL, "out of memory segmenting");
+    int rc = ps_segment_patches(m, s, prior, init, pl, err);
+    if (rc == PS_OK)
+        rc = ps_segment_faces(m, s, pl, face_labels, err);
+    free(pl);
+    return rc;
+}
+
+enum { FACE_REACH = 2 }; /* rings of patches about a patch border whose faces the face level may move */
 
 int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels, ps_error *err)
 {
     const ps_patch_graph *g = &s->pg;
-    size_t k = m->k, nt = s->shape.mesh.nt, dim = g->dim;
+    const ps_topology *t = &s->shape.topo;
+    size_t k = m->k, nt = s->shape.mesh.nt, dim = g->dim, np = g->np;
     const ps_seg_params *p = &m->params;
-    double *pr = malloc((k + 1) * sizeof *pr), *fu = malloc((nt * k + 1) * sizeof *fu), *fw = NULL;
-    uint32_t *tl = malloc((nt + 1) * sizeof *tl), *fe = NULL;
+    const uint32_t none = UINT32_MAX;
+    double *pr = malloc((k + 1) * sizeof *pr), *fu = NULL, *fw = NULL;
+    uint32_t *tl = NULL, *fe = NULL, *cid = malloc((k + 1) * sizeof *cid), *lab = malloc((k + 1) * sizeof *lab);
+    uint32_t *node = malloc((nt + 1) * sizeof *node), *face = malloc((nt + 1) * sizeof *face);
+    unsigned char *active = calloc(np + 1, 1);
     int rc = PS_OK;
     double in[64];
-    if (!pr || !fu || !tl) {
+    if (!pr || !cid || !lab || !node || !face || !active) {
         rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
         goto done;
     }
-    /* the patch labels, loosened by each face's own prediction, so borders can move onto
-     * the concave creases inside a patch's reach */
-    const ps_topology *t = &s->shape.topo;
-    double mean_area = s->shape.geom.total_area / (double)nt, mean_len = 0;
-    size_t ne = 0;
+    /* only the labels the patches carry compete: a face leaves its patch's label only for a neighbour's,
+     * since its unary for any other label (-log(0.4 p) >= 0.92) is above its own (<= 0.51) and a label
+     * present nowhere near cannot shorten a border, so the cut runs over far fewer labels than the model's */
+    size_t kc = 0;
+    for (size_t l = 0; l < k; l++)
+        cid[l] = none;
+    for (size_t i = 0; i < np; i++)
+        cid[pl[i]] = 0;
+    for (size_t l = 0; l < k; l++)
+        if (cid[l] != none)
+            cid[l] = (uint32_t)kc, lab[kc++] = (uint32_t)l;
+    /* and only the faces of patches on a border move: a border shifts within a patch's reach, so the faces
+     * of a patch whose neighbours all share its label keep it and enter the cut as fixed neighbours */
+    for (size_t e = 0; e < g->ne; e++)
+        if (pl[g->edge[2 * e]] != pl[g->edge[2 * e + 1]])
+            active[g->edge[2 * e]] = active[g->edge[2 * e + 1]] = 1;
+    for (int ring = 2; ring <= FACE_REACH; ring++) /* the reach: FACE_REACH rings of patches about a border */
+        for (size_t e = 0; e < g->ne; e++) {
+            uint32_t a = g->edge[2 * e], b = g->edge[2 * e + 1];
+            if (active[a] == ring - 1 && !active[b])
+                active[b] = (unsigned char)ring;
+            else if (active[b] == ring - 1 && !active[a])
+                active[a] = (unsigned char)ring;
+        }
+    size_t na = 0, ne = 0, nall = 0;
+    double mean_len = 0;
     for (size_t f = 0; f < nt; f++) {
-        net_input(g, p->context, s->tri_feat + f * dim, g->patch[f], in); /* a face's context: its patch's */
-        ps_mlp_predict(&m->mlp, in, pr);
-        uint32_t lp = pl[g->patch[f]];
-        double a = s->shape.geom.area[f] / mean_area;
-        for (size_t l = 0; l < k; l++)
-            fu[f * k + l] = a * nlog(0.6 * (l == lp) + 0.4 * pr[l]);
-        tl[f] = lp;
-        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++)
-            ne += t->adj_tri[j] > f;
-    }
-    fe = malloc((2 * ne + 1) * sizeof *fe), fw = malloc((ne + 1) * sizeof *fw);
-    if (!fe || !fw) {
-        rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
-        goto done;
-    }
-    size_t e = 0;
-    for (size_t f = 0; f < nt; f++)
+        node[f] = active[g->patch[f]] ? (uint32_t)na : none;
+        if (node[f] != none)
+            face[na++] = (uint32_t)f;
         for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
-            uint32_t u = t->adj_tri[j];
+            uint32_t u = t->adj_tri[j], me = t->adj_edge[j];
             if (u <= f)
                 continue;
-            uint32_t me = t->adj_edge[j];
-            double len = v3_dist(s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me], s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me + 1]);
-            fe[2 * e] = (uint32_t)f, fe[2 * e + 1] = u;
-            fw[e] = len * ps_crease_cost(s->shape.geom.dihedral[j]);
-            mean_len += len;
-            e++;
+            mean_len += v3_dist(s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me], s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me + 1]);
+            nall++;
         }
-    mean_len /= (double)(e ? e : 1);
-    for (size_t i = 0; i < e; i++)
-        fw[i] *= p->face_gamma / mean_len;
-    ps_mrf mrf = {nt, k, fu, e, fe, fw};
-    if ((rc = ps_alpha_expansion(&mrf, tl, 4, NULL, err)))
-        goto done;
+    }
+    mean_len /= (double)(nall ? nall : 1);
     for (size_t f = 0; f < nt; f++)
-        face_labels[s->shape.mesh.tri_face[f]] = m->join ? m->join[tl[f]] : tl[f];
+        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++)
+            ne += t->adj_tri[j] > f && node[f] != none && node[t->adj_tri[j]] != none;
+    fu = malloc((na * kc + 1) * sizeof *fu), tl = malloc((na + 1) * sizeof *tl);
+    fe = malloc((2 * ne + 1) * sizeof *fe), fw = malloc((ne + 1) * sizeof *fw);
+    if (!fu || !tl || !fe || !fw) {
+        rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
+        goto done;
+    }
+    /* the patch labels, loosened by each face's own prediction, so borders can move onto the concave
+     * creases inside a patch's reach */
+    double mean_area = s->shape.geom.total_area / (double)nt;
+    size_t e = 0;
+    for (size_t i = 0; i < na; i++) {
+        uint32_t f = face[i], lp = pl[g->patch[f]];
+        net_input(g, p->context, s->tri_feat + (size_t)f * dim, g->patch[f], in); /* a face's context: its patch's */
+        ps_mlp_predict(&m->mlp, in, pr);
+        double a = s->shape.geom.area[f] / mean_area, *row = fu + i * kc;
+        for (size_t c = 0; c < kc; c++)
+            row[c] = a * nlog(0.6 * (lab[c] == lp) + 0.4 * pr[lab[c]]);
+        tl[i] = cid[lp];
+        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
+            uint32_t u = t->adj_tri[j], me = t->adj_edge[j];
+            double len = v3_dist(s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me], s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me + 1]);
+            double w = len * ps_crease_cost(s->shape.geom.dihedral[j]) * p->face_gamma / mean_len;
+            if (node[u] == none) { /* a fixed neighbour: its border is paid by every other label */
+                for (size_t c = 0; c < kc; c++)
+                    row[c] += lab[c] == pl[g->patch[u]] ? 0 : w;
+            } else if (u > f) {
+                fe[2 * e] = (uint32_t)i, fe[2 * e + 1] = node[u], fw[e] = w;
+                e++;
+            }
+        }
+    }
+    ps_mrf mrf = {na, kc, fu, e, fe, fw};
+    if (na && (rc = ps_alpha_expansion(&mrf, tl, 4, NULL, err)))
+        goto done;
+    for (size_t f = 0; f < nt; f++) {
+        uint32_t l = node[f] == none ? pl[g->patch[f]] : lab[tl[node[f]]];
+        face_labels[s->shape.mesh.tri_face[f]] = m->join ? m->join[l] : l;
+    }
     rc = ps_finish_labels(&s->shape, face_labels, p, err);
 done:
-    free(pr), free(fu), free(fw), free(tl), free(fe);
+    free(pr), free(fu), free(fw), free(tl), free(fe), free(cid), free(lab), free(node), free(face), free(active);
     return rc;
 }

@@ -120,6 +120,11 @@ int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, con
 int ps_segment(const ps_model *m, const ps_prepared *s, const double *patch_prior, const uint32_t *patch_init,
                uint32_t *face_labels, ps_error *err);
 
+/* Segmentation's patch level alone: the network (with patch_prior where given) and the patch cut, labels
+ * into pl[np]. ps_segment is ps_segment_patches then ps_segment_faces. */
+int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *patch_prior, const uint32_t *patch_init,
+                       uint32_t *pl, ps_error *err);
+
 /* Segmentation's face level alone: patch labels pl[np] of a prepared shape, loosened by the network's
  * prediction for each face, cut again on the faces so borders move onto concave creases inside a patch's
  * reach, then the model's clean-up (m->join, then m->params'). What ps_segment ends with, and what a training shape's final patch

@@ -1,6 +1,6 @@
-/* tune_cleanup.h — the model's clean-up (label joins, small-segment share, flat-border threshold) chosen on
- * shapes whose wanted segmentation is known: what a person does with a slider over the model's predictions
- * for shapes already labelled. Only the clean-up changes; the network and every other parameter stay. */
+/* tune_cleanup.h — how the model finishes a segmentation (face-level smoothness, label joins, small-segment
+ * share, flat-border threshold) chosen on shapes whose wanted segmentation is known: what a person does with
+ * sliders over the model's predictions for shapes already labelled. The network and training stay. */
 #ifndef PS_TUNE_CLEANUP_H
 #define PS_TUNE_CLEANUP_H
 
@@ -9,14 +9,20 @@
 /* The grid tried: every share of PS_CLEANUP_SHARES with every threshold of PS_CLEANUP_FLAT_DEG (degrees). */
 #define PS_CLEANUP_SHARES {0.001, 0.003, 0.01, 0.02}
 #define PS_CLEANUP_FLAT_DEG {0, 2, 4}
+/* With PS_TUNE_FACE_GAMMA, the face-level smoothness candidates tried under the whole grid. */
+#define PS_CLEANUP_FACE_GAMMA {0.5, 1, 2, 4}
 
-/* Segments each shape with m and no clean-up; with joins, first chooses which labels to join (ps_label_join
- * against ref, kept in m->join, NULL when none helps); then applies each pair of the grid and keeps in
- * m->params the pair whose segments agree best (mean 1 - RI) with the segments of ref[i] (file-face labels of
- * shape i, any ids). *score (may be NULL) gets that mean. Ties keep the earlier pair (smaller share, then
- * smaller threshold). Shapes run on m->params.threads threads; the result does not depend on their number.
- * Errors: PS_EUSAGE for no shapes; those of ps_segment. m is unchanged on error. */
-int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, int joins,
+enum { PS_TUNE_JOINS = 1, PS_TUNE_FACE_GAMMA = 2 };
+
+/* Segments each shape with m and no clean-up; with PS_TUNE_FACE_GAMMA in `what`, at each face-level
+ * smoothness of PS_CLEANUP_FACE_GAMMA (else at m's own); with PS_TUNE_JOINS, chooses at each which labels to
+ * join (ps_label_join against ref); then applies each pair of the grid and keeps in m the smoothness, joins
+ * (m->join, replaced: NULL when none helps) and pair whose segments agree best (mean 1 - RI) with the
+ * segments of ref[i] (file-face labels of shape i, any ids). *score (may be NULL) gets that mean. Ties keep
+ * the earlier choice (smaller smoothness, share, then threshold). Shapes run on m->params.threads threads;
+ * the result does not depend on their number. Errors: PS_EUSAGE for no shapes; those of ps_segment. m is
+ * unchanged on error. */
+int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, int what,
                     double *score, ps_error *err);
 
 #endif

@@ -11,9 +11,12 @@ P=build/tui/peakseg
 out=build/demo
 # the demo category: 20 generated creatures in the PSB layout
 "$P" -q demo-data "$out" --count 20 --seed 1
-# the main job: a simulated user picks centres on the decision graph of 15 training creatures, the model
-# is trained, and the 5 others are segmented with no ground truth in sight, then scored
-"$P" bench category "$out" --out "$out/predictions" --json "$out/bench.json"
+# the main job: a simulated user picks centres on the decision graph of 15 training creatures (the best
+# of eight descriptor variants, each shape then redrawn on its own graph), the model is trained and tunes
+# how it finishes a segmentation on those 15, and the 5 others are segmented with no ground truth in sight,
+# then scored (the configuration tests/demo_quality.sh holds to test 1-RI <= 0.05)
+"$P" bench category "$out" --face-gamma 2 --prior-weight 10 --refine --try-weights standard --pick-variant preview \
+  --tune-join --tune-smooth --out "$out/predictions" --json "$out/bench.json"
 "$P" render "$out/data/off/$(grep -o '"test_ids": \[[0-9]*' "$out/bench.json" | grep -o '[0-9]*$').off" \
   --seg "$out/predictions/Category/$(grep -o '"test_ids": \[[0-9]*' "$out/bench.json" | grep -o '[0-9]*$').seg" \
   --term --cols 60 --rows 20

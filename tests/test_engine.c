@@ -2,7 +2,8 @@
  * deterministic (any thread count), predictions beat the trivial one-segment answer, the model file
  * round-trips and refuses truncated, corrupt, foreign and newer files; a training shape's face level keeps
  * its patch labels without smoothness and never raises the energy with it; the clean-up tuner recovers a
- * clean-up that produced its references exactly and leaves the network alone. */
+ * clean-up that produced its references exactly and leaves the network alone, and likewise label joins and a
+ * face-level smoothness. */
 #include "testlib.h"
 
 #include <math.h>
@@ -300,8 +301,8 @@ static void tune_joins(void)
     double s_plain = 1, s_join = 1, s_two = 1;
     CHECK_OK(ps_tune_cleanup(&plain, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s_plain, &e), &e);
     two.params.threads = 2;
-    CHECK_OK(ps_tune_cleanup(&two, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 1, &s_two, &e), &e);
-    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 1, &s_join, &e), &e);
+    CHECK_OK(ps_tune_cleanup(&two, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, PS_TUNE_JOINS, &s_two, &e), &e);
+    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, PS_TUNE_JOINS, &s_join, &e), &e);
     printf("  joins: label %u into %u; 1-RI %.4f with joins, %.4f without\n", b, a, s_join, s_plain);
     CHECK(m.join && m.join[b] == a && s_join < s_plain);
     CHECK(two.join && memcmp(two.join, m.join, m.k * sizeof *m.join) == 0 && s_two == s_join);
@@ -317,6 +318,36 @@ static void tune_joins(void)
     CHECK(fabs(model_score(&r, ref) - s_join) < 1e-12);
     unlink(path);
     ps_model_free(&r);
+    for (int i = 0; i < NTRAIN + NTEST; i++)
+        free(ref[i]);
+    ps_model_free(&m);
+}
+
+/* References made by the model at another face-level smoothness of the candidates: the tuner finds one
+ * that reproduces them, which the trained smoothness does not. */
+static void tune_smooth(void)
+{
+    ps_model m;
+    uint32_t *lab;
+    if (train(1, &m, &lab))
+        return;
+    free(lab);
+    ps_error e;
+    ps_model q = m;
+    q.params.face_gamma = 4;
+    uint32_t *ref[NTRAIN + NTEST];
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
+        CHECK_OK(ps_segment(&q, &sh[i], NULL, NULL, ref[i], &e), &e);
+    }
+    ps_model plain = m;
+    double s_plain = 1, s_smooth = 1;
+    CHECK_OK(ps_tune_cleanup(&plain, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s_plain, &e), &e);
+    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, PS_TUNE_FACE_GAMMA, &s_smooth, &e), &e);
+    printf("  smoothness %g kept (trained %g): 1-RI %.4f, %.4f without choosing it\n", m.params.face_gamma,
+           plain.params.face_gamma, s_smooth, s_plain);
+    CHECK(s_smooth < 1e-12 && s_plain > 1e-6 && m.params.face_gamma > plain.params.face_gamma);
+    CHECK(fabs(model_score(&m, ref) - s_smooth) < 1e-12);
     for (int i = 0; i < NTRAIN + NTEST; i++)
         free(ref[i]);
     ps_model_free(&m);
@@ -372,6 +403,7 @@ int main(void)
     RUN(training_faces);
     RUN(tune_cleanup);
     RUN(tune_joins);
+    RUN(tune_smooth);
     RUN(params_check);
     RUN(bad_selection);
     for (int i = 0; i < NTRAIN + NTEST; i++)

@@ -140,6 +140,7 @@ typedef struct bench_opts {
     int refine;       /* after the joint box, each shape's own graph redraws its borders (labels stay joint) */
     int tune_post;    /* the clean-up is tuned on the model's segmentations of the training shapes (intent) */
     int tune_join;    /* that tuning also joins labels */
+    int tune_smooth;  /* and chooses the face-level smoothness */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
     double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
     size_t nrates;
@@ -160,6 +161,7 @@ typedef struct result {
     double min_segment; /* the small-segment share kept (--tune-post) */
     int tuned;
     size_t joined; /* labels the tuned clean-up joins into others (--tune-join) */
+    double face_gamma; /* the model's face-level smoothness (--tune-smooth) */
 } result;
 
 /* The box corners the simulated user tries on a decision graph: quantiles of rho and delta that halve the
@@ -422,10 +424,11 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         ps_seg_params q = p;
         q.merge_flat = bo->flat[c];
         double sc = 0;
+        ps_model mq = m; /* a shallow copy: the training shapes' face level, with this threshold */
+        mq.params = q, mq.join = NULL;
         for (int i = 0; rc == PS_OK && i < nt; i++) {
             size_t nf = sh[i].shape.mesh.nf;
-            ps_patch_to_faces(&sh[i], lab + j.offset[i], fl);
-            if ((rc = ps_finish_labels(&sh[i].shape, fl, &q, err)))
+            if ((rc = ps_segment_faces(&mq, &sh[i], lab + j.offset[i], fl, err)))
                 break;
             ps_segments_from_labels(&sh[i].shape, fl, sg);
             sc += ps_rand_index(nf, sg, hum[i].intent) / nt;
@@ -445,9 +448,11 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         for (int i = 0; rc == PS_OK && i < nt; i++)
             ref[i] = hum[i].intent;
         if (rc == PS_OK)
-            rc = ps_tune_cleanup(&m, sh, (size_t)nt, ref, bo->tune_join, NULL, err);
+            rc = ps_tune_cleanup(&m, sh, (size_t)nt, ref,
+                                 (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0), NULL, err);
         if (rc == PS_OK)
             r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
+        r->face_gamma = m.params.face_gamma;
         for (uint32_t l = 0; rc == PS_OK && m.join && l < m.k; l++)
             r->joined += m.join[l] != l;
         free(ref);
@@ -749,6 +754,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.tune_post = 1;
         } else if (strcmp(s, "--tune-join") == 0) {
             o.tune_post = o.tune_join = 1;
+        } else if (strcmp(s, "--tune-smooth") == 0) {
+            o.tune_post = o.tune_smooth = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
             if (!(v = cli_value(&a, s)))
                 return EXIT_USAGE;
@@ -836,6 +843,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (r->tuned)
             printf("%-10s clean-up: min-segment %g, merge-flat %g degrees%s kept\n", "", r->min_segment,
                    r->merge_flat * 180 / M_PI, o.tune_join ? (r->joined ? ", joins" : ", no join") : "");
+        if (r->tuned && o.tune_smooth)
+            printf("%-10s           face-level smoothness %g kept\n", "", r->face_gamma);
         if (r->tuned && o.tune_join && r->joined)
             printf("%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
         if (o.nrates)
@@ -881,6 +890,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"min_segment\": %g", r->min_segment);
             if (r->tuned && o.tune_join)
                 fprintf(af.f, ", \"labels_joined\": %zu", r->joined);
+            if (r->tuned && o.tune_smooth)
+                fprintf(af.f, ", \"face_gamma\": %g", r->face_gamma);
             if (o.nrates)
                 fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
             if (nw)
@@ -925,7 +936,8 @@ const ps_command cmd_bench = {
     "       the workstation's per-shape mode does), --tune-post (after training, the user segments its training\n"
     "       shapes with the model and keeps the small-segment share and flat-border threshold that agree best\n"
     "       with its intent), --tune-join (--tune-post that also joins labels, best join first, while the\n"
-    "       model's segmentations of the training shapes agree better with the intent), --try-rates P,P,... (the user also redraws the kept decision graph with d_c at\n"
+    "       model's segmentations of the training shapes agree better with the intent), --tune-smooth (it also\n"
+    "       picks the model's face-level smoothness among 0.5, 1, 2, 4), --try-rates P,P,... (the user also redraws the kept decision graph with d_c at\n"
     "       each neighbour rate, in percent, and keeps the one with the best preview)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
