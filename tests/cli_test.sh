@@ -127,6 +127,12 @@ check bench-refine-prior 0 "clean-up: min-segment" -- "$P" bench category "$T/ca
     --tune-post --try-rates 1,4 --face-gamma 2 --patches 200 --json "$T/rj.json"
 python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert 0 <= c["preview_rand_index"] < 1 and c["labels"] >= 2 and c["min_segment"] in (0.001, 0.003, 0.01, 0.02) and c["merge_flat_degrees"] in (0, 2, 4) and c["neighbour_rate"] in (0.01, 0.04)' \
     "$T/rj.json" && echo "ok   bench-refine-prior-json" || { echo "FAIL bench-refine-prior-json"; fails=$((fails + 1)); }
+# the refinement that also tries the workstation's `v` (clusters matched to label means), with the tuned
+# joins and smoothness: runs and reports what it kept
+check bench-refine-means 0 "face-level smoothness" -- "$P" bench category "$T/cat5" --refine-means --tune-join \
+    --tune-smooth --patches 200 --json "$T/rm.json"
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert 0 <= c["preview_rand_index"] < 1 and c["face_gamma"] in (0.5, 1, 2, 4) and 0 <= c["labels_joined"] < c["labels"]' \
+    "$T/rm.json" && echo "ok   bench-refine-means-json" || { echo "FAIL bench-refine-means-json"; fails=$((fails + 1)); }
 check bench-bad-rates 2 "--try-rates: expected up to 4 percentages" -- "$P" bench category "$T/cat5" --try-rates 2,60
 check train-bad-prior 2 "--prior-weight: expected a number in 0..100" -- "$P" train "$T/demo" --select auto --prior-weight -1 \
     -o "$T/x.psm"

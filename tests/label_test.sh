@@ -115,6 +115,13 @@ expect help-overlay "grep -q 'undo / redo' '$T/h1'"
 fresh; label "$U" 'g<Space><S-Down><Space>' "$T/dp" "$T/cat" $ENGINE
 expect per-shape-mode "grep -q 'shape graph' '$T/dp' && grep -q '^mode per-shape' '$U/session.txt' && grep -q '2/6 labeled' '$T/dp'"
 expect per-shape-files "[ -s '$U/labels/1.seg' ] && [ -s '$U/labels/2.seg' ] && [ \$(grep -c ' accept ' '$U/history.log') = 2 ]"
+# v: the own graph's clusters matched to the category's label means instead of the joint vote; undoable
+label "$U" 'v' "$T/dv"
+expect per-shape-means "grep -q 'per-shape means' '$T/dv' && grep -q '^match means' '$U/session.txt' && grep -q ' match means$' '$U/history.log'"
+label "$U" 'vvu' "$T/dv2"
+expect per-shape-means-undo "grep -q '^match vote' '$U/session.txt' && ! grep -q 'per-shape means' '$T/dv2'"
+label "$U" '' "$T/dv3"
+expect per-shape-means-resume "grep -q '^match vote' '$U/session.txt' && grep -q 'per-shape' '$T/dv3'"
 label "$U" 'gw' "$T/dw"
 png=$(ls "$U"/png/*.png 2>/dev/null | head -1)
 expect png-export "[ -n '$png' ] && head -c 8 '$png' | od -An -c | grep -q 'P   N   G' && grep -q 'wrote ' '$T/dw'"

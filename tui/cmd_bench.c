@@ -141,6 +141,7 @@ typedef struct bench_opts {
     int tune_post;    /* the clean-up is tuned on the model's segmentations of the training shapes (intent) */
     int tune_join;    /* that tuning also joins labels */
     int tune_smooth;  /* and chooses the face-level smoothness */
+    int refine_means; /* the refinement also tries matching clusters to the category's label means */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
     double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
     size_t nrates;
@@ -234,8 +235,39 @@ enum { REFINE_MAX_CLUSTERS = 200 }; /* a shape's own box with more centres than 
  * matches its intent best. jl: the shape's joint labels, replaced in place; the kept box's clusters and their
  * labels go to kept_cl[n] and kept_map[*kept_kc] (*kept_kc = 0 when the joint labelling stays). Returns the
  * best score. */
+/* Clusters cl[np] (kc of them) of a shape onto the category's k labels: each the label whose mean feature
+ * cat[k * dim] is nearest its own mean, as the workstation's `v` does (one-to-one Hungarian matching was
+ * measured worse: it forces alike clusters, a hand's fingers, onto different labels). */
+static void match_means(const ps_prepared *s, const uint32_t *cl, size_t kc, const double *cat, size_t k, uint32_t *map)
+{
+    size_t dim = s->pg.dim, np = s->pg.np;
+    double *m = calloc(kc * dim + 1, sizeof *m), *w = calloc(kc + 1, sizeof *w);
+    for (size_t l = 0; l < kc; l++)
+        map[l] = 0;
+    if (m && w) {
+        for (size_t q = 0; q < np; q++) {
+            w[cl[q]] += 1;
+            for (size_t d = 0; d < dim; d++)
+                m[cl[q] * dim + d] += s->pg.feat[q * dim + d];
+        }
+        for (size_t l = 0; l < kc; l++) {
+            double best = INFINITY;
+            for (size_t c = 0; c < k; c++) {
+                double x2 = 0;
+                for (size_t d = 0; d < dim; d++) {
+                    double x = (w[l] > 0 ? m[l * dim + d] / w[l] : 0) - cat[c * dim + d];
+                    x2 += x * x;
+                }
+                if (x2 < best) /* labels no other shape has (infinite means) never win */
+                    best = x2, map[l] = (uint32_t)c;
+            }
+        }
+    }
+    free(m), free(w);
+}
+
 static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand *pr, size_t k, int grid, uint32_t *jl,
-                           uint32_t *kept_cl, uint32_t *kept_map, size_t *kept_kc, int *moves)
+                           const double *cat, uint32_t *kept_cl, uint32_t *kept_map, size_t *kept_kc, int *moves)
 {
     *kept_kc = 0;
     size_t n = d->n;
@@ -257,13 +289,17 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
             if (kc < 2 || kc > REFINE_MAX_CLUSTERS || ps_dpc_assign(d, cs, kc, cl, &e) ||
                 ps_label_vote(cl, jl, s->pg.area, n, kc, k, map, &e))
                 continue;
-            (*moves)++;
-            for (size_t q = 0; q < n; q++)
-                cand[q] = map[cl[q]];
-            double sc = ps_patch_rand_score(pr, cand, NULL);
-            if (sc < best) {
-                best = sc, memcpy(keep, cand, n * sizeof *keep);
-                memcpy(kept_cl, cl, n * sizeof *kept_cl), memcpy(kept_map, map, kc * sizeof *kept_map), *kept_kc = kc;
+            for (int how = 0; how < (cat ? 2 : 1); how++) { /* the vote, then (with cat) matching on means */
+                if (how == 1)
+                    match_means(s, cl, kc, cat, k, map);
+                (*moves)++;
+                for (size_t q = 0; q < n; q++)
+                    cand[q] = map[cl[q]];
+                double sc = ps_patch_rand_score(pr, cand, NULL);
+                if (sc < best) {
+                    best = sc, memcpy(keep, cand, n * sizeof *keep);
+                    memcpy(kept_cl, cl, n * sizeof *kept_cl), memcpy(kept_map, map, kc * sizeof *kept_map), *kept_kc = kc;
+                }
             }
         }
     memcpy(jl, keep, n * sizeof *jl);
@@ -292,6 +328,75 @@ static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w
             return rc;
     }
     return PS_OK;
+}
+
+/* The per-shape refinement of a joint labelling, one training shape per task: its own decision graph, the
+ * box the user keeps there, and its soft rows. Each task reads the joint labels as they were (jl0) and
+ * writes only its own shape's rows of lab and P. */
+typedef struct refine_job {
+    const ps_prepared *sh;
+    const ps_joint *j;
+    ps_patch_rand *pr;
+    const ps_dpc_params *dp;
+    size_t k;
+    int grid;
+    const uint32_t *jl0;
+    const double *sum, *cnt; /* --refine-means: the label sums and counts over every shape (else NULL) */
+    uint32_t *lab;
+    double *P;
+    double *prev;
+    int *moves, *rc;
+    ps_error *err;
+} refine_job;
+
+static int refine_one(const refine_job *r, size_t i)
+{
+    const ps_joint *j = r->j;
+    size_t o = j->offset[i], ni = j->offset[i + 1] - o, k = r->k, dim = j->dim, kc = 0;
+    uint32_t *kcl = malloc((ni + 1) * sizeof *kcl), kmap[256];
+    double *Pc = malloc((ni * REFINE_MAX_CLUSTERS + 1) * sizeof *Pc), *cat = NULL;
+    int rc = kcl && Pc ? PS_OK : ps_fail(&r->err[i], PS_EFAIL, "out of memory");
+    if (rc == PS_OK && r->sum) { /* the other shapes' label means */
+        if (!(cat = malloc((k * dim + 1) * sizeof *cat)))
+            rc = ps_fail(&r->err[i], PS_EFAIL, "out of memory");
+        for (size_t l = 0; cat && l < k; l++) {
+            double c = r->cnt[l];
+            for (size_t q = o; q < o + ni; q++)
+                c -= r->jl0[q] == l;
+            for (size_t d = 0; d < dim; d++) {
+                double v = r->sum[l * dim + d];
+                for (size_t q = o; q < o + ni; q++)
+                    v -= r->jl0[q] == l ? j->x[q * dim + d] : 0;
+                cat[l * dim + d] = c > 0 ? v / c : INFINITY;
+            }
+        }
+    }
+    ps_dpc_params dp = *r->dp;
+    dp.threads = 1; /* the shapes are the parallel work */
+    ps_dpc own;
+    memset(&own, 0, sizeof own);
+    if (rc == PS_OK && (rc = ps_dpc_compute(j->x + o * dim, ni, dim, &dp, &own, &r->err[i])) == PS_OK) {
+        r->prev[i] = refine_shape(&own, &r->sh[i], &r->pr[i], k, r->grid, r->lab + o, cat, kcl, kmap, &kc, &r->moves[i]);
+        if (kc && (rc = ps_dpc_soft(&own, j->x + o * dim, kcl, kc, Pc, &r->err[i])) == PS_OK)
+            for (size_t q = 0; q < ni; q++) {
+                double *row = r->P + (o + q) * k;
+                for (size_t l = 0; l < k; l++)
+                    row[l] = 0;
+                for (size_t c = 0; c < kc; c++)
+                    row[kmap[c]] += Pc[q * kc + c];
+            }
+        ps_dpc_free(&own);
+    }
+    free(kcl), free(Pc), free(cat);
+    return rc;
+}
+
+static void refine_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    const refine_job *r = ctx;
+    for (size_t i = b; i < e; i++)
+        r->rc[i] = refine_one(r, i);
 }
 
 /* The final segmentation of every shape of a variant, one shape per task: training shapes from their
@@ -382,31 +487,33 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
             /* as the workstation's per-shape accept: a redrawn shape's soft rows come from its own graph,
              * cluster by cluster, summed into the labels its clusters took; a shape left as it was keeps its
              * joint rows */
-            double prev = 0;
-            size_t maxn = 0;
-            for (int i = 0; i < nt; i++)
-                maxn = j.offset[i + 1] - j.offset[i] > maxn ? j.offset[i + 1] - j.offset[i] : maxn;
-            uint32_t *kcl = malloc((maxn + 1) * sizeof *kcl), kmap[256];
-            double *Pc = malloc((maxn * REFINE_MAX_CLUSTERS + 1) * sizeof *Pc);
-            if (!kcl || !Pc)
+            /* the category's label means over the joint labels (each shape's own patches left out) */
+            double *sum = bo->refine_means ? calloc(k * j.dim + 1, sizeof *sum) : NULL;
+            double *cnt = bo->refine_means ? calloc(k + 1, sizeof *cnt) : NULL;
+            uint32_t *jl0 = malloc((j.n + 1) * sizeof *jl0);
+            refine_job rj = {sh, &j, pr, &dp, k, bo->grid, jl0, sum, cnt, lab, P, NULL, NULL, NULL, NULL};
+            rj.prev = calloc((size_t)nt, sizeof *rj.prev), rj.moves = calloc((size_t)nt, sizeof *rj.moves);
+            rj.rc = calloc((size_t)nt, sizeof *rj.rc), rj.err = calloc((size_t)nt, sizeof *rj.err);
+            if (!jl0 || !rj.prev || !rj.moves || !rj.rc || !rj.err || (bo->refine_means && (!sum || !cnt)))
                 rc = ps_fail(err, PS_EFAIL, "out of memory");
-            for (int i = 0; rc == PS_OK && i < nt; i++) {
-                size_t o = j.offset[i], ni = j.offset[i + 1] - o, kc = 0;
-                ps_dpc own;
-                if ((rc = ps_dpc_compute(j.x + o * j.dim, ni, j.dim, &dp, &own, err)))
-                    break;
-                prev += refine_shape(&own, &sh[i], &pr[i], k, bo->grid, lab + o, kcl, kmap, &kc, &r->moves) / nt;
-                if (kc && (rc = ps_dpc_soft(&own, j.x + o * j.dim, kcl, kc, Pc, err)) == PS_OK)
-                    for (size_t q = 0; q < ni; q++) {
-                        double *row = P + (o + q) * k;
-                        for (size_t l = 0; l < k; l++)
-                            row[l] = 0;
-                        for (size_t c = 0; c < kc; c++)
-                            row[kmap[c]] += Pc[q * kc + c];
-                    }
-                ps_dpc_free(&own);
+            if (rc == PS_OK) {
+                memcpy(jl0, lab, j.n * sizeof *lab);
+                for (size_t q = 0; sum && q < j.n; q++) {
+                    cnt[lab[q]] += 1;
+                    for (size_t dd = 0; dd < j.dim; dd++)
+                        sum[lab[q] * j.dim + dd] += j.x[q * j.dim + dd];
+                }
+                ps_parallel_for(g->threads, (size_t)nt, 1, refine_range, &rj);
             }
-            free(kcl), free(Pc);
+            double prev = 0;
+            for (int i = 0; rc == PS_OK && i < nt; i++) { /* in shape order: the same for any thread count */
+                if (rj.rc[i]) {
+                    rc = rj.rc[i], *err = rj.err[i];
+                    break;
+                }
+                prev += rj.prev[i] / nt, r->moves += rj.moves[i];
+            }
+            free(sum), free(cnt), free(jl0), free(rj.prev), free(rj.moves), free(rj.rc), free(rj.err);
             if (rc == PS_OK)
                 r->preview = prev;
         }
@@ -754,6 +861,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.tune_post = 1;
         } else if (strcmp(s, "--tune-join") == 0) {
             o.tune_post = o.tune_join = 1;
+        } else if (strcmp(s, "--refine-means") == 0) {
+            o.refine = o.refine_means = 1;
         } else if (strcmp(s, "--tune-smooth") == 0) {
             o.tune_post = o.tune_smooth = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */

@@ -111,6 +111,7 @@ static int handle(loop *L, lb_key k)
     case ' ': case LB_K_ENTER: lb_app_accept(a, 0); break;
     case 'A': lb_app_accept(a, 1); break;
     case 'g': lb_app_toggle_mode(a); break;
+    case 'v': lb_app_toggle_match(a); break;
     case 'x': lb_app_toggle_axes(a); break;
     case 'u': lb_app_undo(a); break;
     case 18: lb_app_redo(a); break; /* C-r */

@@ -369,9 +369,10 @@ static size_t category_means(const lb_app *a, size_t skip, double **mean)
     return K;
 }
 
-/* Per-shape clusters (local[np], kl of them) onto the category's labels: Hungarian on cluster means, extra
- * clusters to the nearest label; the identity before anything is accepted. */
-static void match_clusters(lb_app *a, size_t i, const uint32_t *local, size_t kl, uint32_t *map)
+/* Per-shape clusters (local[np], kl of them) onto the category's labels by cluster means: one to one
+ * (Hungarian, extra clusters to the nearest label), or with nearest each to its nearest label (the `v` mode:
+ * alike clusters may share a label); the identity before anything is accepted. */
+static void match_clusters(lb_app *a, size_t i, const uint32_t *local, size_t kl, int nearest, uint32_t *map)
 {
     double *cat;
     size_t K = category_means(a, i, &cat), dim = a->prep[i].pg.dim, np = a->prep[i].pg.np;
@@ -379,7 +380,7 @@ static void match_clusters(lb_app *a, size_t i, const uint32_t *local, size_t kl
         map[l] = (uint32_t)l;
     if (!K)
         return;
-    double *m = calloc(kl * dim + 1, sizeof *m), *w = calloc(kl + 1, sizeof *w), *cost = malloc((kl * K + 1) * sizeof *cost);
+    double *m = calloc(kl * dim + 1, sizeof *m), *w = calloc(kl + 1, sizeof *w), *cost = calloc(kl * K + 1, sizeof *cost);
     long *match = malloc((kl + 1) * sizeof *match);
     if (m && w && cost && match) {
         for (size_t q = 0; q < np; q++) {
@@ -396,7 +397,11 @@ static void match_clusters(lb_app *a, size_t i, const uint32_t *local, size_t kl
                 }
                 cost[l * K + c] = isfinite(s) ? -sqrt(s) : -1e30;
             }
-        ps_hungarian_max(cost, kl, K, match);
+        if (!nearest)
+            ps_hungarian_max(cost, kl, K, match);
+        else
+            for (size_t l = 0; l < kl; l++)
+                match[l] = -1;
         for (size_t l = 0; l < kl; l++) {
             size_t best = 0;
             for (size_t c = 1; c < K; c++)
@@ -466,8 +471,10 @@ void lb_app_relabel(lb_app *a)
             free(patch);
             return;
         }
-        if (!vote_joint(a, i, lab, a->ncenters, a->map))
-            match_clusters(a, i, lab, a->ncenters, a->map);
+        if (a->doc.match_means)
+            match_clusters(a, i, lab, a->ncenters, 1, a->map);
+        else if (!vote_joint(a, i, lab, a->ncenters, a->map))
+            match_clusters(a, i, lab, a->ncenters, 0, a->map);
         for (size_t q = 0; q < s->pg.np; q++)
             patch[q] = a->map[lab[q]];
     } else {
@@ -748,6 +755,17 @@ int lb_app_toggle_mode(lb_app *a)
     lb_app_relabel(a);
     commit(a, a->doc.per_shape ? "mode per-shape" : "mode joint");
     note(a, "%s decision graph", a->doc.per_shape ? "per-shape" : "joint");
+    return 0;
+}
+
+int lb_app_toggle_match(lb_app *a)
+{
+    if (begin(a))
+        return -1;
+    a->doc.match_means = !a->doc.match_means;
+    lb_app_relabel(a);
+    commit(a, a->doc.match_means ? "match means" : "match vote");
+    note(a, "per-shape clusters take %s", a->doc.match_means ? "the nearest category label (means)" : "the joint labels (vote)");
     return 0;
 }
 

@@ -96,6 +96,8 @@ int lb_app_move_box(lb_app *a, int dx, int dy, int big);
 int lb_app_set_shape(lb_app *a, long delta);
 int lb_app_accept(lb_app *a, int all);
 int lb_app_toggle_mode(lb_app *a);
+/* Per-shape mode: clusters take the joint labels by vote, or the category's labels by their mean features. */
+int lb_app_toggle_match(lb_app *a);
 int lb_app_toggle_axes(lb_app *a);
 int lb_app_undo(lb_app *a);
 int lb_app_redo(lb_app *a);

@@ -301,8 +301,9 @@ int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
     fprintf(f, "%s\n", SESSION_MAGIC);
     for (size_t i = 0; i < sizeof params / sizeof params[0]; i++)
         put_param(f, &s->params, &params[i]);
-    fprintf(f, "mode %s\naxes %s\ncurrent %zu\nbox %.17g %.17g\nview %.17g %.17g %.17g\n",
-            d->per_shape ? "per-shape" : "joint", d->log_axes ? "log" : "linear", d->cur, d->joint.rho0,
+    fprintf(f, "mode %s\nmatch %s\naxes %s\ncurrent %zu\nbox %.17g %.17g\nview %.17g %.17g %.17g\n",
+            d->per_shape ? "per-shape" : "joint", d->match_means ? "means" : "vote", d->log_axes ? "log" : "linear",
+            d->cur, d->joint.rho0,
             d->joint.delta0, d->view.azimuth, d->view.elevation, d->view.zoom);
     if (d->model)
         fprintf(f, "model %llu\n", (unsigned long long)d->model->serial);
@@ -392,6 +393,9 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
         } else if (strcmp(key, "mode") == 0) {
             ok = sscanf(rest, "%63s", a) == 1 && (strcmp(a, "joint") == 0 || strcmp(a, "per-shape") == 0);
             d->per_shape = ok && strcmp(a, "per-shape") == 0;
+        } else if (strcmp(key, "match") == 0) {
+            ok = sscanf(rest, "%63s", a) == 1 && (strcmp(a, "vote") == 0 || strcmp(a, "means") == 0);
+            d->match_means = ok && strcmp(a, "means") == 0;
         } else if (strcmp(key, "axes") == 0) {
             ok = sscanf(rest, "%63s", a) == 1;
             d->log_axes = ok && strcmp(a, "log") == 0;
@@ -451,14 +455,14 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
         return ps_fail(err, PS_EINPUT, "%s: the session lists no shapes", file);
     }
     lb_box joint = d->joint;
-    int per = d->per_shape, logx = d->log_axes;
+    int per = d->per_shape, logx = d->log_axes, means = d->match_means;
     size_t cur = d->cur;
     ps_view view = d->view;
     if (lb_doc_init(d, nshape)) {
         free(rows);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
-    d->joint = joint, d->per_shape = per, d->log_axes = logx, d->cur = cur < nshape ? cur : 0, d->view = view;
+    d->joint = joint, d->per_shape = per, d->match_means = means, d->log_axes = logx, d->cur = cur < nshape ? cur : 0, d->view = view;
     int rc = PS_OK;
     for (size_t i = 0; i < nshape && !rc; i++) {
         d->own[i].rho0 = rows[i].r, d->own[i].delta0 = rows[i].dl;

@@ -36,6 +36,8 @@ typedef struct lb_box {
 typedef struct lb_doc {
     size_t ns;
     int per_shape; /* 0: the joint decision graph of all shapes; 1: the current shape's own */
+    int match_means; /* per-shape: 0 a cluster takes the joint label most of its area has, 1 the category's
+                      * label whose mean feature is nearest its own */
     int log_axes;
     size_t cur;
     lb_box joint;

@@ -16,6 +16,7 @@ const char lb_view_keys_help[] =
     "  Space  Enter      accept the box's labels for this shape\n"
     "  A                 accept them for every unlabeled shape (joint graph)\n"
     "  g                 joint graph of all shapes / this shape's own graph\n"
+    "  v                 own graph: clusters take the joint labels (vote) / the nearest label means\n"
     "  x                 linear / log axes\n"
     "  u  C-r            undo / redo (every action)\n"
     "  r R e E + - 0     rotate, tilt, zoom, reset the preview\n"
@@ -331,7 +332,8 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
     lb_job job = (lb_job)atomic_load(&a->job);
     n += (size_t)snprintf(s + n, sizeof s - n, " [%zu/%zu] %s | centres %zu clusters %zu segments %zu | %s%s", a->doc.cur + 1,
                           a->ses.ns, a->ses.stem[a->doc.cur], a->ncenters, a->nclusters, a->nsegments,
-                          a->doc.per_shape ? "per-shape" : "joint", a->doc.model ? " | model" : "");
+                          a->doc.per_shape ? (a->doc.match_means ? "per-shape means" : "per-shape") : "joint",
+                          a->doc.model ? " | model" : "");
     if (atomic_load(&a->joint_state) == 0) /* accept and train wait for every shape */
         n += (size_t)snprintf(s + n, sizeof s - n, " | loading %zu/%zu", atomic_load(&a->nprepared), a->ses.ns);
     if (n >= sizeof s)
