@@ -791,12 +791,14 @@ int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl
         tl[i] = cid[lp];
         for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
             uint32_t u = t->adj_tri[j], me = t->adj_edge[j];
+            if (node[u] != none && u < f)
+                continue; /* an edge between moving faces is added once, from its lower face */
             double len = v3_dist(s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me], s->shape.mesh.v + 3 * (size_t)t->edge_v[2 * me + 1]);
             double w = len * ps_crease_cost(s->shape.geom.dihedral[j]) * p->face_gamma / mean_len;
             if (node[u] == none) { /* a fixed neighbour: its border is paid by every other label */
                 for (size_t c = 0; c < kc; c++)
                     row[c] += lab[c] == pl[g->patch[u]] ? 0 : w;
-            } else if (u > f) {
+            } else {
                 fe[2 * e] = (uint32_t)i, fe[2 * e + 1] = node[u], fw[e] = w;
                 e++;
             }

@@ -59,6 +59,11 @@ sed -i 's/^param prior-weight .*/param prior-weight -5/' "$T/sbad/session.txt"
 pl=$(grep -n '^param prior-weight' "$T/sbad/session.txt" | cut -d: -f1)
 "$P" -q train --session "$T/sbad" -o "$T/mbad.psm" >"$T/out" 2>&1
 expect session-bad-param "[ $? != 0 ] && grep -q \"session.txt:$pl: cannot read 'param prior-weight -5'\" '$T/out' && [ ! -e '$T/mbad.psm' ]"
+cp -r "$S" "$T/sbad2"
+sed -i 's/^match .*/match nearest/' "$T/sbad2/session.txt"
+ml=$(grep -n '^match' "$T/sbad2/session.txt" | cut -d: -f1)
+"$P" -q train --session "$T/sbad2" -o "$T/mbad2.psm" >"$T/out" 2>&1
+expect session-bad-match "[ $? != 0 ] && grep -q \"session.txt:$ml: cannot read 'match nearest'\" '$T/out' && [ ! -e '$T/mbad2.psm' ]"
 
 # --- resume: reopening shows the same state and changes nothing -----------------------------------------
 cp "$S/session.txt" "$T/before.txt"

@@ -196,58 +196,6 @@ static void training_faces(void)
     ps_model_free(&m);
 }
 
-static void tune_cleanup(void)
-{
-    ps_model m;
-    uint32_t *lab;
-    if (train(1, &m, &lab))
-        return;
-    free(lab);
-    ps_error e;
-    /* references: the model's own segmentations with a clean-up of the grid that is not the model's */
-    ps_model q = m;
-    q.params.min_segment = 0.02, q.params.merge_flat = 4 * M_PI / 180;
-    uint32_t *ref[NTRAIN + NTEST];
-    for (int i = 0; i < NTRAIN + NTEST; i++) {
-        ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
-        CHECK_OK(ps_segment(&q, &sh[i], NULL, NULL, ref[i], &e), &e);
-    }
-    double before = 0; /* the model's own clean-up does not reproduce them, or the test would prove nothing */
-    for (int i = 0; i < NTRAIN + NTEST; i++) {
-        size_t nf = sh[i].shape.mesh.nf;
-        uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
-        CHECK_OK(ps_segment(&m, &sh[i], NULL, NULL, fl, &e), &e);
-        ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
-        before += ps_rand_index(nf, a, b);
-        free(fl), free(a), free(b);
-    }
-    CHECK(before > 1e-6);
-    double *w0 = malloc(m.mlp.nw * sizeof *w0), score = 1;
-    memcpy(w0, m.mlp.w, m.mlp.nw * sizeof *w0);
-    ps_model m2 = m; /* the same search on two threads: the same choice and score, bit for bit */
-    m2.params.threads = 2;
-    double score2 = 1;
-    CHECK_OK(ps_tune_cleanup(&m2, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &score2, &e), &e);
-    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &score, &e), &e);
-    CHECK(score2 == score && m2.params.min_segment == m.params.min_segment && m2.params.merge_flat == m.params.merge_flat);
-    printf("  tuned clean-up: share %g, flat %g degrees, 1-RI %.2g (the model's own clean-up: %.2g)\n",
-           m.params.min_segment, m.params.merge_flat * 180 / M_PI, score, before / (NTRAIN + NTEST));
-    CHECK(score < 1e-12); /* the references' own clean-up (or one equal on these shapes) is found */
-    for (int i = 0; i < NTRAIN + NTEST; i++) { /* and what it keeps reproduces them */
-        size_t nf = sh[i].shape.mesh.nf;
-        uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
-        CHECK_OK(ps_segment(&m, &sh[i], NULL, NULL, fl, &e), &e);
-        ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
-        CHECK(ps_rand_index(nf, a, b) < 1e-12);
-        free(fl), free(a), free(b), free(ref[i]);
-    }
-    CHECK(memcmp(w0, m.mlp.w, m.mlp.nw * sizeof *w0) == 0 && m.params.lambda == q.params.lambda);
-    double ms = m.params.min_segment;
-    CHECK(ps_tune_cleanup(&m, sh, 0, NULL, 0, NULL, &e) == PS_EUSAGE && m.params.min_segment == ms);
-    free(w0);
-    ps_model_free(&m);
-}
-
 /* mean 1 - RI of the model's segmentations of every shape against ref */
 static double model_score(const ps_model *m, uint32_t *const *ref)
 {
@@ -262,6 +210,58 @@ static double model_score(const ps_model *m, uint32_t *const *ref)
         free(fl), free(a), free(b);
     }
     return sum;
+}
+
+/* references: the segmentations of every shape by model q (file-face labels, allocated) */
+static void make_refs(const ps_model *q, uint32_t **ref)
+{
+    ps_error e;
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
+        CHECK_OK(ps_segment(q, &sh[i], NULL, NULL, ref[i], &e), &e);
+    }
+}
+
+static void tune_cleanup(void)
+{
+    ps_model m;
+    uint32_t *lab;
+    if (train(1, &m, &lab))
+        return;
+    free(lab);
+    ps_error e;
+    /* references: the model's own segmentations with a clean-up of the grid that is not the model's */
+    ps_model q = m;
+    q.params.min_segment = 0.02, q.params.merge_flat = 4 * M_PI / 180;
+    uint32_t *ref[NTRAIN + NTEST];
+    make_refs(&q, ref);
+    /* the model's own clean-up does not reproduce them, or the test would prove nothing */
+    double before = model_score(&m, ref);
+    CHECK(before > 1e-6 / (NTRAIN + NTEST));
+    double *w0 = malloc(m.mlp.nw * sizeof *w0), score = 1;
+    memcpy(w0, m.mlp.w, m.mlp.nw * sizeof *w0);
+    ps_model m2 = m; /* the same search on two threads: the same choice and score, bit for bit */
+    m2.params.threads = 2;
+    double score2 = 1;
+    CHECK_OK(ps_tune_cleanup(&m2, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &score2, &e), &e);
+    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &score, &e), &e);
+    CHECK(score2 == score && m2.params.min_segment == m.params.min_segment && m2.params.merge_flat == m.params.merge_flat);
+    printf("  tuned clean-up: share %g, flat %g degrees, 1-RI %.2g (the model's own clean-up: %.2g)\n",
+           m.params.min_segment, m.params.merge_flat * 180 / M_PI, score, before);
+    CHECK(score < 1e-12); /* the references' own clean-up (or one equal on these shapes) is found */
+    for (int i = 0; i < NTRAIN + NTEST; i++) { /* and what it keeps reproduces them */
+        size_t nf = sh[i].shape.mesh.nf;
+        uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
+        CHECK_OK(ps_segment(&m, &sh[i], NULL, NULL, fl, &e), &e);
+        ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
+        CHECK(ps_rand_index(nf, a, b) < 1e-12);
+        free(fl), free(a), free(b), free(ref[i]);
+    }
+    CHECK(memcmp(w0, m.mlp.w, m.mlp.nw * sizeof *w0) == 0 && m.params.lambda == q.params.lambda);
+    double ms = m.params.min_segment;
+    CHECK(ps_tune_cleanup(&m, sh, 0, NULL, 0, NULL, &e) == PS_EUSAGE && m.params.min_segment == ms);
+    free(w0);
+    ps_model_free(&m);
 }
 
 /* References made by the model with two touching labels joined: the tuner joins those two, scores better
@@ -292,10 +292,7 @@ static void tune_joins(void)
     for (uint32_t l = 0; l < m.k; l++)
         q.join[l] = l == b ? a : l;
     uint32_t *ref[NTRAIN + NTEST];
-    for (int i = 0; i < NTRAIN + NTEST; i++) {
-        ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
-        CHECK_OK(ps_segment(&q, &sh[i], NULL, NULL, ref[i], &e), &e);
-    }
+    make_refs(&q, ref);
     free(q.join);
     ps_model plain = m, two = m;
     double s_plain = 1, s_join = 1, s_two = 1;
@@ -336,10 +333,7 @@ static void tune_smooth(void)
     ps_model q = m;
     q.params.face_gamma = 4;
     uint32_t *ref[NTRAIN + NTEST];
-    for (int i = 0; i < NTRAIN + NTEST; i++) {
-        ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
-        CHECK_OK(ps_segment(&q, &sh[i], NULL, NULL, ref[i], &e), &e);
-    }
+    make_refs(&q, ref);
     ps_model plain = m;
     double s_plain = 1, s_smooth = 1;
     CHECK_OK(ps_tune_cleanup(&plain, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s_plain, &e), &e);

@@ -356,20 +356,22 @@ static int refine_one(const refine_job *r, size_t i)
     uint32_t *kcl = malloc((ni + 1) * sizeof *kcl), kmap[256];
     double *Pc = malloc((ni * REFINE_MAX_CLUSTERS + 1) * sizeof *Pc), *cat = NULL;
     int rc = kcl && Pc ? PS_OK : ps_fail(&r->err[i], PS_EFAIL, "out of memory");
-    if (rc == PS_OK && r->sum) { /* the other shapes' label means */
-        if (!(cat = malloc((k * dim + 1) * sizeof *cat)))
+    if (rc == PS_OK && r->sum) { /* the other shapes' label means: the category's sums less this shape's */
+        double *cnt = malloc((k + 1) * sizeof *cnt);
+        if (!(cat = malloc((k * dim + 1) * sizeof *cat)) || !cnt)
             rc = ps_fail(&r->err[i], PS_EFAIL, "out of memory");
-        for (size_t l = 0; cat && l < k; l++) {
-            double c = r->cnt[l];
-            for (size_t q = o; q < o + ni; q++)
-                c -= r->jl0[q] == l;
-            for (size_t d = 0; d < dim; d++) {
-                double v = r->sum[l * dim + d];
-                for (size_t q = o; q < o + ni; q++)
-                    v -= r->jl0[q] == l ? j->x[q * dim + d] : 0;
-                cat[l * dim + d] = c > 0 ? v / c : INFINITY;
+        if (rc == PS_OK) {
+            memcpy(cat, r->sum, k * dim * sizeof *cat), memcpy(cnt, r->cnt, k * sizeof *cnt);
+            for (size_t q = o; q < o + ni; q++) {
+                cnt[r->jl0[q]] -= 1;
+                for (size_t d = 0; d < dim; d++)
+                    cat[r->jl0[q] * dim + d] -= j->x[q * dim + d];
             }
+            for (size_t l = 0; l < k; l++)
+                for (size_t d = 0; d < dim; d++)
+                    cat[l * dim + d] = cnt[l] > 0 ? cat[l * dim + d] / cnt[l] : INFINITY;
         }
+        free(cnt);
     }
     ps_dpc_params dp = *r->dp;
     dp.threads = 1; /* the shapes are the parallel work */
