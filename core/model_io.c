@@ -68,7 +68,7 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     put_u64(&b, p->patches), put_f64(&b, p->lambda), put_f64(&b, p->gamma), put_f64(&b, p->face_gamma);
     put_u32(&b, (uint32_t)p->iters), put_u32(&b, (uint32_t)p->rep);
     put_f64(&b, p->weight[0]), put_f64(&b, p->weight[1]), put_f64(&b, p->weight[2]), put_f64(&b, p->min_segment);
-    put_f64(&b, p->merge_flat), put_f64(&b, p->prior_weight);
+    put_f64(&b, p->merge_flat), put_f64(&b, p->prior_weight), put_f64(&b, p->split_crease);
     put_u32(&b, (uint32_t)p->context), put_u32(&b, (uint32_t)p->self_prior);
     put_f64(&b, p->feat.sdf_cone_deg), put_u32(&b, (uint32_t)p->feat.sdf_rays), put_u32(&b, (uint32_t)p->feat.agd_sources);
     put_u32(&b, (uint32_t)p->mlp.epochs), put_u32(&b, (uint32_t)p->mlp.batch), put_f64(&b, p->mlp.lr);
@@ -149,7 +149,7 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     p->patches = (size_t)get_u64(&b), p->lambda = get_f64(&b), p->gamma = get_f64(&b), p->face_gamma = get_f64(&b);
     p->iters = (int)get_u32(&b), p->rep = (ps_patch_rep)get_u32(&b);
     p->weight[0] = get_f64(&b), p->weight[1] = get_f64(&b), p->weight[2] = get_f64(&b), p->min_segment = get_f64(&b);
-    p->merge_flat = get_f64(&b), p->prior_weight = get_f64(&b);
+    p->merge_flat = get_f64(&b), p->prior_weight = get_f64(&b), p->split_crease = get_f64(&b);
     p->context = (int)get_u32(&b), p->self_prior = (int)get_u32(&b);
     p->feat.sdf_cone_deg = get_f64(&b), p->feat.sdf_rays = (int)get_u32(&b), p->feat.agd_sources = (int)get_u32(&b);
     p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);

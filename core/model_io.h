@@ -6,7 +6,8 @@
 
 #include "segmenter.h"
 
-#define PS_MODEL_VERSION 4 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last */
+#define PS_MODEL_VERSION 5 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last;
+                            * 5: split_crease after prior_weight */
 
 /* Writes m atomically. */
 int ps_model_write(const ps_model *m, const char *path, ps_error *err);

@@ -5,6 +5,7 @@
 #include "alpha_expansion.h"
 #include "hungarian.h"
 #include "merge_flat.h"
+#include "split_creases.h"
 #include "metrics.h"
 #include "vec3.h"
 
@@ -29,6 +30,7 @@ void ps_seg_params_default(ps_seg_params *p)
      * 1,1,1 weights); over the 13 PSB categories 0.001 gives 0.145 / 0.153 against 0.149 / 0.157 */
     p->min_segment = 0.001;
     p->merge_flat = 0;
+    p->split_crease = 0;
     p->context = 0;
     p->self_prior = 0;
     p->prior_weight = 1;
@@ -46,6 +48,7 @@ int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
                       : p->rep != PS_REP_CLOSEST_TO_MEAN && p->rep != PS_REP_AREA_MEAN ? "rep"
                       : !(p->min_segment >= 0 && p->min_segment <= 0.5)    ? "min-segment"
                       : !(p->merge_flat >= 0 && p->merge_flat <= 2)        ? "merge-flat"
+                      : !(p->split_crease >= 0 && p->split_crease <= 3.15) ? "split-crease"
                       : !(p->prior_weight >= 0 && p->prior_weight <= 100)  ? "prior-weight"
                       : p->context < 0 || p->context > 1                   ? "context"
                       : p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512     ? "sdf-rays"
@@ -338,7 +341,9 @@ out:
 
 int ps_finish_labels(const ps_shape *s, uint32_t *labels, const ps_seg_params *p, ps_error *err)
 {
-    int rc = p->merge_flat > 0 ? ps_merge_flat_borders(s, labels, p->merge_flat, err) : PS_OK;
+    int rc = p->split_crease > 0 ? ps_split_creases(s, labels, p->split_crease, NULL, err) : PS_OK;
+    if (rc == PS_OK && p->merge_flat > 0)
+        rc = ps_merge_flat_borders(s, labels, p->merge_flat, err);
     if (rc == PS_OK && p->min_segment > 0)
         rc = ps_merge_small_segments(s, labels, p->min_segment, err);
     return rc;

@@ -11,10 +11,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const double share[] = PS_CLEANUP_SHARES, flat_deg[] = PS_CLEANUP_FLAT_DEG, face_gammas[] = PS_CLEANUP_FACE_GAMMA;
+static const double share[] = PS_CLEANUP_SHARES, flat_deg[] = PS_CLEANUP_FLAT_DEG, split_deg[] = PS_CLEANUP_SPLIT_DEG,
+                    face_gammas[] = PS_CLEANUP_FACE_GAMMA;
 enum {
     NS = sizeof share / sizeof share[0],
-    NF = sizeof flat_deg / sizeof flat_deg[0],
+    NF = sizeof flat_deg / sizeof flat_deg[0] * (sizeof split_deg / sizeof split_deg[0]),
+    NSPLIT = sizeof split_deg / sizeof split_deg[0],
     NG_MAX = sizeof face_gammas / sizeof face_gammas[0]
 };
 
@@ -71,7 +73,8 @@ static int grid_one(const job *j, size_t i)
         for (int a = 0; rc == PS_OK && a < NS; a++)
             for (int b = 0; rc == PS_OK && b < NF; b++) {
                 ps_seg_params q = *j->keep;
-                q.min_segment = share[a], q.merge_flat = flat_deg[b] * M_PI / 180;
+                q.min_segment = share[a], q.merge_flat = flat_deg[b / NSPLIT] * M_PI / 180;
+                q.split_crease = split_deg[b % NSPLIT] * M_PI / 180;
                 memcpy(fl, raw, nf * sizeof *fl);
                 if ((rc = ps_finish_labels(&s->shape, fl, &q, &j->err[i])))
                     break;
@@ -128,7 +131,7 @@ int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_
     if (rc != PS_OK)
         rc = ps_fail(err, PS_EFAIL, "out of memory");
     ps_model raw_m = *m; /* a shallow copy: the network is only read */
-    raw_m.params.min_segment = 0, raw_m.params.merge_flat = 0;
+    raw_m.params.min_segment = 0, raw_m.params.merge_flat = 0, raw_m.params.split_crease = 0;
     raw_m.join = what & PS_TUNE_JOINS ? NULL : m->join; /* joins are chosen afresh, or the model's kept */
     job j = {&raw_m, &m->params, sh, ref, ns, ng, gam, raw, map, sc, rcs, errs};
     if (rc == PS_OK) {
@@ -158,7 +161,8 @@ int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_
         if (total) {
             size_t g = best / (NS * NF), ab = best % (NS * NF);
             m->params.face_gamma = gam[g];
-            m->params.min_segment = share[ab / NF], m->params.merge_flat = flat_deg[ab % NF] * M_PI / 180;
+            m->params.min_segment = share[ab / NF], m->params.merge_flat = flat_deg[ab % NF / NSPLIT] * M_PI / 180;
+            m->params.split_crease = split_deg[ab % NF % NSPLIT] * M_PI / 180;
             if (score)
                 *score = total[best];
             if (what & PS_TUNE_JOINS) { /* the model keeps its joins only when there are some */

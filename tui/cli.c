@@ -179,6 +179,11 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 90, &deg))
             return -1;
         p->merge_flat = deg * M_PI / 180;
+    } else if (strcmp(s, "--split-crease") == 0) { /* degrees: closed loops of sharper concave edges cut */
+        double deg;
+        if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 180, &deg))
+            return -1;
+        p->split_crease = deg * M_PI / 180;
     } else if (strcmp(s, "--gamma") == 0) {
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->gamma))
             return -1;

@@ -163,6 +163,7 @@ typedef struct result {
     int tuned;
     size_t joined; /* labels the tuned clean-up joins into others (--tune-join) */
     double face_gamma; /* the model's face-level smoothness (--tune-smooth) */
+    double split_crease; /* the crease-split threshold kept (--tune-post) */
 } result;
 
 /* The box corners the simulated user tries on a decision graph: quantiles of rho and delta that halve the
@@ -561,6 +562,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
                                  (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0), NULL, err);
         if (rc == PS_OK)
             r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
+        r->split_crease = m.params.split_crease;
         r->face_gamma = m.params.face_gamma;
         for (uint32_t l = 0; rc == PS_OK && m.join && l < m.k; l++)
             r->joined += m.join[l] != l;
@@ -952,8 +954,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (o.nflat)
             printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
         if (r->tuned)
-            printf("%-10s clean-up: min-segment %g, merge-flat %g degrees%s kept\n", "", r->min_segment,
-                   r->merge_flat * 180 / M_PI, o.tune_join ? (r->joined ? ", joins" : ", no join") : "");
+            printf("%-10s clean-up: min-segment %g, merge-flat %g degrees, crease split %g degrees%s kept\n", "",
+                   r->min_segment, r->merge_flat * 180 / M_PI, r->split_crease * 180 / M_PI,
+                   o.tune_join ? (r->joined ? ", joins" : ", no join") : "");
         if (r->tuned && o.tune_smooth)
             printf("%-10s           face-level smoothness %g kept\n", "", r->face_gamma);
         if (r->tuned && o.tune_join && r->joined)
@@ -998,7 +1001,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             if (o.nflat || r->tuned)
                 fprintf(af.f, ", \"merge_flat_degrees\": %g", r->merge_flat * 180 / M_PI);
             if (r->tuned)
-                fprintf(af.f, ", \"min_segment\": %g", r->min_segment);
+                fprintf(af.f, ", \"min_segment\": %g, \"split_crease_degrees\": %g", r->min_segment,
+                        r->split_crease * 180 / M_PI);
             if (r->tuned && o.tune_join)
                 fprintf(af.f, ", \"labels_joined\": %zu", r->joined);
             if (r->tuned && o.tune_smooth)
@@ -1041,13 +1045,15 @@ const ps_command cmd_bench = {
     "       compare the variants by their best previews and train only the best one (default: train each),\n"
     "       --try-merge-flat D,D,... (after training, the simulated user tries each flat-border merge threshold,\n"
     "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"
+    "       --split-crease DEG (segments split along closed loops of edges more concave than DEG; also for\n"
+    "       train),\n"
     "       --grid N (box corners tried: N x N, default 14; previews are scored exactly on patches),\n"
     "       --refine (after the joint box, the user redraws each training shape on its own graph, whose\n"
     "       clusters take the joint label most of their area has, and whose soft rows come from that graph, as\n"
     "       the workstation's per-shape mode does), --refine-means (--refine that also tries, for each box, the\n"
     "       workstation's v: clusters matched to the category's nearest label means), --tune-post (after\n"
-    "       training, the user segments its training shapes with the model and keeps the small-segment share\n"
-    "       and flat-border threshold that agree best with its intent), --tune-join (--tune-post that also\n"
+    "       training, the user segments its training shapes with the model and keeps the small-segment share,\n"
+    "       flat-border threshold and crease split (off, 8, 12, 18, 30 degrees) that agree best with its intent), --tune-join (--tune-post that also\n"
     "       joins labels, best join first, while the model's segmentations of the training shapes agree better\n"
     "       with the intent), --tune-smooth (it also picks the model's face-level smoothness among 0.5, 1, 2,\n"
     "       4), --try-rates P,P,... (the user also redraws the kept decision graph with d_c at\n"
