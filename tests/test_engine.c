@@ -95,12 +95,14 @@ static void end_to_end(void)
     /* the model file */
     char path[64];
     snprintf(path, sizeof path, "/tmp/peakseg-model-%d.psm", (int)getpid());
+    a.params.split_crease = 0.25; /* not the default, so the round trip is seen to carry it */
     CHECK_OK(ps_model_write(&a, path, &e), &e);
     ps_model r;
     CHECK_OK(ps_model_read(path, &r, &e), &e);
     CHECK(r.k == a.k && r.mlp.nw == a.mlp.nw && memcmp(r.mlp.w, a.mlp.w, a.mlp.nw * sizeof *a.mlp.w) == 0);
     CHECK(r.params.patches == a.params.patches && r.params.lambda == a.params.lambda && r.feat_sigma == a.feat_sigma);
     CHECK(r.params.prior_weight == a.params.prior_weight && r.params.merge_flat == a.params.merge_flat);
+    CHECK(r.params.split_crease == 0.25);
     ps_model_free(&r);
     FILE *f = fopen(path, "rb");
     fseek(f, 0, SEEK_END);
@@ -364,6 +366,7 @@ static void params_check(void)
     SPOIL(rep, (ps_patch_rep)7, "rep")
     SPOIL(min_segment, 0.6, "min-segment")
     SPOIL(merge_flat, -0.1, "merge-flat")
+    SPOIL(split_crease, 4, "split-crease")
     SPOIL(prior_weight, INFINITY, "prior-weight")
     SPOIL(context, 2, "context")
     SPOIL(feat.sdf_rays, 0, "sdf-rays")
