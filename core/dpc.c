@@ -1,4 +1,4 @@
-/* dpc.c — all-pairs work split by point in fixed chunks: every per-point result is computed from the same
+/* dpc.c — per-point work split by point in fixed chunks: every per-point result is computed from the same
  * sums in the same order whatever the thread count. d_c comes from the pairwise distance distribution:
  * every pair for small n, a fixed pseudo-random sample of 4M pairs beyond. */
 #include "dpc.h"
@@ -101,20 +101,125 @@ static void density(void *ctx, size_t b, size_t e, int w)
 /* i is denser than k: higher rho, ties to the lower index */
 static int denser(const ps_dpc *d, size_t k, size_t i) { return d->rho[k] > d->rho[i] || (d->rho[k] == d->rho[i] && k < i); }
 
+/* A uniform grid over the first (up to) three coordinates, for the nearest-denser search: cells are
+ * visited ring by ring outward from a point's own, and the search stops once the best distance found is
+ * below what any point of the next ring can reach. The distances are brute force's own dist2 and ties go to
+ * the lower index as there, so the result is identical; only the points looked at change. */
+typedef struct grid {
+    int g[3];        /* cells per axis (1 on axes the points do not have) */
+    double lo[3], h; /* origin and cell size */
+    uint32_t *start; /* cells + 1: CSR offsets into pts */
+    uint32_t *pts;   /* n: points by cell, ascending inside each */
+    uint32_t *cell;  /* n: each point's cell */
+} grid;
+
+static void grid_free(grid *g) { free(g->start), free(g->pts), free(g->cell); }
+
+static int grid_axis(const grid *g, int a, double v)
+{
+    double c = floor((v - g->lo[a]) / g->h);
+    return c < 0 ? 0 : c >= g->g[a] ? g->g[a] - 1 : (int)c;
+}
+
+/* about two points a cell over the bounding box, at most 64 cells an axis */
+static int grid_build(grid *g, const double *x, size_t n, size_t dim)
+{
+    memset(g, 0, sizeof *g);
+    size_t ax = dim < 3 ? dim : 3;
+    double hi[3] = {0, 0, 0}, ext = 0;
+    for (size_t a = 0; a < 3; a++)
+        g->lo[a] = 0, g->g[a] = 1;
+    for (size_t a = 0; a < ax; a++) {
+        g->lo[a] = hi[a] = x[a];
+        for (size_t i = 1; i < n; i++)
+            g->lo[a] = fmin(g->lo[a], x[i * dim + a]), hi[a] = fmax(hi[a], x[i * dim + a]);
+        ext = fmax(ext, hi[a] - g->lo[a]);
+    }
+    double per = ceil(pow((double)n / 2, 1.0 / (double)(ax ? ax : 1)));
+    per = per < 1 ? 1 : per > 64 ? 64 : per;
+    g->h = ext > 0 ? ext / per : 1;
+    size_t cells = 1;
+    for (size_t a = 0; a < ax; a++) {
+        double c = floor((hi[a] - g->lo[a]) / g->h) + 1;
+        g->g[a] = c > 65 ? 65 : (int)c;
+        cells *= (size_t)g->g[a];
+    }
+    g->start = calloc(cells + 1, sizeof *g->start);
+    g->pts = malloc((n + 1) * sizeof *g->pts), g->cell = malloc((n + 1) * sizeof *g->cell);
+    if (!g->start || !g->pts || !g->cell)
+        return -1;
+    for (size_t i = 0; i < n; i++) {
+        int c[3] = {0, 0, 0};
+        for (size_t a = 0; a < ax; a++)
+            c[a] = grid_axis(g, (int)a, x[i * dim + a]);
+        g->cell[i] = (uint32_t)(((size_t)c[2] * (size_t)g->g[1] + (size_t)c[1]) * (size_t)g->g[0] + (size_t)c[0]);
+        g->start[g->cell[i] + 1]++;
+    }
+    for (size_t c = 0; c < cells; c++)
+        g->start[c + 1] += g->start[c];
+    uint32_t *fill = malloc((cells + 1) * sizeof *fill);
+    if (!fill)
+        return -1;
+    memcpy(fill, g->start, cells * sizeof *fill);
+    for (size_t i = 0; i < n; i++) /* in index order: each cell's points ascend */
+        g->pts[fill[g->cell[i]]++] = (uint32_t)i;
+    free(fill);
+    return 0;
+}
+
+typedef struct nd_job {
+    job *j;
+    const grid *g;
+} nd_job;
+
 static void nearest_denser(void *ctx, size_t b, size_t e, int w)
 {
     (void)w;
-    job *j = ctx;
+    const nd_job *nj = ctx;
+    job *j = nj->j;
+    const grid *g = nj->g;
     ps_dpc *d = j->d;
+    int rmax = 0;
+    for (int a = 0; a < 3; a++)
+        rmax = g->g[a] > rmax ? g->g[a] : rmax;
     for (size_t i = b; i < e; i++) {
         double best = INFINITY, far = 0;
         uint32_t arg = UINT32_MAX;
-        for (size_t k = 0; k < j->n; k++) /* distances only to denser points: half the pairs */
-            if (k != i && denser(d, k, i)) {
-                double dd2 = dist2(j->x + i * j->dim, j->x + k * j->dim, j->dim);
-                if (dd2 < best)
-                    best = dd2, arg = (uint32_t)k;
+        uint32_t ci = g->cell[i];
+        int c[3] = {(int)(ci % (uint32_t)g->g[0]), (int)(ci / (uint32_t)g->g[0] % (uint32_t)g->g[1]),
+                    (int)(ci / (uint32_t)g->g[0] / (uint32_t)g->g[1])};
+        for (int r = 0; r <= rmax; r++) {
+            for (int dz = -r; dz <= r; dz++) {
+                int z = c[2] + dz;
+                if (z < 0 || z >= g->g[2])
+                    continue;
+                for (int dy = -r; dy <= r; dy++) {
+                    int y = c[1] + dy;
+                    if (y < 0 || y >= g->g[1])
+                        continue;
+                    int shell = dz == -r || dz == r || dy == -r || dy == r;
+                    for (int dx = -r; dx <= r; dx += shell || r == 0 ? 1 : 2 * r) { /* only the ring's cells */
+                        int xx = c[0] + dx;
+                        if (xx < 0 || xx >= g->g[0])
+                            continue;
+                        size_t cell = ((size_t)z * (size_t)g->g[1] + (size_t)y) * (size_t)g->g[0] + (size_t)xx;
+                        for (uint32_t q = g->start[cell]; q < g->start[cell + 1]; q++) {
+                            uint32_t k = g->pts[q];
+                            if (k == i || !denser(d, k, i))
+                                continue;
+                            double dd2 = dist2(j->x + i * j->dim, j->x + (size_t)k * j->dim, j->dim);
+                            if (dd2 < best || (dd2 == best && k < arg))
+                                best = dd2, arg = k;
+                        }
+                    }
+                }
             }
+            /* every point beyond this ring is at least r cells' widths away on some axis (less a hair for
+             * rounding in the cell of a point on a cell face) */
+            double reach = (double)r * g->h * (1 - 1e-9);
+            if (arg != UINT32_MAX && best < reach * reach)
+                break;
+        }
         best = sqrt(best);
         if (arg == UINT32_MAX) /* the densest point: its delta is the largest distance */
             for (size_t k = 0; k < j->n; k++)
@@ -185,7 +290,15 @@ int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p
     }
     job j = {x, n, dim, p, d};
     ps_parallel_for(p->threads, n, 64, density, &j);
-    ps_parallel_for(p->threads, n, 64, nearest_denser, &j);
+    grid g;
+    if (grid_build(&g, x, n, dim)) {
+        grid_free(&g);
+        ps_dpc_free(d);
+        return ps_fail(err, PS_EFAIL, "out of memory for density peaks of %zu points", n);
+    }
+    nd_job nj = {&j, &g};
+    ps_parallel_for(p->threads, n, 64, nearest_denser, &nj);
+    grid_free(&g);
     rank *rk = malloc(n * sizeof *rk);
     if (!rk) {
         ps_dpc_free(d);

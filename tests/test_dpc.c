@@ -3,6 +3,7 @@
  * soft probabilities that sum to 1 and agree with the hard labels, and thread-count invariance. */
 #include "testlib.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "../core/dpc.h"
@@ -174,9 +175,57 @@ static void per_shape_consistent(void)
     ps_dpc_free(&d[0]), ps_dpc_free(&d[1]);
 }
 
+/* The nearest denser point (delta and its index) against the definition searched over every point, on
+ * clumped points with exact duplicates (equal distances: the lower index must win, as everywhere), in one,
+ * three and five dimensions and on a flat set (one axis constant), at two thread counts. */
+static void nearest_denser_exact(void)
+{
+    size_t dims[] = {1, 3, 5, 3};
+    for (int c = 0; c < 4; c++) {
+        size_t n = 2500, dim = dims[c];
+        double *x = malloc(n * dim * sizeof *x);
+        for (size_t i = 0; i < n; i++)
+            for (size_t k = 0; k < dim; k++) {
+                double clump = (double)(i % 7) * (k % 2 ? 3 : -2);
+                x[i * dim + k] = i % 5 == 4 ? x[(i - 1) * dim + k] /* a duplicate of the previous point */
+                                 : c == 3 && k == 2 ? 1.5                    /* flat along the last axis */
+                                                    : clump + 0.4 * gauss() * (1 + (double)(i % 3));
+            }
+        for (int threads = 1; threads <= 2; threads++) {
+            ps_dpc_params p;
+            ps_dpc_params_default(&p);
+            p.threads = threads;
+            ps_dpc d;
+            ps_error e;
+            CHECK_OK(ps_dpc_compute(x, n, dim, &p, &d, &e), &e);
+            size_t bad = 0, densest = 0;
+            for (size_t i = 0; i < n; i++) {
+                double best = INFINITY, far = 0;
+                uint32_t arg = UINT32_MAX;
+                for (size_t k = 0; k < n; k++) {
+                    if (k == i)
+                        continue;
+                    double s2 = 0;
+                    for (size_t a = 0; a < dim; a++)
+                        s2 += (x[i * dim + a] - x[k * dim + a]) * (x[i * dim + a] - x[k * dim + a]);
+                    far = fmax(far, sqrt(s2));
+                    if ((d.rho[k] > d.rho[i] || (d.rho[k] == d.rho[i] && k < i)) && s2 < best)
+                        best = s2, arg = (uint32_t)k;
+                }
+                densest += arg == UINT32_MAX;
+                bad += d.nh[i] != arg || d.delta[i] != (arg == UINT32_MAX ? far : sqrt(best));
+            }
+            CHECK(bad == 0 && densest == 1);
+            ps_dpc_free(&d);
+        }
+        free(x);
+    }
+}
+
 int main(void)
 {
     RUN(blobs);
+    RUN(nearest_denser_exact);
     RUN(per_shape_consistent);
     RUN(naive_graph);
     TEST_END();
