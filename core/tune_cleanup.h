@@ -10,7 +10,7 @@
 #define PS_CLEANUP_SHARES {0.001, 0.003, 0.01, 0.02}
 #define PS_CLEANUP_FLAT_DEG {0, 2, 4}
 /* Crease-split thresholds tried under each pair (degrees; 0: off). */
-#define PS_CLEANUP_SPLIT_DEG {0, 8, 12, 18, 30}
+#define PS_CLEANUP_SPLIT_DEG {0, 5, 8, 12, 18, 30}
 /* With PS_TUNE_FACE_GAMMA, the face-level smoothness candidates tried under the whole grid. */
 #define PS_CLEANUP_FACE_GAMMA {0.5, 1, 2, 4}
 
