@@ -11,7 +11,7 @@ void ps_patch_rand_free(ps_patch_rand *r)
     if (!r)
         return;
     free(r->cstart), free(r->cref), free(r->ccount), free(r->psize), free(r->astart), free(r->adj);
-    free(r->seen), free(r->stack), free(r->acc), free(r->touched);
+    free(r->seen), free(r->stack), free(r->acc), free(r->touched), free(r->upatch), free(r->ulab);
     memset(r, 0, sizeof *r);
 }
 
@@ -23,24 +23,104 @@ static int cmp_u64(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-int ps_patch_rand_init(ps_patch_rand *r, const ps_shape *s, const ps_patch_graph *g, const uint32_t *ref, ps_error *err)
+static uint32_t root(uint32_t *parent, uint32_t x)
+{
+    while (parent[x] != x)
+        x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+static void join(uint32_t *parent, uint32_t a, uint32_t b)
+{
+    a = root(parent, a), b = root(parent, b);
+    if (a != b)
+        parent[a > b ? a : b] = a < b ? a : b;
+}
+
+/* The pieces of patches between edges turning concavely by more than split (a file face's triangles kept
+ * together), as tunit[nt], their patches in r->upatch, and their adjacency across the other edges as
+ * sorted unique pairs in *edges (*ne of them). Returns the piece count, 0 when out of memory. */
+static size_t split_units(ps_patch_rand *r, const ps_shape *s, const ps_patch_graph *g, double split, uint32_t *tunit,
+                          uint32_t **edges, size_t *ne)
+{
+    const ps_mesh *m = &s->mesh;
+    const ps_topology *t = &s->topo;
+    size_t nt = m->nt, nu = 0, n = 0;
+    uint32_t *parent = malloc((nt + 1) * sizeof *parent), *first = malloc((m->nf + 1) * sizeof *first);
+    uint64_t *pair = malloc((t->adj_start[nt] + 1) * sizeof *pair);
+    r->upatch = malloc((nt + 1) * sizeof *r->upatch);
+    if (!parent || !first || !pair || !r->upatch) {
+        free(parent), free(first), free(pair);
+        return 0;
+    }
+    for (size_t f = 0; f < m->nf; f++)
+        first[f] = UINT32_MAX;
+    for (size_t f = 0; f < nt; f++)
+        parent[f] = (uint32_t)f;
+    for (size_t f = 0; f < nt; f++) {
+        uint32_t ff = m->tri_face[f];
+        if (first[ff] == UINT32_MAX)
+            first[ff] = (uint32_t)f;
+        else
+            join(parent, first[ff], (uint32_t)f);
+        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
+            uint32_t u = t->adj_tri[j];
+            if (u > f && g->patch[u] == g->patch[f] && !(-s->geom.dihedral[j] > split))
+                join(parent, (uint32_t)f, u);
+        }
+    }
+    for (size_t f = 0; f < nt; f++) /* roots are their pieces' first triangles: units in mesh order */
+        if (parent[f] == f)
+            r->upatch[nu] = g->patch[f], tunit[f] = (uint32_t)nu++;
+    for (size_t f = 0; f < nt; f++)
+        tunit[f] = tunit[root(parent, (uint32_t)f)];
+    for (size_t f = 0; f < nt; f++)
+        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
+            uint32_t u = t->adj_tri[j], a = tunit[f], b = tunit[u];
+            if (u > f && a != b && !(-s->geom.dihedral[j] > split))
+                pair[n++] = (uint64_t)(a < b ? a : b) << 32 | (a < b ? b : a);
+        }
+    qsort(pair, n, sizeof *pair, cmp_u64);
+    *edges = malloc((2 * n + 1) * sizeof **edges);
+    *ne = 0;
+    for (size_t i = 0; *edges && i < n; i++)
+        if (i == 0 || pair[i] != pair[i - 1])
+            (*edges)[2 * *ne] = (uint32_t)(pair[i] >> 32), (*edges)[2 * *ne + 1] = (uint32_t)pair[i], (*ne)++;
+    free(parent), free(first), free(pair);
+    return *edges ? nu : 0;
+}
+
+int ps_patch_rand_init(ps_patch_rand *r, const ps_shape *s, const ps_patch_graph *g, const uint32_t *ref, double split,
+                       ps_error *err)
 {
     memset(r, 0, sizeof *r);
     const ps_mesh *m = &s->mesh;
-    size_t nf = m->nf, np = g->np;
+    size_t nf = m->nf, np = g->np, ne = g->ne;
+    const uint32_t *tp = g->patch, *edge = g->edge; /* triangle -> unit, unit pairs */
+    uint32_t *tunit = NULL, *uedge = NULL;
+    if (split > 0) {
+        tunit = malloc((m->nt + 1) * sizeof *tunit);
+        if (!tunit || !(np = split_units(r, s, g, split, tunit, &uedge, &ne))) {
+            free(tunit), free(uedge), ps_patch_rand_free(r);
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        }
+        tp = tunit, edge = uedge;
+    }
     r->np = np, r->nf = nf;
+    r->ulab = r->upatch ? malloc((np + 1) * sizeof *r->ulab) : NULL;
     uint32_t *fpatch = malloc((nf + 1) * sizeof *fpatch);
     uint64_t *key = malloc((nf + 1) * sizeof *key);
     uint32_t *rid = malloc((nf + 1) * sizeof *rid);
     r->cstart = calloc(np + 1, sizeof *r->cstart);
     r->psize = calloc(np + 1, sizeof *r->psize);
     r->astart = calloc(np + 1, sizeof *r->astart);
-    r->adj = malloc((2 * g->ne + 1) * sizeof *r->adj);
+    r->adj = malloc((2 * ne + 1) * sizeof *r->adj);
     r->seen = malloc((np + 1) * sizeof *r->seen), r->stack = malloc((np + 1) * sizeof *r->stack);
-    int ok = fpatch && key && rid && r->cstart && r->psize && r->astart && r->adj && r->seen && r->stack;
+    int ok = fpatch && key && rid && r->cstart && r->psize && r->astart && r->adj && r->seen && r->stack &&
+             (!r->upatch || r->ulab);
     if (ok) {
         for (size_t t = 0; t < m->nt; t++)
-            fpatch[m->tri_face[t]] = g->patch[t];
+            fpatch[m->tri_face[t]] = tp[t];
         /* compress reference ids: sort (id, face) */
         for (size_t f = 0; f < nf; f++)
             key[f] = (uint64_t)ref[f] << 32 | (uint64_t)f;
@@ -78,18 +158,18 @@ int ps_patch_rand_init(ps_patch_rand *r, const ps_shape *s, const ps_patch_graph
         for (size_t p = 0; ok && p < np; p++) /* patches without a face of their own */
             if (r->cstart[p + 1] < r->cstart[p])
                 r->cstart[p + 1] = r->cstart[p];
-        for (size_t e = 0; ok && e < g->ne; e++)
-            r->astart[g->edge[2 * e] + 1]++, r->astart[g->edge[2 * e + 1] + 1]++;
+        for (size_t e = 0; ok && e < ne; e++)
+            r->astart[edge[2 * e] + 1]++, r->astart[edge[2 * e + 1] + 1]++;
         for (size_t p = 0; ok && p < np; p++)
             r->astart[p + 1] += r->astart[p];
         for (size_t p = 0; ok && p < np; p++)
             r->seen[p] = r->astart[p];
-        for (size_t e = 0; ok && e < g->ne; e++) {
-            uint32_t a = g->edge[2 * e], b = g->edge[2 * e + 1];
+        for (size_t e = 0; ok && e < ne; e++) {
+            uint32_t a = edge[2 * e], b = edge[2 * e + 1];
             r->adj[r->seen[a]++] = b, r->adj[r->seen[b]++] = a;
         }
     }
-    free(fpatch), free(key), free(rid);
+    free(fpatch), free(key), free(rid), free(tunit), free(uedge);
     if (!ok) {
         ps_patch_rand_free(r);
         return ps_fail(err, PS_EFAIL, "out of memory");
@@ -103,6 +183,11 @@ double ps_patch_rand_score(ps_patch_rand *r, const uint32_t *labels, size_t *nse
     double sa = 0, sab = 0;
     for (size_t p = 0; p < np; p++)
         r->seen[p] = 0;
+    if (r->upatch) { /* units are pieces of patches: each takes its patch's label */
+        for (size_t p = 0; p < np; p++)
+            r->ulab[p] = labels[r->upatch[p]];
+        labels = r->ulab;
+    }
     for (size_t p0 = 0; p0 < np; p0++) {
         if (r->seen[p0])
             continue;

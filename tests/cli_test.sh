@@ -134,6 +134,13 @@ check bench-refine-means 0 "face-level smoothness" -- "$P" bench category "$T/ca
 python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert 0 <= c["preview_rand_index"] < 1 and c["face_gamma"] in (0.5, 1, 2, 4) and 0 <= c["labels_joined"] < c["labels"]' \
     "$T/rm.json" && echo "ok   bench-refine-means-json" || { echo "FAIL bench-refine-means-json"; fails=$((fails + 1)); }
 check bench-bad-rates 2 "--try-rates: expected up to 4 percentages" -- "$P" bench category "$T/cat5" --try-rates 2,60
+# the crease split for training shapes, with previews scored after it: runs and reports the split the
+# tuned clean-up kept (one of its candidates)
+check bench-split 0 "crease split" -- "$P" bench category "$T/cat5" --split-crease 12 --preview-split --tune-post \
+    --patches 200 --json "$T/sp.json"
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["split_crease_degrees"] in (0, 5, 8, 12, 18, 30) and 0 <= c["preview_rand_index"] < 1' \
+    "$T/sp.json" && echo "ok   bench-split-json" || { echo "FAIL bench-split-json"; fails=$((fails + 1)); }
+check bench-bad-split 2 "--split-crease: expected" -- "$P" bench category "$T/cat5" --split-crease 200
 check train-bad-prior 2 "--prior-weight: expected a number in 0..100" -- "$P" train "$T/demo" --select auto --prior-weight -1 \
     -o "$T/x.psm"
 echo "cli: $fails failed"

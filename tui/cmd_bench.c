@@ -142,6 +142,7 @@ typedef struct bench_opts {
     int tune_join;    /* that tuning also joins labels */
     int tune_smooth;  /* and chooses the face-level smoothness */
     int refine_means; /* the refinement also tries matching clusters to the category's label means */
+    int preview_split; /* previews are scored after the crease split of --split-crease, as the workstation's */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
     double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
     size_t nrates;
@@ -689,7 +690,8 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     if (!pr && rc == PS_OK)
         rc = ps_fail(err, PS_EFAIL, "out of memory");
     for (int i = 0; rc == PS_OK && o->oracle && i < nt; i++)
-        rc = ps_patch_rand_init(&pr[i], &sh[i].shape, &sh[i].pg, hum[i].intent, err);
+        rc = ps_patch_rand_init(&pr[i], &sh[i].shape, &sh[i].pg, hum[i].intent, o->preview_split ? base->split_crease : 0,
+                                err);
     double best_intent = INFINITY;
     result keep = *r;
     size_t only_v = SIZE_MAX, cur_v = 0;
@@ -867,6 +869,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.tune_post = o.tune_join = 1;
         } else if (strcmp(s, "--refine-means") == 0) {
             o.refine = o.refine_means = 1;
+        } else if (strcmp(s, "--preview-split") == 0) {
+            o.preview_split = 1;
         } else if (strcmp(s, "--tune-smooth") == 0) {
             o.tune_post = o.tune_smooth = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
@@ -1046,7 +1050,8 @@ const ps_command cmd_bench = {
     "       --try-merge-flat D,D,... (after training, the simulated user tries each flat-border merge threshold,\n"
     "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"
     "       --split-crease DEG (segments split along closed loops of edges more concave than DEG; also for\n"
-    "       train),\n"
+    "       train), --preview-split (the user's previews are scored after that split, as the workstation\n"
+    "       shows them; measured worse),\n"
     "       --grid N (box corners tried: N x N, default 14; previews are scored exactly on patches),\n"
     "       --refine (after the joint box, the user redraws each training shape on its own graph, whose\n"
     "       clusters take the joint label most of their area has, and whose soft rows come from that graph, as\n"
