@@ -185,8 +185,10 @@ else
         return 1
     }
     tm -f /dev/null new-session -d -s t -x 120 -y 40 "env LANG=C.UTF-8 TERM=tmux-256color $P label $T/cat --session $R $ENGINE; echo EXITED \$?; sleep 30"
-    expect tmux-first-frame "waitfor 'joint graph' && braille '$T/pane' && grep -q 'shapes 0/6' '$T/pane'"
-    loaded
+    expect tmux-first-frame "waitfor 'joint graph' && braille '$T/pane'"
+    # the shape count once loading is over: while shapes load, the status bar shows their progress instead
+    # (on a busy machine the graph, from the cache, can be drawn before the first shape is in)
+    expect tmux-shape-count "loaded && grep -q 'shapes 0/6' '$T/pane'"
     tm send-keys -t t '?'
     expect tmux-help "waitfor 'undo / redo'"
     tm send-keys -t t Escape
