@@ -719,6 +719,12 @@ enum { FACE_REACH = 2 }; /* rings of patches about a patch border whose faces th
 
 int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels, ps_error *err)
 {
+    return ps_segment_faces_cached(m, s, pl, NULL, NULL, face_labels, err);
+}
+
+int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint32_t *pl, double *pred, unsigned char *have,
+                            uint32_t *face_labels, ps_error *err)
+{
     const ps_patch_graph *g = &s->pg;
     const ps_topology *t = &s->shape.topo;
     size_t k = m->k, nt = s->shape.mesh.nt, dim = g->dim, np = g->np;
@@ -788,8 +794,14 @@ int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl
     size_t e = 0;
     for (size_t i = 0; i < na; i++) {
         uint32_t f = face[i], lp = pl[g->patch[f]];
-        net_input(g, p->context, s->tri_feat + (size_t)f * dim, g->patch[f], in); /* a face's context: its patch's */
-        ps_mlp_predict(&m->mlp, in, pr);
+        if (pred && have[f]) {
+            memcpy(pr, pred + (size_t)f * k, k * sizeof *pr);
+        } else {
+            net_input(g, p->context, s->tri_feat + (size_t)f * dim, g->patch[f], in); /* a face's context: its patch's */
+            ps_mlp_predict(&m->mlp, in, pr);
+            if (pred)
+                memcpy(pred + (size_t)f * k, pr, k * sizeof *pr), have[f] = 1;
+        }
         double a = s->shape.geom.area[f] / mean_area, *row = fu + i * kc;
         for (size_t c = 0; c < kc; c++)
             row[c] = a * nlog(0.6 * (lab[c] == lp) + 0.4 * pr[lab[c]]);

@@ -132,5 +132,10 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pa
  * labels go through to become its face labels. */
 int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels,
                      ps_error *err);
+/* The same, keeping the network's prediction of each face it looks at in pred[nt * k], marked in have[nt]
+ * (both the caller's; have zeroed before the first call), and reusing them in later calls on the same
+ * shape with the same network: the clean-up tuning's face levels at several smoothness values. */
+int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint32_t *pl, double *pred, unsigned char *have,
+                            uint32_t *face_labels, ps_error *err);
 
 #endif

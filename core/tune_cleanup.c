@@ -5,7 +5,9 @@
 #include "tune_cleanup.h"
 #include "label_join.h"
 #include "metrics.h"
+#include "merge_flat.h"
 #include "parallel.h"
+#include "split_creases.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -37,14 +39,19 @@ typedef struct job {
 static int segment_one(const job *j, size_t i)
 {
     const ps_prepared *s = &j->sh[i];
+    size_t nt = s->shape.mesh.nt, k = j->raw_m->k;
     uint32_t *pl = malloc((s->pg.np + 1) * sizeof *pl);
-    int rc = pl ? ps_segment_patches(j->raw_m, s, NULL, NULL, pl, &j->err[i]) : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
-    for (size_t g = 0; rc == PS_OK && g < j->ng; g++) { /* the patch level does not depend on the candidate */
+    /* the patch level and the network's face predictions do not depend on the candidate: made once */
+    double *pred = j->ng > 1 ? malloc((nt * k + 1) * sizeof *pred) : NULL;
+    unsigned char *have = j->ng > 1 ? calloc(nt + 1, 1) : NULL;
+    int rc = pl && (j->ng < 2 || (pred && have)) ? ps_segment_patches(j->raw_m, s, NULL, NULL, pl, &j->err[i])
+                                                 : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
+    for (size_t g = 0; rc == PS_OK && g < j->ng; g++) {
         ps_model q = *j->raw_m;
         q.params.face_gamma = j->gam[g];
-        rc = ps_segment_faces(&q, s, pl, j->raw[g * j->ns + i], &j->err[i]);
+        rc = ps_segment_faces_cached(&q, s, pl, pred, have, j->raw[g * j->ns + i], &j->err[i]);
     }
-    free(pl);
+    free(pl), free(pred), free(have);
     return rc;
 }
 
@@ -60,9 +67,10 @@ static int grid_one(const job *j, size_t i)
 {
     const ps_prepared *s = &j->sh[i];
     size_t nf = s->shape.mesh.nf;
-    uint32_t *fl = malloc((nf + 1) * sizeof *fl);
+    uint32_t *fl = malloc((nf + 1) * sizeof *fl), *split = malloc((nf + 1) * sizeof *split);
+    uint32_t *flat = malloc((nf + 1) * sizeof *flat);
     uint32_t *sg = malloc((nf + 1) * sizeof *sg), *rs = malloc((nf + 1) * sizeof *rs);
-    int rc = fl && sg && rs ? PS_OK : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
+    int rc = fl && split && flat && sg && rs ? PS_OK : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
     if (rc == PS_OK)
         ps_segments_from_labels(&s->shape, j->ref[i], rs);
     for (size_t g = 0; rc == PS_OK && g < j->ng; g++) {
@@ -70,19 +78,27 @@ static int grid_one(const job *j, size_t i)
         if (j->map[g])
             for (size_t f = 0; f < nf; f++)
                 raw[f] = j->map[g][raw[f]];
-        for (int a = 0; rc == PS_OK && a < NS; a++)
-            for (int b = 0; rc == PS_OK && b < NF; b++) {
-                ps_seg_params q = *j->keep;
-                q.min_segment = share[a], q.merge_flat = flat_deg[b / NSPLIT] * M_PI / 180;
-                q.split_crease = split_deg[b % NSPLIT] * M_PI / 180;
-                memcpy(fl, raw, nf * sizeof *fl);
-                if ((rc = ps_finish_labels(&s->shape, fl, &q, &j->err[i])))
+        /* ps_finish_labels step by step (split, flat merge, small merge), each step once per choice of the
+         * steps before it: the same labels as calling it for every combination, at a fraction of the cost */
+        for (int c = 0; rc == PS_OK && c < NSPLIT; c++) {
+            memcpy(split, raw, nf * sizeof *split);
+            if (split_deg[c] > 0 && (rc = ps_split_creases(&s->shape, split, split_deg[c] * M_PI / 180, NULL, &j->err[i])))
+                break;
+            for (int b = 0; rc == PS_OK && b < NF / NSPLIT; b++) {
+                memcpy(flat, split, nf * sizeof *flat);
+                if (flat_deg[b] > 0 && (rc = ps_merge_flat_borders(&s->shape, flat, flat_deg[b] * M_PI / 180, &j->err[i])))
                     break;
-                ps_segments_from_labels(&s->shape, fl, sg);
-                j->sc[(i * j->ng + g) * NS * NF + (size_t)(a * NF + b)] = ps_rand_index(nf, sg, rs);
+                for (int a = 0; rc == PS_OK && a < NS; a++) {
+                    memcpy(fl, flat, nf * sizeof *fl);
+                    if ((rc = ps_merge_small_segments(&s->shape, fl, share[a], &j->err[i])))
+                        break;
+                    ps_segments_from_labels(&s->shape, fl, sg);
+                    j->sc[(i * j->ng + g) * NS * NF + (size_t)(a * NF + b * NSPLIT + c)] = ps_rand_index(nf, sg, rs);
+                }
             }
+        }
     }
-    free(fl), free(sg), free(rs);
+    free(fl), free(split), free(flat), free(sg), free(rs);
     return rc;
 }
 
