@@ -17,7 +17,7 @@ static const double share[] = PS_CLEANUP_SHARES, flat_deg[] = PS_CLEANUP_FLAT_DE
                     face_gammas[] = PS_CLEANUP_FACE_GAMMA;
 enum {
     NS = sizeof share / sizeof share[0],
-    NF = sizeof flat_deg / sizeof flat_deg[0] * (sizeof split_deg / sizeof split_deg[0]),
+    NF = sizeof flat_deg / sizeof flat_deg[0] * (sizeof split_deg / sizeof split_deg[0]), /* flat x split pairs */
     NSPLIT = sizeof split_deg / sizeof split_deg[0],
     NG_MAX = sizeof face_gammas / sizeof face_gammas[0]
 };

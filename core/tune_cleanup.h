@@ -6,10 +6,11 @@
 
 #include "segmenter.h"
 
-/* The grid tried: every share of PS_CLEANUP_SHARES with every threshold of PS_CLEANUP_FLAT_DEG (degrees). */
+/* The grid tried: every share of PS_CLEANUP_SHARES with every flat-border threshold of PS_CLEANUP_FLAT_DEG
+ * and every crease-split angle of PS_CLEANUP_SPLIT_DEG (degrees). */
 #define PS_CLEANUP_SHARES {0.001, 0.003, 0.01, 0.02}
 #define PS_CLEANUP_FLAT_DEG {0, 2, 4}
-/* Crease-split thresholds tried under each pair (degrees; 0: off). */
+/* 0: off */
 #define PS_CLEANUP_SPLIT_DEG {0, 5, 8, 12, 18, 30}
 /* With PS_TUNE_FACE_GAMMA, the face-level smoothness candidates tried under the whole grid. */
 #define PS_CLEANUP_FACE_GAMMA {0.5, 1, 2, 4}
@@ -18,10 +19,10 @@ enum { PS_TUNE_JOINS = 1, PS_TUNE_FACE_GAMMA = 2 };
 
 /* Segments each shape with m and no clean-up; with PS_TUNE_FACE_GAMMA in `what`, at each face-level
  * smoothness of PS_CLEANUP_FACE_GAMMA (else at m's own); with PS_TUNE_JOINS, chooses at each which labels to
- * join (ps_label_join against ref); then applies each pair of the grid and keeps in m the smoothness, joins
- * (m->join, replaced: NULL when none helps) and pair whose segments agree best (mean 1 - RI) with the
- * segments of ref[i] (file-face labels of shape i, any ids). *score (may be NULL) gets that mean. Ties keep
- * the earlier choice (smaller smoothness, share, then threshold). Shapes run on m->params.threads threads;
+ * join (ps_label_join against ref); then applies each point of the grid and keeps in m the smoothness, joins
+ * (m->join, replaced: NULL when none helps), share, threshold and split whose segments agree best (mean
+ * 1 - RI) with the segments of ref[i] (file-face labels of shape i, any ids). *score (may be NULL) gets that
+ * mean. Ties keep the earlier choice (smaller smoothness, share, threshold, then split). Shapes run on m->params.threads threads;
  * the result does not depend on their number. Errors: PS_EUSAGE for no shapes; those of ps_segment. m is
  * unchanged on error. */
 int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, int what,
