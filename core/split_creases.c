@@ -40,6 +40,10 @@ int ps_split_creases(const ps_shape *s, uint32_t *labels, double min_turn, size_
     uint32_t top = 0;
     for (size_t f = 0; f < nf; f++)
         top = labels[f] > top ? labels[f] : top, face_tri[f] = UINT32_MAX;
+    if ((uint64_t)top + nt >= UINT32_MAX) { /* no room for the new ids (at most one per triangle) */
+        free(parent), free(seg), free(face_tri), free(best), free(newlab), free(area);
+        return ps_fail(err, PS_EINPUT, "label ids up to %u leave no room for the pieces of a crease split", top);
+    }
     for (size_t f = 0; f < nt; f++)
         parent[f] = (uint32_t)f;
     for (size_t f = 0; f < nt; f++) {

@@ -10,8 +10,8 @@
  * turning concavely by more than min_turn radians; each resulting piece but the largest (by area; ties to
  * the one with the lowest first triangle) takes a new label, numbered from the largest label + 1 in order
  * of first triangle, so the result is deterministic. A segment no sharp crease cuts apart is unchanged.
- * *added (may be NULL) gets the number of new labels. Errors: PS_EFAIL when out of memory (labels then
- * unchanged). */
+ * *added (may be NULL) gets the number of new labels. Errors: PS_EINPUT when the largest label plus the
+ * triangle count does not fit below UINT32_MAX, PS_EFAIL when out of memory (labels unchanged either way). */
 int ps_split_creases(const ps_shape *s, uint32_t *labels, double min_turn, size_t *added, ps_error *err);
 
 #endif

@@ -101,6 +101,25 @@ static void stepped_cube_splits_at_its_loop(void)
     }
 }
 
+/* label ids near UINT32_MAX leave no room for new ones: refused, labels unchanged */
+static void no_room_for_new_ids(void)
+{
+    ps_mesh m;
+    stepped_cube(&m);
+    ps_shape s;
+    ps_error e;
+    CHECK_OK(ps_shape_from_mesh(&m, &s, &e), &e);
+    size_t nf = s.mesh.nf;
+    uint32_t *l = malloc(nf * sizeof *l);
+    for (size_t f = 0; f < nf; f++)
+        l[f] = UINT32_MAX - 5;
+    CHECK(ps_split_creases(&s, l, 45 * M_PI / 180, NULL, &e) == PS_EINPUT);
+    for (size_t f = 0; f < nf; f++)
+        CHECK(l[f] == UINT32_MAX - 5);
+    free(l);
+    ps_shape_free(&s);
+}
+
 static void open_crease_cuts_nothing(void)
 {
     ps_mesh m;
@@ -202,6 +221,7 @@ int main(void)
 {
     RUN(stepped_cube_splits_at_its_loop);
     RUN(open_crease_cuts_nothing);
+    RUN(no_room_for_new_ids);
     RUN(bumpy_sphere_matches_oracle);
     TEST_END();
 }
