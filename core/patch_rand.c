@@ -2,6 +2,7 @@
  * patches is a segment of faces); the contingency of one segment is gathered while it is flooded, so no
  * segment-by-label table is ever stored. */
 #include "patch_rand.h"
+#include "split_creases.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -23,20 +24,6 @@ static int cmp_u64(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static uint32_t root(uint32_t *parent, uint32_t x)
-{
-    while (parent[x] != x)
-        x = parent[x] = parent[parent[x]];
-    return x;
-}
-
-static void join(uint32_t *parent, uint32_t a, uint32_t b)
-{
-    a = root(parent, a), b = root(parent, b);
-    if (a != b)
-        parent[a > b ? a : b] = a < b ? a : b;
-}
-
 /* The pieces of patches between edges turning concavely by more than split (a file face's triangles kept
  * together), as tunit[nt], their patches in r->upatch, and their adjacency across the other edges as
  * sorted unique pairs in *edges (*ne of them). Returns the piece count, 0 when out of memory. */
@@ -46,34 +33,19 @@ static size_t split_units(ps_patch_rand *r, const ps_shape *s, const ps_patch_gr
     const ps_mesh *m = &s->mesh;
     const ps_topology *t = &s->topo;
     size_t nt = m->nt, nu = 0, n = 0;
-    uint32_t *parent = malloc((nt + 1) * sizeof *parent), *first = malloc((m->nf + 1) * sizeof *first);
+    uint32_t *parent = malloc((nt + 1) * sizeof *parent);
     uint64_t *pair = malloc((t->adj_start[nt] + 1) * sizeof *pair);
     r->upatch = malloc((nt + 1) * sizeof *r->upatch);
-    if (!parent || !first || !pair || !r->upatch) {
-        free(parent), free(first), free(pair);
+    ps_error e;
+    if (!parent || !pair || !r->upatch || ps_crease_pieces(s, g->patch, split, parent, &e)) {
+        free(parent), free(pair);
         return 0;
-    }
-    for (size_t f = 0; f < m->nf; f++)
-        first[f] = UINT32_MAX;
-    for (size_t f = 0; f < nt; f++)
-        parent[f] = (uint32_t)f;
-    for (size_t f = 0; f < nt; f++) {
-        uint32_t ff = m->tri_face[f];
-        if (first[ff] == UINT32_MAX)
-            first[ff] = (uint32_t)f;
-        else
-            join(parent, first[ff], (uint32_t)f);
-        for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
-            uint32_t u = t->adj_tri[j];
-            if (u > f && g->patch[u] == g->patch[f] && !(-s->geom.dihedral[j] > split))
-                join(parent, (uint32_t)f, u);
-        }
     }
     for (size_t f = 0; f < nt; f++) /* roots are their pieces' first triangles: units in mesh order */
         if (parent[f] == f)
             r->upatch[nu] = g->patch[f], tunit[f] = (uint32_t)nu++;
     for (size_t f = 0; f < nt; f++)
-        tunit[f] = tunit[root(parent, (uint32_t)f)];
+        tunit[f] = tunit[parent[f]];
     for (size_t f = 0; f < nt; f++)
         for (uint32_t j = t->adj_start[f]; j < t->adj_start[f + 1]; j++) {
             uint32_t u = t->adj_tri[j], a = tunit[f], b = tunit[u];
@@ -86,7 +58,7 @@ static size_t split_units(ps_patch_rand *r, const ps_shape *s, const ps_patch_gr
     for (size_t i = 0; *edges && i < n; i++)
         if (i == 0 || pair[i] != pair[i - 1])
             (*edges)[2 * *ne] = (uint32_t)(pair[i] >> 32), (*edges)[2 * *ne + 1] = (uint32_t)pair[i], (*ne)++;
-    free(parent), free(first), free(pair);
+    free(parent), free(pair);
     return *edges ? nu : 0;
 }
 

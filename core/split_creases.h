@@ -14,4 +14,10 @@
  * triangle count does not fit below UINT32_MAX, PS_EFAIL when out of memory (labels unchanged either way). */
 int ps_split_creases(const ps_shape *s, uint32_t *labels, double min_turn, size_t *added, ps_error *err);
 
+/* The pieces under the split: triangles with equal key[t] join across every edge not turning concavely by
+ * more than min_turn, and a file face's triangles always join. parent[nt] gets each triangle's piece as the
+ * piece's first triangle (a root is its own parent). Shared by the split and the patch-level scorer that
+ * scores it. Errors: PS_EFAIL when out of memory. */
+int ps_crease_pieces(const ps_shape *s, const uint32_t *key, double min_turn, uint32_t *parent, ps_error *err);
+
 #endif
