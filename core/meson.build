@@ -8,7 +8,10 @@ core_src = files(
   'atomic_file.c', 'seg_io.c', 'hungarian.c', 'metrics.c', 'maxflow.c', 'alpha_expansion.c', 'dpc.c', 'mlp.c', 'overseg.c', 'patch_graph.c', 'segmenter.c', 'patch_rand.c', 'merge_flat.c', 'split_creases.c', 'label_vote.c', 'label_join.c', 'tune_cleanup.c', 'model_io.c', 'prep_cache.c',
 )
 # OpenMesh headers trip -Wextra's unused-parameter checks; silence them for the shim only.
+# errno from sqrt and friends is never read; without it the compiler may vectorise loops that call them
+core_c_args = meson.get_compiler('c').get_supported_arguments(['-fno-math-errno'])
 core_lib = static_library('peaksegcore', core_src,
+  c_args : core_c_args,
   dependencies : [m_dep, thread_dep, openmesh_dep, embree_dep, metis_dep],
   cpp_args : ['-Wno-unused-parameter', '-Wno-deprecated-copy'],
   include_directories : include_directories('.'))

@@ -1,5 +1,6 @@
 /* mlp.c — forward and backward passes written out for the three weight layers; the network is small
- * (about 5K weights), so clarity beats BLAS here. */
+ * (about 5K weights), so clarity beats BLAS here. Every inner loop runs over contiguous outputs (the
+ * forward pass reads a transposed copy of the weights), so it vectorises without reordering any sum. */
 #include "mlp.h"
 
 #include <math.h>
@@ -28,7 +29,7 @@ void ps_mlp_free(ps_mlp *m)
 {
     if (!m)
         return;
-    free(m->mu), free(m->sd), free(m->w);
+    free(m->mu), free(m->sd), free(m->w), free(m->wt);
     memset(m, 0, sizeof *m);
 }
 
@@ -39,9 +40,9 @@ int ps_mlp_init(ps_mlp *m, int in, int hidden, int out, uint64_t seed, ps_error 
         return ps_fail(err, PS_EUSAGE, "bad network shape %d -> %d -> %d -> %d (at least 2 classes)", in, hidden, hidden, out);
     m->in = in, m->hidden = hidden, m->out = out;
     m->nw = (size_t)hidden * in + hidden + (size_t)hidden * hidden + hidden + (size_t)out * hidden + out;
-    m->w = malloc(m->nw * sizeof *m->w);
+    m->w = malloc(m->nw * sizeof *m->w), m->wt = malloc(m->nw * sizeof *m->wt);
     m->mu = calloc((size_t)in, sizeof *m->mu), m->sd = malloc((size_t)in * sizeof *m->sd);
-    if (!m->w || !m->mu || !m->sd) {
+    if (!m->w || !m->wt || !m->mu || !m->sd) {
         ps_mlp_free(m);
         return ps_fail(err, PS_EFAIL, "out of memory for a network");
     }
@@ -57,6 +58,7 @@ int ps_mlp_init(ps_mlp *m, int in, int hidden, int out, uint64_t seed, ps_error 
         for (int k = 0; k < fan[l][1]; k++)
             *w++ = 0;
     }
+    ps_mlp_sync(m);
     return PS_OK;
 }
 
@@ -75,30 +77,55 @@ static layers split(const ps_mlp *m, double *w)
     return L;
 }
 
-/* forward: h1, h2 (post-ReLU), p (softmax) for standardised input z */
-static void forward(const ps_mlp *m, const layers *L, const double *z, double *h1, double *h2, double *p)
+void ps_mlp_sync(ps_mlp *m)
 {
     int I = m->in, H = m->hidden, O = m->out;
+    layers L = split(m, m->w), T = split(m, m->wt);
     for (int j = 0; j < H; j++) {
-        double a = L->b1[j];
         for (int i = 0; i < I; i++)
-            a += L->W1[(size_t)j * I + i] * z[i];
-        h1[j] = a > 0 ? a : 0;
-    }
-    for (int j = 0; j < H; j++) {
-        double a = L->b2[j];
+            T.W1[(size_t)i * H + j] = L.W1[(size_t)j * I + i];
         for (int i = 0; i < H; i++)
-            a += L->W2[(size_t)j * H + i] * h1[i];
-        h2[j] = a > 0 ? a : 0;
+            T.W2[(size_t)i * H + j] = L.W2[(size_t)j * H + i];
+        T.b1[j] = L.b1[j], T.b2[j] = L.b2[j];
+    }
+    for (int o = 0; o < O; o++) {
+        for (int i = 0; i < H; i++)
+            T.W3[(size_t)i * O + o] = L.W3[(size_t)o * H + i];
+        T.b3[o] = L.b3[o];
+    }
+}
+
+/* acc[n] += w[n] * s: each output's sum takes its inputs in increasing order, as a dot product would,
+ * so the result is bit for bit the same while the loop runs over contiguous outputs (vectorised) */
+static void axpy(double *restrict acc, const double *restrict w, double s, int n)
+{
+    for (int j = 0; j < n; j++)
+        acc[j] += w[j] * s;
+}
+
+/* forward: h1, h2 (post-ReLU), p (softmax) for standardised input z, from the transposed weights T.
+ * Inputs the ReLU zeroed are skipped: adding w * 0 leaves a sum as it was, so nothing changes but time. */
+static void forward(const ps_mlp *m, const layers *T, const double *z, double *h1, double *h2, double *p)
+{
+    int I = m->in, H = m->hidden, O = m->out;
+    memcpy(h1, T->b1, (size_t)H * sizeof *h1);
+    for (int i = 0; i < I; i++)
+        axpy(h1, T->W1 + (size_t)i * H, z[i], H);
+    memcpy(h2, T->b2, (size_t)H * sizeof *h2);
+    for (int i = 0; i < H; i++) {
+        h1[i] = h1[i] > 0 ? h1[i] : 0;
+        if (h1[i] > 0)
+            axpy(h2, T->W2 + (size_t)i * H, h1[i], H);
+    }
+    memcpy(p, T->b3, (size_t)O * sizeof *p);
+    for (int i = 0; i < H; i++) {
+        h2[i] = h2[i] > 0 ? h2[i] : 0;
+        if (h2[i] > 0)
+            axpy(p, T->W3 + (size_t)i * O, h2[i], O);
     }
     double mx = -INFINITY;
-    for (int o = 0; o < O; o++) {
-        double a = L->b3[o];
-        for (int i = 0; i < H; i++)
-            a += L->W3[(size_t)o * H + i] * h2[i];
-        p[o] = a;
-        mx = a > mx ? a : mx;
-    }
+    for (int o = 0; o < O; o++)
+        mx = p[o] > mx ? p[o] : mx;
     double s = 0;
     for (int o = 0; o < O; o++)
         s += (p[o] = exp(p[o] - mx));
@@ -111,8 +138,8 @@ void ps_mlp_predict(const ps_mlp *m, const double *x, double *prob)
     double z[4096], h1[4096], h2[4096];
     for (int i = 0; i < m->in; i++)
         z[i] = (x[i] - m->mu[i]) / m->sd[i];
-    layers L = split(m, m->w);
-    forward(m, &L, z, h1, h2, prob);
+    layers T = split(m, m->wt);
+    forward(m, &T, z, h1, h2, prob);
 }
 
 int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *target, const double *weight, size_t n,
@@ -139,11 +166,13 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
     double *pr = malloc((size_t)O * sizeof *pr), *d3 = malloc((size_t)O * sizeof *d3);
     double *d2 = malloc((size_t)H * sizeof *d2), *d1 = malloc((size_t)H * sizeof *d1);
     size_t *ord = malloc(n * sizeof *ord);
-    if (!g || !mom || !vel || !z || !h1 || !h2 || !pr || !d3 || !d2 || !d1 || !ord) {
+    int *live1 = malloc((size_t)H * sizeof *live1), *live2 = malloc((size_t)H * sizeof *live2);
+    if (!g || !mom || !vel || !z || !h1 || !h2 || !pr || !d3 || !d2 || !d1 || !ord || !live1 || !live2) {
         free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d3), free(d2), free(d1), free(ord);
+        free(live1), free(live2);
         return ps_fail(err, PS_EFAIL, "out of memory training a network");
     }
-    layers L = split(m, m->w), G = split(m, g);
+    layers L = split(m, m->w), G = split(m, g), T = split(m, m->wt);
     uint64_t s = p->seed ^ 0xA5A5A5A5ull;
     for (size_t r = 0; r < n; r++)
         ord[r] = r;
@@ -163,35 +192,42 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
                 wsum += wr;
                 for (int i = 0; i < I; i++)
                     z[i] = (x[r * I + i] - m->mu[i]) / m->sd[i];
-                forward(m, &L, z, h1, h2, pr);
+                forward(m, &T, z, h1, h2, pr);
                 for (int o = 0; o < O; o++) /* softmax + cross-entropy: dL/dlogit = p - target */
                     d3[o] = wr * (pr[o] - (target ? target[r * O + o] : (uint32_t)o == y[r] ? 1.0 : 0.0));
+                /* back through the layers as sums over contiguous rows of W (each unit's sum in
+                 * increasing order, as a dot product over a column would take it); units the ReLU zeroed
+                 * pass no gradient and rows of zero gradient add nothing, so both are skipped */
+                memset(d2, 0, (size_t)H * sizeof *d2);
+                for (int o = 0; o < O; o++)
+                    axpy(d2, L.W3 + (size_t)o * H, d3[o], H);
+                int n2 = 0, n1 = 0;
                 for (int j = 0; j < H; j++) {
-                    double a = 0;
-                    for (int o = 0; o < O; o++)
-                        a += L.W3[(size_t)o * H + j] * d3[o];
-                    d2[j] = h2[j] > 0 ? a : 0;
+                    d2[j] = h2[j] > 0 ? d2[j] : 0;
+                    if (d2[j] != 0)
+                        live2[n2++] = j;
                 }
+                memset(d1, 0, (size_t)H * sizeof *d1);
+                for (int t = 0; t < n2; t++)
+                    axpy(d1, L.W2 + (size_t)live2[t] * H, d2[live2[t]], H);
                 for (int j = 0; j < H; j++) {
-                    double a = 0;
-                    for (int k = 0; k < H; k++)
-                        a += L.W2[(size_t)k * H + j] * d2[k];
-                    d1[j] = h1[j] > 0 ? a : 0;
+                    d1[j] = h1[j] > 0 ? d1[j] : 0;
+                    if (d1[j] != 0)
+                        live1[n1++] = j;
                 }
                 for (int o = 0; o < O; o++) {
                     G.b3[o] += d3[o];
-                    for (int j = 0; j < H; j++)
-                        G.W3[(size_t)o * H + j] += d3[o] * h2[j];
+                    axpy(G.W3 + (size_t)o * H, h2, d3[o], H);
                 }
-                for (int k = 0; k < H; k++) {
+                for (int t = 0; t < n2; t++) {
+                    int k = live2[t];
                     G.b2[k] += d2[k];
-                    for (int j = 0; j < H; j++)
-                        G.W2[(size_t)k * H + j] += d2[k] * h1[j];
+                    axpy(G.W2 + (size_t)k * H, h1, d2[k], H);
                 }
-                for (int k = 0; k < H; k++) {
+                for (int t = 0; t < n1; t++) {
+                    int k = live1[t];
                     G.b1[k] += d1[k];
-                    for (int i = 0; i < I; i++)
-                        G.W1[(size_t)k * I + i] += d1[k] * z[i];
+                    axpy(G.W1 + (size_t)k * I, z, d1[k], I);
                 }
             }
             b1t *= b1, b2t *= b2;
@@ -201,8 +237,10 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
                 vel[k] = b2 * vel[k] + (1 - b2) * gk * gk;
                 m->w[k] -= p->lr * (mom[k] / (1 - b1t)) / (sqrt(vel[k] / (1 - b2t)) + 1e-8);
             }
+            ps_mlp_sync(m);
         }
     }
     free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d3), free(d2), free(d1), free(ord);
+    free(live1), free(live2);
     return PS_OK;
 }

@@ -12,8 +12,9 @@
 typedef struct ps_mlp {
     int in, hidden, out;
     double *mu, *sd; /* in: input standardisation */
-    double *w;       /* all weights and biases, layer by layer: W1 b1 W2 b2 W3 b3 */
+    double *w;       /* all weights and biases, layer by layer: W1 b1 W2 b2 W3 b3 (W[out][in]) */
     size_t nw;
+    double *wt;      /* derived from w: W1, W2, W3 transposed (W[in][out]), what the forward pass reads */
 } ps_mlp;
 
 typedef struct ps_mlp_train_params {
@@ -29,6 +30,10 @@ void ps_mlp_train_params_default(ps_mlp_train_params *p);
 /* A network with Glorot-uniform weights from seed. Errors: PS_EUSAGE, PS_EFAIL. */
 int ps_mlp_init(ps_mlp *m, int in, int hidden, int out, uint64_t seed, ps_error *err);
 void ps_mlp_free(ps_mlp *m);
+
+/* Rebuilds m->wt from m->w: needed after writing m->w directly (a model read from disk); init and
+ * training keep it current themselves. */
+void ps_mlp_sync(ps_mlp *m);
 
 /* Trains on n rows x[n*in] with targets: hard labels y (target == NULL) or soft rows target[n*out]
  * (y == NULL); weight[n] per row or NULL. Also sets the standardisation from x. */

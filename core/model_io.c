@@ -72,11 +72,14 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     put_u32(&b, (uint32_t)p->context), put_u32(&b, (uint32_t)p->self_prior);
     put_f64(&b, p->feat.sdf_cone_deg), put_u32(&b, (uint32_t)p->feat.sdf_rays), put_u32(&b, (uint32_t)p->feat.agd_sources);
     put_u32(&b, (uint32_t)p->mlp.epochs), put_u32(&b, (uint32_t)p->mlp.batch), put_f64(&b, p->mlp.lr);
-    put_f64(&b, p->mlp.l2), put_u64(&b, p->mlp.seed);
-    put_u32(&b, (uint32_t)m->mlp.in), put_u32(&b, (uint32_t)m->mlp.hidden), put_u32(&b, (uint32_t)m->mlp.out);
-    put(&b, m->mlp.mu, (size_t)m->mlp.in * sizeof(double));
-    put(&b, m->mlp.sd, (size_t)m->mlp.in * sizeof(double));
-    put(&b, m->mlp.w, m->mlp.nw * sizeof(double));
+    put_f64(&b, p->mlp.l2), put_u64(&b, p->mlp.seed), put_u32(&b, (uint32_t)p->nets);
+    for (int i = 0; i < p->nets; i++) {
+        const ps_mlp *n = &m->mlp[i];
+        put_u32(&b, (uint32_t)n->in), put_u32(&b, (uint32_t)n->hidden), put_u32(&b, (uint32_t)n->out);
+        put(&b, n->mu, (size_t)n->in * sizeof(double));
+        put(&b, n->sd, (size_t)n->in * sizeof(double));
+        put(&b, n->w, n->nw * sizeof(double));
+    }
     for (uint32_t l = 0; l < m->k; l++) /* the clean-up's label joins: each label's output label */
         put_u32(&b, m->join ? m->join[l] : l);
     if (b.bad) {
@@ -119,7 +122,7 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     }
     memcpy(&ver, raw + 8, 4);
     memcpy(&plen, raw + 12, 8);
-    if (ver != PS_MODEL_VERSION) {
+    if (ver != PS_MODEL_VERSION && ver != 5) { /* 5 is 6 with one network and no count */
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: model format version %u; this peakseg reads version %u", path, ver,
                        PS_MODEL_VERSION);
@@ -153,25 +156,34 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     p->context = (int)get_u32(&b), p->self_prior = (int)get_u32(&b);
     p->feat.sdf_cone_deg = get_f64(&b), p->feat.sdf_rays = (int)get_u32(&b), p->feat.agd_sources = (int)get_u32(&b);
     p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);
-    p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b);
-    uint32_t in = get_u32(&b), hid = get_u32(&b), out = get_u32(&b);
+    p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b), p->nets = ver >= 6 ? (int)get_u32(&b) : 1;
     ps_error pe;
-    if (b.bad || ps_seg_params_check(p, &pe) || out != m->k || in != ps_net_inputs(p->context, ps_n_descriptors) ||
-        m->k < 2 || hid < 1 || hid > 4096) {
+    if (b.bad || ps_seg_params_check(p, &pe) || m->k < 2) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (bad header fields)", path);
     }
-    ps_error e2;
-    if (ps_mlp_init(&m->mlp, (int)in, (int)hid, (int)out, 0, &e2) != 0) {
-        free(raw);
-        return ps_fail(err, PS_EINPUT, "%s: %s", path, e2.msg);
-    }
-    get(&b, m->mlp.mu, in * sizeof(double));
-    get(&b, m->mlp.sd, in * sizeof(double));
-    get(&b, m->mlp.w, m->mlp.nw * sizeof(double));
     int finite = 1, joins_ok = 1;
-    for (size_t i = 0; i < m->mlp.nw && !b.bad; i++)
-        finite &= isfinite(m->mlp.w[i]) != 0;
+    for (int i = 0; i < p->nets; i++) {
+        uint32_t in = get_u32(&b), hid = get_u32(&b), out = get_u32(&b);
+        if (b.bad || out != m->k || in != ps_net_inputs(p->context, ps_n_descriptors) || hid < 1 || hid > 4096) {
+            free(raw);
+            ps_model_free(m);
+            return ps_fail(err, PS_EINPUT, "%s: corrupt model (bad header fields of network %d)", path, i + 1);
+        }
+        ps_error e2;
+        ps_mlp *n = &m->mlp[i];
+        if (ps_mlp_init(n, (int)in, (int)hid, (int)out, 0, &e2) != 0) {
+            free(raw);
+            ps_model_free(m);
+            return ps_fail(err, PS_EINPUT, "%s: %s", path, e2.msg);
+        }
+        get(&b, n->mu, in * sizeof(double));
+        get(&b, n->sd, in * sizeof(double));
+        get(&b, n->w, n->nw * sizeof(double));
+        for (size_t w = 0; w < n->nw && !b.bad; w++)
+            finite &= isfinite(n->w[w]) != 0;
+        ps_mlp_sync(n);
+    }
     uint32_t *join = malloc(((size_t)m->k + 1) * sizeof *join);
     size_t moved = 0;
     for (uint32_t l = 0; join && l < m->k; l++) {

@@ -1,17 +1,19 @@
 /* model_io.h — the model file: magic "PEAKSEGM", format version, payload length, payload (label count and
- * names, feature and training parameters, input standardisation, MLP weights, label joins; little-endian), FNV-1a 64
+ * names, feature and training parameters, input standardisation, the networks, label joins; little-endian), FNV-1a 64
  * checksum of the payload. A truncated, corrupt, foreign or newer file is refused with a clear message. */
 #ifndef PS_MODEL_IO_H
 #define PS_MODEL_IO_H
 
 #include "segmenter.h"
 
-#define PS_MODEL_VERSION 5 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last;
-                            * 5: split_crease after prior_weight */
+#define PS_MODEL_VERSION 6 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last;
+                            * 5: split_crease after prior_weight; 6: a network count after the seed, then
+                            * that many networks */
 
 /* Writes m atomically. */
 int ps_model_write(const ps_model *m, const char *path, ps_error *err);
-/* Reads path into *m. Errors: PS_EINPUT naming the file and what is wrong with it. */
+/* Reads path into *m (format 6, or 5: one network). Errors: PS_EINPUT naming the file and what is wrong
+ * with it. */
 int ps_model_read(const char *path, ps_model *m, ps_error *err);
 
 #endif

@@ -2,6 +2,7 @@
  * length (both relative to their means), so the balance of lambda and gamma does not depend on how finely
  * a mesh is tessellated or over-segmented. */
 #include "segmenter.h"
+#include "parallel.h"
 #include "alpha_expansion.h"
 #include "hungarian.h"
 #include "merge_flat.h"
@@ -33,6 +34,7 @@ void ps_seg_params_default(ps_seg_params *p)
     p->split_crease = 0;
     p->context = 0;
     p->self_prior = 0;
+    p->nets = 1;
     p->prior_weight = 1;
     ps_feature_params_default(&p->feat);
     ps_mlp_train_params_default(&p->mlp);
@@ -51,6 +53,7 @@ int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
                       : !(p->split_crease >= 0 && p->split_crease <= 3.15) ? "split-crease"
                       : !(p->prior_weight >= 0 && p->prior_weight <= 100)  ? "prior-weight"
                       : p->context < 0 || p->context > 1                   ? "context"
+                      : p->nets < 1 || p->nets > PS_MAX_NETS               ? "nets"
                       : p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512     ? "sdf-rays"
                       : p->feat.agd_sources < 1                            ? "agd-sources"
                                                                            : NULL;
@@ -471,7 +474,8 @@ void ps_model_free(ps_model *m)
 {
     if (!m)
         return;
-    ps_mlp_free(&m->mlp);
+    for (int i = 0; i < PS_MAX_NETS; i++)
+        ps_mlp_free(&m->mlp[i]);
     free(m->join);
     memset(m, 0, sizeof *m);
 }
@@ -532,13 +536,77 @@ static void class_weights(const uint32_t *labels, const double *area, size_t n, 
 
 static double nlog(double p) { return -log(p > 1e-6 ? p : 1e-6); }
 
+void ps_model_predict(const ps_model *m, const double *in, double *prob)
+{
+    int nn = m->params.nets > 1 ? m->params.nets : 1;
+    ps_mlp_predict(&m->mlp[0], in, prob);
+    if (nn == 1)
+        return;
+    double pr[256];
+    for (int i = 1; i < nn; i++) {
+        ps_mlp_predict(&m->mlp[i], in, pr);
+        for (uint32_t l = 0; l < m->k; l++)
+            prob[l] += pr[l];
+    }
+    for (uint32_t l = 0; l < m->k; l++)
+        prob[l] /= nn;
+}
+
+/* The ensemble's other members, one task each: fresh networks of their own seeds on training's final
+ * labels, trained as long as the alternating one was in all (twice the first round's epochs). A network's
+ * training runs on one thread in a fixed order, so members come out the same for any thread count. */
+typedef struct member_job {
+    ps_model *m;
+    const double *x, *cw;
+    const uint32_t *y;
+    size_t n, in, k;
+    uint64_t seed;
+    ps_mlp_train_params mp;
+    int *rc;
+    ps_error *err;
+} member_job;
+
+static void member_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    member_job *J = ctx;
+    for (size_t i = b; i < e; i++) {
+        ps_mlp_train_params mp = J->mp;
+        mp.seed = J->seed + 7919u * (uint64_t)i;
+        int rc = ps_mlp_init(&J->m->mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[i]);
+        if (!rc)
+            rc = ps_mlp_train(&J->m->mlp[i], J->x, J->y, NULL, J->cw, J->n, &mp, &J->err[i]);
+        J->rc[i] = rc;
+    }
+}
+
+static void member_range_shifted(void *ctx, size_t b, size_t e, int w) { member_range(ctx, b + 1, e + 1, w); }
+
+static int train_members(ps_model *out, const double *xm, const uint32_t *labels, const double *cw, size_t n, size_t in,
+                         size_t k, uint64_t seed, const ps_seg_params *p, ps_error *err)
+{
+    int rcs[PS_MAX_NETS] = {0};
+    ps_error errs[PS_MAX_NETS];
+    member_job J = {out, xm, cw, labels, n, in, k, seed, p->mlp, rcs, errs};
+    J.mp.epochs = 2 * p->mlp.epochs;
+    /* members 1..nets-1: index i trains mlp[i] */
+    ps_parallel_for(p->threads, (size_t)p->nets - 1, 1, member_range_shifted, &J);
+    for (int i = 1; i < p->nets; i++)
+        if (rcs[i]) {
+            *err = errs[i];
+            return rcs[i];
+        }
+    return PS_OK;
+}
+
 int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
              const ps_seg_params *p, ps_progress_fn progress, void *pctx, ps_model *out, ps_error *err)
 {
     memset(out, 0, sizeof *out);
     size_t n = j->n, dim = j->dim;
     size_t in = ps_net_inputs(p->context, dim);
-    int rc = ps_mlp_init(&out->mlp, (int)in, 64, (int)k, p->mlp.seed, err);
+    uint64_t sd = p->mlp.seed;
+    int rc = ps_mlp_init(&out->mlp[0], (int)in, 64, (int)k, sd, err);
     if (rc)
         return rc;
     double *xm = malloc((n * in + 1) * sizeof *xm); /* the network's inputs: features (and context) */
@@ -575,13 +643,13 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         class_weights(labels, w, n, k, larea, cw);
         if (it > 0)
             mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
-        mp.seed = p->mlp.seed + (uint64_t)it;
-        if ((rc = ps_mlp_train(&out->mlp, xm, labels, NULL, cw, n, &mp, err))) {
+        mp.seed = sd + (uint64_t)it;
+        if ((rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err))) {
             free(cw), free(larea);
             goto done;
         }
         for (size_t i = 0; i < n; i++)
-            ps_mlp_predict(&out->mlp, xm + i * in, pm + i * k);
+            ps_mlp_predict(&out->mlp[0], xm + i * in, pm + i * k);
         /* (b) graph cuts on every shape with both probability terms */
         memcpy(prev, labels, n * sizeof *prev);
         for (size_t i = 0; i < n * k; i++)
@@ -608,7 +676,9 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     /* the final labels are what the network should reproduce on new shapes */
     mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
     class_weights(labels, w, n, k, larea, cw);
-    rc = ps_mlp_train(&out->mlp, xm, labels, NULL, cw, n, &mp, err);
+    rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err);
+    if (!rc && p->nets > 1)
+        rc = train_members(out, xm, labels, cw, n, in, k, sd, p, err);
     free(cw), free(larea);
 done:
     free(w), free(pm), free(un), free(prev), free(xm);
@@ -639,7 +709,7 @@ static double *self_prior(const ps_model *m, const ps_prepared *s, ps_error *err
     if (ok) {
         for (size_t i = 0; i < np; i++) {
             net_input(g, m->params.context, g->feat + i * dim, i, in);
-            ps_mlp_predict(&m->mlp, in, pr);
+            ps_model_predict(m, in, pr);
             for (size_t l = 0; l < k; l++)
                 co[lab[i] * k + l] += g->area[i] * pr[l];
         }
@@ -686,7 +756,7 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pr
     double in[64];
     for (size_t i = 0; i < np; i++) {
         net_input(g, p->context, g->feat + i * dim, i, in);
-        ps_mlp_predict(&m->mlp, in, pr);
+        ps_model_predict(m, in, pr);
         uint32_t arg = 0;
         for (size_t l = 0; l < k; l++) {
             double u = prior ? nlog(prior[i * k + l]) + nlog(pr[l]) : 2 * nlog(pr[l]);
@@ -798,7 +868,7 @@ int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint3
             memcpy(pr, pred + (size_t)f * k, k * sizeof *pr);
         } else {
             net_input(g, p->context, s->tri_feat + (size_t)f * dim, g->patch[f], in); /* a face's context: its patch's */
-            ps_mlp_predict(&m->mlp, in, pr);
+            ps_model_predict(m, in, pr);
             if (pred)
                 memcpy(pred + (size_t)f * k, pr, k * sizeof *pr), have[f] = 1;
         }

@@ -25,6 +25,7 @@ typedef struct ps_seg_params {
     int context;         /* 1: the network also sees each patch's neighbourhood (its inputs double) */
     double prior_weight; /* weight of -log P_sdpc against -log P_mlp in training's unary, default 1 */
     int self_prior;      /* 1: a new shape's own density peaks, matched to the network's labels, act as P_sdpc */
+    int nets;            /* networks whose probabilities are averaged (1..PS_MAX_NETS), default 1 */
     ps_feature_params feat;
     ps_mlp_train_params mlp;
     int threads;
@@ -99,8 +100,10 @@ int ps_label_per_shape(const ps_joint *j, const ps_dpc *dpc, const ps_selection 
 void ps_patch_to_faces(const ps_prepared *s, const uint32_t *patch_labels, uint32_t *face_labels);
 
 /* A trained model: the network and what segmentation needs to repeat training's conditions. */
+enum { PS_MAX_NETS = 8 };
+
 typedef struct ps_model {
-    ps_mlp mlp;
+    ps_mlp mlp[PS_MAX_NETS]; /* params.nets of them: the first is the one training alternates with */
     uint32_t k;
     double feat_sigma; /* scale of the feature term */
     ps_seg_params params;
@@ -108,6 +111,9 @@ typedef struct ps_model {
 } ps_model;
 
 void ps_model_free(ps_model *m);
+
+/* The model's label probabilities prob[k] for one network input row: the mean of its networks'. */
+void ps_model_predict(const ps_model *m, const double *in, double *prob);
 
 /* Trains on the shapes' patches from initial labels[j->n] and SDPC probabilities P[j->n * k]; labels are
  * updated in place to the final training segmentation. progress (may be NULL) is called after each

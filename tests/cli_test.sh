@@ -141,6 +141,19 @@ check bench-split 0 "crease split" -- "$P" bench category "$T/cat5" --split-crea
 python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["split_crease_degrees"] in (0, 5, 8, 12, 18, 30) and 0 <= c["preview_rand_index"] < 1' \
     "$T/sp.json" && echo "ok   bench-split-json" || { echo "FAIL bench-split-json"; fails=$((fails + 1)); }
 check bench-bad-split 2 "--split-crease: expected" -- "$P" bench category "$T/cat5" --split-crease 200
+# an ensemble of three networks: trained with one thread and with two, the models segment alike; the
+# bench records the network count and seed it ran with
+check train-nets 0 "model written" -- "$P" --threads 1 train "$T/demo" --select auto -o "$T/n1.psm" --patches 200 \
+    --epochs 5 --iters 1 --nets 3 --seed 5
+check train-nets-2t 0 "model written" -- "$P" --threads 2 train "$T/demo" --select auto -o "$T/n2.psm" --patches 200 \
+    --epochs 5 --iters 1 --nets 3 --seed 5
+"$P" -q segment -m "$T/n1.psm" "$m" -o "$T/nseg1" && "$P" -q segment -m "$T/n2.psm" "$m" -o "$T/nseg2" &&
+    cmp -s "$T/n1.psm" "$T/n2.psm" && cmp -s "$T/nseg1/1.seg" "$T/nseg2/1.seg" && echo "ok   train-nets-same" ||
+    { echo "FAIL train-nets-same"; fails=$((fails + 1)); }
+check bench-nets 0 "mean" -- "$P" bench category "$T/cat5" --nets 2 --seed 9 --patches 200 --json "$T/nj.json"
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["nets"] == 2 and d["seed"] == 9' \
+    "$T/nj.json" && echo "ok   bench-nets-json" || { echo "FAIL bench-nets-json"; fails=$((fails + 1)); }
+check train-bad-nets 2 "--nets: expected an integer in 1..8" -- "$P" train "$T/demo" --select auto --nets 9 -o "$T/x.psm"
 check train-bad-prior 2 "--prior-weight: expected a number in 0..100" -- "$P" train "$T/demo" --select auto --prior-weight -1 \
     -o "$T/x.psm"
 echo "cli: $fails failed"

@@ -1,6 +1,6 @@
 /* test_engine.c — the method end to end on generated creatures: training and segmentation are
  * deterministic (any thread count), predictions beat the trivial one-segment answer, the model file
- * round-trips and refuses truncated, corrupt, foreign and newer files; a training shape's face level keeps
+ * round-trips and refuses truncated, corrupt, foreign and newer files; an ensemble predicts its members' mean; a training shape's face level keeps
  * its patch labels without smoothness and never raises the energy with it; the clean-up tuner recovers a
  * clean-up that produced its references exactly and leaves the network alone, and likewise label joins and a
  * face-level smoothness. */
@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "../core/demo/creature.h"
+#include "../core/hash.h"
 #include "../core/metrics.h"
 #include "../core/model_io.h"
 #include "../core/tune_cleanup.h"
@@ -37,10 +38,11 @@ static void prepare_all(void)
     }
 }
 
-static int train(int threads, ps_model *m, uint32_t **labels_out)
+static int train_nets(int threads, int nets, ps_model *m, uint32_t **labels_out)
 {
     ps_seg_params p;
     ps_seg_params_default(&p);
+    p.nets = nets;
     p.patches = 300;
     p.mlp.epochs = 15;
     p.iters = 2;
@@ -67,13 +69,95 @@ static int train(int threads, ps_model *m, uint32_t **labels_out)
     return 0;
 }
 
+static int train(int threads, ps_model *m, uint32_t **labels_out) { return train_nets(threads, 1, m, labels_out); }
+
+static int same_net(const ps_mlp *a, const ps_mlp *b)
+{
+    return a->nw == b->nw && a->in == b->in && memcmp(a->w, b->w, a->nw * sizeof *a->w) == 0 &&
+           memcmp(a->mu, b->mu, (size_t)a->in * sizeof *a->mu) == 0 && memcmp(a->sd, b->sd, (size_t)a->in * sizeof *a->sd) == 0;
+}
+
+/* An ensemble of three: the same members for one thread or two, members that differ from each other,
+ * predictions that are the members' mean (rows summing to 1), and a model file that carries all three. */
+static void ensemble(void)
+{
+    ps_model a, b, one;
+    uint32_t *la, *lb, *lo;
+    if (train_nets(1, 3, &a, &la) || train_nets(2, 3, &b, &lb) || train_nets(1, 1, &one, &lo))
+        return;
+    for (int i = 0; i < 3; i++)
+        CHECK(same_net(&a.mlp[i], &b.mlp[i]));
+    CHECK(!same_net(&a.mlp[0], &a.mlp[1]) && !same_net(&a.mlp[1], &a.mlp[2]));
+    CHECK(same_net(&a.mlp[0], &one.mlp[0])); /* the alternating network is the single model's own */
+    size_t nrow = 0; /* training's labels come before the other members exist */
+    for (int i = 0; i < NTRAIN; i++)
+        nrow += sh[i].pg.np;
+    CHECK(memcmp(la, lo, nrow * sizeof *la) == 0);
+    const ps_patch_graph *g = &sh[NTRAIN].pg;
+    double worst = 0, sumerr = 0;
+    for (size_t q = 0; q < g->np; q++) {
+        double pr[64], m[64] = {0}, x[64], s = 0;
+        ps_model_predict(&a, g->feat + q * g->dim, pr);
+        for (int i = 0; i < 3; i++) {
+            ps_mlp_predict(&a.mlp[i], g->feat + q * g->dim, x);
+            for (uint32_t l = 0; l < a.k; l++)
+                m[l] += x[l] / 3;
+        }
+        for (uint32_t l = 0; l < a.k; l++)
+            worst = fmax(worst, fabs(pr[l] - m[l])), s += pr[l];
+        sumerr = fmax(sumerr, fabs(s - 1));
+    }
+    CHECK(worst < 1e-12 && sumerr < 1e-12);
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/peakseg-ens-%d.psm", (int)getpid());
+    ps_error e;
+    CHECK_OK(ps_model_write(&a, path, &e), &e);
+    ps_model r;
+    CHECK_OK(ps_model_read(path, &r, &e), &e);
+    CHECK(r.params.nets == 3);
+    for (int i = 0; i < 3; i++)
+        CHECK(same_net(&r.mlp[i], &a.mlp[i]));
+    CHECK(r.mlp[3].w == NULL);
+    ps_model_free(&r);
+    /* a format-5 file (one network, no count) still reads: the single model written, its count removed */
+    CHECK_OK(ps_model_write(&one, path, &e), &e);
+    FILE *f = fopen(path, "rb");
+    unsigned char raw[1 << 20];
+    size_t len = fread(raw, 1, sizeof raw, f);
+    fclose(f);
+    size_t at = 20 + 4; /* magic, version, length; then the label count and names */
+    for (uint32_t l = 0; l < one.k; l++) {
+        uint32_t nl;
+        memcpy(&nl, raw + at, 4);
+        at += 4 + nl;
+    }
+    at += 8 + 8 + 3 * 8 + 2 * 4 + 3 * 8 + 4 * 8 + 2 * 4 + 8 + 2 * 4 + 2 * 4 + 8 + 8 + 8; /* up to the seed's end */
+    uint32_t count;
+    memcpy(&count, raw + at, 4);
+    CHECK(count == 1);
+    memmove(raw + at, raw + at + 4, len - at - 4);
+    len -= 4;
+    uint32_t v5 = 5;
+    uint64_t plen = len - 28, sum = ps_fnv1a64(PS_FNV1A_INIT, raw + 20, plen);
+    memcpy(raw + 8, &v5, 4), memcpy(raw + 12, &plen, 8), memcpy(raw + 20 + plen, &sum, 8);
+    f = fopen(path, "wb");
+    fwrite(raw, 1, len, f);
+    fclose(f);
+    CHECK_OK(ps_model_read(path, &r, &e), &e);
+    CHECK(r.params.nets == 1 && same_net(&r.mlp[0], &one.mlp[0]));
+    ps_model_free(&r);
+    unlink(path);
+    free(la), free(lb), free(lo);
+    ps_model_free(&a), ps_model_free(&b), ps_model_free(&one);
+}
+
 static void end_to_end(void)
 {
     ps_model a, b;
     uint32_t *la, *lb;
     if (train(1, &a, &la) || train(2, &b, &lb))
         return;
-    CHECK(a.k == b.k && a.mlp.nw == b.mlp.nw && memcmp(a.mlp.w, b.mlp.w, a.mlp.nw * sizeof *a.mlp.w) == 0);
+    CHECK(a.k == b.k && a.mlp[0].nw == b.mlp[0].nw && memcmp(a.mlp[0].w, b.mlp[0].w, a.mlp[0].nw * sizeof *a.mlp[0].w) == 0);
     ps_error e;
     double ours = 0, trivial = 0;
     for (int i = NTRAIN; i < NTRAIN + NTEST; i++) {
@@ -99,7 +183,7 @@ static void end_to_end(void)
     CHECK_OK(ps_model_write(&a, path, &e), &e);
     ps_model r;
     CHECK_OK(ps_model_read(path, &r, &e), &e);
-    CHECK(r.k == a.k && r.mlp.nw == a.mlp.nw && memcmp(r.mlp.w, a.mlp.w, a.mlp.nw * sizeof *a.mlp.w) == 0);
+    CHECK(r.k == a.k && r.mlp[0].nw == a.mlp[0].nw && memcmp(r.mlp[0].w, a.mlp[0].w, a.mlp[0].nw * sizeof *a.mlp[0].w) == 0);
     CHECK(r.params.patches == a.params.patches && r.params.lambda == a.params.lambda && r.feat_sigma == a.feat_sigma);
     CHECK(r.params.prior_weight == a.params.prior_weight && r.params.merge_flat == a.params.merge_flat);
     CHECK(r.params.split_crease == 0.25);
@@ -145,7 +229,7 @@ static double face_energy(const ps_model *m, const ps_prepared *s, const uint32_
     size_t ne = 0;
     double pr[64];
     for (size_t f = 0; f < nt; f++) {
-        ps_mlp_predict(&m->mlp, s->tri_feat + f * dim, pr);
+        ps_model_predict(m, s->tri_feat + f * dim, pr);
         uint32_t l = fl[s->shape.mesh.tri_face[f]], lp = pl[s->pg.patch[f]];
         double p = 0.6 * (l == lp) + 0.4 * pr[l];
         un += s->shape.geom.area[f] / mean_area * -log(p > 1e-6 ? p : 1e-6);
@@ -240,8 +324,8 @@ static void tune_cleanup(void)
     /* the model's own clean-up does not reproduce them, or the test would prove nothing */
     double before = model_score(&m, ref);
     CHECK(before > 1e-6 / (NTRAIN + NTEST));
-    double *w0 = malloc(m.mlp.nw * sizeof *w0), score = 1;
-    memcpy(w0, m.mlp.w, m.mlp.nw * sizeof *w0);
+    double *w0 = malloc(m.mlp[0].nw * sizeof *w0), score = 1;
+    memcpy(w0, m.mlp[0].w, m.mlp[0].nw * sizeof *w0);
     ps_model m2 = m; /* the same search on two threads: the same choice and score, bit for bit */
     m2.params.threads = 2;
     double score2 = 1;
@@ -259,7 +343,7 @@ static void tune_cleanup(void)
         CHECK(ps_rand_index(nf, a, b) < 1e-12);
         free(fl), free(a), free(b), free(ref[i]);
     }
-    CHECK(memcmp(w0, m.mlp.w, m.mlp.nw * sizeof *w0) == 0 && m.params.lambda == q.params.lambda);
+    CHECK(memcmp(w0, m.mlp[0].w, m.mlp[0].nw * sizeof *w0) == 0 && m.params.lambda == q.params.lambda);
     double ms = m.params.min_segment;
     CHECK(ps_tune_cleanup(&m, sh, 0, NULL, 0, NULL, &e) == PS_EUSAGE && m.params.min_segment == ms);
     free(w0);
@@ -397,6 +481,7 @@ int main(void)
 {
     prepare_all();
     RUN(end_to_end);
+    RUN(ensemble);
     RUN(training_faces);
     RUN(tune_cleanup);
     RUN(tune_joins);

@@ -137,6 +137,14 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
         if (!(v = cli_value(a, s)) || !cli_int(s, v, 0, 50, &n))
             return -1;
         p->iters = (int)n;
+    } else if (strcmp(s, "--nets") == 0) { /* networks averaged: the alternating one and fresh ones */
+        if (!(v = cli_value(a, s)) || !cli_int(s, v, 1, PS_MAX_NETS, &n))
+            return -1;
+        p->nets = (int)n;
+    } else if (strcmp(s, "--seed") == 0) { /* the networks' initialisation and shuffling */
+        if (!(v = cli_value(a, s)) || !cli_int(s, v, 0, 2147483647L, &n))
+            return -1;
+        p->mlp.seed = (uint64_t)n;
     } else if (strcmp(s, "--epochs") == 0) {
         if (!(v = cli_value(a, s)) || !cli_int(s, v, 1, 10000, &n))
             return -1;

@@ -256,12 +256,15 @@ const ps_command cmd_train = {
     "train", "learn a category's model from one selection on the joint decision graph",
     "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
     "       --session DIR -o MODEL\n"
-    "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--face-gamma 0.5] [--context] [--self-prior] [--prior-weight 1]\n\n"
+    "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--face-gamma 0.5] [--context] [--self-prior] [--prior-weight 1]\n"
+    "       [--nets 1] [--seed 1]\n\n"
     "Over-segments every training shape into patches, computes their AGD/SDF/GC features, builds one density\n"
     "peaks decision graph over all of them, takes the centres the selection gives (box: rho >= RHO0 and\n"
     "delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap in rho * delta),\n"
-    "and alternates MLP training with alpha-expansion graph cuts. DIR may be a PSB tree (data/off), a COSEG\n"
-    "tree (shapes/) or a folder of meshes. --seg-out writes each training shape's segmentation (.seg) and\n"
+    "and alternates MLP training with alpha-expansion graph cuts; with --nets N, N - 1 more networks, fresh\n"
+    "from their own seeds, learn training's final labels and the model averages all N. DIR may be a PSB\n"
+    "tree (data/off), a COSEG tree (shapes/) or a folder of meshes. --seg-out writes each training shape's\n"
+    "segmentation (.seg) and "
     "labels (.labels). --session trains on a workstation session's accepted shapes with the session's own\n"
     "parameters: the same model, bit for bit, as training from the workstation.\n",
     run,
