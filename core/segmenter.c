@@ -119,6 +119,46 @@ int ps_prepare(const char *path, const ps_seg_params *p, ps_prepared *out, ps_er
     return rc ? rc : ps_prepare_mesh(&m, p, out, err);
 }
 
+typedef struct prep_job {
+    const char *const *paths;
+    const ps_seg_params *p;
+    ps_prepared *out;
+    int *rc;
+    ps_error *err;
+} prep_job;
+
+static void prep_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    prep_job *J = ctx;
+    ps_seg_params one = *J->p;
+    one.threads = 1; /* descriptors do not depend on the thread count */
+    for (size_t i = b; i < e; i++)
+        J->rc[i] = ps_prepare(J->paths[i], &one, &J->out[i], &J->err[i]);
+}
+
+int ps_prepare_all(const char *const *paths, size_t n, const ps_seg_params *p, ps_prepared *out, ps_error *err)
+{
+    memset(out, 0, n * sizeof *out);
+    int *rcs = calloc(n + 1, sizeof *rcs);
+    ps_error *errs = calloc(n + 1, sizeof *errs);
+    if (!rcs || !errs) {
+        free(rcs), free(errs);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    prep_job J = {paths, p, out, rcs, errs};
+    ps_parallel_for(p->threads, n, 1, prep_range, &J);
+    int rc = PS_OK;
+    for (size_t i = 0; i < n && !rc; i++)
+        if (rcs[i])
+            rc = rcs[i], *err = errs[i];
+    if (rc)
+        for (size_t i = 0; i < n; i++)
+            ps_prepared_free(&out[i]);
+    free(rcs), free(errs);
+    return rc;
+}
+
 void ps_joint_free(ps_joint *j)
 {
     if (!j)

@@ -46,6 +46,10 @@ typedef struct ps_prepared {
 } ps_prepared;
 
 int ps_prepare(const char *path, const ps_seg_params *p, ps_prepared *out, ps_error *err);
+/* ps_prepare of paths[n] into out[n], shapes spread over p->threads workers (each shape on one thread):
+ * the same results as one at a time, but METIS, which runs on one thread, overlaps the other shapes'
+ * descriptors. On failure every out[] is freed and the first failing path's error (in order) returned. */
+int ps_prepare_all(const char *const *paths, size_t n, const ps_seg_params *p, ps_prepared *out, ps_error *err);
 /* Takes ownership of *m. */
 int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_error *err);
 /* The features and patch graph of out->shape, already built (the rest of out zeroed); frees out on failure. */

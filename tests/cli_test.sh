@@ -153,6 +153,11 @@ check train-nets-2t 0 "model written" -- "$P" --threads 2 train "$T/demo" --sele
 check bench-nets 0 "mean" -- "$P" bench category "$T/cat5" --nets 2 --seed 9 --patches 200 --json "$T/nj.json"
 python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["nets"] == 2 and d["seed"] == 9' \
     "$T/nj.json" && echo "ok   bench-nets-json" || { echo "FAIL bench-nets-json"; fails=$((fails + 1)); }
+# shapes are prepared in parallel: a bad mesh among good ones is still reported by name, and no model is
+# written
+check train-bad-mesh 3 "bad.off:6: face 0 refers to vertex 7" -- "$P" --threads 2 train "$m" "$T/demo/data/off/2.off" \
+    "$T/bad.off" --select auto -o "$T/bm.psm" --patches 50
+[ ! -e "$T/bm.psm" ] && echo "ok   train-bad-mesh-no-model" || { echo "FAIL train-bad-mesh-no-model"; fails=$((fails + 1)); }
 check train-bad-nets 2 "--nets: expected an integer in 1..8" -- "$P" train "$T/demo" --select auto --nets 9 -o "$T/x.psm"
 check train-bad-prior 2 "--prior-weight: expected a number in 0..100" -- "$P" train "$T/demo" --select auto --prior-weight -1 \
     -o "$T/x.psm"

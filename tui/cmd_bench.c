@@ -665,15 +665,19 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     int rc = sh && hum ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
     double t0 = now();
     int ready = 0;
-    for (; rc == PS_OK && ready < n; ready++) {
-        char path[4096];
-        snprintf(path, sizeof path, "%s/data/off/%d.off", root, r->ids[ready]);
-        rc = ps_prepare(path, &p, &sh[ready], err);
-        if (rc == PS_OK)
-            rc = load_humans(root, r->ids[ready], sh[ready].shape.mesh.nf, o->intent_first, &hum[ready], err);
-        if (rc)
-            break;
+    char(*paths)[4096] = rc == PS_OK ? malloc((size_t)n * sizeof *paths) : NULL;
+    const char **pp = rc == PS_OK ? malloc((size_t)n * sizeof *pp) : NULL;
+    if (rc == PS_OK && (!paths || !pp))
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+    for (int i = 0; rc == PS_OK && i < n; i++) {
+        snprintf(paths[i], sizeof paths[i], "%s/data/off/%d.off", root, r->ids[i]);
+        pp[i] = paths[i];
     }
+    if (rc == PS_OK && (rc = ps_prepare_all(pp, (size_t)n, &p, sh, err)) == PS_OK)
+        ready = n;
+    free(paths), free(pp);
+    for (int i = 0; rc == PS_OK && i < n; i++)
+        rc = load_humans(root, r->ids[i], sh[i].shape.mesh.nf, o->intent_first, &hum[i], err);
     r->t_prep = now() - t0;
     size_t maxf = 0;
     for (int i = 0; i < ready; i++)

@@ -185,16 +185,12 @@ static int run(int argc, char **argv, const ps_globals *g)
     double t0 = now();
     ps_prepared *sh = calloc(ml.n, sizeof *sh);
     size_t ready = 0;
-    for (; sh && ready < ml.n; ready++) {
-        if (ps_prepare(ml.path[ready], &p, &sh[ready], &err)) {
-            rc = cli_report(&err);
-            break;
-        }
-        if (g->progress)
-            fprintf(stderr, "\rtrain: features and patches %zu/%zu  ", ready + 1, ml.n);
-    }
-    if (g->progress)
-        fputc('\n', stderr);
+    if (sh && g->progress)
+        fprintf(stderr, "train: features and patches of %zu shapes\n", ml.n);
+    if (sh && ps_prepare_all((const char *const *)ml.path, ml.n, &p, sh, &err))
+        rc = cli_report(&err);
+    else if (sh)
+        ready = ml.n;
     ps_joint j;
     memset(&j, 0, sizeof j);
     uint32_t *labels = NULL;
