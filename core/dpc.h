@@ -30,9 +30,10 @@ typedef struct ps_dpc {
     uint32_t *order; /* n: points by decreasing density (ties by index): the order labels propagate in */
 } ps_dpc;
 
-/* Decision graph of n points of dimension dim (row-major x). rho by brute force, O(n^2 dim); the nearest
- * denser point by a ring search over a grid of the first three coordinates, identical to brute force
- * (ties to the lower index). Parallel over points, results independent of the thread count.
+/* Decision graph of n points of dimension dim (row-major x). rho by brute force, each pair once (pairs of
+ * tiles of points), O(n^2 dim); the nearest denser point by a ring search over a grid of the first three
+ * coordinates, identical to brute force (ties to the lower index). Parallel, results independent of the
+ * thread count.
  * Errors: PS_EUSAGE for n < 2 or a bad rate, PS_EFAIL when out of memory. */
 int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p, ps_dpc *out, ps_error *err);
 void ps_dpc_free(ps_dpc *d);

@@ -90,6 +90,49 @@ static void blobs(void)
     ps_dpc_free(&d);
 }
 
+/* The density over tiles of points (pairs computed once, several tiles and a partial last one here)
+ * against the per-point sums of the definition: the cutoff count exactly (the integer part), the
+ * Gaussian to rounding, and bit for bit the same for one thread or three. */
+static void tiled_density(void)
+{
+    size_t n = 1100;
+    double *x = malloc(n * 3 * sizeof *x);
+    for (size_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++)
+            x[3 * i + c] = gauss() + (i % 3 == 0 ? 4.0 : 0.0); /* two clumps */
+    for (int kern = 0; kern < 2; kern++) {
+        ps_dpc_params p;
+        ps_dpc_params_default(&p);
+        p.kernel = kern ? PS_DPC_GAUSSIAN : PS_DPC_CUTOFF;
+        ps_dpc d, d3;
+        ps_error e;
+        CHECK_OK(ps_dpc_compute(x, n, 3, &p, &d, &e), &e);
+        p.threads = 3;
+        CHECK_OK(ps_dpc_compute(x, n, 3, &p, &d3, &e), &e);
+        CHECK(memcmp(d.rho, d3.rho, n * sizeof *d.rho) == 0);
+        double worst = 0;
+        size_t badcount = 0;
+        for (size_t i = 0; i < n; i++) {
+            double g = 0;
+            size_t cnt = 0;
+            for (size_t k = 0; k < n; k++) {
+                if (k == i)
+                    continue;
+                double dd = sqrt(pow(x[3 * i] - x[3 * k], 2) + pow(x[3 * i + 1] - x[3 * k + 1], 2) +
+                                 pow(x[3 * i + 2] - x[3 * k + 2], 2));
+                g += exp(-dd * dd / (d.dc * d.dc));
+                cnt += dd < d.dc;
+            }
+            double want = kern ? g : (double)cnt + g / (double)(n + 1);
+            worst = fmax(worst, fabs(d.rho[i] - want) / fmax(1, want));
+            badcount += !kern && (size_t)floor(d.rho[i]) != cnt;
+        }
+        CHECK(worst < 1e-12 && badcount == 0);
+        ps_dpc_free(&d), ps_dpc_free(&d3);
+    }
+    free(x);
+}
+
 static void naive_graph(void)
 {
     /* rho and delta by the definitions, written out independently */
@@ -228,5 +271,6 @@ int main(void)
     RUN(nearest_denser_exact);
     RUN(per_shape_consistent);
     RUN(naive_graph);
+    RUN(tiled_density);
     TEST_END();
 }
