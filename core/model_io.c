@@ -158,7 +158,7 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);
     p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b), p->nets = ver >= 6 ? (int)get_u32(&b) : 1;
     ps_error pe;
-    if (b.bad || ps_seg_params_check(p, &pe) || m->k < 2) {
+    if (b.bad || ps_seg_params_check(p, &pe) || m->k < 2 || m->k > PS_MAX_LABELS) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (bad header fields)", path);
     }

@@ -23,3 +23,14 @@ void ps_error_clear(ps_error *e)
     e->code = PS_OK;
     e->msg[0] = '\0';
 }
+
+int ps_first_error(const int *rc, const ps_error *errs, unsigned long n, ps_error *err)
+{
+    for (unsigned long i = 0; i < n; i++)
+        if (rc[i]) {
+            if (err)
+                *err = errs[i];
+            return rc[i];
+        }
+    return PS_OK;
+}

@@ -20,6 +20,11 @@ typedef struct ps_error {
  * e may be NULL, in which case only the code is returned. */
 int ps_fail(ps_error *e, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
+/* The results of n independent tasks (rc[i], errs[i]), as one: the first failure in task order is copied
+ * to *err (may be NULL) and its code returned, so the report does not depend on which thread ran what.
+ * PS_OK when none failed. */
+int ps_first_error(const int *rc, const ps_error *errs, unsigned long n, ps_error *err);
+
 /* Clears an error to PS_OK with an empty message. */
 void ps_error_clear(ps_error *e);
 

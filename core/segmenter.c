@@ -148,10 +148,7 @@ int ps_prepare_all(const char *const *paths, size_t n, const ps_seg_params *p, p
     }
     prep_job J = {paths, p, out, rcs, errs};
     ps_parallel_for(p->threads, n, 1, prep_range, &J);
-    int rc = PS_OK;
-    for (size_t i = 0; i < n && !rc; i++)
-        if (rcs[i])
-            rc = rcs[i], *err = errs[i];
+    int rc = ps_first_error(rcs, errs, n, err);
     if (rc)
         for (size_t i = 0; i < n; i++)
             ps_prepared_free(&out[i]);
@@ -219,8 +216,8 @@ int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels,
             if (centers[c] >= j->n)
                 return ps_fail(err, PS_EUSAGE, "centre %u is not a patch (there are %zu)", centers[c], j->n);
     }
-    if (nc > 256)
-        return ps_fail(err, PS_EUSAGE, "the selection holds %zu centres; at most 256 labels", nc);
+    if (nc > PS_MAX_LABELS)
+        return ps_fail(err, PS_EUSAGE, "the selection holds %zu centres; at most %d labels", nc, PS_MAX_LABELS);
     if (nc < 2)
         return ps_fail(err, PS_EUSAGE, "the selection gives %zu centre%s; at least 2 are needed", nc, nc == 1 ? "" : "s");
     int rc = ps_dpc_assign(&j->dpc, centers, nc, labels, err);
@@ -582,7 +579,7 @@ void ps_model_predict(const ps_model *m, const double *in, double *prob)
     ps_mlp_predict(&m->mlp[0], in, prob);
     if (nn == 1)
         return;
-    double pr[256];
+    double pr[PS_MAX_LABELS];
     for (int i = 1; i < nn; i++) {
         ps_mlp_predict(&m->mlp[i], in, pr);
         for (uint32_t l = 0; l < m->k; l++)
@@ -606,11 +603,12 @@ typedef struct member_job {
     ps_error *err;
 } member_job;
 
+/* task t trains member t + 1 (member 0 is the alternating network) */
 static void member_range(void *ctx, size_t b, size_t e, int w)
 {
     (void)w;
     member_job *J = ctx;
-    for (size_t i = b; i < e; i++) {
+    for (size_t i = b + 1; i < e + 1; i++) {
         ps_mlp_train_params mp = J->mp;
         mp.seed = J->seed + 7919u * (uint64_t)i;
         int rc = ps_mlp_init(&J->m->mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[i]);
@@ -620,8 +618,6 @@ static void member_range(void *ctx, size_t b, size_t e, int w)
     }
 }
 
-static void member_range_shifted(void *ctx, size_t b, size_t e, int w) { member_range(ctx, b + 1, e + 1, w); }
-
 static int train_members(ps_model *out, const double *xm, const uint32_t *labels, const double *cw, size_t n, size_t in,
                          size_t k, uint64_t seed, const ps_seg_params *p, ps_error *err)
 {
@@ -629,14 +625,8 @@ static int train_members(ps_model *out, const double *xm, const uint32_t *labels
     ps_error errs[PS_MAX_NETS];
     member_job J = {out, xm, cw, labels, n, in, k, seed, p->mlp, rcs, errs};
     J.mp.epochs = 2 * p->mlp.epochs;
-    /* members 1..nets-1: index i trains mlp[i] */
-    ps_parallel_for(p->threads, (size_t)p->nets - 1, 1, member_range_shifted, &J);
-    for (int i = 1; i < p->nets; i++)
-        if (rcs[i]) {
-            *err = errs[i];
-            return rcs[i];
-        }
-    return PS_OK;
+    ps_parallel_for(p->threads, (size_t)p->nets - 1, 1, member_range, &J);
+    return ps_first_error(rcs + 1, errs + 1, (unsigned long)p->nets - 1, err);
 }
 
 int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
@@ -645,8 +635,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     memset(out, 0, sizeof *out);
     size_t n = j->n, dim = j->dim;
     size_t in = ps_net_inputs(p->context, dim);
-    uint64_t sd = p->mlp.seed;
-    int rc = ps_mlp_init(&out->mlp[0], (int)in, 64, (int)k, sd, err);
+    int rc = ps_mlp_init(&out->mlp[0], (int)in, 64, (int)k, p->mlp.seed, err);
     if (rc)
         return rc;
     double *xm = malloc((n * in + 1) * sizeof *xm); /* the network's inputs: features (and context) */
@@ -683,7 +672,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         class_weights(labels, w, n, k, larea, cw);
         if (it > 0)
             mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
-        mp.seed = sd + (uint64_t)it;
+        mp.seed = p->mlp.seed + (uint64_t)it;
         if ((rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err))) {
             free(cw), free(larea);
             goto done;
@@ -718,7 +707,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     class_weights(labels, w, n, k, larea, cw);
     rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err);
     if (!rc && p->nets > 1)
-        rc = train_members(out, xm, labels, cw, n, in, k, sd, p, err);
+        rc = train_members(out, xm, labels, cw, n, in, k, p->mlp.seed, p, err);
     free(cw), free(larea);
 done:
     free(w), free(pm), free(un), free(prev), free(xm);

@@ -104,7 +104,7 @@ int ps_label_per_shape(const ps_joint *j, const ps_dpc *dpc, const ps_selection 
 void ps_patch_to_faces(const ps_prepared *s, const uint32_t *patch_labels, uint32_t *face_labels);
 
 /* A trained model: the network and what segmentation needs to repeat training's conditions. */
-enum { PS_MAX_NETS = 8 };
+enum { PS_MAX_NETS = 8, PS_MAX_LABELS = 256 /* what a selection may give, and a model may hold */ };
 
 typedef struct ps_model {
     ps_mlp mlp[PS_MAX_NETS]; /* params.nets of them: the first is the one training alternates with */

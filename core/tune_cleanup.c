@@ -110,16 +110,6 @@ static void grid_range(void *ctx, size_t b, size_t e, int w)
         j->rc[i] = grid_one(j, i);
 }
 
-static int first_error(const job *j, size_t ns, ps_error *err)
-{
-    for (size_t i = 0; i < ns; i++)
-        if (j->rc[i]) {
-            *err = j->err[i];
-            return j->rc[i];
-        }
-    return PS_OK;
-}
-
 int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, int what,
                     double *score, ps_error *err)
 {
@@ -152,7 +142,7 @@ int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_
     job j = {&raw_m, &m->params, sh, ref, ns, ng, gam, raw, map, sc, rcs, errs};
     if (rc == PS_OK) {
         ps_parallel_for(m->params.threads, ns, 1, segment_range, &j);
-        rc = first_error(&j, ns, err);
+        rc = ps_first_error(j.rc, j.err, ns, err);
     }
     for (size_t g = 0; rc == PS_OK && (what & PS_TUNE_JOINS) && g < ng; g++) {
         for (size_t i = 0; i < ns; i++)
@@ -161,7 +151,7 @@ int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_
     }
     if (rc == PS_OK) {
         ps_parallel_for(m->params.threads, ns, 1, grid_range, &j);
-        rc = first_error(&j, ns, err);
+        rc = ps_first_error(j.rc, j.err, ns, err);
     }
     if (rc == PS_OK) {
         size_t nc = ng * NS * NF, best = 0;
