@@ -12,7 +12,7 @@
 #include "io/read_file.h"
 #include "io/mesh_load.h"
 
-#define CACHE_VERSION 1u
+#define CACHE_VERSION 2u
 
 uint64_t ps_prep_key(const char *path, const ps_seg_params *p, ps_error *err)
 {
@@ -28,6 +28,7 @@ uint64_t ps_prep_key(const char *path, const ps_seg_params *p, ps_error *err)
     h = ps_fnv1a64(h, u, sizeof u);
     h = ps_fnv1a64(h, p->weight, sizeof p->weight);
     h = ps_fnv1a64(h, &p->feat.sdf_cone_deg, sizeof p->feat.sdf_cone_deg);
+    h = ps_fnv1a64(h, &p->feat.sdf_clip, sizeof p->feat.sdf_clip);
     return h ? h : 1;
 }
 

@@ -56,6 +56,7 @@ int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
                       : p->nets < 1 || p->nets > PS_MAX_NETS               ? "nets"
                       : p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512     ? "sdf-rays"
                       : p->feat.agd_sources < 1                            ? "agd-sources"
+                      : !(p->feat.sdf_clip >= 0 && p->feat.sdf_clip < 0.5) ? "sdf-clip"
                                                                            : NULL;
     return bad ? ps_fail(err, PS_EINPUT, "parameter %s out of range", bad) : PS_OK;
 }

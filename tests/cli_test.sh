@@ -50,6 +50,12 @@ rows=$(($(wc -l <"$T/f.tsv") - 1))
     { echo "FAIL features-rows: $rows rows for $nf faces"; fails=$((fails + 1)); }
 "$P" --threads 1 features "$m" -o "$T/f1.tsv" && "$P" --threads 2 features "$m" -o "$T/f2.tsv" &&
     cmp -s "$T/f1.tsv" "$T/f2.tsv" && echo "ok   threads-identical" || { echo "FAIL threads-identical"; fails=$((fails + 1)); }
+# SDF's clipped range changes the sdf column only (and keeps it in [0, 1]); a share of half or more is refused
+"$P" features "$m" --sdf-clip 0.05 -o "$T/fc.tsv" &&
+    cmp -s <(cut -f1,2,4 "$T/f.tsv") <(cut -f1,2,4 "$T/fc.tsv") && ! cmp -s <(cut -f3 "$T/f.tsv") <(cut -f3 "$T/fc.tsv") &&
+    awk 'NR > 1 && ($3 < 0 || $3 > 1) { bad = 1 } END { exit bad }' "$T/fc.tsv" && echo "ok   features-sdf-clip" ||
+    { echo "FAIL features-sdf-clip"; fails=$((fails + 1)); }
+check bad-sdf-clip 2 "--sdf-clip: expected a number in 0..0.49" -- "$P" features "$m" --sdf-clip 0.5
 segl=$(wc -l <"$T/demo/data/seg/Benchmark/1/1_0.seg")
 [ "$segl" = "$nf" ] && echo "ok   demo-seg-lines" || { echo "FAIL demo-seg-lines"; fails=$((fails + 1)); }
 # same seed, same bytes
@@ -150,14 +156,20 @@ check train-nets-2t 0 "model written" -- "$P" --threads 2 train "$T/demo" --sele
 "$P" -q segment -m "$T/n1.psm" "$m" -o "$T/nseg1" && "$P" -q segment -m "$T/n2.psm" "$m" -o "$T/nseg2" &&
     cmp -s "$T/n1.psm" "$T/n2.psm" && cmp -s "$T/nseg1/1.seg" "$T/nseg2/1.seg" && echo "ok   train-nets-same" ||
     { echo "FAIL train-nets-same"; fails=$((fails + 1)); }
-check bench-nets 0 "mean" -- "$P" bench category "$T/cat5" --nets 2 --seed 9 --patches 200 --json "$T/nj.json"
-python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["nets"] == 2 and d["seed"] == 9' \
+check bench-nets 0 "mean" -- "$P" bench category "$T/cat5" --nets 2 --seed 9 --patches 200 --sdf-clip 0.02 \
+    --json "$T/nj.json"
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["nets"] == 2 and d["seed"] == 9 and d["sdf_clip"] == 0.02' \
     "$T/nj.json" && echo "ok   bench-nets-json" || { echo "FAIL bench-nets-json"; fails=$((fails + 1)); }
 # shapes are prepared in parallel: a bad mesh among good ones is still reported by name, and no model is
 # written
 check train-bad-mesh 3 "bad.off:6: face 0 refers to vertex 7" -- "$P" --threads 2 train "$m" "$T/demo/data/off/2.off" \
     "$T/bad.off" --select auto -o "$T/bm.psm" --patches 50
 [ ! -e "$T/bm.psm" ] && echo "ok   train-bad-mesh-no-model" || { echo "FAIL train-bad-mesh-no-model"; fails=$((fails + 1)); }
+# the clip reaches training (another model) and the model segments with it
+check train-sdf-clip 0 "model written" -- "$P" --threads 1 train "$T/demo" --select auto -o "$T/nc.psm" --patches 200 \
+    --epochs 5 --iters 1 --nets 3 --seed 5 --sdf-clip 0.05
+! cmp -s "$T/n1.psm" "$T/nc.psm" && "$P" -q segment -m "$T/nc.psm" "$m" -o "$T/ncseg" && [ -s "$T/ncseg/1.seg" ] &&
+    echo "ok   train-sdf-clip-model" || { echo "FAIL train-sdf-clip-model"; fails=$((fails + 1)); }
 check train-bad-nets 2 "--nets: expected an integer in 1..8" -- "$P" train "$T/demo" --select auto --nets 9 -o "$T/x.psm"
 check train-bad-prior 2 "--prior-weight: expected a number in 0..100" -- "$P" train "$T/demo" --select auto --prior-weight -1 \
     -o "$T/x.psm"

@@ -119,33 +119,50 @@ static void ensemble(void)
         CHECK(same_net(&r.mlp[i], &a.mlp[i]));
     CHECK(r.mlp[3].w == NULL);
     ps_model_free(&r);
-    /* a format-5 file (one network, no count) still reads: the single model written, its count removed */
+    /* a format-6 file (SDF's plain min-max: no clip field) and a format-5 file (also one network, no
+     * count) still read: the single model written, those fields removed */
+    one.params.feat.sdf_clip = 0.01; /* format 7 keeps it */
     CHECK_OK(ps_model_write(&one, path, &e), &e);
-    FILE *f = fopen(path, "rb");
-    unsigned char raw[1 << 20];
-    size_t len = fread(raw, 1, sizeof raw, f);
-    fclose(f);
-    size_t at = 20 + 4; /* magic, version, length; then the label count and names */
-    for (uint32_t l = 0; l < one.k; l++) {
-        uint32_t nl;
-        memcpy(&nl, raw + at, 4);
-        at += 4 + nl;
-    }
-    at += 8 + 8 + 3 * 8 + 2 * 4 + 3 * 8 + 4 * 8 + 2 * 4 + 8 + 2 * 4 + 2 * 4 + 8 + 8 + 8; /* up to the seed's end */
-    uint32_t count;
-    memcpy(&count, raw + at, 4);
-    CHECK(count == 1);
-    memmove(raw + at, raw + at + 4, len - at - 4);
-    len -= 4;
-    uint32_t v5 = 5;
-    uint64_t plen = len - 28, sum = ps_fnv1a64(PS_FNV1A_INIT, raw + 20, plen);
-    memcpy(raw + 8, &v5, 4), memcpy(raw + 12, &plen, 8), memcpy(raw + 20 + plen, &sum, 8);
-    f = fopen(path, "wb");
-    fwrite(raw, 1, len, f);
-    fclose(f);
     CHECK_OK(ps_model_read(path, &r, &e), &e);
-    CHECK(r.params.nets == 1 && same_net(&r.mlp[0], &one.mlp[0]));
+    CHECK(r.params.feat.sdf_clip == 0.01);
     ps_model_free(&r);
+    for (uint32_t ver = 6; ver >= 5; ver--) {
+        CHECK_OK(ps_model_write(&one, path, &e), &e);
+        FILE *f = fopen(path, "rb");
+        static unsigned char raw[1 << 20];
+        size_t len = fread(raw, 1, sizeof raw, f);
+        fclose(f);
+        size_t at = 20 + 4; /* magic, version, length; then the label count and names */
+        for (uint32_t l = 0; l < one.k; l++) {
+            uint32_t nl;
+            memcpy(&nl, raw + at, 4);
+            at += 4 + nl;
+        }
+        at += 8 + 8 + 3 * 8 + 2 * 4 + 3 * 8 + 4 * 8 + 2 * 4 + 8 + 2 * 4; /* up to the AGD sources' end */
+        double clip;
+        memcpy(&clip, raw + at, 8);
+        CHECK(clip == 0.01);
+        memmove(raw + at, raw + at + 8, len - at - 8);
+        len -= 8;
+        at += 2 * 4 + 8 + 8 + 8; /* up to the seed's end */
+        uint32_t count;
+        memcpy(&count, raw + at, 4);
+        CHECK(count == 1);
+        if (ver == 5) {
+            memmove(raw + at, raw + at + 4, len - at - 4);
+            len -= 4;
+        }
+        uint64_t plen = len - 28, sum = ps_fnv1a64(PS_FNV1A_INIT, raw + 20, plen);
+        memcpy(raw + 8, &ver, 4), memcpy(raw + 12, &plen, 8), memcpy(raw + 20 + plen, &sum, 8);
+        f = fopen(path, "wb");
+        fwrite(raw, 1, len, f);
+        fclose(f);
+        CHECK_OK(ps_model_read(path, &r, &e), &e);
+        CHECK(r.params.nets == 1 && same_net(&r.mlp[0], &one.mlp[0]));
+        CHECK(r.params.feat.sdf_clip == 0); /* trained on min-max SDF, so segmented with it */
+        CHECK(r.params.mlp.seed == one.params.mlp.seed && r.params.feat.agd_sources == one.params.feat.agd_sources);
+        ps_model_free(&r);
+    }
     unlink(path);
     free(la), free(lb), free(lo);
     ps_model_free(&a), ps_model_free(&b), ps_model_free(&one);
@@ -455,6 +472,8 @@ static void params_check(void)
     SPOIL(context, 2, "context")
     SPOIL(feat.sdf_rays, 0, "sdf-rays")
     SPOIL(feat.agd_sources, 0, "agd-sources")
+    SPOIL(feat.sdf_clip, 0.5, "sdf-clip")
+    SPOIL(feat.sdf_clip, -0.01, "sdf-clip")
 #undef SPOIL
 }
 

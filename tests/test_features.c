@@ -1,12 +1,15 @@
 /* test_features.c — the descriptor table as a whole: identical output for any thread count, values
- * normalised to [0, 1], per-face aggregation of triangulated polygons, degenerate faces filled. */
+ * normalised to [0, 1], per-face aggregation of triangulated polygons, degenerate faces filled, SDF's range
+ * clipped at area quantiles. */
 #include "shapes.h"
 #include "testlib.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "../core/demo/creature.h"
 #include "../core/features/features.h"
+#include "../core/features/sdf.h"
 
 static void thread_invariance(void)
 {
@@ -94,10 +97,83 @@ static void degenerate_filled(void)
     ps_shape_free(&s);
 }
 
+/* The lowest value at which the area of values <= it reaches share t of the total, by brute force. */
+static double area_quantile(const double *v, const double *area, size_t n, double t)
+{
+    double total = 0, best = INFINITY;
+    for (size_t i = 0; i < n; i++)
+        total += area[i];
+    for (size_t i = 0; i < n; i++) {
+        double below = 0;
+        for (size_t j = 0; j < n; j++)
+            below += v[j] <= v[i] ? area[j] : 0;
+        if (below >= t * total && v[i] < best)
+            best = v[i];
+    }
+    return best;
+}
+
+/* SDF's clipped range: its ends are the area quantiles, values outside clamp to 0 and 1, extreme values on
+ * less than the clipped share of the area do not move anyone else's value, and q = 0 is the min-max. */
+static void quantile_normalisation(void)
+{
+    ps_creature c;
+    ps_error e;
+    ps_error_clear(&e);
+    CHECK_OK(ps_creature_make(3, 1, 3000, 2, &c, &e), &e);
+    ps_shape s;
+    CHECK_OK(ps_shape_from_mesh(&c.mesh, &s, &e), &e);
+    size_t nt = s.mesh.nt;
+    double *raw = malloc(nt * sizeof *raw), *a = malloc(nt * sizeof *a), *b = malloc(nt * sizeof *b);
+    double total = 0;
+    for (size_t t = 0; t < nt; t++)
+        raw[t] = sin(0.37 * (double)t) + 0.001 * (double)(t % 7), total += s.geom.area[t];
+    const double q = 0.05;
+    memcpy(a, raw, nt * sizeof *a);
+    CHECK(ps_normalize_quantile(&s, a, q) == 0);
+    double lo = area_quantile(raw, s.geom.area, nt, q), hi = area_quantile(raw, s.geom.area, nt, 1 - q);
+    CHECK(lo < hi);
+    for (size_t t = 0; t < nt; t++) {
+        double x = (raw[t] - lo) / (hi - lo);
+        CHECK_NEAR(a[t], x < 0 ? 0 : x > 1 ? 1 : x, 1e-12);
+    }
+    /* outliers: the largest values, on less than q of the area between them, become huge */
+    memcpy(b, raw, nt * sizeof *b);
+    double moved = 0;
+    for (size_t t = 0; t < nt && moved + s.geom.area[t] < 0.5 * q * total; t++)
+        if (raw[t] > hi)
+            b[t] = 1e6, moved += s.geom.area[t];
+    CHECK(moved > 0);
+    CHECK(ps_normalize_quantile(&s, b, q) == 0);
+    for (size_t t = 0; t < nt; t++)
+        CHECK_NEAR(b[t], a[t], 1e-12);
+    /* q = 0: min and max */
+    memcpy(a, raw, nt * sizeof *a), memcpy(b, raw, nt * sizeof *b);
+    ps_feature_params p;
+    ps_feature_params_default(&p);
+    CHECK(ps_normalize_quantile(&s, a, 0) == 0);
+    ps_normalize_minmax(&s, &p, b);
+    for (size_t t = 0; t < nt; t++)
+        CHECK_NEAR(a[t], b[t], 1e-15);
+    /* the SDF's default (no clip) is Shapira's plain log scale */
+    CHECK(p.sdf_clip == 0);
+    memcpy(a, raw, nt * sizeof *a);
+    ps_sdf_normalize(&s, &p, a);
+    double mn = raw[0], mx = raw[0];
+    for (size_t t = 0; t < nt; t++)
+        mn = fmin(mn, raw[t]), mx = fmax(mx, raw[t]);
+    for (size_t t = 0; t < nt; t++)
+        CHECK_NEAR(a[t], log(4 * (raw[t] - mn) / (mx - mn) + 1) / log(5), 1e-12);
+    free(raw), free(a), free(b);
+    ps_shape_free(&s);
+    ps_creature_free(&c);
+}
+
 int main(void)
 {
     RUN(thread_invariance);
     RUN(polygon_faces);
     RUN(degenerate_filled);
+    RUN(quantile_normalisation);
     TEST_END();
 }

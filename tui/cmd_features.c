@@ -56,6 +56,9 @@ static int run(int argc, char **argv, const ps_globals *g)
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 100000, &n))
                 return EXIT_USAGE;
             p.agd_sources = (int)n;
+        } else if (strcmp(s, "--sdf-clip") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 0.49, &p.sdf_clip))
+                return EXIT_USAGE;
         } else if (strcmp(s, "--reader") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_reader(v, &reader))
                 return EXIT_USAGE;
@@ -101,7 +104,7 @@ static int run(int argc, char **argv, const ps_globals *g)
 
 const ps_command cmd_features = {
     "features", "per-face AGD, SDF and GC of a mesh as TSV",
-    "MESH [-o FILE] [--raw] [--rays N] [--cone DEG] [--agd-sources K] [--reader R]\n\n"
+    "MESH [-o FILE] [--raw] [--rays N] [--cone DEG] [--agd-sources K] [--sdf-clip Q] [--reader R]\n\n"
     "Writes one row per face of the file (polygons included): face, agd, sdf, gc, tab-separated, with a\n"
     "header line. Values are normalised per shape unless --raw (see README, 'Features').\n\n"
     "  -o FILE          write to FILE (atomically) instead of stdout\n"
@@ -109,6 +112,8 @@ const ps_command cmd_features = {
     "  --rays N         SDF rays per face (default 30)\n"
     "  --cone DEG       SDF full cone angle (default 120)\n"
     "  --agd-sources K  farthest-point sources for AGD (default 64)\n"
+    "  --sdf-clip Q     share of the area clipped at each end of SDF's range before its log scale\n"
+    "                   (default 0: plain min-max)\n"
     "  --reader R       OFF parser: auto, native or openmesh\n",
     run,
     NULL,

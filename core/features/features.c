@@ -25,6 +25,7 @@ void ps_feature_params_default(ps_feature_params *p)
     p->sdf_cone_deg = 120.0;
     p->sdf_rays = 30;
     p->agd_sources = 64;
+    p->sdf_clip = 0;
 }
 
 /* Triangles the dual graph cannot reach (collapsed ones, isolated slivers) take the mean of the valid
@@ -120,8 +121,9 @@ void ps_fill_from_neighbours(const ps_shape *s, double *vals, unsigned char *val
     free(next);
 }
 
-void ps_normalize_minmax(const ps_shape *s, double *vals)
+void ps_normalize_minmax(const ps_shape *s, const ps_feature_params *p, double *vals)
 {
+    (void)p;
     size_t nt = s->mesh.nt;
     double lo = vals[0], hi = vals[0];
     for (size_t i = 1; i < nt; i++) {
@@ -133,6 +135,48 @@ void ps_normalize_minmax(const ps_shape *s, double *vals)
     double r = hi - lo;
     for (size_t i = 0; i < nt; i++)
         vals[i] = r > 0 ? (vals[i] - lo) / r : 0.0;
+}
+
+typedef struct weighted {
+    double v, w;
+} weighted;
+
+static int cmp_weighted(const void *a, const void *b)
+{
+    double x = ((const weighted *)a)->v, y = ((const weighted *)b)->v;
+    return (x > y) - (x < y);
+}
+
+int ps_normalize_quantile(const ps_shape *s, double *vals, double q)
+{
+    size_t nt = s->mesh.nt;
+    if (!nt)
+        return 0;
+    weighted *a = malloc(nt * sizeof *a);
+    if (!a)
+        return -1;
+    double total = 0;
+    for (size_t i = 0; i < nt; i++)
+        a[i].v = vals[i], a[i].w = s->geom.area[i], total += a[i].w;
+    qsort(a, nt, sizeof *a, cmp_weighted);
+    /* lo: the first value at which the cumulative area reaches q; hi: the first at which it reaches 1 - q */
+    double lo = a[0].v, hi = a[nt - 1].v, c = 0;
+    if (q > 0 && total > 0) {
+        size_t i = 0;
+        while (i + 1 < nt && c + a[i].w < q * total)
+            c += a[i].w, i++;
+        lo = a[i].v;
+        while (i + 1 < nt && c + a[i].w < (1 - q) * total)
+            c += a[i].w, i++;
+        hi = a[i].v;
+    }
+    free(a);
+    double r = hi - lo;
+    for (size_t i = 0; i < nt; i++) {
+        double x = r > 0 ? (vals[i] - lo) / r : 0.0;
+        vals[i] = x < 0 ? 0 : x > 1 ? 1 : x;
+    }
+    return 0;
 }
 
 int ps_features_compute(const ps_shape *s, const ps_feature_params *p, double *out, ps_error *err)
@@ -156,7 +200,7 @@ int ps_features_compute(const ps_shape *s, const ps_feature_params *p, double *o
             valid[i] = s->geom.area[i] > 0.0 && isfinite(col[i]);
         ps_fill_from_neighbours(s, col, valid);
         if (!p->raw)
-            ps_descriptors[d].normalize(s, col);
+            ps_descriptors[d].normalize(s, p, col);
         for (size_t i = 0; i < nt; i++)
             out[i * nd + d] = col[i];
     }

@@ -12,6 +12,8 @@ typedef struct ps_feature_params {
     double sdf_cone_deg; /* full cone angle, default 120 */
     int sdf_rays;      /* rays per face, default 30 */
     int agd_sources;   /* farthest-point sources for AGD, default 64 */
+    double sdf_clip;   /* share of the area clipped at each end of SDF's range before its log scale; default 0,
+                        * the plain min-max of Shapira et al. (PSB's best configuration uses 0.01) */
 } ps_feature_params;
 
 void ps_feature_params_default(ps_feature_params *p);
@@ -23,7 +25,7 @@ typedef struct ps_descriptor {
      * the caller replaces them with their neighbours'. */
     int (*compute)(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err);
     /* Maps raw values to the documented per-shape normalised scale, in place. */
-    void (*normalize)(const ps_shape *s, double *vals);
+    void (*normalize)(const ps_shape *s, const ps_feature_params *p, double *vals);
 } ps_descriptor;
 
 extern const ps_descriptor ps_descriptors[];
@@ -41,6 +43,10 @@ void ps_features_per_face(const ps_shape *s, const double *tri_vals, size_t dims
 void ps_fill_from_neighbours(const ps_shape *s, double *vals, unsigned char *valid);
 
 /* Normalisations shared by descriptors (documented in README): */
-void ps_normalize_minmax(const ps_shape *s, double *vals);
+void ps_normalize_minmax(const ps_shape *s, const ps_feature_params *p, double *vals);
+/* (x - lo) / (hi - lo) clamped to [0, 1], lo and hi the values below which a share q of the surface area lies
+ * and above which q lies: a few faces of extreme value no longer set the scale for the whole shape. q = 0 is
+ * the plain min-max. Returns -1 (vals unchanged) when out of memory. */
+int ps_normalize_quantile(const ps_shape *s, double *vals, double q);
 
 #endif

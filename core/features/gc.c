@@ -93,8 +93,9 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-void ps_gc_normalize(const ps_shape *s, double *vals)
+void ps_gc_normalize(const ps_shape *s, const ps_feature_params *p, double *vals)
 {
+    (void)p;
     size_t nt = s->mesh.nt;
     double scale = s->geom.total_area / (4 * M_PI);
     for (size_t i = 0; i < nt; i++)

@@ -14,6 +14,6 @@ int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps
 
 /* K * A_total / (4 pi) (a sphere reads 1 everywhere), then asinh, then mapped to [0, 1] between the
  * 1st and 99th percentile (clamped): curvature is heavy-tailed and a few spikes must not flatten the rest. */
-void ps_gc_normalize(const ps_shape *s, double *vals);
+void ps_gc_normalize(const ps_shape *s, const ps_feature_params *p, double *vals);
 
 #endif

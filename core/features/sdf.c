@@ -213,9 +213,12 @@ int ps_sdf_compute(const ps_shape *s, const ps_feature_params *p, double *raw, p
     return PS_OK;
 }
 
-void ps_sdf_normalize(const ps_shape *s, double *vals)
+void ps_sdf_normalize(const ps_shape *s, const ps_feature_params *p, double *vals)
 {
-    ps_normalize_minmax(s, vals);
+    /* the range clipped to the middle of the area: a table's top and legs, or a plier's jaws, no longer read
+     * differently from one shape to the next because a few faces' rays crossed a whole cavity */
+    if (p->sdf_clip <= 0 || ps_normalize_quantile(s, vals, p->sdf_clip) != 0)
+        ps_normalize_minmax(s, p, vals);
     for (size_t i = 0; i < s->mesh.nt; i++)
         vals[i] = log(4.0 * vals[i] + 1.0) / log(5.0);
 }

@@ -14,8 +14,9 @@ void ps_sdf_cone_dirs(double cone_deg, int n, double *dirs);
  * neighbour fill (ps_features_compute treats them as invalid). */
 int ps_sdf_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err);
 
-/* Shapira's log normalisation: n = (x - min) / (max - min), then log(4 n + 1) / log(5), in [0, 1]. */
-void ps_sdf_normalize(const ps_shape *s, double *vals);
+/* Shapira's log normalisation, n = (x - lo) / (hi - lo) then log(4 n + 1) / log(5), in [0, 1], with lo and hi
+ * the values p->sdf_clip of the area lies below and above (ps_normalize_quantile; 0: the min and max). */
+void ps_sdf_normalize(const ps_shape *s, const ps_feature_params *p, double *vals);
 
 /* The SDF of one ray set from the lengths and cosines of its valid rays (median +- 1.5 MAD, cosine-
  * weighted mean); NaN when n == 0. len and cosw are reordered. Exposed for tests. */
