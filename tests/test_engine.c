@@ -231,6 +231,25 @@ static void end_to_end(void)
         CHECK(rc == PS_EINPUT && strstr(e.msg, cases[c].expect));
         free(bad);
     }
+    /* a well-formed model of more labels than PS_MAX_LABELS (which would overrun the prediction's
+     * buffers) is refused as corrupt; one of exactly PS_MAX_LABELS reads */
+    for (uint32_t k = PS_MAX_LABELS; k <= PS_MAX_LABELS + 1; k++) {
+        ps_model big;
+        memset(&big, 0, sizeof big);
+        ps_seg_params_default(&big.params);
+        big.k = k, big.feat_sigma = 1;
+        CHECK_OK(ps_mlp_init(&big.mlp[0], (int)ps_net_inputs(0, ps_n_descriptors), 4, (int)k, 3, &e), &e);
+        CHECK_OK(ps_model_write(&big, path, &e), &e);
+        int rc = ps_model_read(path, &r, &e);
+        if (k <= PS_MAX_LABELS) {
+            CHECK_OK(rc, &e);
+            CHECK(r.k == k);
+            ps_model_free(&r);
+        } else {
+            CHECK(rc == PS_EINPUT && strstr(e.msg, "corrupt model (bad header fields)"));
+        }
+        ps_model_free(&big);
+    }
     unlink(path);
     free(raw), free(la), free(lb);
     ps_model_free(&a), ps_model_free(&b);
