@@ -500,3 +500,18 @@ int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, si
     free(near);
     return PS_OK;
 }
+
+void ps_dpc_fold(const double *Pc, size_t n, size_t kc, const uint32_t *map, size_t k, double *P)
+{
+    for (size_t i = 0; i < n; i++) {
+        double *row = P + i * k, sum = 0;
+        for (size_t l = 0; l < k; l++)
+            row[l] = 0;
+        for (size_t c = 0; c < kc; c++)
+            row[map[c]] = fmax(row[map[c]], Pc[i * kc + c]);
+        for (size_t l = 0; l < k; l++)
+            sum += row[l];
+        for (size_t l = 0; l < k; l++)
+            row[l] = sum > 0 ? row[l] / sum : 1.0 / (double)k;
+    }
+}

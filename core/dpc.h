@@ -58,4 +58,10 @@ int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t 
 int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, size_t r0, size_t r1,
                      double *P, ps_error *err);
 
+/* Cluster rows Pc[n*kc] folded onto labels: cluster c counts for label map[c], each label takes the largest
+ * weight among its clusters (the nearest of its points, as in ps_dpc_soft), rows renormalised into
+ * P[n*k]. A point's own cluster weighs most in its row, so its own label stays its most probable however
+ * many clusters share another label; a sum would let a small cluster's points lose their label to it. */
+void ps_dpc_fold(const double *Pc, size_t n, size_t kc, const uint32_t *map, size_t k, double *P);
+
 #endif

@@ -478,11 +478,12 @@ int ps_label_per_shape(const ps_joint *j, const ps_dpc *dpc, const ps_selection 
         rc = ps_fail(err, PS_EFAIL, "out of memory");
     for (size_t i = 0; rc == PS_OK && i < ns; i++) {
         size_t o = j->offset[i], ni = j->offset[i + 1] - o;
-        for (size_t q = 0; q < ni; q++) {
-            labels[o + q] = (uint32_t)map[i][local[o + q]];
-            for (size_t a = 0; a < kk[i]; a++)
-                P[(o + q) * K + (size_t)map[i][a]] += lp[i][q * kk[i] + a];
-        }
+        uint32_t m32[256];
+        for (size_t a = 0; a < kk[i]; a++)
+            m32[a] = (uint32_t)map[i][a];
+        for (size_t q = 0; q < ni; q++)
+            labels[o + q] = m32[local[o + q]];
+        ps_dpc_fold(lp[i], ni, kk[i], m32, K, P + o * K);
     }
     for (size_t i = 0; i < ns; i++) {
         if (lp)

@@ -1,6 +1,7 @@
 /* test_dpc.c — density peaks on well-separated Gaussian blobs (the centres are found, each blob becomes
  * one cluster, by the automatic rule and by a box), the decision graph against a naive re-computation,
- * soft probabilities that sum to 1 and agree with the hard labels, and thread-count invariance. */
+ * soft probabilities that sum to 1 and agree with the hard labels, cluster rows folded onto labels, and
+ * thread-count invariance. */
 #include "testlib.h"
 
 #include <math.h>
@@ -265,6 +266,81 @@ static void nearest_denser_exact(void)
     }
 }
 
+/* Cluster rows folded onto labels equal the soft rows of the labels themselves (each label's nearest
+ * point), and keep every point's own label its most probable even where several clusters share the other
+ * label. Five blobs cut into 12 clusters, 10 of them mapped onto label 0 and one each onto 1 and 2. */
+static void fold_onto_labels(void)
+{
+    size_t n = BLOBS * PER;
+    double *x = malloc(n * DIM * sizeof *x);
+    uint32_t truth[BLOBS * PER], cl[BLOBS * PER], lab[BLOBS * PER], centres[32];
+    make_blobs(x, truth);
+    ps_dpc_params p;
+    ps_dpc_params_default(&p);
+    ps_dpc d;
+    ps_error e;
+    CHECK_OK(ps_dpc_compute(x, n, DIM, &p, &d, &e), &e);
+    /* the 12 largest gamma: more centres than blobs, so blobs split into several clusters */
+    double *g = malloc(n * sizeof *g);
+    for (size_t i = 0; i < n; i++)
+        g[i] = d.rho[i] * d.delta[i];
+    size_t kc = 12;
+    for (size_t c = 0; c < kc; c++) {
+        size_t best = 0;
+        for (size_t i = 1; i < n; i++)
+            if (g[i] > g[best])
+                best = i;
+        centres[c] = (uint32_t)best, g[best] = -1;
+    }
+    CHECK_OK(ps_dpc_assign(&d, centres, kc, cl, &e), &e);
+    uint32_t map[12];
+    for (size_t c = 0; c < kc; c++)
+        map[c] = c < 10 ? 0 : (uint32_t)(c - 9);
+    for (size_t i = 0; i < n; i++)
+        lab[i] = map[cl[i]];
+    const size_t k = 3;
+    double *Pc = malloc(n * kc * sizeof *Pc), *P = malloc(n * k * sizeof *P), *Q = malloc(n * k * sizeof *Q);
+    CHECK_OK(ps_dpc_soft(&d, x, cl, kc, Pc, &e), &e);
+    ps_dpc_fold(Pc, n, kc, map, k, P);
+    CHECK_OK(ps_dpc_soft(&d, x, lab, k, Q, &e), &e);
+    double worst = 0, sumerr = 0;
+    size_t own = 0, summed_loses = 0;
+    for (size_t i = 0; i < n; i++) {
+        double sum = 0, s1 = 0;
+        for (size_t l = 0; l < k; l++)
+            worst = fmax(worst, fabs(P[i * k + l] - Q[i * k + l])), sum += P[i * k + l];
+        sumerr = fmax(sumerr, fabs(sum - 1));
+        size_t arg = 0;
+        for (size_t l = 1; l < k; l++)
+            arg = P[i * k + l] > P[i * k + arg] ? l : arg;
+        own += arg == lab[i];
+        /* the summed rows this replaces: label 0's ten clusters outweigh a small cluster's own label */
+        double s0 = 0;
+        for (size_t c = 0; c < kc; c++) {
+            if (map[c] == 0)
+                s0 += Pc[i * kc + c];
+            else if (map[c] == lab[i])
+                s1 += Pc[i * kc + c];
+        }
+        summed_loses += lab[i] != 0 && s0 > s1;
+    }
+    CHECK(worst < 1e-12 && sumerr < 1e-12);
+    CHECK(own == n);
+    printf("  summed rows would take %zu of %zu points off labels 1 and 2\n", summed_loses, n);
+    /* a one-to-one map changes nothing */
+    uint32_t id[12];
+    for (size_t c = 0; c < kc; c++)
+        id[c] = (uint32_t)c;
+    double *R = malloc(n * kc * sizeof *R);
+    ps_dpc_fold(Pc, n, kc, id, kc, R);
+    double w2 = 0;
+    for (size_t i = 0; i < n * kc; i++)
+        w2 = fmax(w2, fabs(R[i] - Pc[i]));
+    CHECK(w2 < 1e-15);
+    free(x), free(g), free(Pc), free(P), free(Q), free(R);
+    ps_dpc_free(&d);
+}
+
 int main(void)
 {
     RUN(blobs);
@@ -272,5 +348,6 @@ int main(void)
     RUN(per_shape_consistent);
     RUN(naive_graph);
     RUN(tiled_density);
+    RUN(fold_onto_labels);
     TEST_END();
 }

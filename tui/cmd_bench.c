@@ -382,13 +382,7 @@ static int refine_one(const refine_job *r, size_t i)
     if (rc == PS_OK && (rc = ps_dpc_compute(j->x + o * dim, ni, dim, &dp, &own, &r->err[i])) == PS_OK) {
         r->prev[i] = refine_shape(&own, &r->sh[i], &r->pr[i], k, r->grid, r->lab + o, cat, kcl, kmap, &kc, &r->moves[i]);
         if (kc && (rc = ps_dpc_soft(&own, j->x + o * dim, kcl, kc, Pc, &r->err[i])) == PS_OK)
-            for (size_t q = 0; q < ni; q++) {
-                double *row = r->P + (o + q) * k;
-                for (size_t l = 0; l < k; l++)
-                    row[l] = 0;
-                for (size_t c = 0; c < kc; c++)
-                    row[kmap[c]] += Pc[q * kc + c];
-            }
+            ps_dpc_fold(Pc, ni, kc, kmap, k, r->P + o * k);
         ps_dpc_free(&own);
     }
     free(kcl), free(Pc), free(cat);
@@ -988,7 +982,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         ps_afile af;
         if (ps_afile_open(&af, json, &err))
             return cli_report(&err);
-        fprintf(af.f, "{\"select\": \"%s\", \"intent\": \"%s\", \"nets\": %d, \"seed\": %llu, \"sdf_clip\": %g, \"categories\": [",
+        fprintf(af.f,
+                "{\"select\": \"%s\", \"intent\": \"%s\", \"nets\": %d, \"seed\": %llu, \"sdf_clip\": %g, "
+                "\"categories\": [",
                 o.oracle ? "oracle" : "auto", o.intent_first ? "first" : "typical", base.nets,
                 (unsigned long long)base.mlp.seed, base.feat.sdf_clip);
         for (size_t i = 0; i < nres; i++) {

@@ -662,13 +662,9 @@ static lb_blob *make_accepted(lb_app *a, size_t i, ps_error *e)
             free(P), lb_blob_unref(b);
             return NULL;
         }
-        for (size_t q = 0; q < np; q++) {
+        for (size_t q = 0; q < np; q++)
             b->patch[q] = a->map[a->olabel[q]];
-            for (size_t l = 0; l < K; l++)
-                b->P[q * K + l] = 0;
-            for (size_t l = 0; l < k; l++)
-                b->P[q * K + a->map[l]] += P[q * k + l];
-        }
+        ps_dpc_fold(P, np, k, a->map, K, b->P);
         free(P);
     }
     ps_patch_to_faces(s, b->patch, b->face);
