@@ -12,8 +12,8 @@
 
 /* Writes m atomically. */
 int ps_model_write(const ps_model *m, const char *path, ps_error *err);
-/* Reads path into *m (format 7; 6: SDF's plain min-max; 5: that and one network). Errors: PS_EINPUT naming the file and what is wrong
- * with it. */
+/* Reads path into *m (format 7; 6: SDF's plain min-max; 5: that and one network). Errors: PS_EINPUT naming
+ * the file and what is wrong with it. */
 int ps_model_read(const char *path, ps_model *m, ps_error *err);
 
 #endif

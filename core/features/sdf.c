@@ -215,8 +215,9 @@ int ps_sdf_compute(const ps_shape *s, const ps_feature_params *p, double *raw, p
 
 void ps_sdf_normalize(const ps_shape *s, const ps_feature_params *p, double *vals)
 {
-    /* the range clipped to the middle of the area: a table's top and legs, or a plier's jaws, no longer read
-     * differently from one shape to the next because a few faces' rays crossed a whole cavity */
+    /* the range clipped to the middle of the area: a few faces (rays caught at once, SDF near 0, on PSB's
+     * cups and hands) no longer set an end of the scale, and a table's narrow band of values keeps its
+     * contrast (BENCHMARKS.md) */
     if (p->sdf_clip <= 0 || ps_normalize_quantile(s, vals, p->sdf_clip) != 0)
         ps_normalize_minmax(s, p, vals);
     for (size_t i = 0; i < s->mesh.nt; i++)
