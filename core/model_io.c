@@ -71,7 +71,7 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     put_f64(&b, p->merge_flat), put_f64(&b, p->prior_weight), put_f64(&b, p->split_crease);
     put_u32(&b, (uint32_t)p->context), put_u32(&b, (uint32_t)p->self_prior);
     put_f64(&b, p->feat.sdf_cone_deg), put_u32(&b, (uint32_t)p->feat.sdf_rays), put_u32(&b, (uint32_t)p->feat.agd_sources);
-    put_f64(&b, p->feat.sdf_clip);
+    put_f64(&b, p->feat.sdf_clip), put_f64(&b, p->feat.gc_scale);
     put_u32(&b, (uint32_t)p->mlp.epochs), put_u32(&b, (uint32_t)p->mlp.batch), put_f64(&b, p->mlp.lr);
     put_f64(&b, p->mlp.l2), put_u64(&b, p->mlp.seed), put_u32(&b, (uint32_t)p->nets);
     for (int i = 0; i < p->nets; i++) {
@@ -124,7 +124,7 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     memcpy(&ver, raw + 8, 4);
     memcpy(&plen, raw + 12, 8);
     /* 6 is 7 with SDF's plain min-max; 5 is 6 with one network */
-    if (ver != PS_MODEL_VERSION && ver != 6 && ver != 5) {
+    if (ver != PS_MODEL_VERSION && ver != 7 && ver != 6 && ver != 5) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: model format version %u; this peakseg reads version %u", path, ver,
                        PS_MODEL_VERSION);
@@ -158,6 +158,7 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     p->context = (int)get_u32(&b), p->self_prior = (int)get_u32(&b);
     p->feat.sdf_cone_deg = get_f64(&b), p->feat.sdf_rays = (int)get_u32(&b), p->feat.agd_sources = (int)get_u32(&b);
     p->feat.sdf_clip = ver >= 7 ? get_f64(&b) : 0; /* earlier models were trained on SDF's plain min-max */
+    p->feat.gc_scale = ver >= 8 ? get_f64(&b) : 0; /* and on GC per vertex */
     p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);
     p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b), p->nets = ver >= 6 ? (int)get_u32(&b) : 1;
     ps_error pe;

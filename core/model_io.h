@@ -6,13 +6,15 @@
 
 #include "segmenter.h"
 
-#define PS_MODEL_VERSION 7 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last;
+#define PS_MODEL_VERSION 8 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last;
                             * 5: split_crease after prior_weight; 6: a network count after the seed, then
-                            * that many networks; 7: SDF's clipped share after the AGD sources */
+                            * that many networks; 7: SDF's clipped share after the AGD sources; 8: GC's disc
+                            * radius after it */
 
 /* Writes m atomically. */
 int ps_model_write(const ps_model *m, const char *path, ps_error *err);
-/* Reads path into *m (format 7; 6: SDF's plain min-max; 5: that and one network). Errors: PS_EINPUT naming
+/* Reads path into *m (format 8; 7: GC per vertex; 6: that and SDF's plain min-max; 5: those and one
+ * network). Errors: PS_EINPUT naming
  * the file and what is wrong with it. */
 int ps_model_read(const char *path, ps_model *m, ps_error *err);
 

@@ -29,6 +29,8 @@ uint64_t ps_prep_key(const char *path, const ps_seg_params *p, ps_error *err)
     h = ps_fnv1a64(h, p->weight, sizeof p->weight);
     h = ps_fnv1a64(h, &p->feat.sdf_cone_deg, sizeof p->feat.sdf_cone_deg);
     h = ps_fnv1a64(h, &p->feat.sdf_clip, sizeof p->feat.sdf_clip);
+    if (p->feat.gc_scale > 0) /* keys of shapes prepared without it stay as they were */
+        h = ps_fnv1a64(h, &p->feat.gc_scale, sizeof p->feat.gc_scale);
     return h ? h : 1;
 }
 

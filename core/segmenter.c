@@ -57,6 +57,7 @@ int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
                       : p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512     ? "sdf-rays"
                       : p->feat.agd_sources < 1                            ? "agd-sources"
                       : !(p->feat.sdf_clip >= 0 && p->feat.sdf_clip < 0.5) ? "sdf-clip"
+                      : !(p->feat.gc_scale >= 0 && p->feat.gc_scale <= 0.5) ? "gc-scale"
                                                                            : NULL;
     return bad ? ps_fail(err, PS_EINPUT, "parameter %s out of range", bad) : PS_OK;
 }

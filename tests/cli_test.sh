@@ -56,6 +56,14 @@ rows=$(($(wc -l <"$T/f.tsv") - 1))
     awk 'NR > 1 && ($3 < 0 || $3 > 1) { bad = 1 } END { exit bad }' "$T/fc.tsv" && echo "ok   features-sdf-clip" ||
     { echo "FAIL features-sdf-clip"; fails=$((fails + 1)); }
 check bad-sdf-clip 2 "--sdf-clip: expected a number in 0..0.49" -- "$P" features "$m" --sdf-clip 0.5
+# GC read over discs changes the gc column only, and smooths it: its mean step between consecutive faces
+# (neighbours, mostly) shrinks
+"$P" features "$m" --gc-scale 0.05 -o "$T/fg.tsv" &&
+    cmp -s <(cut -f1-3 "$T/f.tsv") <(cut -f1-3 "$T/fg.tsv") && ! cmp -s <(cut -f4 "$T/f.tsv") <(cut -f4 "$T/fg.tsv") &&
+    paste "$T/f.tsv" "$T/fg.tsv" | awk 'NR > 2 { a += ($4 - p4 < 0 ? p4 - $4 : $4 - p4); b += ($8 - p8 < 0 ? p8 - $8 : $8 - p8) }
+        { p4 = $4; p8 = $8 } END { exit !(b < 0.7 * a) }' && echo "ok   features-gc-scale" ||
+    { echo "FAIL features-gc-scale"; fails=$((fails + 1)); }
+check bad-gc-scale 2 "--gc-scale: expected a number in 0..0.5" -- "$P" features "$m" --gc-scale 0.6
 segl=$(wc -l <"$T/demo/data/seg/Benchmark/1/1_0.seg")
 [ "$segl" = "$nf" ] && echo "ok   demo-seg-lines" || { echo "FAIL demo-seg-lines"; fails=$((fails + 1)); }
 # same seed, same bytes
@@ -157,8 +165,8 @@ check train-nets-2t 0 "model written" -- "$P" --threads 2 train "$T/demo" --sele
     cmp -s "$T/n1.psm" "$T/n2.psm" && cmp -s "$T/nseg1/1.seg" "$T/nseg2/1.seg" && echo "ok   train-nets-same" ||
     { echo "FAIL train-nets-same"; fails=$((fails + 1)); }
 check bench-nets 0 "mean" -- "$P" bench category "$T/cat5" --nets 2 --seed 9 --patches 200 --sdf-clip 0.02 \
-    --json "$T/nj.json"
-python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["nets"] == 2 and d["seed"] == 9 and d["sdf_clip"] == 0.02' \
+    --gc-scale 0.04 --json "$T/nj.json"
+python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["nets"] == 2 and d["seed"] == 9 and d["sdf_clip"] == 0.02 and d["gc_scale"] == 0.04' \
     "$T/nj.json" && echo "ok   bench-nets-json" || { echo "FAIL bench-nets-json"; fails=$((fails + 1)); }
 # shapes are prepared in parallel: a bad mesh among good ones is still reported by name, and no model is
 # written
@@ -167,7 +175,7 @@ check train-bad-mesh 3 "bad.off:6: face 0 refers to vertex 7" -- "$P" --threads 
 [ ! -e "$T/bm.psm" ] && echo "ok   train-bad-mesh-no-model" || { echo "FAIL train-bad-mesh-no-model"; fails=$((fails + 1)); }
 # the clip reaches training (another model) and the model segments with it
 check train-sdf-clip 0 "model written" -- "$P" --threads 1 train "$T/demo" --select auto -o "$T/nc.psm" --patches 200 \
-    --epochs 5 --iters 1 --nets 3 --seed 5 --sdf-clip 0.05
+    --epochs 5 --iters 1 --nets 3 --seed 5 --sdf-clip 0.05 --gc-scale 0.05
 ! cmp -s "$T/n1.psm" "$T/nc.psm" && "$P" -q segment -m "$T/nc.psm" "$m" -o "$T/ncseg" && [ -s "$T/ncseg/1.seg" ] &&
     echo "ok   train-sdf-clip-model" || { echo "FAIL train-sdf-clip-model"; fails=$((fails + 1)); }
 check train-bad-nets 2 "--nets: expected an integer in 1..8" -- "$P" train "$T/demo" --select auto --nets 9 -o "$T/x.psm"

@@ -119,14 +119,15 @@ static void ensemble(void)
         CHECK(same_net(&r.mlp[i], &a.mlp[i]));
     CHECK(r.mlp[3].w == NULL);
     ps_model_free(&r);
-    /* a format-6 file (SDF's plain min-max: no clip field) and a format-5 file (also one network, no
-     * count) still read: the single model written, those fields removed */
-    one.params.feat.sdf_clip = 0.01; /* format 7 keeps it */
+    /* a format-7 file (GC per vertex: no disc radius), a format-6 file (also SDF's plain min-max: no clip
+     * field) and a format-5 file (also one network, no count) still read: the single model written, those
+     * fields removed */
+    one.params.feat.sdf_clip = 0.01, one.params.feat.gc_scale = 0.05; /* format 8 keeps both */
     CHECK_OK(ps_model_write(&one, path, &e), &e);
     CHECK_OK(ps_model_read(path, &r, &e), &e);
-    CHECK(r.params.feat.sdf_clip == 0.01);
+    CHECK(r.params.feat.sdf_clip == 0.01 && r.params.feat.gc_scale == 0.05);
     ps_model_free(&r);
-    for (uint32_t ver = 6; ver >= 5; ver--) {
+    for (uint32_t ver = 7; ver >= 5; ver--) {
         CHECK_OK(ps_model_write(&one, path, &e), &e);
         FILE *f = fopen(path, "rb");
         static unsigned char raw[1 << 20];
@@ -139,12 +140,13 @@ static void ensemble(void)
             at += 4 + nl;
         }
         at += 8 + 8 + 3 * 8 + 2 * 4 + 3 * 8 + 4 * 8 + 2 * 4 + 8 + 2 * 4; /* up to the AGD sources' end */
-        double clip;
-        memcpy(&clip, raw + at, 8);
-        CHECK(clip == 0.01);
-        memmove(raw + at, raw + at + 8, len - at - 8);
-        len -= 8;
-        at += 2 * 4 + 8 + 8 + 8; /* up to the seed's end */
+        double clip, gcs;
+        memcpy(&clip, raw + at, 8), memcpy(&gcs, raw + at + 8, 8);
+        CHECK(clip == 0.01 && gcs == 0.05);
+        size_t cut = ver == 7 ? 8 : 16; /* the GC radius, and from 6 down the clip before it */
+        memmove(raw + at + (ver == 7 ? 8 : 0), raw + at + 16, len - at - 16);
+        len -= cut;
+        at += (ver == 7 ? 8 : 0) + 2 * 4 + 8 + 8 + 8; /* up to the seed's end */
         uint32_t count;
         memcpy(&count, raw + at, 4);
         CHECK(count == 1);
@@ -159,7 +161,8 @@ static void ensemble(void)
         fclose(f);
         CHECK_OK(ps_model_read(path, &r, &e), &e);
         CHECK(r.params.nets == 1 && same_net(&r.mlp[0], &one.mlp[0]));
-        CHECK(r.params.feat.sdf_clip == 0); /* trained on min-max SDF, so segmented with it */
+        CHECK(r.params.feat.gc_scale == 0); /* trained on GC per vertex, so segmented with it */
+        CHECK(r.params.feat.sdf_clip == (ver == 7 ? 0.01 : 0)); /* from 6 down: min-max SDF */
         CHECK(r.params.mlp.seed == one.params.mlp.seed && r.params.feat.agd_sources == one.params.feat.agd_sources);
         ps_model_free(&r);
     }
@@ -493,6 +496,8 @@ static void params_check(void)
     SPOIL(feat.agd_sources, 0, "agd-sources")
     SPOIL(feat.sdf_clip, 0.5, "sdf-clip")
     SPOIL(feat.sdf_clip, -0.01, "sdf-clip")
+    SPOIL(feat.gc_scale, 0.6, "gc-scale")
+    SPOIL(feat.gc_scale, NAN, "gc-scale")
 #undef SPOIL
 }
 

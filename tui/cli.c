@@ -192,6 +192,9 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 180, &deg))
             return -1;
         p->split_crease = deg * M_PI / 180;
+    } else if (strcmp(s, "--gc-scale") == 0) { /* disc radius, share of sqrt(area), GC is averaged over */
+        if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 0.5, &p->feat.gc_scale))
+            return -1;
     } else if (strcmp(s, "--sdf-clip") == 0) { /* share of the area clipped at each end of SDF's range */
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 0.49, &p->feat.sdf_clip))
             return -1;

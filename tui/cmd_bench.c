@@ -983,10 +983,10 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (ps_afile_open(&af, json, &err))
             return cli_report(&err);
         fprintf(af.f,
-                "{\"select\": \"%s\", \"intent\": \"%s\", \"nets\": %d, \"seed\": %llu, \"sdf_clip\": %g, "
+                "{\"select\": \"%s\", \"intent\": \"%s\", \"nets\": %d, \"seed\": %llu, \"sdf_clip\": %g, \"gc_scale\": %g, "
                 "\"categories\": [",
                 o.oracle ? "oracle" : "auto", o.intent_first ? "first" : "typical", base.nets,
-                (unsigned long long)base.mlp.seed, base.feat.sdf_clip);
+                (unsigned long long)base.mlp.seed, base.feat.sdf_clip, base.feat.gc_scale);
         for (size_t i = 0; i < nres; i++) {
             result *r = &res[i];
             fprintf(af.f, "%s{\"name\": \"%s\", \"train_ids\": [", i ? ", " : "", r->c->name);
@@ -1046,7 +1046,8 @@ const ps_command cmd_bench = {
     "       --prior-weight X (of -log P_sdpc in training's unary, default 1), --nets N (networks averaged, 1..8,\n"
     "       default 1; also for train), --seed N (the networks' initialisation and shuffling, default 1),\n"
     "       --weights A,S,G, --rep closest|mean, --sdf-clip Q (area share clipped at each end of SDF's range,\n"
-    "       default 0: plain min-max), --try-weights A,S,G[:mean|:closest]/... (the simulated user trains\n"
+    "       default 0: plain min-max), --gc-scale R (GC averaged over discs of radius R * sqrt(area), default 0),\n"
+    "       --try-weights A,S,G[:mean|:closest]/... (the simulated user trains\n"
     "       with each descriptor weighting and keeps the one whose training result agrees best with its intent),\n"
     "       --try-weights standard: eight variants (AGD 0.3|1 x GC 0.15|1 x closest|mean); --pick-variant preview:\n"
     "       compare the variants by their best previews and train only the best one (default: train each),\n"

@@ -59,6 +59,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--sdf-clip") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 0.49, &p.sdf_clip))
                 return EXIT_USAGE;
+        } else if (strcmp(s, "--gc-scale") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_double(s, v, 0, 0.5, &p.gc_scale))
+                return EXIT_USAGE;
         } else if (strcmp(s, "--reader") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_reader(v, &reader))
                 return EXIT_USAGE;
@@ -104,7 +107,8 @@ static int run(int argc, char **argv, const ps_globals *g)
 
 const ps_command cmd_features = {
     "features", "per-face AGD, SDF and GC of a mesh as TSV",
-    "MESH [-o FILE] [--raw] [--rays N] [--cone DEG] [--agd-sources K] [--sdf-clip Q] [--reader R]\n\n"
+    "MESH [-o FILE] [--raw] [--rays N] [--cone DEG] [--agd-sources K] [--sdf-clip Q] [--gc-scale R]\n"
+    "       [--reader R]\n\n"
     "Writes one row per face of the file (polygons included): face, agd, sdf, gc, tab-separated, with a\n"
     "header line. Values are normalised per shape unless --raw (see README, 'Features').\n\n"
     "  -o FILE          write to FILE (atomically) instead of stdout\n"
@@ -114,6 +118,7 @@ const ps_command cmd_features = {
     "  --agd-sources K  farthest-point sources for AGD (default 64)\n"
     "  --sdf-clip Q     share of the area clipped at each end of SDF's range before its log scale\n"
     "                   (default 0: plain min-max)\n"
+    "  --gc-scale R     GC averaged over geodesic discs of radius R * sqrt(area) (default 0: per vertex)\n"
     "  --reader R       OFF parser: auto, native or openmesh\n",
     run,
     NULL,

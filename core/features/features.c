@@ -26,6 +26,7 @@ void ps_feature_params_default(ps_feature_params *p)
     p->sdf_rays = 30;
     p->agd_sources = 64;
     p->sdf_clip = 0;
+    p->gc_scale = 0;
 }
 
 /* Triangles the dual graph cannot reach (collapsed ones, isolated slivers) take the mean of the valid

@@ -14,6 +14,7 @@ typedef struct ps_feature_params {
     int agd_sources;   /* farthest-point sources for AGD, default 64 */
     double sdf_clip;   /* share of the area clipped at each end of SDF's range before its log scale; default 0,
                         * the plain min-max of Shapira et al. (PSB's best configuration uses 0.01) */
+    double gc_scale;   /* GC averaged over geodesic discs of this radius (share of sqrt(area)); 0: per vertex */
 } ps_feature_params;
 
 void ps_feature_params_default(ps_feature_params *p);

@@ -2,6 +2,7 @@
  * share (|PR|^2 cot Q + |PQ|^2 cot R) / 8; an obtuse triangle gives half its area to the obtuse corner
  * and a quarter to each other, so the areas tile the surface exactly. */
 #include "gc.h"
+#include "../disc_average.h"
 #include "../vec3.h"
 
 #include <math.h>
@@ -66,7 +67,6 @@ int ps_gc_vertex(const ps_shape *s, double *defect_out, double *area_out, ps_err
 
 int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err)
 {
-    (void)p;
     size_t nv = s->mesh.nv;
     double *def = malloc((nv + 1) * sizeof *def), *area = malloc((nv + 1) * sizeof *area);
     if (!def || !area) {
@@ -84,6 +84,18 @@ int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps
             raw[t] = k / 3.0;
         }
     free(def), free(area);
+    if (!rc && p->gc_scale > 0) {
+        /* the curvature integrated over a disc, per unit area: a palm reads flat and a finger's root a saddle,
+         * where per vertex the mesh's own bumps, as large as either, dominate */
+        size_t nt = s->mesh.nt;
+        double *avg = malloc((nt + 1) * sizeof *avg);
+        if (!avg)
+            return ps_fail(err, PS_EFAIL, "out of memory for curvature");
+        rc = ps_disc_average(s, p->gc_scale * sqrt(s->geom.total_area), p->threads, raw, 1, avg, err);
+        if (!rc)
+            memcpy(raw, avg, nt * sizeof *raw);
+        free(avg);
+    }
     return rc;
 }
 

@@ -222,7 +222,8 @@ static const pdesc params[] = {
     P_("split-crease", 2, split_crease), P_("prior-weight", 2, prior_weight), P_("context", 1, context),
     P_("nets", 1, nets),
     P_("self-prior", 1, self_prior), P_("sdf-cone", 2, feat.sdf_cone_deg), P_("sdf-rays", 1, feat.sdf_rays),
-    P_("agd-sources", 1, feat.agd_sources), P_("sdf-clip", 2, feat.sdf_clip), P_("epochs", 1, mlp.epochs),
+    P_("agd-sources", 1, feat.agd_sources), P_("sdf-clip", 2, feat.sdf_clip), P_("gc-scale", 2, feat.gc_scale),
+    P_("epochs", 1, mlp.epochs),
     P_("batch", 1, mlp.batch), P_("lr", 2, mlp.lr), P_("l2", 2, mlp.l2), P_("seed", 3, mlp.seed),
 };
 
