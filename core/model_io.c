@@ -123,7 +123,7 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     }
     memcpy(&ver, raw + 8, 4);
     memcpy(&plen, raw + 12, 8);
-    /* 6 is 7 with SDF's plain min-max; 5 is 6 with one network */
+    /* 7 is 8 with GC per vertex; 6 is 7 with SDF's plain min-max; 5 is 6 with one network */
     if (ver != PS_MODEL_VERSION && ver != 7 && ver != 6 && ver != 5) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: model format version %u; this peakseg reads version %u", path, ver,

@@ -173,7 +173,7 @@ python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["nets"]
 check train-bad-mesh 3 "bad.off:6: face 0 refers to vertex 7" -- "$P" --threads 2 train "$m" "$T/demo/data/off/2.off" \
     "$T/bad.off" --select auto -o "$T/bm.psm" --patches 50
 [ ! -e "$T/bm.psm" ] && echo "ok   train-bad-mesh-no-model" || { echo "FAIL train-bad-mesh-no-model"; fails=$((fails + 1)); }
-# the clip reaches training (another model) and the model segments with it
+# the clip and the GC disc reach training (another model) and the model segments with them
 check train-sdf-clip 0 "model written" -- "$P" --threads 1 train "$T/demo" --select auto -o "$T/nc.psm" --patches 200 \
     --epochs 5 --iters 1 --nets 3 --seed 5 --sdf-clip 0.05 --gc-scale 0.05
 ! cmp -s "$T/n1.psm" "$T/nc.psm" && "$P" -q segment -m "$T/nc.psm" "$m" -o "$T/ncseg" && [ -s "$T/ncseg/1.seg" ] &&

@@ -85,8 +85,9 @@ int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps
         }
     free(def), free(area);
     if (!rc && p->gc_scale > 0) {
-        /* the curvature integrated over a disc, per unit area: a palm reads flat and a finger's root a saddle,
-         * where per vertex the mesh's own bumps, as large as either, dominate */
+        /* the curvature integrated over a disc, per unit area: per vertex the mesh's own bumps dominate (on
+         * PSB Hand 189 the palm and every finger have the same mean and spread), over a disc a palm reads
+         * flat and a finger's root a saddle */
         size_t nt = s->mesh.nt;
         double *avg = malloc((nt + 1) * sizeof *avg);
         if (!avg)

@@ -9,7 +9,8 @@
 /* Per vertex: defect[nv] (radians) and area[nv] (mixed Voronoi area). Either may be NULL. */
 int ps_gc_vertex(const ps_shape *s, double *defect, double *area, ps_error *err);
 
-/* Per triangle: the mean of its vertices' K = defect / area (1/length^2). */
+/* Per triangle: the mean of its vertices' K = defect / area (1/length^2); with p->gc_scale > 0, that
+ * averaged over geodesic discs of radius gc_scale * sqrt(total area) (ps_disc_average). */
 int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err);
 
 /* K * A_total / (4 pi) (a sphere reads 1 everywhere), then asinh, then mapped to [0, 1] between the
