@@ -79,11 +79,17 @@ static void constant_stays(void)
     ps_shape_free(&s);
 }
 
-static double *gc_at(ps_shape *s, ps_mesh *m, double scale)
+static void make_shape(ps_mesh *m, ps_shape *s)
 {
     ps_error e;
     ps_error_clear(&e);
     CHECK_OK(ps_shape_from_mesh(m, s, &e), &e);
+}
+
+static double *gc_at(const ps_shape *s, double scale)
+{
+    ps_error e;
+    ps_error_clear(&e);
     ps_feature_params p;
     ps_feature_params_default(&p);
     p.gc_scale = scale;
@@ -99,7 +105,8 @@ static void gc_sphere(void)
     ps_mesh m;
     ps_shape s;
     shape_icosphere(&m, r, 4);
-    double *K = gc_at(&s, &m, 0.1), worst = 0;
+    make_shape(&m, &s);
+    double *K = gc_at(&s, 0.1), worst = 0;
     for (size_t t = 0; t < s.mesh.nt; t++)
         worst = fmax(worst, fabs(K[t] * r * r - 1));
     CHECK(worst < 0.02);
@@ -115,15 +122,8 @@ static void gc_torus(void)
     ps_mesh m;
     ps_shape s;
     shape_torus(&m, R, r, 96, 48);
-    double *raw = NULL;
-    {
-        ps_mesh m2;
-        ps_shape s2;
-        shape_torus(&m2, R, r, 96, 48);
-        raw = gc_at(&s2, &m2, 0);
-        ps_shape_free(&s2);
-    }
-    double *K = gc_at(&s, &m, 0.02);
+    make_shape(&m, &s);
+    double *raw = gc_at(&s, 0), *K = gc_at(&s, 0.02);
     double out_k = 1 / (r * (R + r)), in_k = -1 / (r * (R - r));
     int outer = 0, inner = 0, bad = 0;
     double dev_raw = 0, dev_avg = 0;
