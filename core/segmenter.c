@@ -719,6 +719,99 @@ done:
     return rc;
 }
 
+/* Cross-validation folds: task t trains network t % nets of fold t / nets on that fold's rows. */
+typedef struct fold_job {
+    ps_model *folds;
+    double **x, **cw;
+    uint32_t **y;
+    const size_t *n;
+    size_t in, k;
+    int nets;
+    uint64_t seed;
+    ps_mlp_train_params mp;
+    int *rc;
+    ps_error *err;
+} fold_job;
+
+static void fold_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    fold_job *J = ctx;
+    for (size_t t = b; t < e; t++) {
+        size_t f = t / (size_t)J->nets, i = t % (size_t)J->nets;
+        ps_mlp_train_params mp = J->mp;
+        mp.seed = J->seed + 104729u * (uint64_t)(f + 1) + 7919u * (uint64_t)i;
+        int rc = ps_mlp_init(&J->folds[f].mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[t]);
+        if (!rc)
+            rc = ps_mlp_train(&J->folds[f].mlp[i], J->x[f], J->y[f], NULL, J->cw[f], J->n[f], &mp, &J->err[t]);
+        J->rc[t] = rc;
+    }
+}
+
+int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
+                   int nets, ps_model *folds, ps_error *err)
+{
+    if (nfolds < 2 || nfolds > j->ns || nets < 1 || nets > PS_MAX_NETS)
+        return ps_fail(err, PS_EUSAGE, "folds: %zu folds of %zu shapes with %d networks each is not possible", nfolds,
+                       j->ns, nets);
+    memset(folds, 0, nfolds * sizeof *folds);
+    const ps_seg_params *p = &m->params;
+    size_t in = ps_net_inputs(p->context, j->dim), k = m->k, nt = nfolds * (size_t)nets;
+    double **x = calloc(nfolds, sizeof *x), **cw = calloc(nfolds, sizeof *cw);
+    uint32_t **y = calloc(nfolds, sizeof *y);
+    size_t *n = calloc(nfolds, sizeof *n);
+    double *larea = malloc((k + 1) * sizeof *larea), *area = NULL;
+    int *rcs = calloc(nt, sizeof *rcs);
+    ps_error *errs = calloc(nt, sizeof *errs);
+    int rc = x && cw && y && n && larea && rcs && errs ? PS_OK : PS_EFAIL;
+    for (size_t f = 0; rc == PS_OK && f < nfolds; f++) {
+        for (size_t s = 0; s < j->ns; s++)
+            n[f] += s % nfolds != f ? sh[s].pg.np : 0;
+        x[f] = malloc((n[f] * in + 1) * sizeof **x), cw[f] = malloc((n[f] + 1) * sizeof **cw);
+        y[f] = malloc((n[f] + 1) * sizeof **y);
+        double *ar = realloc(area, (n[f] + 1) * sizeof *area);
+        area = ar ? ar : area;
+        if (!x[f] || !cw[f] || !y[f] || !ar) {
+            rc = PS_EFAIL;
+            break;
+        }
+        size_t r = 0;
+        for (size_t s = 0; s < j->ns; s++) {
+            if (s % nfolds == f)
+                continue; /* shape s is held out of fold s % nfolds */
+            for (size_t i = 0; i < sh[s].pg.np; i++, r++) {
+                net_input(&sh[s].pg, p->context, sh[s].pg.feat + i * j->dim, i, x[f] + r * in);
+                y[f][r] = labels[j->offset[s] + i], area[r] = sh[s].pg.area[i];
+            }
+        }
+        class_weights(y[f], area, n[f], k, larea, cw[f]);
+    }
+    if (rc != PS_OK)
+        rc = ps_fail(err, PS_EFAIL, "out of memory");
+    else {
+        /* as the ensemble's members are trained: fresh networks, twice the first round's epochs */
+        fold_job J = {folds, x, cw, y, n, in, k, nets, p->mlp.seed, p->mlp, rcs, errs};
+        J.mp.epochs = 2 * p->mlp.epochs;
+        ps_parallel_for(p->threads, nt, 1, fold_range, &J);
+        rc = ps_first_error(rcs, errs, nt, err);
+    }
+    for (size_t f = 0; f < nfolds; f++) {
+        if (rc == PS_OK) {
+            folds[f].k = m->k, folds[f].feat_sigma = m->feat_sigma, folds[f].params = m->params;
+            folds[f].params.nets = nets;
+        } else
+            ps_model_free(&folds[f]);
+        if (x)
+            free(x[f]);
+        if (cw)
+            free(cw[f]);
+        if (y)
+            free(y[f]);
+    }
+    free(x), free(cw), free(y), free(n), free(larea), free(area), free(rcs), free(errs);
+    return rc;
+}
+
 /* The shape's own soft density peaks (auto centres), each cluster mapped to the model label the network
  * gives most of its area (one to one where possible), as rows over the model's k labels. */
 static double *self_prior(const ps_model *m, const ps_prepared *s, ps_error *err)

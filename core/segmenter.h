@@ -126,6 +126,14 @@ typedef int (*ps_progress_fn)(void *ctx, int iter, size_t changed);
 int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
              const ps_seg_params *p, ps_progress_fn progress, void *pctx, ps_model *out, ps_error *err);
 
+/* Cross-validation models of a trained model m: fold f (0..nfolds-1) is nets fresh networks trained, as the
+ * ensemble's members are, on the final labels[j->n] of every shape s with s % nfolds != f, so shape s is one
+ * the networks of folds[s % nfolds] never saw. Each fold keeps m's parameters (nets excepted), k and feature
+ * scale: segmenting a training shape with its fold is how m would do on a new shape. folds[nfolds] are the
+ * caller's (ps_model_free each). Errors: PS_EUSAGE for fewer than 2 folds or more than j->ns; PS_EFAIL. */
+int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
+                   int nets, ps_model *folds, ps_error *err);
+
 /* Segments a prepared shape with the model: labels per file face (face_labels[nf]). With patch_prior
  * (P_sdpc rows of this shape's patches, or NULL) the prior joins the unary as in training. */
 int ps_segment(const ps_model *m, const ps_prepared *s, const double *patch_prior, const uint32_t *patch_init,

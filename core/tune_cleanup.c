@@ -24,6 +24,7 @@ enum {
 
 typedef struct job {
     const ps_model *raw_m;     /* the model with no clean-up and no joins */
+    const ps_model *const *by; /* NULL, or per shape the model whose networks segment it */
     const ps_seg_params *keep; /* its parameters as trained */
     const ps_prepared *sh;
     const uint32_t *const *ref;
@@ -40,14 +41,17 @@ static int segment_one(const job *j, size_t i)
 {
     const ps_prepared *s = &j->sh[i];
     size_t nt = s->shape.mesh.nt, k = j->raw_m->k;
+    ps_model rm = *j->raw_m; /* a shallow copy: with shape i's networks when they are another model's */
+    if (j->by && j->by[i])
+        memcpy(rm.mlp, j->by[i]->mlp, sizeof rm.mlp), rm.params.nets = j->by[i]->params.nets;
     uint32_t *pl = malloc((s->pg.np + 1) * sizeof *pl);
     /* the patch level and the network's face predictions do not depend on the candidate: made once */
     double *pred = j->ng > 1 ? malloc((nt * k + 1) * sizeof *pred) : NULL;
     unsigned char *have = j->ng > 1 ? calloc(nt + 1, 1) : NULL;
-    int rc = pl && (j->ng < 2 || (pred && have)) ? ps_segment_patches(j->raw_m, s, NULL, NULL, pl, &j->err[i])
+    int rc = pl && (j->ng < 2 || (pred && have)) ? ps_segment_patches(&rm, s, NULL, NULL, pl, &j->err[i])
                                                  : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
     for (size_t g = 0; rc == PS_OK && g < j->ng; g++) {
-        ps_model q = *j->raw_m;
+        ps_model q = rm;
         q.params.face_gamma = j->gam[g];
         rc = ps_segment_faces_cached(&q, s, pl, pred, have, j->raw[g * j->ns + i], &j->err[i]);
     }
@@ -113,8 +117,17 @@ static void grid_range(void *ctx, size_t b, size_t e, int w)
 int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, int what,
                     double *score, ps_error *err)
 {
+    return ps_tune_cleanup_by(m, NULL, sh, ns, ref, what, score, err);
+}
+
+int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared *sh, size_t ns,
+                       const uint32_t *const *ref, int what, double *score, ps_error *err)
+{
     if (ns == 0)
         return ps_fail(err, PS_EUSAGE, "no shapes to tune the clean-up on");
+    for (size_t i = 0; by && i < ns; i++)
+        if (by[i] && by[i]->k != m->k)
+            return ps_fail(err, PS_EUSAGE, "shape %zu's model has %u labels, the tuned one %u", i, by[i]->k, m->k);
     double gam[NG_MAX];
     size_t ng = 0;
     if (what & PS_TUNE_FACE_GAMMA)
@@ -139,7 +152,7 @@ int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_
     ps_model raw_m = *m; /* a shallow copy: the network is only read */
     raw_m.params.min_segment = 0, raw_m.params.merge_flat = 0, raw_m.params.split_crease = 0;
     raw_m.join = what & PS_TUNE_JOINS ? NULL : m->join; /* joins are chosen afresh, or the model's kept */
-    job j = {&raw_m, &m->params, sh, ref, ns, ng, gam, raw, map, sc, rcs, errs};
+    job j = {&raw_m, by, &m->params, sh, ref, ns, ng, gam, raw, map, sc, rcs, errs};
     if (rc == PS_OK) {
         ps_parallel_for(m->params.threads, ns, 1, segment_range, &j);
         rc = ps_first_error(j.rc, j.err, ns, err);

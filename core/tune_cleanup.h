@@ -27,5 +27,10 @@ enum { PS_TUNE_JOINS = 1, PS_TUNE_FACE_GAMMA = 2 };
  * unchanged on error. */
 int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, int what,
                     double *score, ps_error *err);
+/* The same, with shape i segmented by the networks of by[i] (NULL: m's) under m's parameters: the
+ * cross-validation folds of ps_train_folds, so the clean-up is chosen on shapes the networks never saw,
+ * as new shapes will be. Every by[i] must have m's label count (else PS_EUSAGE). */
+int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared *sh, size_t ns,
+                       const uint32_t *const *ref, int what, double *score, ps_error *err);
 
 #endif

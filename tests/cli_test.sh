@@ -155,6 +155,28 @@ check bench-split 0 "crease split" -- "$P" bench category "$T/cat5" --split-crea
 python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["split_crease_degrees"] in (0, 5, 8, 12, 18, 30) and 0 <= c["preview_rand_index"] < 1' \
     "$T/sp.json" && echo "ok   bench-split-json" || { echo "FAIL bench-split-json"; fails=$((fails + 1)); }
 check bench-bad-split 2 "--split-crease: expected" -- "$P" bench category "$T/cat5" --split-crease 200
+# a training shape's final segmentation: its labels (the default), the model's, or the user's pick of the
+# two; test shapes are segmented alike whichever it is, and the count of model-made training shapes is
+# recorded (all of them for `model`); folds for the clean-up's tuning run
+check bench-final-labels 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --tune-post --json "$T/fl.json" \
+    --out "$T/flo"
+check bench-final-review 0 "training shapes end as the model segments them" -- "$P" bench category "$T/cat5" \
+    --patches 200 --tune-post --train-final review --json "$T/fr.json" --out "$T/fro"
+check bench-final-model 0 "training shapes end as the model segments them" -- "$P" bench category "$T/cat5" \
+    --patches 200 --tune-post --train-final model --tune-folds 2 --fold-nets 2 --json "$T/fm.json"
+python3 -c '
+import json, sys, filecmp
+l, r, m = (json.load(open(f))["categories"][0] for f in sys.argv[1:4])
+assert l["test"] == r["test"] and "train_final" not in l, (l["test"], r["test"])
+assert r["train_final"] == "review" and 0 <= r["train_from_model"] <= len(r["train_ids"])
+assert m["train_final"] == "model" and m["train_from_model"] == len(m["train_ids"])
+for i in l["test_ids"]:
+    d = l["name"]
+    assert filecmp.cmp(f"{sys.argv[4]}/flo/{d}/{i}.seg", f"{sys.argv[4]}/fro/{d}/{i}.seg", shallow=False)
+' "$T/fl.json" "$T/fr.json" "$T/fm.json" "$T" && echo "ok   bench-final-json" || { echo "FAIL bench-final-json"; fails=$((fails + 1)); }
+check bench-bad-final 2 "--train-final: expected labels, model or review" -- "$P" bench category "$T/cat5" --train-final best
+check bench-bad-folds 2 "--tune-folds: expected 2..15 folds" -- "$P" bench category "$T/cat5" --tune-folds 1
+check bench-bad-fold-nets 2 "--fold-nets: expected 1..8 networks" -- "$P" bench category "$T/cat5" --fold-nets 9
 # an ensemble of three networks: trained with one thread and with two, the models segment alike; the
 # bench records the network count and seed it ran with
 check train-nets 0 "model written" -- "$P" --threads 1 train "$T/demo" --select auto -o "$T/n1.psm" --patches 200 \

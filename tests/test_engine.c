@@ -3,7 +3,8 @@
  * round-trips and refuses truncated, corrupt, foreign and newer files; an ensemble predicts its members' mean; a training shape's face level keeps
  * its patch labels without smoothness and never raises the energy with it; the clean-up tuner recovers a
  * clean-up that produced its references exactly and leaves the network alone, and likewise label joins and a
- * face-level smoothness. */
+ * face-level smoothness; cross-validation folds never see their own shapes, and the tuner scores shapes
+ * segmented by their folds exactly. */
 #include "testlib.h"
 
 #include <math.h>
@@ -389,6 +390,82 @@ static void tune_cleanup(void)
     ps_model_free(&m);
 }
 
+/* Cross-validation folds: the same networks on one thread or two; a fold's networks depend only on the
+ * shapes outside it (relabelling its own shapes leaves it bit for bit, and changes the others); bad fold
+ * counts are refused. The tuner given every shape's own model is the plain tuner; given folds, its score is
+ * what segmenting each shape with its fold under the chosen clean-up gives, recomputed here. */
+static void folds(void)
+{
+    ps_model m;
+    uint32_t *lab;
+    if (train(1, &m, &lab))
+        return;
+    ps_error e;
+    ps_joint j;
+    CHECK_OK(ps_joint_rows(sh, NTRAIN, &j, &e), &e);
+    ps_model fa[2], fb[2], fc[2], m2 = m;
+    m2.params.threads = 2;
+    CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, fa, &e), &e);
+    CHECK_OK(ps_train_folds(&m2, sh, &j, lab, 2, 2, fb, &e), &e);
+    for (int f = 0; f < 2; f++) {
+        CHECK(fa[f].k == m.k && fa[f].feat_sigma == m.feat_sigma && fa[f].params.nets == 2);
+        CHECK(same_net(&fa[f].mlp[0], &fb[f].mlp[0]) && same_net(&fa[f].mlp[1], &fb[f].mlp[1]));
+        CHECK(!same_net(&fa[f].mlp[0], &fa[f].mlp[1]));
+    }
+    uint32_t *poison = malloc(j.n * sizeof *poison);
+    memcpy(poison, lab, j.n * sizeof *poison);
+    for (size_t s = 0; s < NTRAIN; s += 2) /* the shapes of fold 0 */
+        for (size_t i = j.offset[s]; i < j.offset[s + 1]; i++)
+            poison[i] = (poison[i] + 1) % m.k;
+    CHECK_OK(ps_train_folds(&m, sh, &j, poison, 2, 2, fc, &e), &e);
+    CHECK(same_net(&fa[0].mlp[0], &fc[0].mlp[0]) && same_net(&fa[0].mlp[1], &fc[0].mlp[1]));
+    CHECK(!same_net(&fa[1].mlp[0], &fc[1].mlp[0]));
+    ps_model bad[NTRAIN + 1];
+    CHECK(ps_train_folds(&m, sh, &j, lab, 1, 1, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, NTRAIN + 1, 1, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, 2, PS_MAX_NETS + 1, bad, &e) == PS_EUSAGE);
+
+    ps_model q = m; /* references as in tune_cleanup */
+    q.params.min_segment = 0.02, q.params.merge_flat = 4 * M_PI / 180;
+    uint32_t *ref[NTRAIN + NTEST];
+    make_refs(&q, ref);
+    const ps_model *own[NTRAIN + NTEST], *by[NTRAIN + NTEST];
+    for (int i = 0; i < NTRAIN + NTEST; i++)
+        own[i] = &m, by[i] = i < NTRAIN ? &fa[i % 2] : NULL;
+    ps_model t1 = m, t2 = m, t3 = m;
+    double s1 = 1, s2 = 2, s3 = 3;
+    CHECK_OK(ps_tune_cleanup(&t1, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s1, &e), &e);
+    CHECK_OK(ps_tune_cleanup_by(&t2, own, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s2, &e), &e);
+    CHECK(s1 == s2 && t1.params.min_segment == t2.params.min_segment && t1.params.merge_flat == t2.params.merge_flat &&
+          t1.params.split_crease == t2.params.split_crease);
+    CHECK_OK(ps_tune_cleanup_by(&t3, by, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s3, &e), &e);
+    double again = 0;
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        size_t nf = sh[i].shape.mesh.nf;
+        ps_model r = t3;
+        if (by[i])
+            memcpy(r.mlp, by[i]->mlp, sizeof r.mlp), r.params.nets = by[i]->params.nets;
+        uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
+        CHECK_OK(ps_segment(&r, &sh[i], NULL, NULL, fl, &e), &e);
+        ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
+        again += ps_rand_index(nf, a, b) / (NTRAIN + NTEST);
+        free(fl), free(a), free(b);
+    }
+    printf("  tuned on folds: 1-RI %.4g (recomputed %.4g); on the model itself %.4g\n", s3, again, s1);
+    CHECK(fabs(again - s3) < 1e-12 && s3 > s1); /* the folds never saw the shapes the model made the refs of */
+    ps_model other = fa[1];
+    other.k = m.k + 1;
+    by[1] = &other;
+    CHECK(ps_tune_cleanup_by(&t3, by, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s3, &e) == PS_EUSAGE);
+    for (int i = 0; i < NTRAIN + NTEST; i++)
+        free(ref[i]);
+    for (int f = 0; f < 2; f++)
+        ps_model_free(&fa[f]), ps_model_free(&fb[f]), ps_model_free(&fc[f]);
+    free(poison), free(lab);
+    ps_joint_free(&j);
+    ps_model_free(&m);
+}
+
 /* References made by the model with two touching labels joined: the tuner joins those two, scores better
  * than without joins, reports what segmenting with the tuned model gives, on any thread count; the model
  * file carries the joins and segments alike after a round trip. */
@@ -527,6 +604,7 @@ int main(void)
     RUN(ensemble);
     RUN(training_faces);
     RUN(tune_cleanup);
+    RUN(folds);
     RUN(tune_joins);
     RUN(tune_smooth);
     RUN(params_check);

@@ -132,6 +132,10 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* --train-final: a training shape ends as its labelling through the face level (the labels the user
+ * accepted), as the model segments a new shape, or whichever of the two the user's review keeps. */
+enum { TRAIN_FINAL_LABELS, TRAIN_FINAL_MODEL, TRAIN_FINAL_REVIEW };
+
 /* How the simulated user works: with the oracle or automatic centres, which intent, the joint or per-shape
  * graph, and the grid of box corners it tries. */
 typedef struct bench_opts {
@@ -143,6 +147,9 @@ typedef struct bench_opts {
     int tune_smooth;  /* and chooses the face-level smoothness */
     int refine_means; /* the refinement also tries matching clusters to the category's label means */
     int preview_split; /* previews are scored after the crease split of --split-crease, as the workstation's */
+    int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
+    int tune_folds;    /* >= 2: the clean-up is tuned on each training shape as segmented by a fold's networks */
+    int fold_nets;     /* networks per fold */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
     double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
     size_t nrates;
@@ -165,6 +172,7 @@ typedef struct result {
     size_t joined; /* labels the tuned clean-up joins into others (--tune-join) */
     double face_gamma; /* the model's face-level smoothness (--tune-smooth) */
     double split_crease; /* the crease-split threshold kept (--tune-post) */
+    int reviewed; /* training shapes whose final segmentation is the model's (--train-final model|review) */
 } result;
 
 /* The box corners the simulated user tries on a decision graph: quantiles of rho and delta that halve the
@@ -405,20 +413,51 @@ typedef struct final_job {
     const ps_model *m, *mt; /* the model; the model with training's clean-up, for training shapes */
     const uint32_t *lab;
     const size_t *offset;
-    int nt;
+    int nt, mode; /* mode: TRAIN_FINAL_* */
     uint32_t **fl;
     tally *t;
     int *rc;
+    unsigned char *took_model; /* per training shape: its final segmentation is the model's */
     ps_error *err;
 } final_job;
+
+/* The review: the model's segmentation of training shape i against its labelling's, both by their
+ * segments' 1 - RI to the user's intent; the labelling's stays on a tie. fl holds the labelling's. */
+static int review_shape(const final_job *f, size_t i)
+{
+    const ps_shape *sh = &f->sh[i].shape;
+    size_t nf = sh->mesh.nf;
+    uint32_t *mine = malloc((nf + 1) * sizeof *mine), *sg = malloc((nf + 1) * sizeof *sg);
+    int rc = mine && sg ? ps_segment(f->m, &f->sh[i], NULL, NULL, mine, &f->err[i])
+                        : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
+    if (rc == PS_OK) {
+        ps_segments_from_labels(sh, f->fl[i], sg);
+        double own = ps_rand_index(nf, sg, f->hum[i].intent);
+        ps_segments_from_labels(sh, mine, sg);
+        if (ps_rand_index(nf, sg, f->hum[i].intent) < own) {
+            memcpy(f->fl[i], mine, nf * sizeof *mine);
+            f->took_model[i] = 1;
+        }
+    }
+    free(mine), free(sg);
+    return rc;
+}
 
 static void final_range(void *ctx, size_t b, size_t e, int w)
 {
     (void)w;
     const final_job *f = ctx;
     for (size_t i = b; i < e; i++) {
-        int rc = (int)i < f->nt ? ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], &f->err[i])
-                                : ps_segment(f->m, &f->sh[i], NULL, NULL, f->fl[i], &f->err[i]);
+        int train = (int)i < f->nt, rc;
+        if (!train || f->mode == TRAIN_FINAL_MODEL) {
+            rc = ps_segment(f->m, &f->sh[i], NULL, NULL, f->fl[i], &f->err[i]);
+            if (train)
+                f->took_model[i] = 1;
+        } else {
+            rc = ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], &f->err[i]);
+            if (rc == PS_OK && f->mode == TRAIN_FINAL_REVIEW)
+                rc = review_shape(f, i);
+        }
         if (rc == PS_OK)
             rc = score(&f->sh[i].shape, f->fl[i], &f->hum[i], &f->t[i], &f->err[i]);
         f->rc[i] = rc;
@@ -552,9 +591,29 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
             rc = ps_fail(err, PS_EFAIL, "out of memory");
         for (int i = 0; rc == PS_OK && i < nt; i++)
             ref[i] = hum[i].intent;
+        /* with folds, each training shape is segmented by networks that never saw it, as a new shape is:
+         * the networks fit their own training shapes too well to show how much a new one needs cleaning */
+        ps_model folds[16];
+        const ps_model **by = NULL;
+        size_t nfold = bo->tune_folds >= 2 ? (size_t)bo->tune_folds : 0;
+        if (rc == PS_OK && nfold) {
+            double t5 = now();
+            if (!(by = malloc((size_t)nt * sizeof *by)))
+                rc = ps_fail(err, PS_EFAIL, "out of memory");
+            else if ((rc = ps_train_folds(&m, sh, &j, lab, nfold, bo->fold_nets, folds, err)) == PS_OK)
+                for (int i = 0; i < nt; i++)
+                    by[i] = &folds[(size_t)i % nfold];
+            else
+                nfold = 0;
+            r->t_train += now() - t5;
+        }
         if (rc == PS_OK)
-            rc = ps_tune_cleanup(&m, sh, (size_t)nt, ref,
-                                 (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0), NULL, err);
+            rc = ps_tune_cleanup_by(&m, by, sh, (size_t)nt, ref,
+                                    (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0), NULL,
+                                    err);
+        for (size_t f = 0; by && f < nfold; f++)
+            ps_model_free(&folds[f]);
+        free(by);
         if (rc == PS_OK)
             r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
         r->split_crease = m.params.split_crease;
@@ -570,10 +629,12 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
          * level with the parameters it was trained with */
         ps_model mt = m; /* a shallow copy: the network is only read */
         mt.params = p, mt.join = NULL;
-        final_job fj = {sh, hum, &m, &mt, lab, j.offset, nt, fl_out, NULL, NULL, NULL};
+        /* without an intent (--select auto) there is nothing to review against */
+        int mode = !oracle && bo->train_final == TRAIN_FINAL_REVIEW ? TRAIN_FINAL_LABELS : bo->train_final;
+        final_job fj = {sh, hum, &m, &mt, lab, j.offset, nt, mode, fl_out, NULL, NULL, NULL, NULL};
         fj.t = calloc((size_t)n, sizeof *fj.t), fj.rc = calloc((size_t)n, sizeof *fj.rc);
-        fj.err = calloc((size_t)n, sizeof *fj.err);
-        if (!fj.t || !fj.rc || !fj.err)
+        fj.err = calloc((size_t)n, sizeof *fj.err), fj.took_model = calloc((size_t)n, 1);
+        if (!fj.t || !fj.rc || !fj.err || !fj.took_model)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
         else
             ps_parallel_for(g->threads, (size_t)n, 1, final_range, &fj);
@@ -583,6 +644,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
                 break;
             }
             tally *t = i < nt ? &r->tr : &r->te;
+            r->reviewed += fj.took_model[i];
             t->ri += fj.t[i].ri, t->cd += fj.t[i].cd, t->hd += fj.t[i].hd, t->gce += fj.t[i].gce;
             t->acc += fj.t[i].acc, t->segs += fj.t[i].segs, t->n += fj.t[i].n, t->ncd += fj.t[i].ncd;
             if (i < nt) {
@@ -591,7 +653,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
                 *intent += ps_rand_index(nf, sg, hum[i].intent) / nt;
             }
         }
-        free(fj.t), free(fj.rc), free(fj.err);
+        free(fj.t), free(fj.rc), free(fj.err), free(fj.took_model);
     }
     r->t_seg = now() - t3;
     ps_model_free(&m);
@@ -793,7 +855,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     cli_args_init(&a, argc, argv);
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
     int is_opt, h;
-    bench_opts o = {.oracle = 1, .grid = 14};
+    bench_opts o = {.oracle = 1, .grid = 14, .fold_nets = 1};
     double wlist[8][3];
     ps_patch_rep wrep[8];
     size_t nw = 0;
@@ -869,6 +931,23 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.refine = o.refine_means = 1;
         } else if (strcmp(s, "--preview-split") == 0) {
             o.preview_split = 1;
+        } else if (strcmp(s, "--tune-folds") == 0 || strcmp(s, "--fold-nets") == 0) {
+            int folds = strcmp(s, "--tune-folds") == 0;
+            char *end;
+            long x = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : -1;
+            if (!v || *end || x < (folds ? 2 : 1) || x > (folds ? 15 : PS_MAX_NETS)) {
+                cli_error(folds ? "--tune-folds: expected 2..15 folds" : "--fold-nets: expected 1..%d networks", PS_MAX_NETS);
+                return EXIT_USAGE;
+            }
+            *(folds ? &o.tune_folds : &o.fold_nets) = (int)x;
+            o.tune_post |= folds;
+        } else if (strcmp(s, "--train-final") == 0) {
+            if (!(v = cli_value(&a, s)) || (strcmp(v, "labels") && strcmp(v, "model") && strcmp(v, "review"))) {
+                cli_error("--train-final: expected labels, model or review");
+                return EXIT_USAGE;
+            }
+            o.train_final = strcmp(v, "labels") == 0 ? TRAIN_FINAL_LABELS
+                            : strcmp(v, "model") == 0 ? TRAIN_FINAL_MODEL : TRAIN_FINAL_REVIEW;
         } else if (strcmp(s, "--tune-smooth") == 0) {
             o.tune_post = o.tune_smooth = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
@@ -965,6 +1044,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             printf("%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
         if (o.nrates)
             printf("%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
+        if (o.train_final != TRAIN_FINAL_LABELS)
+            printf("%-10s %d of %d training shapes end as the model segments them\n", "", r->reviewed, r->ntrain);
         fflush(stdout);
     }
     if (!nres) {
@@ -1014,6 +1095,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"face_gamma\": %g", r->face_gamma);
             if (o.nrates)
                 fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
+            if (o.train_final != TRAIN_FINAL_LABELS)
+                fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d",
+                        o.train_final == TRAIN_FINAL_MODEL ? "model" : "review", r->reviewed);
             if (nw)
                 fprintf(af.f, ", \"weights\": [%g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0], wlist[r->variant][1],
                         wlist[r->variant][2], wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
@@ -1066,7 +1150,10 @@ const ps_command cmd_bench = {
     "       intent), --tune-join (--tune-post that also joins labels, best join first, while the model's\n"
     "       segmentations of the training shapes agree better with the intent), --tune-smooth (it also picks\n"
     "       the model's face-level smoothness among 0.5, 1, 2, 4), --try-rates P,P,... (the user also redraws\n"
-    "       the kept decision graph with d_c at each neighbour rate, in percent, and keeps the best preview)\n\n"
+    "       the kept decision graph with d_c at each neighbour rate, in percent, and keeps the best preview),\n"
+    "       --train-final labels|model|review (a training shape ends as its labels through the face level, the\n"
+    "       default; as the model segments a new shape; or, after the user's review of each training shape,\n"
+    "       whichever of the two agrees better with its intent)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
