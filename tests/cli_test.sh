@@ -177,6 +177,12 @@ for i in l["test_ids"]:
 check bench-bad-final 2 "--train-final: expected labels, model or review" -- "$P" bench category "$T/cat5" --train-final best
 check bench-bad-folds 2 "--tune-folds: expected 2..15 folds" -- "$P" bench category "$T/cat5" --tune-folds 1
 check bench-bad-fold-nets 2 "--fold-nets: expected 1..8 networks" -- "$P" bench category "$T/cat5" --fold-nets 9
+check bench-bad-pick-top 2 "--pick-top: expected 1..8 variants" -- "$P" bench category "$T/cat5" --pick-top 0
+# the two best previews trained, kept by their folds: the JSON has the folds' score and one of the two
+check bench-pick-top 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1/1,1,0.15 \
+    --pick-variant preview --pick-top 2 --tune-folds 3 --json "$T/pt.json"
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["folds"] == 3 and 0 <= c["fold_rand_index"] < 1 and c["weights"] in ([0.3, 1, 0.15], [1, 1, 1], [1, 1, 0.15])' \
+    "$T/pt.json" && echo "ok   bench-pick-top-json" || { echo "FAIL bench-pick-top-json"; fails=$((fails + 1)); }
 # an ensemble of three networks: trained with one thread and with two, the models segment alike; the
 # bench records the network count and seed it ran with
 check train-nets 0 "model written" -- "$P" --threads 1 train "$T/demo" --select auto -o "$T/n1.psm" --patches 200 \

@@ -150,6 +150,7 @@ typedef struct bench_opts {
     int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
     int tune_folds;    /* >= 2: the clean-up is tuned on each training shape as segmented by a fold's networks */
     int fold_nets;     /* networks per fold */
+    int pick_top;      /* --pick-variant preview: the best pick_top previews are trained, kept by their folds */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
     double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
     size_t nrates;
@@ -173,6 +174,7 @@ typedef struct result {
     double face_gamma; /* the model's face-level smoothness (--tune-smooth) */
     double split_crease; /* the crease-split threshold kept (--tune-post) */
     int reviewed; /* training shapes whose final segmentation is the model's (--train-final model|review) */
+    double cv;    /* --tune-folds: the folds' segmentations of the training shapes, tuned, against the intent */
 } result;
 
 /* The box corners the simulated user tries on a decision graph: quantiles of rho and delta that halve the
@@ -563,7 +565,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     r->t_train = now() - t2;
     /* the flat-border merge: the user tries each threshold on the trained result of its training shapes and
      * keeps the one that agrees best with its intent, as with a slider over the training preview */
-    double best_flat = INFINITY;
+    double best_flat = INFINITY, cv = INFINITY; /* cv: the folds' tuned agreement with the intent */
     for (size_t c = 0; rc == PS_OK && oracle && c < bo->nflat; c++) {
         ps_seg_params q = p;
         q.merge_flat = bo->flat[c];
@@ -609,7 +611,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         }
         if (rc == PS_OK)
             rc = ps_tune_cleanup_by(&m, by, sh, (size_t)nt, ref,
-                                    (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0), NULL,
+                                    (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0), &cv,
                                     err);
         for (size_t f = 0; by && f < nfold; f++)
             ps_model_free(&folds[f]);
@@ -656,6 +658,9 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         free(fj.t), free(fj.rc), free(fj.err), free(fj.took_model);
     }
     r->t_seg = now() - t3;
+    r->cv = cv;
+    if (rc == PS_OK && bo->pick_top > 1 && isfinite(cv))
+        *intent = cv; /* the top variants compete on shapes their networks never saw */
     ps_model_free(&m);
     ps_joint_free(&j);
     free(lab), free(fl), free(sg), free(P);
@@ -754,21 +759,31 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
                                 err);
     double best_intent = INFINITY;
     result keep = *r;
-    size_t only_v = SIZE_MAX, cur_v = 0;
+    size_t cur_v = 0; /* the weighting sh has now */
+    unsigned char chosen[8]; /* the variants trained */
+    memset(chosen, 1, sizeof chosen);
     if (rc == PS_OK && nw > 1 && o->pick_preview && o->oracle) {
-        /* the user compares the variants' decision graphs by their best previews, and trains once */
-        double t1 = now(), bestp = INFINITY;
+        /* the user compares the variants' decision graphs by their best previews, and trains the best
+         * (with --pick-top N the best N, keeping the one its cross-validation folds find best) */
+        double t1 = now(), prev[8];
+        for (size_t v = 0; v < nw; v++)
+            prev[v] = INFINITY;
         for (size_t v = 0; rc == PS_OK && v < nw; v++) {
-            double sc = INFINITY;
             if (v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], wrep[v], err)))
                 break;
-            rc = variant_preview(sh, pr, nt, o, g, &sc, err);
-            if (rc == PS_OK && sc < bestp)
-                bestp = sc, only_v = v;
+            rc = variant_preview(sh, pr, nt, o, g, &prev[v], err);
             cur_v = v;
         }
-        if (rc == PS_OK && only_v != cur_v)
-            rc = reweight(sh, (size_t)ready, wlist[cur_v], wlist[only_v], wrep[only_v], err);
+        for (size_t v = 0; v < nw; v++) { /* ranked by preview, ties to the earlier variant */
+            size_t better = 0;
+            for (size_t u = 0; u < nw; u++)
+                better += prev[u] < prev[v] || (prev[u] == prev[v] && u < v);
+            chosen[v] = better < (size_t)(o->pick_top > 1 ? o->pick_top : 1);
+            if (rc == PS_OK && better == 0 && v != cur_v) { /* the best preview's graph, for --try-rates */
+                rc = reweight(sh, (size_t)ready, wlist[cur_v], wlist[v], wrep[v], err);
+                cur_v = v;
+            }
+        }
         r->t_user += now() - t1;
     }
     bench_opts oo = *o; /* with the neighbour rate the user keeps */
@@ -790,10 +805,11 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     r->rate = oo.rate;
     keep.rate = oo.rate;
     for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
-        if (only_v != SIZE_MAX && v != only_v)
+        if (!chosen[v])
             continue;
-        if (only_v == SIZE_MAX && v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], wrep[v], err)))
+        if (v != cur_v && (rc = reweight(sh, (size_t)ready, wlist[cur_v], wlist[v], wrep[v], err)))
             break;
+        cur_v = v;
         result rv = keep;
         double intent = INFINITY;
         ps_seg_params pv = p; /* what the model of this variant records */
@@ -941,6 +957,14 @@ static int run(int argc, char **argv, const ps_globals *g)
             }
             *(folds ? &o.tune_folds : &o.fold_nets) = (int)x;
             o.tune_post |= folds;
+        } else if (strcmp(s, "--pick-top") == 0) {
+            char *end;
+            long x = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : -1;
+            if (!v || *end || x < 1 || x > 8) {
+                cli_error("--pick-top: expected 1..8 variants");
+                return EXIT_USAGE;
+            }
+            o.pick_top = (int)x;
         } else if (strcmp(s, "--train-final") == 0) {
             if (!(v = cli_value(&a, s)) || (strcmp(v, "labels") && strcmp(v, "model") && strcmp(v, "review"))) {
                 cli_error("--train-final: expected labels, model or review");
@@ -1095,6 +1119,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"face_gamma\": %g", r->face_gamma);
             if (o.nrates)
                 fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
+            if (o.tune_folds)
+                fprintf(af.f, ", \"folds\": %d, \"fold_rand_index\": %.6f", o.tune_folds, r->cv);
             if (o.train_final != TRAIN_FINAL_LABELS)
                 fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d",
                         o.train_final == TRAIN_FINAL_MODEL ? "model" : "review", r->reviewed);
@@ -1153,7 +1179,10 @@ const ps_command cmd_bench = {
     "       the kept decision graph with d_c at each neighbour rate, in percent, and keeps the best preview),\n"
     "       --train-final labels|model|review (a training shape ends as its labels through the face level, the\n"
     "       default; as the model segments a new shape; or, after the user's review of each training shape,\n"
-    "       whichever of the two agrees better with its intent)\n\n"
+    "       whichever of the two agrees better with its intent), --tune-folds F (--tune-post on each training\n"
+    "       shape as segmented by networks of F cross-validation folds that never saw it, as a new shape is),\n"
+    "       --fold-nets N (networks per fold, default 1), --pick-top N (--pick-variant preview trains the N best\n"
+    "       previews and keeps the one whose folds agree best with the intent)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"
