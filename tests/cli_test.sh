@@ -183,6 +183,10 @@ check bench-pick-top 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 
     --pick-variant preview --pick-top 2 --tune-folds 3 --json "$T/pt.json"
 python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["folds"] == 3 and 0 <= c["fold_rand_index"] < 1 and c["weights"] in ([0.3, 1, 0.15], [1, 1, 1], [1, 1, 0.15])' \
     "$T/pt.json" && echo "ok   bench-pick-top-json" || { echo "FAIL bench-pick-top-json"; fails=$((fails + 1)); }
+# with automatic centres nothing is tuned: the folds' score is null, and the JSON still parses
+check bench-folds-auto 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --select auto --tune-folds 2 --json "$T/fa.json"
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["folds"] == 2 and c["fold_rand_index"] is None' \
+    "$T/fa.json" && echo "ok   bench-folds-auto-json" || { echo "FAIL bench-folds-auto-json"; fails=$((fails + 1)); }
 # an ensemble of three networks: trained with one thread and with two, the models segment alike; the
 # bench records the network count and seed it ran with
 check train-nets 0 "model written" -- "$P" --threads 1 train "$T/demo" --select auto -o "$T/n1.psm" --patches 200 \

@@ -1119,8 +1119,10 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"face_gamma\": %g", r->face_gamma);
             if (o.nrates)
                 fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
-            if (o.tune_folds)
-                fprintf(af.f, ", \"folds\": %d, \"fold_rand_index\": %.6f", o.tune_folds, r->cv);
+            if (o.tune_folds) { /* null where nothing was tuned (--select auto) */
+                fprintf(af.f, ", \"folds\": %d, \"fold_rand_index\": ", o.tune_folds);
+                json_num(af.f, r->cv);
+            }
             if (o.train_final != TRAIN_FINAL_LABELS)
                 fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d",
                         o.train_final == TRAIN_FINAL_MODEL ? "model" : "review", r->reviewed);
