@@ -592,44 +592,57 @@ void ps_model_predict(const ps_model *m, const double *in, double *prob)
         prob[l] /= nn;
 }
 
-/* The ensemble's other members, one task each: fresh networks of their own seeds on training's final
- * labels, trained as long as the alternating one was in all (twice the first round's epochs). A network's
- * training runs on one thread in a fixed order, so members come out the same for any thread count. */
-typedef struct member_job {
-    ps_model *m;
-    const double *x, *cw;
-    const uint32_t *y;
-    size_t n, in, k;
-    uint64_t seed;
+/* Fresh networks on fixed labels, one task each: how the ensemble's other members and the cross-validation
+ * folds are trained. Task t trains network first + t % count of models[t / count] on that model's rows
+ * (x, y, cw, n of index t / count), seeded seed + salt * (t / count + 1) + 7919 * (its network index),
+ * for mp's epochs. A network trains on one thread in a fixed order, so the result is the same for any
+ * thread count. */
+typedef struct fresh_job {
+    ps_model *models;
+    const double *const *x, *const *cw;
+    const uint32_t *const *y;
+    const size_t *n;
+    size_t in, k;
+    int first, count;
+    uint64_t seed, salt;
     ps_mlp_train_params mp;
     int *rc;
     ps_error *err;
-} member_job;
+} fresh_job;
 
-/* task t trains member t + 1 (member 0 is the alternating network) */
-static void member_range(void *ctx, size_t b, size_t e, int w)
+static void fresh_range(void *ctx, size_t b, size_t e, int w)
 {
     (void)w;
-    member_job *J = ctx;
-    for (size_t i = b + 1; i < e + 1; i++) {
+    const fresh_job *J = ctx;
+    for (size_t t = b; t < e; t++) {
+        size_t f = t / (size_t)J->count, i = (size_t)J->first + t % (size_t)J->count;
         ps_mlp_train_params mp = J->mp;
-        mp.seed = J->seed + 7919u * (uint64_t)i;
-        int rc = ps_mlp_init(&J->m->mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[i]);
+        mp.seed = J->seed + J->salt * (uint64_t)(f + 1) + 7919u * (uint64_t)i;
+        int rc = ps_mlp_init(&J->models[f].mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[t]);
         if (!rc)
-            rc = ps_mlp_train(&J->m->mlp[i], J->x, J->y, NULL, J->cw, J->n, &mp, &J->err[i]);
-        J->rc[i] = rc;
+            rc = ps_mlp_train(&J->models[f].mlp[i], J->x[f], J->y[f], NULL, J->cw[f], J->n[f], &mp, &J->err[t]);
+        J->rc[t] = rc;
     }
 }
 
-static int train_members(ps_model *out, const double *xm, const uint32_t *labels, const double *cw, size_t n, size_t in,
-                         size_t k, uint64_t seed, const ps_seg_params *p, ps_error *err)
+/* fresh_job over nmodels models with count networks each, trained for twice the first round's epochs */
+static int train_fresh(ps_model *models, size_t nmodels, const double *const *x, const uint32_t *const *y,
+                       const double *const *cw, const size_t *n, size_t in, size_t k, int first, int count, uint64_t salt,
+                       const ps_seg_params *p, ps_error *err)
 {
-    int rcs[PS_MAX_NETS] = {0};
-    ps_error errs[PS_MAX_NETS];
-    member_job J = {out, xm, cw, labels, n, in, k, seed, p->mlp, rcs, errs};
+    size_t nt = nmodels * (size_t)count;
+    int *rcs = calloc(nt + 1, sizeof *rcs);
+    ps_error *errs = calloc(nt + 1, sizeof *errs);
+    if (!rcs || !errs) {
+        free(rcs), free(errs);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    fresh_job J = {models, x, cw, y, n, in, k, first, count, p->mlp.seed, salt, p->mlp, rcs, errs};
     J.mp.epochs = 2 * p->mlp.epochs;
-    ps_parallel_for(p->threads, (size_t)p->nets - 1, 1, member_range, &J);
-    return ps_first_error(rcs + 1, errs + 1, (unsigned long)p->nets - 1, err);
+    ps_parallel_for(p->threads, nt, 1, fresh_range, &J);
+    int rc = ps_first_error(rcs, errs, (unsigned long)nt, err);
+    free(rcs), free(errs);
+    return rc;
 }
 
 int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
@@ -710,42 +723,16 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     class_weights(labels, w, n, k, larea, cw);
     rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err);
     if (!rc && p->nets > 1)
-        rc = train_members(out, xm, labels, cw, n, in, k, p->mlp.seed, p, err);
+        /* the ensemble's other members: fresh networks of their own seeds on training's final labels,
+         * trained as long as the alternating one was in all (twice the first round's epochs) */
+        rc = train_fresh(out, 1, (const double *const *)&xm, (const uint32_t *const *)&labels, (const double *const *)&cw, &n, in, k, 1,
+                         p->nets - 1, 0, p, err);
     free(cw), free(larea);
 done:
     free(w), free(pm), free(un), free(prev), free(xm);
     if (rc)
         ps_model_free(out);
     return rc;
-}
-
-/* Cross-validation folds: task t trains network t % nets of fold t / nets on that fold's rows. */
-typedef struct fold_job {
-    ps_model *folds;
-    double **x, **cw;
-    uint32_t **y;
-    const size_t *n;
-    size_t in, k;
-    int nets;
-    uint64_t seed;
-    ps_mlp_train_params mp;
-    int *rc;
-    ps_error *err;
-} fold_job;
-
-static void fold_range(void *ctx, size_t b, size_t e, int w)
-{
-    (void)w;
-    fold_job *J = ctx;
-    for (size_t t = b; t < e; t++) {
-        size_t f = t / (size_t)J->nets, i = t % (size_t)J->nets;
-        ps_mlp_train_params mp = J->mp;
-        mp.seed = J->seed + 104729u * (uint64_t)(f + 1) + 7919u * (uint64_t)i;
-        int rc = ps_mlp_init(&J->folds[f].mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[t]);
-        if (!rc)
-            rc = ps_mlp_train(&J->folds[f].mlp[i], J->x[f], J->y[f], NULL, J->cw[f], J->n[f], &mp, &J->err[t]);
-        J->rc[t] = rc;
-    }
 }
 
 int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
@@ -756,14 +743,12 @@ int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, 
                        j->ns, nets);
     memset(folds, 0, nfolds * sizeof *folds);
     const ps_seg_params *p = &m->params;
-    size_t in = ps_net_inputs(p->context, j->dim), k = m->k, nt = nfolds * (size_t)nets;
+    size_t in = ps_net_inputs(p->context, j->dim), k = m->k;
     double **x = calloc(nfolds, sizeof *x), **cw = calloc(nfolds, sizeof *cw);
     uint32_t **y = calloc(nfolds, sizeof *y);
     size_t *n = calloc(nfolds, sizeof *n);
     double *larea = malloc((k + 1) * sizeof *larea), *area = NULL;
-    int *rcs = calloc(nt, sizeof *rcs);
-    ps_error *errs = calloc(nt, sizeof *errs);
-    int rc = x && cw && y && n && larea && rcs && errs ? PS_OK : PS_EFAIL;
+    int rc = x && cw && y && n && larea ? PS_OK : PS_EFAIL;
     for (size_t f = 0; rc == PS_OK && f < nfolds; f++) {
         for (size_t s = 0; s < j->ns; s++)
             n[f] += s % nfolds != f ? sh[s].pg.np : 0;
@@ -788,13 +773,9 @@ int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, 
     }
     if (rc != PS_OK)
         rc = ps_fail(err, PS_EFAIL, "out of memory");
-    else {
-        /* as the ensemble's members are trained: fresh networks, twice the first round's epochs */
-        fold_job J = {folds, x, cw, y, n, in, k, nets, p->mlp.seed, p->mlp, rcs, errs};
-        J.mp.epochs = 2 * p->mlp.epochs;
-        ps_parallel_for(p->threads, nt, 1, fold_range, &J);
-        rc = ps_first_error(rcs, errs, nt, err);
-    }
+    else /* as the ensemble's members are trained */
+        rc = train_fresh(folds, nfolds, (const double *const *)x, (const uint32_t *const *)y, (const double *const *)cw,
+                         n, in, k, 0, nets, 104729u, p, err);
     for (size_t f = 0; f < nfolds; f++) {
         if (rc == PS_OK) {
             folds[f].k = m->k, folds[f].feat_sigma = m->feat_sigma, folds[f].params = m->params;
@@ -808,7 +789,7 @@ int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, 
         if (y)
             free(y[f]);
     }
-    free(x), free(cw), free(y), free(n), free(larea), free(area), free(rcs), free(errs);
+    free(x), free(cw), free(y), free(n), free(larea), free(area);
     return rc;
 }
 

@@ -175,9 +175,9 @@ for i in l["test_ids"]:
     assert filecmp.cmp(f"{sys.argv[4]}/flo/{d}/{i}.seg", f"{sys.argv[4]}/fro/{d}/{i}.seg", shallow=False)
 ' "$T/fl.json" "$T/fr.json" "$T/fm.json" "$T" && echo "ok   bench-final-json" || { echo "FAIL bench-final-json"; fails=$((fails + 1)); }
 check bench-bad-final 2 "--train-final: expected labels, model or review" -- "$P" bench category "$T/cat5" --train-final best
-check bench-bad-folds 2 "--tune-folds: expected 2..15 folds" -- "$P" bench category "$T/cat5" --tune-folds 1
-check bench-bad-fold-nets 2 "--fold-nets: expected 1..8 networks" -- "$P" bench category "$T/cat5" --fold-nets 9
-check bench-bad-pick-top 2 "--pick-top: expected 1..8 variants" -- "$P" bench category "$T/cat5" --pick-top 0
+check bench-bad-folds 2 "--tune-folds: expected an integer in 2..15" -- "$P" bench category "$T/cat5" --tune-folds 1
+check bench-bad-fold-nets 2 "--fold-nets: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --fold-nets 9
+check bench-bad-pick-top 2 "--pick-top: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --pick-top 0
 # the two best previews trained, kept by their folds: the JSON has the folds' score and one of the two
 check bench-pick-top 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1/1,1,0.15 \
     --pick-variant preview --pick-top 2 --tune-folds 3 --json "$T/pt.json"

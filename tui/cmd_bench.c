@@ -871,6 +871,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     cli_args_init(&a, argc, argv);
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
     int is_opt, h;
+    long x;
     bench_opts o = {.oracle = 1, .grid = 14, .fold_nets = 1};
     double wlist[8][3];
     ps_patch_rep wrep[8];
@@ -947,23 +948,17 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.refine = o.refine_means = 1;
         } else if (strcmp(s, "--preview-split") == 0) {
             o.preview_split = 1;
-        } else if (strcmp(s, "--tune-folds") == 0 || strcmp(s, "--fold-nets") == 0) {
-            int folds = strcmp(s, "--tune-folds") == 0;
-            char *end;
-            long x = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : -1;
-            if (!v || *end || x < (folds ? 2 : 1) || x > (folds ? 15 : PS_MAX_NETS)) {
-                cli_error(folds ? "--tune-folds: expected 2..15 folds" : "--fold-nets: expected 1..%d networks", PS_MAX_NETS);
+        } else if (strcmp(s, "--tune-folds") == 0) { /* at most 16 folds fit run_variant's array */
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 2, 15, &x))
                 return EXIT_USAGE;
-            }
-            *(folds ? &o.tune_folds : &o.fold_nets) = (int)x;
-            o.tune_post |= folds;
+            o.tune_folds = (int)x, o.tune_post = 1;
+        } else if (strcmp(s, "--fold-nets") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, PS_MAX_NETS, &x))
+                return EXIT_USAGE;
+            o.fold_nets = (int)x;
         } else if (strcmp(s, "--pick-top") == 0) {
-            char *end;
-            long x = (v = cli_value(&a, s)) ? strtol(v, &end, 10) : -1;
-            if (!v || *end || x < 1 || x > 8) {
-                cli_error("--pick-top: expected 1..8 variants");
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 8, &x))
                 return EXIT_USAGE;
-            }
             o.pick_top = (int)x;
         } else if (strcmp(s, "--train-final") == 0) {
             if (!(v = cli_value(&a, s)) || (strcmp(v, "labels") && strcmp(v, "model") && strcmp(v, "review"))) {
