@@ -1,7 +1,9 @@
-/* mlp.c — forward and backward passes written out for the three weight layers; the network is small
- * (about 5K weights), so clarity beats BLAS here. Every inner loop runs over contiguous outputs (the
- * forward pass reads a transposed copy of the weights), so it vectorises without reordering any sum. */
+/* mlp.c — forward and backward passes for the three weight layers. One sample's prediction runs over
+ * contiguous outputs (from a transposed copy of the weights); training runs a whole mini-batch through
+ * mlp_gemm's blocked products. Both keep every sum in the textbook order, so the CPU changes only speed. */
 #include "mlp.h"
+
+#include "mlp_gemm.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -142,6 +144,19 @@ void ps_mlp_predict(const ps_mlp *m, const double *x, double *prob)
     forward(m, &T, z, h1, h2, prob);
 }
 
+static void relu(double *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        v[i] = v[i] > 0 ? v[i] : 0;
+}
+
+/* g = 0 where the unit's activation is 0: the ReLU passes no gradient there */
+static void relu_mask(double *restrict g, const double *restrict h, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        g[i] = h[i] > 0 ? g[i] : 0;
+}
+
 int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *target, const double *weight, size_t n,
                  const ps_mlp_train_params *p, ps_error *err)
 {
@@ -150,6 +165,8 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
         return ps_fail(err, PS_EUSAGE, "no training rows");
     if ((y == NULL) == (target == NULL))
         return ps_fail(err, PS_EUSAGE, "give either hard labels or soft targets");
+    if (p->batch < 1 || p->batch > 1 << 16)
+        return ps_fail(err, PS_EUSAGE, "batch size %d out of range 1..65536", p->batch);
     for (int i = 0; i < I; i++) { /* standardisation from the data */
         double s = 0, s2 = 0;
         for (size_t r = 0; r < n; r++)
@@ -160,19 +177,18 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
         m->mu[i] = mu;
         m->sd[i] = sqrt(s2 / (double)n) > 1e-12 ? sqrt(s2 / (double)n) : 1.0;
     }
-    size_t nw = m->nw;
+    size_t nw = m->nw, B = (size_t)p->batch;
     double *g = calloc(nw, sizeof *g), *mom = calloc(nw, sizeof *mom), *vel = calloc(nw, sizeof *vel);
-    double *z = malloc((size_t)I * sizeof *z), *h1 = malloc((size_t)H * sizeof *h1), *h2 = malloc((size_t)H * sizeof *h2);
-    double *pr = malloc((size_t)O * sizeof *pr), *d3 = malloc((size_t)O * sizeof *d3);
-    double *d2 = malloc((size_t)H * sizeof *d2), *d1 = malloc((size_t)H * sizeof *d1);
+    /* the batch's activations and gradients, row-major, one row per sample */
+    double *z = malloc(B * I * sizeof *z), *h1 = malloc(B * H * sizeof *h1), *h2 = malloc(B * H * sizeof *h2);
+    double *pr = malloc(B * O * sizeof *pr), *d2 = malloc(B * H * sizeof *d2), *d1 = malloc(B * H * sizeof *d1);
     size_t *ord = malloc(n * sizeof *ord);
-    int *live1 = malloc((size_t)H * sizeof *live1), *live2 = malloc((size_t)H * sizeof *live2);
-    if (!g || !mom || !vel || !z || !h1 || !h2 || !pr || !d3 || !d2 || !d1 || !ord || !live1 || !live2) {
-        free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d3), free(d2), free(d1), free(ord);
-        free(live1), free(live2);
+    if (!g || !mom || !vel || !z || !h1 || !h2 || !pr || !d2 || !d1 || !ord) {
+        free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d2), free(d1), free(ord);
         return ps_fail(err, PS_EFAIL, "out of memory training a network");
     }
     layers L = split(m, m->w), G = split(m, g), T = split(m, m->wt);
+    ps_gemm gk = ps_gemm_pick();
     uint64_t s = p->seed ^ 0xA5A5A5A5ull;
     for (size_t r = 0; r < n; r++)
         ord[r] = r;
@@ -182,65 +198,50 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
             size_t k = (size_t)(next(&s) % (r + 1)), t = ord[r];
             ord[r] = ord[k], ord[k] = t;
         }
-        for (size_t b0 = 0; b0 < n; b0 += (size_t)p->batch) {
-            size_t b1e = b0 + (size_t)p->batch < n ? b0 + (size_t)p->batch : n;
-            memset(g, 0, nw * sizeof *g);
+        for (size_t b0 = 0; b0 < n; b0 += B) {
+            int nb = (int)(b0 + B < n ? B : n - b0);
             double wsum = 0;
-            for (size_t bi = b0; bi < b1e; bi++) {
-                size_t r = ord[bi];
-                double wr = weight ? weight[r] : 1.0;
-                wsum += wr;
+            for (int bi = 0; bi < nb; bi++) {
+                size_t r = ord[b0 + bi];
                 for (int i = 0; i < I; i++)
-                    z[i] = (x[r * I + i] - m->mu[i]) / m->sd[i];
-                forward(m, &T, z, h1, h2, pr);
-                for (int o = 0; o < O; o++) /* softmax + cross-entropy: dL/dlogit = p - target */
-                    d3[o] = wr * (pr[o] - (target ? target[r * O + o] : (uint32_t)o == y[r] ? 1.0 : 0.0));
-                /* back through the layers as sums over contiguous rows of W (each unit's sum in
-                 * increasing order, as a dot product over a column would take it); units the ReLU zeroed
-                 * pass no gradient and rows of zero gradient add nothing, so both are skipped */
-                memset(d2, 0, (size_t)H * sizeof *d2);
+                    z[(size_t)bi * I + i] = (x[r * I + i] - m->mu[i]) / m->sd[i];
+            }
+            gk.mm(z, nb, I, T.W1, H, T.b1, h1);
+            relu(h1, (size_t)nb * H);
+            gk.mm(h1, nb, H, T.W2, H, T.b2, h2);
+            relu(h2, (size_t)nb * H);
+            gk.mm(h2, nb, H, T.W3, O, T.b3, pr);
+            for (int bi = 0; bi < nb; bi++) {
+                size_t r = ord[b0 + bi];
+                double wr = weight ? weight[r] : 1.0, *q = pr + (size_t)bi * O, mx = -INFINITY, sum = 0;
+                wsum += wr;
                 for (int o = 0; o < O; o++)
-                    axpy(d2, L.W3 + (size_t)o * H, d3[o], H);
-                int n2 = 0, n1 = 0;
-                for (int j = 0; j < H; j++) {
-                    d2[j] = h2[j] > 0 ? d2[j] : 0;
-                    if (d2[j] != 0)
-                        live2[n2++] = j;
-                }
-                memset(d1, 0, (size_t)H * sizeof *d1);
-                for (int t = 0; t < n2; t++)
-                    axpy(d1, L.W2 + (size_t)live2[t] * H, d2[live2[t]], H);
-                for (int j = 0; j < H; j++) {
-                    d1[j] = h1[j] > 0 ? d1[j] : 0;
-                    if (d1[j] != 0)
-                        live1[n1++] = j;
-                }
-                for (int o = 0; o < O; o++) {
-                    G.b3[o] += d3[o];
-                    axpy(G.W3 + (size_t)o * H, h2, d3[o], H);
-                }
-                for (int t = 0; t < n2; t++) {
-                    int k = live2[t];
-                    G.b2[k] += d2[k];
-                    axpy(G.W2 + (size_t)k * H, h1, d2[k], H);
-                }
-                for (int t = 0; t < n1; t++) {
-                    int k = live1[t];
-                    G.b1[k] += d1[k];
-                    axpy(G.W1 + (size_t)k * I, z, d1[k], I);
+                    mx = q[o] > mx ? q[o] : mx;
+                for (int o = 0; o < O; o++)
+                    sum += (q[o] = exp(q[o] - mx));
+                for (int o = 0; o < O; o++) { /* softmax + cross-entropy: dL/dlogit = p - target */
+                    double po = q[o] / sum;
+                    q[o] = wr * (po - (target ? target[r * O + o] : (uint32_t)o == y[r] ? 1.0 : 0.0));
                 }
             }
+            /* pr now holds the logits' gradients; back through the layers */
+            gk.mm(pr, nb, O, L.W3, H, NULL, d2);
+            relu_mask(d2, h2, (size_t)nb * H);
+            gk.mm(d2, nb, H, L.W2, H, NULL, d1);
+            relu_mask(d1, h1, (size_t)nb * H);
+            gk.mmt(pr, nb, O, h2, H, G.W3, G.b3);
+            gk.mmt(d2, nb, H, h1, H, G.W2, G.b2);
+            gk.mmt(d1, nb, H, z, I, G.W1, G.b1);
             b1t *= b1, b2t *= b2;
             for (size_t k = 0; k < nw; k++) {
-                double gk = g[k] / (wsum > 0 ? wsum : 1) + p->l2 * m->w[k];
-                mom[k] = b1 * mom[k] + (1 - b1) * gk;
-                vel[k] = b2 * vel[k] + (1 - b2) * gk * gk;
+                double gr = g[k] / (wsum > 0 ? wsum : 1) + p->l2 * m->w[k];
+                mom[k] = b1 * mom[k] + (1 - b1) * gr;
+                vel[k] = b2 * vel[k] + (1 - b2) * gr * gr;
                 m->w[k] -= p->lr * (mom[k] / (1 - b1t)) / (sqrt(vel[k] / (1 - b2t)) + 1e-8);
             }
             ps_mlp_sync(m);
         }
     }
-    free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d3), free(d2), free(d1), free(ord);
-    free(live1), free(live2);
+    free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d2), free(d1), free(ord);
     return PS_OK;
 }

@@ -8,6 +8,7 @@
 
 #include "dpc.h"
 #include "features/features.h"
+#include "merge_small.h" /* ps_merge_small_segments, part of ps_finish_labels */
 #include "mlp.h"
 #include "patch_graph.h"
 
@@ -83,11 +84,6 @@ typedef struct ps_selection {
 /* Hard labels[n] and soft P[n*k] (allocated, caller frees) from a selection; *k the label count.
  * Errors: PS_EUSAGE when the selection gives fewer than 2 centres. */
 int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels, double **P, size_t *k, ps_error *err);
-
-/* Merges connected pieces of equal label smaller than min_share of the surface into the neighbouring
- * piece they share the longest border with (relabelling them), repeatedly, smallest first. labels: file
- * faces. */
-int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err);
 
 /* What every labelling written or shown goes through: the flat-border merge (p->merge_flat), then the
  * small-segment merge (p->min_segment). labels: file faces. */

@@ -6,6 +6,7 @@
 #include "label_join.h"
 #include "metrics.h"
 #include "merge_flat.h"
+#include "merge_small.h"
 #include "parallel.h"
 #include "split_creases.h"
 
@@ -67,23 +68,136 @@ static void segment_range(void *ctx, size_t b, size_t e, int w)
         j->rc[i] = segment_one(j, i);
 }
 
+static double pairs(double x) { return x * (x - 1) / 2; }
+
+/* One shape's reference segments against the segments of a labelling, as cells (segment, reference
+ * segment, faces), grouped by segment; the Rand index of any merge of the segments then costs the cells,
+ * not the faces. Counts are whole numbers, exact in a double, so the index is bit for bit the one
+ * ps_rand_index computes on the merged labelling's faces. */
+typedef struct cells {
+    size_t nr, ncell;
+    double sb, npairs; /* the reference's pairs, all pairs of faces */
+    uint32_t *start;   /* ns + 1: segment k's cells */
+    uint32_t *ref;     /* ncell */
+    double *cnt;       /* ncell */
+    double *size;      /* ns: faces */
+    double *tmp;       /* nr: scratch, all 0 between uses */
+    uint32_t *seen;    /* nr: scratch */
+    uint32_t *order, *gstart; /* ns, ns + 1: scratch for grouping segments by piece */
+    double *gsize;     /* ns: scratch */
+} cells;
+
+static void cells_free(cells *c)
+{
+    free(c->start), free(c->ref), free(c->cnt), free(c->size), free(c->tmp), free(c->seen), free(c->order);
+    free(c->gstart), free(c->gsize);
+    memset(c, 0, sizeof *c);
+}
+
+/* rs: reference segments 0..nr-1 per face */
+static int cells_build(const ps_seg_graph *g, const uint32_t *rs, size_t nr, cells *c)
+{
+    size_t nf = g->nf, ns = g->ns;
+    memset(c, 0, sizeof *c);
+    c->nr = nr;
+    c->start = calloc(ns + 2, sizeof *c->start), c->size = calloc(ns + 1, sizeof *c->size);
+    c->tmp = calloc(nr + 1, sizeof *c->tmp), c->seen = malloc((nr + 1) * sizeof *c->seen);
+    c->order = malloc((ns + 1) * sizeof *c->order), c->gstart = malloc((ns + 2) * sizeof *c->gstart);
+    c->gsize = calloc(ns + 1, sizeof *c->gsize);
+    uint32_t *byseg = malloc((nf + 1) * sizeof *byseg), *pos = calloc(ns + 1, sizeof *pos);
+    double *rsz = calloc(nr + 1, sizeof *rsz);
+    c->ref = malloc((nf + 1) * sizeof *c->ref), c->cnt = malloc((nf + 1) * sizeof *c->cnt);
+    int ok = c->start && c->size && c->tmp && c->seen && c->order && c->gstart && c->gsize && byseg && pos && rsz &&
+             c->ref && c->cnt;
+    if (ok) {
+        for (size_t f = 0; f < nf; f++)
+            c->size[g->seg[f]] += 1, rsz[rs[f]] += 1;
+        /* faces bucketed by segment (counting sort) */
+        size_t acc = 0;
+        for (size_t k = 0; k < ns; k++)
+            pos[k] = (uint32_t)acc, acc += (size_t)c->size[k];
+        for (size_t f = 0; f < nf; f++)
+            byseg[pos[g->seg[f]]++] = (uint32_t)f;
+        size_t b = 0;
+        for (size_t k = 0; k < ns; k++) {
+            c->start[k] = (uint32_t)c->ncell;
+            size_t nseen = 0, e = b + (size_t)c->size[k];
+            for (; b < e; b++) {
+                uint32_t r = rs[byseg[b]];
+                if (c->tmp[r] == 0)
+                    c->seen[nseen++] = r;
+                c->tmp[r] += 1;
+            }
+            for (size_t q = 0; q < nseen; q++) {
+                c->ref[c->ncell] = c->seen[q], c->cnt[c->ncell++] = c->tmp[c->seen[q]];
+                c->tmp[c->seen[q]] = 0;
+            }
+        }
+        c->start[ns] = (uint32_t)c->ncell;
+        for (size_t r = 0; r < nr; r++)
+            c->sb += pairs(rsz[r]);
+        c->npairs = pairs((double)nf);
+    }
+    free(byseg), free(pos), free(rsz);
+    if (!ok)
+        cells_free(c);
+    return ok ? 0 : -1;
+}
+
+/* The Rand index (1 - RI) between the reference and the pieces root[] makes of the segments */
+static double cells_rand_index(const cells *c, size_t ns, const uint32_t *root)
+{
+    if (c->npairs <= 0)
+        return NAN;
+    for (size_t k = 0; k <= ns; k++)
+        c->gstart[k] = 0;
+    for (size_t k = 0; k < ns; k++)
+        c->gstart[root[k] + 1]++, c->gsize[root[k]] += c->size[k];
+    for (size_t k = 0; k < ns; k++)
+        c->gstart[k + 1] += c->gstart[k];
+    for (size_t k = 0; k < ns; k++) /* segments in piece order; each piece's start moves to its end */
+        c->order[c->gstart[root[k]]++] = (uint32_t)k;
+    double sa = 0, sab = 0;
+    size_t b = 0;
+    for (size_t p = 0; p < ns; p++) {
+        size_t e = c->gstart[p]; /* after the fill, gstart[p] is piece p's end */
+        if (e == b)
+            continue;
+        sa += pairs(c->gsize[p]);
+        c->gsize[p] = 0;
+        size_t nseen = 0;
+        for (; b < e; b++) {
+            uint32_t k = c->order[b];
+            for (uint32_t q = c->start[k]; q < c->start[k + 1]; q++) {
+                uint32_t r = c->ref[q];
+                if (c->tmp[r] == 0)
+                    c->seen[nseen++] = r;
+                c->tmp[r] += c->cnt[q];
+            }
+        }
+        for (size_t q = 0; q < nseen; q++)
+            sab += pairs(c->tmp[c->seen[q]]), c->tmp[c->seen[q]] = 0;
+    }
+    return (sa + c->sb - 2 * sab) / c->npairs;
+}
+
 static int grid_one(const job *j, size_t i)
 {
     const ps_prepared *s = &j->sh[i];
     size_t nf = s->shape.mesh.nf;
-    uint32_t *fl = malloc((nf + 1) * sizeof *fl), *split = malloc((nf + 1) * sizeof *split);
-    uint32_t *flat = malloc((nf + 1) * sizeof *flat);
-    uint32_t *sg = malloc((nf + 1) * sizeof *sg), *rs = malloc((nf + 1) * sizeof *rs);
-    int rc = fl && split && flat && sg && rs ? PS_OK : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
-    if (rc == PS_OK)
-        ps_segments_from_labels(&s->shape, j->ref[i], rs);
+    uint32_t *split = malloc((nf + 1) * sizeof *split), *flat = malloc((nf + 1) * sizeof *flat);
+    uint32_t *rs = malloc((nf + 1) * sizeof *rs), *root = NULL, *lab = NULL;
+    int rc = split && flat && rs ? PS_OK : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
+    size_t nr = rc == PS_OK ? ps_segments_from_labels(&s->shape, j->ref[i], rs) : 0;
     for (size_t g = 0; rc == PS_OK && g < j->ng; g++) {
         uint32_t *raw = j->raw[g * j->ns + i];
         if (j->map[g])
             for (size_t f = 0; f < nf; f++)
                 raw[f] = j->map[g][raw[f]];
         /* ps_finish_labels step by step (split, flat merge, small merge), each step once per choice of the
-         * steps before it: the same labels as calling it for every combination, at a fraction of the cost */
+         * steps before it: the same labels as calling it for every combination, at a fraction of the cost.
+         * The small merges of one flat-merged labelling share its segment graph and its table against the
+         * reference, so each threshold costs the segments, not the faces. */
         for (int c = 0; rc == PS_OK && c < NSPLIT; c++) {
             memcpy(split, raw, nf * sizeof *split);
             if (split_deg[c] > 0 && (rc = ps_split_creases(&s->shape, split, split_deg[c] * M_PI / 180, NULL, &j->err[i])))
@@ -92,17 +206,29 @@ static int grid_one(const job *j, size_t i)
                 memcpy(flat, split, nf * sizeof *flat);
                 if (flat_deg[b] > 0 && (rc = ps_merge_flat_borders(&s->shape, flat, flat_deg[b] * M_PI / 180, &j->err[i])))
                     break;
-                for (int a = 0; rc == PS_OK && a < NS; a++) {
-                    memcpy(fl, flat, nf * sizeof *fl);
-                    if ((rc = ps_merge_small_segments(&s->shape, fl, share[a], &j->err[i])))
-                        break;
-                    ps_segments_from_labels(&s->shape, fl, sg);
-                    j->sc[(i * j->ng + g) * NS * NF + (size_t)(a * NF + b * NSPLIT + c)] = ps_rand_index(nf, sg, rs);
+                ps_seg_graph sg;
+                cells tab;
+                if ((rc = ps_seg_graph_build(&s->shape, flat, &sg, &j->err[i])))
+                    break;
+                uint32_t *r2 = realloc(root, (sg.ns + 1) * sizeof *root), *l2 = r2 ? realloc(lab, (sg.ns + 1) * sizeof *lab) : NULL;
+                root = r2 ? r2 : root, lab = l2 ? l2 : lab;
+                if (!r2 || !l2 || cells_build(&sg, rs, nr, &tab)) {
+                    ps_seg_graph_free(&sg);
+                    rc = ps_fail(&j->err[i], PS_EFAIL, "out of memory");
+                    break;
                 }
+                for (int a = 0; rc == PS_OK && a < NS; a++) {
+                    rc = ps_seg_graph_merge(&sg, share[a], s->shape.geom.total_area, root, lab, &j->err[i]);
+                    if (rc == PS_OK)
+                        j->sc[(i * j->ng + g) * NS * NF + (size_t)(a * NF + b * NSPLIT + c)] =
+                            cells_rand_index(&tab, sg.ns, root);
+                }
+                cells_free(&tab);
+                ps_seg_graph_free(&sg);
             }
         }
     }
-    free(fl), free(split), free(flat), free(sg), free(rs);
+    free(split), free(flat), free(rs), free(root), free(lab);
     return rc;
 }
 

@@ -1,0 +1,21 @@
+/* mlp_gemm.h — the two small matrix products a mini-batch of the MLP needs, register-blocked and run on
+ * the widest SIMD the CPU offers. Every output is summed from its start value in increasing index order,
+ * as a scalar loop would, so each kernel gives bit for bit the same numbers on every CPU. */
+#ifndef PS_MLP_GEMM_H
+#define PS_MLP_GEMM_H
+
+typedef struct ps_gemm {
+    /* C[r][j] = bias[j] + sum_k A[r][k] * B[k][j], r < rows, j < N, k = 0..K-1 (bias NULL: from 0) */
+    void (*mm)(const double *A, int rows, int K, const double *B, int N, const double *bias, double *C);
+    /* C[m][n] = sum_r A[r][m] * B[r][n] and sum[m] = sum_r A[r][m], r = 0..rows-1 (A rows x M, B rows x N) */
+    void (*mmt)(const double *A, int rows, int M, const double *B, int N, double *C, double *sum);
+    const char *name; /* "avx2" or "generic" */
+} ps_gemm;
+
+/* The kernels for this CPU (checked at each call: cheap, and no global state). */
+ps_gemm ps_gemm_pick(void);
+
+/* The portable kernels, whatever the CPU: what tests compare the fast ones with. */
+ps_gemm ps_gemm_generic(void);
+
+#endif
