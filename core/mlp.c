@@ -144,6 +144,48 @@ void ps_mlp_predict(const ps_mlp *m, const double *x, double *prob)
     forward(m, &T, z, h1, h2, prob);
 }
 
+static void relu(double *v, size_t n);
+static void softmax_rows(double *p, size_t n, int O)
+{
+    for (size_t r = 0; r < n; r++, p += O) {
+        double mx = -INFINITY, s = 0;
+        for (int o = 0; o < O; o++)
+            mx = p[o] > mx ? p[o] : mx;
+        for (int o = 0; o < O; o++)
+            s += (p[o] = exp(p[o] - mx));
+        for (int o = 0; o < O; o++)
+            p[o] /= s;
+    }
+}
+
+int ps_mlp_predict_rows(const ps_mlp *m, const double *x, size_t n, double *prob, ps_error *err)
+{
+    enum { BR = 64 };
+    int I = m->in, H = m->hidden, O = m->out;
+    double *z = malloc((size_t)BR * I * sizeof *z), *h1 = malloc((size_t)BR * H * sizeof *h1);
+    double *h2 = malloc((size_t)BR * H * sizeof *h2);
+    if (!z || !h1 || !h2) {
+        free(z), free(h1), free(h2);
+        return ps_fail(err, PS_EFAIL, "out of memory predicting");
+    }
+    layers T = split(m, m->wt);
+    ps_gemm gk = ps_gemm_pick();
+    for (size_t r0 = 0; r0 < n; r0 += BR) {
+        int nb = (int)(n - r0 < BR ? n - r0 : BR);
+        for (int r = 0; r < nb; r++)
+            for (int i = 0; i < I; i++)
+                z[(size_t)r * I + i] = (x[(r0 + r) * I + i] - m->mu[i]) / m->sd[i];
+        gk.mm(z, nb, I, T.W1, H, T.b1, h1);
+        relu(h1, (size_t)nb * H);
+        gk.mm(h1, nb, H, T.W2, H, T.b2, h2);
+        relu(h2, (size_t)nb * H);
+        gk.mm(h2, nb, H, T.W3, O, T.b3, prob + r0 * O);
+        softmax_rows(prob + r0 * O, (size_t)nb, O);
+    }
+    free(z), free(h1), free(h2);
+    return PS_OK;
+}
+
 static void relu(double *v, size_t n)
 {
     for (size_t i = 0; i < n; i++)

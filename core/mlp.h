@@ -43,4 +43,8 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
 /* Class probabilities prob[out] of one input row. */
 void ps_mlp_predict(const ps_mlp *m, const double *x, double *prob);
 
+/* prob[n*out] for rows x[n*in], in blocks through the mini-batch products: bit for bit n calls of
+ * ps_mlp_predict, several times faster. Errors: PS_EFAIL (memory). */
+int ps_mlp_predict_rows(const ps_mlp *m, const double *x, size_t n, double *prob, ps_error *err);
+
 #endif

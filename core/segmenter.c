@@ -448,6 +448,26 @@ void ps_model_predict(const ps_model *m, const double *in, double *prob)
         prob[l] /= nn;
 }
 
+int ps_model_predict_rows(const ps_model *m, const double *in, size_t n, double *prob, ps_error *err)
+{
+    int nn = m->params.nets > 1 ? m->params.nets : 1;
+    size_t k = m->k;
+    int rc = ps_mlp_predict_rows(&m->mlp[0], in, n, prob, err);
+    if (rc || nn == 1)
+        return rc;
+    double *pr = malloc((n * k + 1) * sizeof *pr);
+    if (!pr)
+        return ps_fail(err, PS_EFAIL, "out of memory predicting");
+    for (int i = 1; rc == PS_OK && i < nn; i++)
+        if ((rc = ps_mlp_predict_rows(&m->mlp[i], in, n, pr, err)) == PS_OK)
+            for (size_t r = 0; r < n * k; r++)
+                prob[r] += pr[r];
+    for (size_t r = 0; rc == PS_OK && r < n * k; r++)
+        prob[r] /= nn;
+    free(pr);
+    return rc;
+}
+
 /* Fresh networks on fixed labels, one task each: how the ensemble's other members and the cross-validation
  * folds are trained. Task t trains network first + t % count of models[t / count] on that model's rows
  * (x, y, cw, n of index t / count), seeded seed + salt * (t / count + 1) + 7919 * (its network index),
@@ -549,8 +569,10 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
             free(cw), free(larea);
             goto done;
         }
-        for (size_t i = 0; i < n; i++)
-            ps_mlp_predict(&out->mlp[0], xm + i * in, pm + i * k);
+        if ((rc = ps_mlp_predict_rows(&out->mlp[0], xm, n, pm, err))) {
+            free(cw), free(larea);
+            goto done;
+        }
         /* (b) graph cuts on every shape with both probability terms */
         memcpy(prev, labels, n * sizeof *prev);
         for (size_t i = 0; i < n * k; i++)
@@ -708,17 +730,21 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pr
     const ps_patch_graph *g = &s->pg;
     size_t k = m->k, np = g->np, dim = g->dim;
     const ps_seg_params *p = &m->params;
-    double *un = malloc((np * k + 1) * sizeof *un), *pr = malloc((k + 1) * sizeof *pr);
+    size_t nin = ps_net_inputs(p->context, dim);
+    double *un = malloc((np * k + 1) * sizeof *un), *prob = malloc((np * k + 1) * sizeof *prob);
+    double *xin = malloc((np * nin + 1) * sizeof *xin);
     int rc = PS_OK;
-    if (!un || !pr) {
+    if (!un || !prob || !xin) {
         rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
         goto done;
     }
     /* patch level: the network (and the prior, where given), as in training */
-    double in[64];
+    for (size_t i = 0; i < np; i++)
+        net_input(g, p->context, g->feat + i * dim, i, xin + i * nin);
+    if ((rc = ps_model_predict_rows(m, xin, np, prob, err)))
+        goto done;
     for (size_t i = 0; i < np; i++) {
-        net_input(g, p->context, g->feat + i * dim, i, in);
-        ps_model_predict(m, in, pr);
+        const double *pr = prob + i * k;
         uint32_t arg = 0;
         for (size_t l = 0; l < k; l++) {
             double u = prior ? nlog(prior[i * k + l]) + nlog(pr[l]) : 2 * nlog(pr[l]);
@@ -730,7 +756,7 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pr
     }
     rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, pl, err);
 done:
-    free(un), free(pr), free(own);
+    free(un), free(prob), free(xin), free(own);
     return rc;
 }
 
@@ -762,13 +788,12 @@ int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint3
     size_t k = m->k, nt = s->shape.mesh.nt, dim = g->dim, np = g->np;
     const ps_seg_params *p = &m->params;
     const uint32_t none = UINT32_MAX;
-    double *pr = malloc((k + 1) * sizeof *pr), *fu = NULL, *fw = NULL;
+    double *own = NULL, *fu = NULL, *fw = NULL;
     uint32_t *tl = NULL, *fe = NULL, *cid = malloc((k + 1) * sizeof *cid), *lab = malloc((k + 1) * sizeof *lab);
     uint32_t *node = malloc((nt + 1) * sizeof *node), *face = malloc((nt + 1) * sizeof *face);
     unsigned char *active = calloc(np + 1, 1);
     int rc = PS_OK;
-    double in[64];
-    if (!pr || !cid || !lab || !node || !face || !active) {
+    if (!cid || !lab || !node || !face || !active) {
         rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
         goto done;
     }
@@ -820,20 +845,38 @@ int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint3
         rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
         goto done;
     }
+    /* the network's view of every moving face not predicted yet, in one batch (a face's context: its
+     * patch's); rows of own follow face[], or of pred the face ids */
+    size_t nq = 0, nin = ps_net_inputs(p->context, dim);
+    for (size_t i = 0; i < na; i++)
+        nq += !(pred && have[face[i]]);
+    double *xin = malloc((nq * nin + 1) * sizeof *xin), *qp = malloc((nq * k + 1) * sizeof *qp);
+    own = pred ? NULL : malloc((na * k + 1) * sizeof *own);
+    if (!xin || !qp || (!pred && !own)) {
+        free(xin), free(qp);
+        rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
+        goto done;
+    }
+    for (size_t i = 0, q = 0; i < na; i++)
+        if (!(pred && have[face[i]]))
+            net_input(g, p->context, s->tri_feat + (size_t)face[i] * dim, g->patch[face[i]], xin + q++ * nin);
+    rc = ps_model_predict_rows(m, xin, nq, qp, err);
+    for (size_t i = 0, q = 0; rc == PS_OK && i < na; i++)
+        if (!(pred && have[face[i]])) {
+            memcpy(pred ? pred + (size_t)face[i] * k : own + i * k, qp + q++ * k, k * sizeof *qp);
+            if (pred)
+                have[face[i]] = 1;
+        }
+    free(xin), free(qp);
+    if (rc)
+        goto done;
     /* the patch labels, loosened by each face's own prediction, so borders can move onto the concave
      * creases inside a patch's reach */
     double mean_area = s->shape.geom.total_area / (double)nt;
     size_t e = 0;
     for (size_t i = 0; i < na; i++) {
         uint32_t f = face[i], lp = pl[g->patch[f]];
-        if (pred && have[f]) {
-            memcpy(pr, pred + (size_t)f * k, k * sizeof *pr);
-        } else {
-            net_input(g, p->context, s->tri_feat + (size_t)f * dim, g->patch[f], in); /* a face's context: its patch's */
-            ps_model_predict(m, in, pr);
-            if (pred)
-                memcpy(pred + (size_t)f * k, pr, k * sizeof *pr), have[f] = 1;
-        }
+        const double *pr = pred ? pred + (size_t)f * k : own + i * k;
         double a = s->shape.geom.area[f] / mean_area, *row = fu + i * kc;
         for (size_t c = 0; c < kc; c++)
             row[c] = a * nlog(0.6 * (lab[c] == lp) + 0.4 * pr[lab[c]]);
@@ -862,6 +905,6 @@ int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint3
     }
     rc = ps_finish_labels(&s->shape, face_labels, p, err);
 done:
-    free(pr), free(fu), free(fw), free(tl), free(fe), free(cid), free(lab), free(node), free(face), free(active);
+    free(own), free(fu), free(fw), free(tl), free(fe), free(cid), free(lab), free(node), free(face), free(active);
     return rc;
 }

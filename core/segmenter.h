@@ -115,6 +115,10 @@ void ps_model_free(ps_model *m);
 /* The model's label probabilities prob[k] for one network input row: the mean of its networks'. */
 void ps_model_predict(const ps_model *m, const double *in, double *prob);
 
+/* prob[n*k] for n rows in[n * inputs]: bit for bit n calls of ps_model_predict, in batches.
+ * Errors: PS_EFAIL (memory). */
+int ps_model_predict_rows(const ps_model *m, const double *in, size_t n, double *prob, ps_error *err);
+
 /* Trains on the shapes' patches from initial labels[j->n] and SDPC probabilities P[j->n * k]; labels are
  * updated in place to the final training segmentation. progress (may be NULL) is called after each
  * alternation with (iteration, changed patches); a non-zero return cancels (PS_EFAIL "cancelled"). */

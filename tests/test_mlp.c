@@ -1,6 +1,6 @@
 /* test_mlp.c — the MLP learns two interleaved spirals (not linearly separable), is deterministic for a
  * seed, learns from soft targets too, and its blocked mini-batch training gives bit for bit the weights
- * of a textbook one-sample-at-a-time trainer written here. */
+ * of a textbook one-sample-at-a-time trainer written here (and batched prediction the one-row one's). */
 #include "testlib.h"
 
 #include <string.h>
@@ -231,9 +231,18 @@ static void matches_textbook(void)
         ref_train(&b, x, cs[c].soft ? NULL : y, cs[c].soft ? t : NULL, cs[c].soft ? NULL : wt, n, &p);
         CHECK(memcmp(a.w, b.w, a.nw * sizeof *a.w) == 0);
         CHECK(memcmp(a.wt, b.wt, a.nw * sizeof *a.wt) == 0);
-        double pa[16], pb[16];
+        double pa[16], pb[16], *rows = malloc(n * O * sizeof *rows);
         ps_mlp_predict(&a, x, pa), ps_mlp_predict(&b, x, pb);
         CHECK(memcmp(pa, pb, (size_t)O * sizeof *pa) == 0);
+        /* the batched prediction is the one-row prediction, row by row, bit for bit */
+        CHECK_OK(ps_mlp_predict_rows(&a, x, n, rows, &e), &e);
+        int same = 1;
+        for (size_t r = 0; r < n; r++) {
+            ps_mlp_predict(&a, x + r * I, pa);
+            same &= memcmp(pa, rows + r * O, (size_t)O * sizeof *pa) == 0;
+        }
+        CHECK(same);
+        free(rows);
         ps_mlp_free(&a), ps_mlp_free(&b);
         free(x), free(t), free(wt), free(y);
     }
