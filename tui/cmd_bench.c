@@ -322,14 +322,26 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
 
 /* Rescales the descriptors of prepared shapes from weights w0 to w1 and rebuilds their patch graphs on the
  * same patches (the over-segmentation does not depend on the descriptors). */
+static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err);
+
 static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w1, ps_patch_rep rep, ps_error *err)
 {
     size_t nd = ps_n_descriptors;
     for (size_t i = 0; i < n; i++) {
-        size_t nt = sh[i].shape.mesh.nt, np = sh[i].pg.np;
+        size_t nt = sh[i].shape.mesh.nt;
         for (size_t t = 0; t < nt; t++)
             for (size_t d = 0; d < nd && d < 3; d++)
                 sh[i].tri_feat[t * nd + d] *= w1[d] / w0[d];
+    }
+    return rebuild_patches(sh, n, rep, err);
+}
+
+/* each shape's patch features again from its face features, over the same patches */
+static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err)
+{
+    size_t nd = ps_n_descriptors;
+    for (size_t i = 0; i < n; i++) {
+        size_t nt = sh[i].shape.mesh.nt, np = sh[i].pg.np;
         uint32_t *patch = malloc((nt + 1) * sizeof *patch);
         if (!patch)
             return ps_fail(err, PS_EFAIL, "out of memory");
@@ -466,11 +478,78 @@ static void final_range(void *ctx, size_t b, size_t e, int w)
     }
 }
 
+/* A variant trained and tuned, before its final stage: the model, the parameters its training shapes'
+ * face level uses, the final patch labels and their offsets per shape; feat, where the final stage is
+ * deferred, the training shapes' face features as the variant weighted them (per shape, nt * descriptors). */
+typedef struct variant_state {
+    ps_model m;
+    ps_seg_params p;
+    uint32_t *lab;
+    size_t *offset;
+    double **feat;
+} variant_state;
+
+static void variant_state_free(variant_state *v, int n)
+{
+    ps_model_free(&v->m);
+    free(v->lab), free(v->offset);
+    for (int i = 0; v->feat && i < n; i++)
+        free(v->feat[i]);
+    free(v->feat);
+    memset(v, 0, sizeof *v);
+}
+
+/* The final stage of a variant: every shape segmented and scored into r, face labels into fl_out, and the
+ * training shapes' mean 1 - RI to the intent added to *intent. */
+static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt, size_t maxf, const bench_opts *bo,
+                          const ps_globals *g, const variant_state *vs, result *r, uint32_t **fl_out, double *intent,
+                          ps_error *err)
+{
+    double t3 = now();
+    uint32_t *sg = malloc((maxf + 1) * sizeof *sg);
+    int rc = sg ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
+    if (rc == PS_OK) {
+        /* the tuned clean-up is the model's: a training shape's final patch labels go through the face
+         * level with the parameters it was trained with */
+        ps_model mt = vs->m; /* a shallow copy: the network is only read */
+        mt.params = vs->p, mt.join = NULL;
+        /* without an intent (--select auto) there is nothing to review against */
+        int mode = !bo->oracle && bo->train_final == TRAIN_FINAL_REVIEW ? TRAIN_FINAL_LABELS : bo->train_final;
+        final_job fj = {sh, hum, &vs->m, &mt, vs->lab, vs->offset, nt, mode, fl_out, NULL, NULL, NULL, NULL};
+        fj.t = calloc((size_t)n, sizeof *fj.t), fj.rc = calloc((size_t)n, sizeof *fj.rc);
+        fj.err = calloc((size_t)n, sizeof *fj.err), fj.took_model = calloc((size_t)n, 1);
+        if (!fj.t || !fj.rc || !fj.err || !fj.took_model)
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        else
+            ps_parallel_for(g->threads, (size_t)n, 1, final_range, &fj);
+        for (int i = 0; rc == PS_OK && i < n; i++) { /* summed in shape order: the same for any thread count */
+            if (fj.rc[i]) {
+                rc = fj.rc[i], *err = fj.err[i];
+                break;
+            }
+            tally *t = i < nt ? &r->tr : &r->te;
+            r->reviewed += fj.took_model[i];
+            t->ri += fj.t[i].ri, t->cd += fj.t[i].cd, t->hd += fj.t[i].hd, t->gce += fj.t[i].gce;
+            t->acc += fj.t[i].acc, t->segs += fj.t[i].segs, t->n += fj.t[i].n, t->ncd += fj.t[i].ncd;
+            if (i < nt) {
+                size_t nf = sh[i].shape.mesh.nf;
+                ps_segments_from_labels(&sh[i].shape, fl_out[i], sg);
+                *intent += ps_rand_index(nf, sg, hum[i].intent) / nt;
+            }
+        }
+        free(fj.t), free(fj.rc), free(fj.err), free(fj.took_model);
+    }
+    free(sg);
+    r->t_seg = now() - t3;
+    return rc;
+}
+
 /* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
- * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. */
+ * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. With defer, it
+ * stops before the final stage, leaves the model and labels in *defer and its folds' score in *intent. */
 static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int n, int nt, size_t maxf,
                        const bench_opts *bo, const ps_seg_params *pp, const ps_globals *g, result *r, uint32_t **fl_out,
-                       double *intent, ps_error *err)
+                       double *intent, variant_state *defer, ps_error *err)
 {
     int rc = PS_OK;
     int oracle = bo->oracle, per_shape = bo->per_shape;
@@ -587,7 +666,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     if (rc == PS_OK && oracle && bo->tune_post) {
         /* the user tunes the clean-up on the model's segmentations of its training shapes against its
          * intent, as with a slider over the model's predictions; test shapes are never seen */
-        double t4 = now();
+        double t4 = now(), t_folds = 0;
         const uint32_t **ref = malloc((size_t)nt * sizeof *ref);
         if (!ref)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
@@ -607,7 +686,8 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
                     by[i] = &folds[(size_t)i % nfold];
             else
                 nfold = 0;
-            r->t_train += now() - t5;
+            t_folds = now() - t5;
+            r->t_train += t_folds; /* training, not the user's time */
         }
         if (rc == PS_OK)
             rc = ps_tune_cleanup_by(&m, by, sh, (size_t)nt, ref,
@@ -623,42 +703,17 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         for (uint32_t l = 0; rc == PS_OK && m.join && l < m.k; l++)
             r->joined += m.join[l] != l;
         free(ref);
-        r->t_user += now() - t4; /* the user's time, as the labelling is */
+        r->t_user += now() - t4 - t_folds; /* the user's time, as the labelling is */
     }
-    double t3 = now();
-    if (rc == PS_OK) {
-        /* the tuned clean-up is the model's: a training shape's final patch labels go through the face
-         * level with the parameters it was trained with */
-        ps_model mt = m; /* a shallow copy: the network is only read */
-        mt.params = p, mt.join = NULL;
-        /* without an intent (--select auto) there is nothing to review against */
-        int mode = !oracle && bo->train_final == TRAIN_FINAL_REVIEW ? TRAIN_FINAL_LABELS : bo->train_final;
-        final_job fj = {sh, hum, &m, &mt, lab, j.offset, nt, mode, fl_out, NULL, NULL, NULL, NULL};
-        fj.t = calloc((size_t)n, sizeof *fj.t), fj.rc = calloc((size_t)n, sizeof *fj.rc);
-        fj.err = calloc((size_t)n, sizeof *fj.err), fj.took_model = calloc((size_t)n, 1);
-        if (!fj.t || !fj.rc || !fj.err || !fj.took_model)
-            rc = ps_fail(err, PS_EFAIL, "out of memory");
-        else
-            ps_parallel_for(g->threads, (size_t)n, 1, final_range, &fj);
-        for (int i = 0; rc == PS_OK && i < n; i++) { /* summed in shape order: the same for any thread count */
-            if (fj.rc[i]) {
-                rc = fj.rc[i], *err = fj.err[i];
-                break;
-            }
-            tally *t = i < nt ? &r->tr : &r->te;
-            r->reviewed += fj.took_model[i];
-            t->ri += fj.t[i].ri, t->cd += fj.t[i].cd, t->hd += fj.t[i].hd, t->gce += fj.t[i].gce;
-            t->acc += fj.t[i].acc, t->segs += fj.t[i].segs, t->n += fj.t[i].n, t->ncd += fj.t[i].ncd;
-            if (i < nt) {
-                size_t nf = sh[i].shape.mesh.nf;
-                ps_segments_from_labels(&sh[i].shape, fl_out[i], sg);
-                *intent += ps_rand_index(nf, sg, hum[i].intent) / nt;
-            }
-        }
-        free(fj.t), free(fj.rc), free(fj.err), free(fj.took_model);
-    }
-    r->t_seg = now() - t3;
     r->cv = cv;
+    if (rc == PS_OK && defer) { /* the final stage waits until the top variants have been compared */
+        defer->m = m, defer->p = p, defer->lab = lab, defer->offset = j.offset;
+        memset(&m, 0, sizeof m), lab = NULL, j.offset = NULL;
+        *intent = cv;
+    } else if (rc == PS_OK) {
+        variant_state vs = {m, p, lab, j.offset, NULL};
+        rc = finish_variant(sh, hum, n, nt, maxf, bo, g, &vs, r, fl_out, intent, err);
+    }
     if (rc == PS_OK && bo->pick_top > 1 && isfinite(cv))
         *intent = cv; /* the top variants compete on shapes their networks never saw */
     ps_model_free(&m);
@@ -666,7 +721,6 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     free(lab), free(fl), free(sg), free(P);
     return rc;
 }
-
 /* The simulated user's best preview on the joint graph of the training shapes as they are weighted now. */
 static int variant_preview(const ps_prepared *sh, ps_patch_rand *pr, int nt, const bench_opts *bo, const ps_globals *g,
                            double *score, ps_error *err)
@@ -804,6 +858,12 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     o = &oo;
     r->rate = oo.rate;
     keep.rate = oo.rate;
+    /* the top variants compete by their tuned folds, known before the final stage: only the one kept
+     * segments the shapes, from its model and from the face features it was trained on */
+    int defer = o->pick_top > 1 && o->oracle && o->tune_post;
+    variant_state vs[8];
+    memset(vs, 0, sizeof vs);
+    size_t nd = ps_n_descriptors, best_v = 0;
     for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
         if (!chosen[v])
             continue;
@@ -815,18 +875,44 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         ps_seg_params pv = p; /* what the model of this variant records */
         if (nw)
             memcpy(pv.weight, wlist[v], sizeof pv.weight), pv.rep = wrep[v];
-        rc = run_variant(sh, hum, pr, n, nt, maxf, o, &pv, g, &rv, fl, &intent, err);
+        int snap = defer && nw > 1; /* several variants: each keeps its face features for the final stage */
+        if (snap && !(vs[v].feat = calloc((size_t)ready, sizeof *vs[v].feat)))
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        for (int i = 0; rc == PS_OK && snap && i < ready; i++) {
+            size_t len = sh[i].shape.mesh.nt * nd;
+            if (!(vs[v].feat[i] = malloc((len + 1) * sizeof **vs[v].feat)))
+                rc = ps_fail(err, PS_EFAIL, "out of memory");
+            else
+                memcpy(vs[v].feat[i], sh[i].tri_feat, len * sizeof **vs[v].feat);
+        }
+        if (rc == PS_OK)
+            rc = run_variant(sh, hum, pr, n, nt, maxf, o, &pv, g, &rv, fl, &intent, defer ? &vs[v] : NULL, err);
         r->t_user += rv.t_user, r->t_train += rv.t_train, r->t_seg += rv.t_seg;
         if (rc == PS_OK && intent < best_intent) {
             double tu = r->t_user, ttr = r->t_train, tsg = r->t_seg, tp = r->t_prep;
             *r = rv;
             r->t_user = tu, r->t_train = ttr, r->t_seg = tsg, r->t_prep = tp;
             r->variant = (int)v;
-            best_intent = intent;
-            for (int i = 0; i < n; i++)
+            best_intent = intent, best_v = v;
+            for (int i = 0; !defer && i < n; i++)
                 memcpy(best_fl[i], fl[i], sh[i].shape.mesh.nf * sizeof **fl);
         }
     }
+    if (rc == PS_OK && defer && isfinite(best_intent)) {
+        /* the kept variant's face features back exactly as it trained on them (reweighting there again
+         * would round differently), its patch features rebuilt from them, then its final stage */
+        if (best_v != cur_v) {
+            for (int i = 0; i < ready; i++)
+                memcpy(sh[i].tri_feat, vs[best_v].feat[i], sh[i].shape.mesh.nt * nd * sizeof *sh[i].tri_feat);
+            rc = rebuild_patches(sh, (size_t)ready, wrep[best_v], err);
+        }
+        double sink = 0, tsg = r->t_seg;
+        if (rc == PS_OK)
+            rc = finish_variant(sh, hum, n, nt, maxf, o, g, &vs[best_v], r, best_fl, &sink, err);
+        r->t_seg += tsg;
+    }
+    for (size_t v = 0; v < 8; v++)
+        variant_state_free(&vs[v], ready);
     char dir[4096];
     if (rc == PS_OK && outdir) {
         snprintf(dir, sizeof dir, "%s/%s", outdir, c->name);
