@@ -99,100 +99,113 @@ static int seg_own(seg_set *s, size_t need)
 int ps_seg_graph_merge(const ps_seg_graph *g, double min_share, double total_area, uint32_t *root, uint32_t *lab,
                        ps_error *err)
 {
+    return ps_seg_graph_merge_levels(g, &min_share, 1, total_area, root, lab, err);
+}
+
+int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_t nl, double total_area, uint32_t *root,
+                              uint32_t *lab, ps_error *err)
+{
+    for (size_t l = 1; l < nl; l++)
+        if (!(shares[l] >= shares[l - 1]))
+            return ps_fail(err, PS_EUSAGE, "merge thresholds must not decrease (%g after %g)", shares[l], shares[l - 1]);
     size_t ns = g->ns;
+    uint32_t *parent = malloc((ns + 1) * sizeof *parent);
     double *area = malloc((ns + 1) * sizeof *area), *acc = calloc(ns + 1, sizeof *acc);
-    uint32_t *first = malloc((ns + 1) * sizeof *first), *parent = root, *touched = malloc((ns + 1) * sizeof *touched);
+    uint32_t *first = malloc((ns + 1) * sizeof *first), *touched = malloc((ns + 1) * sizeof *touched);
     unsigned char *done = calloc(ns + 1, 1), *seen = calloc(ns + 1, 1);
     seg_set *set = calloc(ns + 1, sizeof *set);
     int rc = PS_OK;
-    if (!area || !acc || !first || !touched || !done || !seen || !set) {
+    if (!parent || !area || !acc || !first || !touched || !done || !seen || !set) {
         rc = ps_fail(err, PS_EFAIL, "out of memory");
         goto out;
     }
     memcpy(area, g->area, ns * sizeof *area), memcpy(first, g->first, ns * sizeof *first);
-    memcpy(lab, g->lab, ns * sizeof *lab);
     for (size_t k = 0; k < ns; k++) {
         parent[k] = (uint32_t)k;
         set[k] = (seg_set){g->nb + g->nb_start[k], g->nb_start[k + 1] - g->nb_start[k], 0};
     }
-    double thr = min_share * total_area;
     size_t live = ns;
-    for (;;) {
-        /* the smallest live piece under the threshold (ties: the first in mesh order) */
-        size_t small = ns;
-        for (size_t k = 0; k < ns; k++)
-            if (parent[k] == k && !done[k] && first[k] != UINT32_MAX && area[k] < thr &&
-                (small == ns || area[k] < area[small] || (area[k] == area[small] && first[k] < first[small])))
-                small = k;
-        if (small == ns || live < 2)
-            break;
-        /* its neighbours by shared border length (each listed once, even across zero-length edges) */
-        size_t nt_ = 0;
-        for (size_t q = 0; q < set[small].n; q++) {
-            uint32_t r = seg_find(parent, set[small].nb[q].to);
-            if (r == small)
+    /* a higher threshold only continues the merges of a lower one (smallest first), so each level
+     * starts where the one below stopped */
+    for (size_t lv = 0; lv < nl; lv++) {
+        double thr = shares[lv] * total_area;
+        for (;;) {
+            /* the smallest live piece under the threshold (ties: the first in mesh order) */
+            size_t small = ns;
+            for (size_t k = 0; k < ns; k++)
+                if (parent[k] == k && !done[k] && first[k] != UINT32_MAX && area[k] < thr &&
+                    (small == ns || area[k] < area[small] || (area[k] == area[small] && first[k] < first[small])))
+                    small = k;
+            if (small == ns || live < 2)
+                break;
+            /* its neighbours by shared border length (each listed once, even across zero-length edges) */
+            size_t nt_ = 0;
+            for (size_t q = 0; q < set[small].n; q++) {
+                uint32_t r = seg_find(parent, set[small].nb[q].to);
+                if (r == small)
+                    continue;
+                if (!seen[r])
+                    seen[r] = 1, touched[nt_++] = r;
+                acc[r] += set[small].nb[q].len;
+            }
+            size_t best = ns;
+            for (size_t q = 0; q < nt_; q++) {
+                uint32_t r = touched[q];
+                if (acc[r] > 0 && (best == ns || acc[r] > acc[best] || (acc[r] == acc[best] && first[r] < first[best])))
+                    best = r;
+            }
+            if (best == ns) { /* an isolated component: nothing to merge into, but others may still merge */
+                done[small] = 1;
+                for (size_t q = 0; q < nt_; q++)
+                    acc[touched[q]] = 0, seen[touched[q]] = 0;
                 continue;
-            if (!seen[r])
-                seen[r] = 1, touched[nt_++] = r;
-            acc[r] += set[small].nb[q].len;
-        }
-        size_t best = ns;
-        for (size_t q = 0; q < nt_; q++) {
-            uint32_t r = touched[q];
-            if (acc[r] > 0 && (best == ns || acc[r] > acc[best] || (acc[r] == acc[best] && first[r] < first[best])))
-                best = r;
-        }
-        if (best == ns) { /* an isolated component: nothing to merge into, but others may still merge */
-            done[small] = 1;
+            }
+            /* small takes best's label; it then also joins its other neighbours of that label */
+            uint32_t L = g->lab[best]; /* a piece keeps its root's label: labels never change here */
+            for (size_t q = 0; q <= nt_; q++) {
+                uint32_t x = q < nt_ ? touched[q] : (uint32_t)small;
+                if (x == best || (q < nt_ && g->lab[x] != L))
+                    continue;
+                parent[x] = (uint32_t)best;
+                area[best] += area[x];
+                first[best] = first[x] < first[best] ? first[x] : first[best];
+                if (set[x].n) {
+                    if (seg_own(&set[best], set[best].n + set[x].n)) {
+                        rc = ps_fail(err, PS_EFAIL, "out of memory");
+                        goto out;
+                    }
+                    memcpy(set[best].nb + set[best].n, set[x].nb, set[x].n * sizeof *set[x].nb);
+                    set[best].n += set[x].n;
+                }
+                if (set[x].cap)
+                    free(set[x].nb);
+                set[x] = (seg_set){NULL, 0, 0};
+                live--;
+            }
             for (size_t q = 0; q < nt_; q++)
                 acc[touched[q]] = 0, seen[touched[q]] = 0;
-            continue;
-        }
-        /* small takes best's label; it then also joins its other neighbours of that label */
-        uint32_t L = lab[best];
-        for (size_t q = 0; q <= nt_; q++) {
-            uint32_t x = q < nt_ ? touched[q] : (uint32_t)small;
-            if (x == best || (q < nt_ && lab[x] != L))
-                continue;
-            parent[x] = (uint32_t)best;
-            area[best] += area[x];
-            first[best] = first[x] < first[best] ? first[x] : first[best];
-            if (set[x].n) {
-                if (seg_own(&set[best], set[best].n + set[x].n)) {
-                    rc = ps_fail(err, PS_EFAIL, "out of memory");
-                    goto out;
-                }
-                memcpy(set[best].nb + set[best].n, set[x].nb, set[x].n * sizeof *set[x].nb);
-                set[best].n += set[x].n;
+            /* drop best's entries that became internal, so lists stay as short as the borders */
+            if (seg_own(&set[best], set[best].n)) {
+                rc = ps_fail(err, PS_EFAIL, "out of memory");
+                goto out;
             }
-            if (set[x].cap)
-                free(set[x].nb);
-            set[x] = (seg_set){NULL, 0, 0};
-            live--;
+            size_t w = 0;
+            for (size_t z = 0; z < set[best].n; z++)
+                if (seg_find(parent, set[best].nb[z].to) != best)
+                    set[best].nb[w++] = set[best].nb[z];
+            set[best].n = w;
+            done[best] = 0;
         }
-        for (size_t q = 0; q < nt_; q++)
-            acc[touched[q]] = 0, seen[touched[q]] = 0;
-        /* drop best's entries that became internal, so lists stay as short as the borders */
-        if (seg_own(&set[best], set[best].n)) {
-            rc = ps_fail(err, PS_EFAIL, "out of memory");
-            goto out;
-        }
-        size_t w = 0;
-        for (size_t z = 0; z < set[best].n; z++)
-            if (seg_find(parent, set[best].nb[z].to) != best)
-                set[best].nb[w++] = set[best].nb[z];
-        set[best].n = w;
-        done[best] = 0;
+        for (size_t k = 0; k < ns; k++)
+            root[lv * ns + k] = seg_find(parent, (uint32_t)k);
     }
-    for (size_t k = 0; k < ns; k++) {
-        root[k] = seg_find(parent, (uint32_t)k);
-        lab[k] = lab[root[k]];
-    }
+    for (size_t k = 0; lab && k < ns; k++)
+        lab[k] = g->lab[root[(nl - 1) * ns + k]];
 out:
     for (size_t k = 0; set && k < ns; k++)
         if (set[k].cap)
             free(set[k].nb);
-    free(set), free(done), free(seen), free(touched), free(first), free(acc), free(area);
+    free(set), free(done), free(seen), free(touched), free(first), free(acc), free(area), free(parent);
     return rc;
 }
 

@@ -37,6 +37,12 @@ void ps_seg_graph_free(ps_seg_graph *g);
 int ps_seg_graph_merge(const ps_seg_graph *g, double min_share, double total_area, uint32_t *root, uint32_t *lab,
                        ps_error *err);
 
+/* The same at nl non-decreasing shares at once, for the cost of the highest: root[l * ns + k] is segment
+ * k's piece at shares[l]; lab (or NULL) the pieces' labels at the last. Errors: PS_EUSAGE (decreasing
+ * shares), PS_EFAIL (memory). */
+int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_t nl, double total_area, uint32_t *root,
+                              uint32_t *lab, ps_error *err);
+
 /* Both steps on a labelling, in place. */
 int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err);
 

@@ -482,6 +482,9 @@ typedef struct fresh_job {
     int first, count;
     uint64_t seed, salt;
     ps_mlp_train_params mp;
+    size_t nfresh;  /* tasks 0 .. nfresh-1 train fresh networks */
+    ps_mlp *warm;   /* NULL, or a trained network that goes on training on model 0's rows: task nfresh */
+    ps_mlp_train_params wmp;
     int *rc;
     ps_error *err;
 } fresh_job;
@@ -491,6 +494,10 @@ static void fresh_range(void *ctx, size_t b, size_t e, int w)
     (void)w;
     const fresh_job *J = ctx;
     for (size_t t = b; t < e; t++) {
+        if (t >= J->nfresh) { /* the warm network, after the fresh ones: the shortest task goes last */
+            J->rc[t] = ps_mlp_train(J->warm, J->x[0], J->y[0], NULL, J->cw[0], J->n[0], &J->wmp, &J->err[t]);
+            continue;
+        }
         size_t f = t / (size_t)J->count, i = (size_t)J->first + t % (size_t)J->count;
         ps_mlp_train_params mp = J->mp;
         mp.seed = J->seed + J->salt * (uint64_t)(f + 1) + 7919u * (uint64_t)i;
@@ -501,24 +508,52 @@ static void fresh_range(void *ctx, size_t b, size_t e, int w)
     }
 }
 
-/* fresh_job over nmodels models with count networks each, trained for twice the first round's epochs */
+/* fresh_job over nmodels models with count networks each, trained for twice the first round's epochs;
+ * with warm, that network also goes on training (wmp) on the rows of model 0, alongside */
 static int train_fresh(ps_model *models, size_t nmodels, const double *const *x, const uint32_t *const *y,
                        const double *const *cw, const size_t *n, size_t in, size_t k, int first, int count, uint64_t salt,
-                       const ps_seg_params *p, ps_error *err)
+                       const ps_seg_params *p, ps_mlp *warm, const ps_mlp_train_params *wmp, ps_error *err)
 {
-    size_t nt = nmodels * (size_t)count;
+    size_t nf = nmodels * (size_t)count, nt = nf + (warm != NULL);
     int *rcs = calloc(nt + 1, sizeof *rcs);
     ps_error *errs = calloc(nt + 1, sizeof *errs);
     if (!rcs || !errs) {
         free(rcs), free(errs);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
-    fresh_job J = {models, x, cw, y, n, in, k, first, count, p->mlp.seed, salt, p->mlp, rcs, errs};
+    fresh_job J = {models, x, cw, y, n, in, k, first, count, p->mlp.seed, salt, p->mlp, nf, warm, p->mlp, rcs, errs};
+    if (warm)
+        J.wmp = *wmp;
     J.mp.epochs = 2 * p->mlp.epochs;
     ps_parallel_for(p->threads, nt, 1, fresh_range, &J);
     int rc = ps_first_error(rcs, errs, (unsigned long)nt, err);
     free(rcs), free(errs);
     return rc;
+}
+
+/* Training's graph cuts, one shape per task: each reads its own rows of the unaries and writes its own
+ * labels, so the result is the same for any thread count. */
+typedef struct cut_job {
+    const ps_prepared *sh;
+    const ps_joint *j;
+    const double *un;
+    size_t k;
+    const ps_seg_params *p;
+    double sigma;
+    uint32_t *labels;
+    int *rc;
+    ps_error *err;
+} cut_job;
+
+static void cut_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    const cut_job *c = ctx;
+    for (size_t s = b; s < e; s++) {
+        size_t o = c->j->offset[s];
+        c->rc[s] = patch_cut(&c->sh[s].pg, c->un + o * c->k, c->k, c->p->lambda, c->p->gamma, c->sigma, c->labels + o,
+                             &c->err[s]);
+    }
 }
 
 int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
@@ -544,7 +579,9 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     double *w = malloc((n + 1) * sizeof *w), *pm = malloc((n * k + 1) * sizeof *pm);
     double *un = malloc((n * k + 1) * sizeof *un);
     uint32_t *prev = malloc((n + 1) * sizeof *prev);
-    if (!w || !pm || !un || !prev) {
+    int *crc = calloc(j->ns + 1, sizeof *crc);
+    ps_error *cerr = calloc(j->ns + 1, sizeof *cerr);
+    if (!w || !pm || !un || !prev || !crc || !cerr) {
         rc = ps_fail(err, PS_EFAIL, "out of memory training on %zu patches", n);
         goto done;
     }
@@ -580,10 +617,13 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         for (size_t i = 0; i < n; i++)
             for (size_t l = 0; l < k; l++)
                 un[i * k + l] *= w[i];
-        for (size_t s = 0; s < j->ns; s++) {
-            size_t o = j->offset[s];
-            if ((rc = patch_cut(&sh[s].pg, un + o * k, k, p->lambda, p->gamma, out->feat_sigma, labels + o, err)))
+        {
+            cut_job cj = {sh, j, un, k, p, out->feat_sigma, labels, crc, cerr};
+            ps_parallel_for(p->threads, j->ns, 1, cut_range, &cj);
+            if ((rc = ps_first_error(crc, cerr, j->ns, err))) {
+                free(cw), free(larea);
                 goto done;
+            }
         }
         size_t changed = 0;
         for (size_t i = 0; i < n; i++)
@@ -599,15 +639,17 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     /* the final labels are what the network should reproduce on new shapes */
     mp.epochs = p->mlp.epochs / 2 > 1 ? p->mlp.epochs / 2 : 1;
     class_weights(labels, w, n, k, larea, cw);
-    rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err);
-    if (!rc && p->nets > 1)
+    if (p->nets > 1)
         /* the ensemble's other members: fresh networks of their own seeds on training's final labels,
-         * trained as long as the alternating one was in all (twice the first round's epochs) */
+         * trained as long as the alternating one was in all (twice the first round's epochs), while the
+         * alternating one takes its last round on them */
         rc = train_fresh(out, 1, (const double *const *)&xm, (const uint32_t *const *)&labels, (const double *const *)&cw, &n, in, k, 1,
-                         p->nets - 1, 0, p, err);
+                         p->nets - 1, 0, p, &out->mlp[0], &mp, err);
+    else
+        rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err);
     free(cw), free(larea);
 done:
-    free(w), free(pm), free(un), free(prev), free(xm);
+    free(w), free(pm), free(un), free(prev), free(xm), free(crc), free(cerr);
     if (rc)
         ps_model_free(out);
     return rc;
@@ -653,7 +695,7 @@ int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, 
         rc = ps_fail(err, PS_EFAIL, "out of memory");
     else /* as the ensemble's members are trained */
         rc = train_fresh(folds, nfolds, (const double *const *)x, (const uint32_t *const *)y, (const double *const *)cw,
-                         n, in, k, 0, nets, 104729u, p, err);
+                         n, in, k, 0, nets, 104729u, p, NULL, NULL, err);
     for (size_t f = 0; f < nfolds; f++) {
         if (rc == PS_OK) {
             folds[f].k = m->k, folds[f].feat_sigma = m->feat_sigma, folds[f].params = m->params;

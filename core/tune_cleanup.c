@@ -186,7 +186,7 @@ static int grid_one(const job *j, size_t i)
     const ps_prepared *s = &j->sh[i];
     size_t nf = s->shape.mesh.nf;
     uint32_t *split = malloc((nf + 1) * sizeof *split), *flat = malloc((nf + 1) * sizeof *flat);
-    uint32_t *rs = malloc((nf + 1) * sizeof *rs), *root = NULL, *lab = NULL;
+    uint32_t *rs = malloc((nf + 1) * sizeof *rs), *root = NULL;
     int rc = split && flat && rs ? PS_OK : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
     size_t nr = rc == PS_OK ? ps_segments_from_labels(&s->shape, j->ref[i], rs) : 0;
     for (size_t g = 0; rc == PS_OK && g < j->ng; g++) {
@@ -197,7 +197,8 @@ static int grid_one(const job *j, size_t i)
         /* ps_finish_labels step by step (split, flat merge, small merge), each step once per choice of the
          * steps before it: the same labels as calling it for every combination, at a fraction of the cost.
          * The small merges of one flat-merged labelling share its segment graph and its table against the
-         * reference, so each threshold costs the segments, not the faces. */
+         * reference and run as one merge through the rising thresholds, so each costs the segments, not
+         * the faces. */
         for (int c = 0; rc == PS_OK && c < NSPLIT; c++) {
             memcpy(split, raw, nf * sizeof *split);
             if (split_deg[c] > 0 && (rc = ps_split_creases(&s->shape, split, split_deg[c] * M_PI / 180, NULL, &j->err[i])))
@@ -210,25 +211,23 @@ static int grid_one(const job *j, size_t i)
                 cells tab;
                 if ((rc = ps_seg_graph_build(&s->shape, flat, &sg, &j->err[i])))
                     break;
-                uint32_t *r2 = realloc(root, (sg.ns + 1) * sizeof *root), *l2 = r2 ? realloc(lab, (sg.ns + 1) * sizeof *lab) : NULL;
-                root = r2 ? r2 : root, lab = l2 ? l2 : lab;
-                if (!r2 || !l2 || cells_build(&sg, rs, nr, &tab)) {
+                uint32_t *r2 = realloc(root, (NS * sg.ns + 1) * sizeof *root);
+                root = r2 ? r2 : root;
+                if (!r2 || cells_build(&sg, rs, nr, &tab)) {
                     ps_seg_graph_free(&sg);
                     rc = ps_fail(&j->err[i], PS_EFAIL, "out of memory");
                     break;
                 }
-                for (int a = 0; rc == PS_OK && a < NS; a++) {
-                    rc = ps_seg_graph_merge(&sg, share[a], s->shape.geom.total_area, root, lab, &j->err[i]);
-                    if (rc == PS_OK)
-                        j->sc[(i * j->ng + g) * NS * NF + (size_t)(a * NF + b * NSPLIT + c)] =
-                            cells_rand_index(&tab, sg.ns, root);
-                }
+                rc = ps_seg_graph_merge_levels(&sg, share, NS, s->shape.geom.total_area, root, NULL, &j->err[i]);
+                for (int a = 0; rc == PS_OK && a < NS; a++)
+                    j->sc[(i * j->ng + g) * NS * NF + (size_t)(a * NF + b * NSPLIT + c)] =
+                        cells_rand_index(&tab, sg.ns, root + (size_t)a * sg.ns);
                 cells_free(&tab);
                 ps_seg_graph_free(&sg);
             }
         }
     }
-    free(split), free(flat), free(rs), free(root), free(lab);
+    free(split), free(flat), free(rs), free(root);
     return rc;
 }
 

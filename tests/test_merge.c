@@ -2,13 +2,14 @@
  * merge the smallest piece under the threshold into the neighbour it shares the longest border with, until
  * none is left (isolated pieces stay). Random labellings with many tiny pieces on a sphere and on two
  * separate components; the results must be identical, and no piece may stay under the threshold unless it
- * is alone on its component. */
+ * is alone on its component. One merge through rising thresholds gives each threshold's result. */
 #include "testlib.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "../core/merge_flat.h"
+#include "../core/merge_small.h"
 #include "../core/metrics.h"
 #include "../core/segmenter.h"
 #include "../core/shape.h"
@@ -96,6 +97,29 @@ static void check_case(ps_mesh *mesh, int mode, double share)
     for (size_t k = 0; k < ns; k++)
         under += area[k] < share * s.geom.total_area;
     CHECK(under <= s.topo.ncomp);
+    /* one merge through rising thresholds: each level is the labelling the reference gives at it, and its
+     * pieces are exactly that labelling's segments */
+    double lv[3] = {share / 4, share / 2, share};
+    ps_seg_graph g;
+    CHECK_OK(ps_seg_graph_build(&s, orig, &g, &e), &e);
+    uint32_t *root = malloc(3 * g.ns * sizeof *root), *c = malloc(nf * sizeof *c), *pc = malloc(nf * sizeof *pc);
+    CHECK_OK(ps_seg_graph_merge_levels(&g, lv, 3, s.geom.total_area, root, NULL, &e), &e);
+    for (int l = 0; l < 3; l++) {
+        memcpy(c, orig, nf * sizeof *c);
+        reference(&s, c, lv[l]);
+        int same = 1;
+        for (size_t f = 0; f < nf; f++)
+            same &= c[f] == g.lab[root[(size_t)l * g.ns + g.seg[f]]];
+        CHECK(same);
+        for (size_t f = 0; f < nf; f++)
+            pc[f] = root[(size_t)l * g.ns + g.seg[f]];
+        ps_segments_from_labels(&s, c, sg);
+        CHECK(ps_rand_index(nf, sg, pc) == 0);
+    }
+    double down[2] = {share, share / 2};
+    CHECK(ps_seg_graph_merge_levels(&g, down, 2, s.geom.total_area, root, NULL, &e) == PS_EUSAGE);
+    free(root), free(c), free(pc);
+    ps_seg_graph_free(&g);
     free(area), free(orig);
     ps_shape_free(&s);
     free(a), free(b), free(sg);
