@@ -1,5 +1,5 @@
-/* dual_dijkstra.c — a lazy-deletion binary heap (stale entries skipped on pop), which beats decrease-key
- * bookkeeping on graphs of degree 3. */
+/* dual_dijkstra.c — lazy-deletion heaps (stale entries skipped on pop), which beat decrease-key bookkeeping
+ * on graphs of degree 3: the binary ps_heap for callers, a 4-ary one inside the full searches. */
 #include "dual_dijkstra.h"
 #include "vec3.h"
 
@@ -93,17 +93,75 @@ void ps_heap_pop(ps_heap *h, uint32_t *v, double *k)
     h->key[i] = lk;
 }
 
+/* The full searches use a 4-ary heap on the same storage: half the levels of the binary one and the
+ * children's keys side by side. Which of two equal keys comes out first may differ from ps_heap_pop, but
+ * a Dijkstra's distances do not depend on it (each is the minimum over its settled neighbours), and these
+ * two searches keep nothing else of the order. */
+static int heap4_push(ps_heap *h, uint32_t v, double k)
+{
+    if (h->size == h->n) {
+        size_t n = h->n * 2;
+        uint32_t *a = realloc(h->node, n * sizeof *a);
+        if (!a)
+            return 0;
+        h->node = a;
+        double *b = realloc(h->key, n * sizeof *b);
+        if (!b)
+            return 0;
+        h->key = b;
+        h->n = n;
+    }
+    size_t i = h->size++;
+    while (i > 0) {
+        size_t p = (i - 1) / 4;
+        if (h->key[p] <= k)
+            break;
+        h->node[i] = h->node[p];
+        h->key[i] = h->key[p];
+        i = p;
+    }
+    h->node[i] = v;
+    h->key[i] = k;
+    return 1;
+}
+
+static void heap4_pop(ps_heap *h, uint32_t *v, double *k)
+{
+    *v = h->node[0];
+    *k = h->key[0];
+    size_t n = --h->size;
+    uint32_t lv = h->node[n];
+    double lk = h->key[n];
+    size_t i = 0;
+    for (;;) {
+        size_t c = 4 * i + 1;
+        if (c >= n)
+            break;
+        size_t e = c + 4 < n ? c + 4 : n, best = c;
+        for (size_t q = c + 1; q < e; q++)
+            if (h->key[q] < h->key[best])
+                best = q;
+        if (h->key[best] >= lk)
+            break;
+        h->node[i] = h->node[best];
+        h->key[i] = h->key[best];
+        i = best;
+    }
+    h->node[i] = lv;
+    h->key[i] = lk;
+}
+
 size_t ps_dual_dijkstra(const ps_topology *t, const double *w, uint32_t src, double *dist, uint32_t *visited,
                         ps_heap *h)
 {
     size_t nvis = 0;
     h->size = 0;
     dist[src] = 0;
-    ps_heap_push(h, src, 0);
+    heap4_push(h, src, 0);
     while (h->size) {
         uint32_t u;
         double d;
-        ps_heap_pop(h, &u, &d);
+        heap4_pop(h, &u, &d);
         if (d > dist[u])
             continue;
         visited[nvis++] = u;
@@ -112,7 +170,7 @@ size_t ps_dual_dijkstra(const ps_topology *t, const double *w, uint32_t src, dou
             double nd = d + w[j];
             if (nd < dist[v]) {
                 dist[v] = nd;
-                if (!ps_heap_push(h, v, nd))
+                if (!heap4_push(h, v, nd))
                     return 0;
             }
         }
@@ -126,11 +184,11 @@ void ps_dual_dijkstra_improve(const ps_topology *t, const double *w, uint32_t sr
     h->size = 0;
     mindist[src] = 0;
     owner[src] = src;
-    ps_heap_push(h, src, 0);
+    heap4_push(h, src, 0);
     while (h->size) {
         uint32_t u;
         double d;
-        ps_heap_pop(h, &u, &d);
+        heap4_pop(h, &u, &d);
         if (d > mindist[u])
             continue;
         for (uint32_t j = t->adj_start[u]; j < t->adj_start[u + 1]; j++) {
@@ -139,7 +197,7 @@ void ps_dual_dijkstra_improve(const ps_topology *t, const double *w, uint32_t sr
             if (nd < mindist[v]) {
                 mindist[v] = nd;
                 owner[v] = src;
-                if (!ps_heap_push(h, v, nd))
+                if (!heap4_push(h, v, nd))
                     return;
             }
         }

@@ -275,12 +275,7 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
             gk.mmt(d2, nb, H, h1, H, G.W2, G.b2);
             gk.mmt(d1, nb, H, z, I, G.W1, G.b1);
             b1t *= b1, b2t *= b2;
-            for (size_t k = 0; k < nw; k++) {
-                double gr = g[k] / (wsum > 0 ? wsum : 1) + p->l2 * m->w[k];
-                mom[k] = b1 * mom[k] + (1 - b1) * gr;
-                vel[k] = b2 * vel[k] + (1 - b2) * gr * gr;
-                m->w[k] -= p->lr * (mom[k] / (1 - b1t)) / (sqrt(vel[k] / (1 - b2t)) + 1e-8);
-            }
+            gk.adam(m->w, g, mom, vel, nw, wsum > 0 ? wsum : 1, p->l2, p->lr, 1 - b1t, 1 - b2t);
             ps_mlp_sync(m);
         }
     }

@@ -1,8 +1,10 @@
 /* mlp_gemm.c — one kernel body, instantiated per instruction set by a macro. CB outputs sit in GCC/Clang
  * vector lanes (no intrinsics), RB rows share each loaded row of B. A lane's arithmetic is the scalar
- * arithmetic, and no target here has fused multiply-add, so the rounding is that of the scalar loop. */
+ * arithmetic (division and square root are correctly rounded), and no target here has fused multiply-add,
+ * so the rounding is that of the scalar loop. */
 #include "mlp_gemm.h"
 
+#include <math.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -89,20 +91,36 @@
             }                                                                                                  \
     }
 
+#define ADAM_KERNEL(SUF, ATTR)                                                                                 \
+    ATTR static void adam_##SUF(double *restrict w, const double *restrict g, double *restrict mom,             \
+                                double *restrict vel, size_t n, double div, double l2, double lr, double c1,    \
+                                double c2)                                                                      \
+    {                                                                                                          \
+        const double b1 = 0.9, b2 = 0.999;                                                                     \
+        for (size_t k = 0; k < n; k++) {                                                                       \
+            double gr = g[k] / div + l2 * w[k];                                                                \
+            mom[k] = b1 * mom[k] + (1 - b1) * gr;                                                              \
+            vel[k] = b2 * vel[k] + (1 - b2) * gr * gr;                                                         \
+            w[k] -= lr * (mom[k] / c1) / (sqrt(vel[k] / c2) + 1e-8);                                           \
+        }                                                                                                      \
+    }
+
 /* block sizes measured on a 64-wide hidden layer (bench in BENCHMARKS.md): 8 rows x 2 lanes for SSE2,
  * 8 rows x 4 lanes for AVX2; AVX-512's 8 lanes were no faster */
 GEMM_KERNELS(generic, 8, 2, )
+ADAM_KERNEL(generic, )
 
-ps_gemm ps_gemm_generic(void) { return (ps_gemm){mm_generic, mmt_generic, "generic"}; }
+ps_gemm ps_gemm_generic(void) { return (ps_gemm){mm_generic, mmt_generic, adam_generic, "generic"}; }
 
 #if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
 GEMM_KERNELS(avx2, 8, 4, __attribute__((target("avx2"))))
+ADAM_KERNEL(avx2, __attribute__((target("avx2"))))
 
 ps_gemm ps_gemm_pick(void)
 {
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2"))
-        return (ps_gemm){mm_avx2, mmt_avx2, "avx2"};
+        return (ps_gemm){mm_avx2, mmt_avx2, adam_avx2, "avx2"};
     return ps_gemm_generic();
 }
 #else

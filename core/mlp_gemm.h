@@ -1,14 +1,20 @@
-/* mlp_gemm.h — the two small matrix products a mini-batch of the MLP needs, register-blocked and run on
- * the widest SIMD the CPU offers. Every output is summed from its start value in increasing index order,
+/* mlp_gemm.h — the two small matrix products a mini-batch of the MLP needs, register-blocked, and the Adam
+ * step, run on the widest SIMD the CPU offers. Every output is summed from its start value in increasing index order,
  * as a scalar loop would, so each kernel gives bit for bit the same numbers on every CPU. */
 #ifndef PS_MLP_GEMM_H
 #define PS_MLP_GEMM_H
+
+#include <stddef.h>
 
 typedef struct ps_gemm {
     /* C[r][j] = bias[j] + sum_k A[r][k] * B[k][j], r < rows, j < N, k = 0..K-1 (bias NULL: from 0) */
     void (*mm)(const double *A, int rows, int K, const double *B, int N, const double *bias, double *C);
     /* C[m][n] = sum_r A[r][m] * B[r][n] and sum[m] = sum_r A[r][m], r = 0..rows-1 (A rows x M, B rows x N) */
     void (*mmt)(const double *A, int rows, int M, const double *B, int N, double *C, double *sum);
+    /* one Adam step on n weights: gr = g / div + l2 * w; mom, vel updated; w -= lr * mom^ / (sqrt(vel^) + 1e-8)
+     * with the bias corrections c1 = 1 - beta1^t, c2 = 1 - beta2^t (beta 0.9, 0.999) */
+    void (*adam)(double *w, const double *g, double *mom, double *vel, size_t n, double div, double l2, double lr,
+                 double c1, double c2);
     const char *name; /* "avx2" or "generic" */
 } ps_gemm;
 

@@ -288,6 +288,18 @@ static void gemm_kernels_agree(void)
         CHECK(t1[(size_t)K * N - 1] == nt && s1[K - 1] == ns);
         free(A), free(B), free(Bt), free(bias), free(c1), free(c2), free(t1), free(t2);
     }
+    /* the Adam step too, on a length that leaves a remainder */
+    enum { NA = 37 };
+    double w1[NA], w2[NA], gg[NA], m1[NA], m2[NA], v1[NA], v2[NA];
+    for (int i = 0; i < NA; i++) {
+        w1[i] = w2[i] = (double)(ref_next(&s) >> 11) * 0x1.0p-53 - 0.5;
+        gg[i] = (double)(ref_next(&s) >> 11) * 0x1.0p-50 - 4;
+        m1[i] = m2[i] = (double)(ref_next(&s) >> 11) * 0x1.0p-53 * 0.1;
+        v1[i] = v2[i] = (double)(ref_next(&s) >> 11) * 0x1.0p-53 * 0.01;
+    }
+    f.adam(w1, gg, m1, v1, NA, 3.0, 1e-4, 3e-3, 1 - 0.9 * 0.9, 1 - 0.999 * 0.999);
+    g.adam(w2, gg, m2, v2, NA, 3.0, 1e-4, 3e-3, 1 - 0.9 * 0.9, 1 - 0.999 * 0.999);
+    CHECK(memcmp(w1, w2, sizeof w1) == 0 && memcmp(m1, m2, sizeof m1) == 0 && memcmp(v1, v2, sizeof v1) == 0);
 }
 
 int main(void)
