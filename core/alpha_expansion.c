@@ -68,18 +68,30 @@ int ps_alpha_expansion(const ps_mrf *m, uint32_t *labels, int max_sweeps, double
     uint32_t *trial = malloc((m->n + 1) * sizeof *trial);
     if (!trial)
         return ps_fail(err, PS_EFAIL, "out of memory for alpha-expansion");
+    /* when = the expansion's number in the run: an expansion of alpha rejected after the last accepted move
+     * would see the same labels again and be rejected again, so it is skipped (the result is unchanged) */
+    long *when = malloc((m->k + 1) * sizeof *when), seq = 0, changed = -1;
+    if (!when) {
+        free(trial);
+        return ps_fail(err, PS_EFAIL, "out of memory for alpha-expansion");
+    }
+    for (size_t a = 0; a < m->k; a++)
+        when[a] = -1;
     double e = ps_mrf_energy(m, labels);
     int rc = PS_OK;
     for (int s = 0; s < max_sweeps; s++) {
         double start = e;
-        for (uint32_t a = 0; a < m->k; a++) {
+        for (uint32_t a = 0; a < m->k; a++, seq++) {
+            if (when[a] > changed)
+                continue;
+            when[a] = seq;
             if (expand(m, labels, a, trial) != 0) {
                 rc = ps_fail(err, PS_EFAIL, "out of memory in a graph cut of %zu nodes", m->n);
                 goto done;
             }
             double et = ps_mrf_energy(m, trial);
             if (et < e) {
-                e = et;
+                e = et, changed = seq;
                 memcpy(labels, trial, m->n * sizeof *labels);
             }
         }
@@ -87,7 +99,7 @@ int ps_alpha_expansion(const ps_mrf *m, uint32_t *labels, int max_sweeps, double
             break;
     }
 done:
-    free(trial);
+    free(trial), free(when);
     if (energy)
         *energy = e;
     return rc;

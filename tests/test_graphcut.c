@@ -125,9 +125,43 @@ static void expansion(void)
     CHECK(exact3 * 10 >= runs3 * 8);
 }
 
+/* Expansions that cannot change anything are skipped inside a run; the run must equal sweeps done one
+ * call at a time (a call never skips in its first sweep), labels and energy bit for bit. */
+static void skipping_changes_nothing(void)
+{
+    for (int trial = 0; trial < 100; trial++) {
+        size_t n = 40, k = 3 + (size_t)(trial % 4), ne = 0;
+        double un[40 * 6], w[160];
+        uint32_t edge[320];
+        for (size_t i = 0; i < n * k; i++)
+            un[i] = rnd() * 2;
+        for (size_t p = 0; p < n; p++)
+            for (int c = 0; c < 3; c++) {
+                uint32_t q = (uint32_t)(rnd() * n);
+                if (q != p)
+                    edge[2 * ne] = (uint32_t)p, edge[2 * ne + 1] = q, w[ne] = rnd() * 0.8, ne++;
+            }
+        ps_mrf m = {n, k, un, ne, edge, w};
+        uint32_t a[40], b[40];
+        for (size_t p = 0; p < n; p++)
+            a[p] = b[p] = (uint32_t)(rnd() * k);
+        double ea, eb = ps_mrf_energy(&m, b);
+        ps_error err;
+        CHECK_OK(ps_alpha_expansion(&m, a, 8, &ea, &err), &err);
+        for (int s = 0; s < 8; s++) {
+            double start = eb;
+            CHECK_OK(ps_alpha_expansion(&m, b, 1, &eb, &err), &err);
+            if (start - eb <= 1e-9 * fabs(start))
+                break;
+        }
+        CHECK(memcmp(a, b, sizeof a) == 0 && ea == eb);
+    }
+}
+
 int main(void)
 {
     RUN(maxflow_brute);
     RUN(expansion);
+    RUN(skipping_changes_nothing);
     TEST_END();
 }
