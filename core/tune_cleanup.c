@@ -186,8 +186,9 @@ static int grid_one(const job *j, size_t i)
     const ps_prepared *s = &j->sh[i];
     size_t nf = s->shape.mesh.nf;
     uint32_t *split = malloc((nf + 1) * sizeof *split), *flat = malloc((nf + 1) * sizeof *flat);
+    uint32_t *psplit = malloc((nf + 1) * sizeof *psplit), *pflat = malloc((nf + 1) * sizeof *pflat);
     uint32_t *rs = malloc((nf + 1) * sizeof *rs), *root = NULL;
-    int rc = split && flat && rs ? PS_OK : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
+    int rc = split && flat && psplit && pflat && rs ? PS_OK : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
     size_t nr = rc == PS_OK ? ps_segments_from_labels(&s->shape, j->ref[i], rs) : 0;
     for (size_t g = 0; rc == PS_OK && g < j->ng; g++) {
         uint32_t *raw = j->raw[g * j->ns + i];
@@ -199,14 +200,29 @@ static int grid_one(const job *j, size_t i)
          * The small merges of one flat-merged labelling share its segment graph and its table against the
          * reference and run as one merge through the rising thresholds, so each costs the segments, not
          * the faces. */
+        double *row = j->sc + (i * j->ng + g) * NS * NF;
         for (int c = 0; rc == PS_OK && c < NSPLIT; c++) {
             memcpy(split, raw, nf * sizeof *split);
             if (split_deg[c] > 0 && (rc = ps_split_creases(&s->shape, split, split_deg[c] * M_PI / 180, NULL, &j->err[i])))
                 break;
+            /* a step whose labels equal the previous choice's scores as that one did: copied, not redone */
+            if (c > 0 && memcmp(split, psplit, nf * sizeof *split) == 0) {
+                for (int b = 0; b < NF / NSPLIT; b++)
+                    for (int a = 0; a < NS; a++)
+                        row[a * NF + b * NSPLIT + c] = row[a * NF + b * NSPLIT + c - 1];
+                continue;
+            }
+            memcpy(psplit, split, nf * sizeof *split);
             for (int b = 0; rc == PS_OK && b < NF / NSPLIT; b++) {
                 memcpy(flat, split, nf * sizeof *flat);
                 if (flat_deg[b] > 0 && (rc = ps_merge_flat_borders(&s->shape, flat, flat_deg[b] * M_PI / 180, &j->err[i])))
                     break;
+                if (b > 0 && memcmp(flat, pflat, nf * sizeof *flat) == 0) {
+                    for (int a = 0; a < NS; a++)
+                        row[a * NF + b * NSPLIT + c] = row[a * NF + (b - 1) * NSPLIT + c];
+                    continue;
+                }
+                memcpy(pflat, flat, nf * sizeof *flat);
                 ps_seg_graph sg;
                 cells tab;
                 if ((rc = ps_seg_graph_build(&s->shape, flat, &sg, &j->err[i])))
@@ -220,14 +236,13 @@ static int grid_one(const job *j, size_t i)
                 }
                 rc = ps_seg_graph_merge_levels(&sg, share, NS, s->shape.geom.total_area, root, NULL, &j->err[i]);
                 for (int a = 0; rc == PS_OK && a < NS; a++)
-                    j->sc[(i * j->ng + g) * NS * NF + (size_t)(a * NF + b * NSPLIT + c)] =
-                        cells_rand_index(&tab, sg.ns, root + (size_t)a * sg.ns);
+                    row[a * NF + b * NSPLIT + c] = cells_rand_index(&tab, sg.ns, root + (size_t)a * sg.ns);
                 cells_free(&tab);
                 ps_seg_graph_free(&sg);
             }
         }
     }
-    free(split), free(flat), free(rs), free(root);
+    free(split), free(flat), free(psplit), free(pflat), free(rs), free(root);
     return rc;
 }
 
