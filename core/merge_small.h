@@ -43,7 +43,9 @@ int ps_seg_graph_merge(const ps_seg_graph *g, double min_share, double total_are
 int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_t nl, double total_area, uint32_t *root,
                               uint32_t *lab, ps_error *err);
 
-/* Both steps on a labelling, in place. */
+/* Both steps on a labelling of file faces, in place: connected pieces of equal label smaller than min_share
+ * of the surface take the label of the neighbouring piece they share the longest border with, smallest
+ * first, until none is left (a piece alone on its component stays). */
 int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err);
 
 #endif

@@ -320,10 +320,10 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
     return best;
 }
 
-/* Rescales the descriptors of prepared shapes from weights w0 to w1 and rebuilds their patch graphs on the
- * same patches (the over-segmentation does not depend on the descriptors). */
 static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err);
 
+/* Rescales the descriptors of prepared shapes from weights w0 to w1 and rebuilds their patch graphs on the
+ * same patches (the over-segmentation does not depend on the descriptors). */
 static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w1, ps_patch_rep rep, ps_error *err)
 {
     size_t nd = ps_n_descriptors;
