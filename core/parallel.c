@@ -3,12 +3,14 @@
 
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 typedef struct job {
     ps_range_fn fn;
     void *ctx;
     size_t n, grain, nchunks;
+    const size_t *order; /* NULL, or the order single items are handed out in */
     atomic_size_t next;
 } job;
 
@@ -26,18 +28,20 @@ static void *run(void *p)
         if (c >= j->nchunks)
             break;
         size_t b = c * j->grain, e = b + j->grain < j->n ? b + j->grain : j->n;
+        if (j->order)
+            b = j->order[c], e = b + 1;
         j->fn(j->ctx, b, e, w->id);
     }
     return NULL;
 }
 
-int ps_parallel_for(int threads, size_t n, size_t grain, ps_range_fn fn, void *ctx)
+static int parallel_run(int threads, size_t n, size_t grain, const size_t *order, ps_range_fn fn, void *ctx)
 {
     if (n == 0)
         return 1;
     if (grain == 0)
         grain = 1;
-    job j = {fn, ctx, n, grain, (n + grain - 1) / grain, 0};
+    job j = {fn, ctx, n, grain, (n + grain - 1) / grain, order, 0};
     if (threads > 64)
         threads = 64;
     if ((size_t)threads > j.nchunks)
@@ -61,6 +65,44 @@ int ps_parallel_for(int threads, size_t n, size_t grain, ps_range_fn fn, void *c
     for (int i = 1; i <= started; i++)
         pthread_join(tid[i], NULL);
     return started + 1;
+}
+
+int ps_parallel_for(int threads, size_t n, size_t grain, ps_range_fn fn, void *ctx)
+{
+    return parallel_run(threads, n, grain, NULL, fn, ctx);
+}
+
+int ps_parallel_for_order(int threads, size_t n, const size_t *order, ps_range_fn fn, void *ctx)
+{
+    return parallel_run(threads, n, 1, order, fn, ctx);
+}
+
+typedef struct weighed {
+    double w;
+    size_t i;
+} weighed;
+
+static int heavier(const void *a, const void *b)
+{
+    const weighed *x = a, *y = b;
+    return x->w > y->w ? -1 : x->w < y->w ? 1 : x->i < y->i ? -1 : x->i > y->i;
+}
+
+int ps_heaviest_first(const double *weight, size_t n, size_t *order)
+{
+    weighed *v = malloc((n + 1) * sizeof *v);
+    if (!v) {
+        for (size_t i = 0; i < n; i++)
+            order[i] = i;
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++)
+        v[i] = (weighed){weight[i], i};
+    qsort(v, n, sizeof *v, heavier);
+    for (size_t i = 0; i < n; i++)
+        order[i] = v[i].i;
+    free(v);
+    return 0;
 }
 
 int ps_default_threads(void)

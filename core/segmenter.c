@@ -13,6 +13,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 void ps_seg_params_default(ps_seg_params *p)
 {
@@ -149,7 +150,18 @@ int ps_prepare_all(const char *const *paths, size_t n, const ps_seg_params *p, p
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
     prep_job J = {paths, p, out, rcs, errs};
-    ps_parallel_for(p->threads, n, 1, prep_range, &J);
+    /* the largest files first, so no large mesh is left to one worker at the end */
+    double *bytes = malloc((n + 1) * sizeof *bytes);
+    size_t *order = malloc((n + 1) * sizeof *order);
+    for (size_t i = 0; bytes && i < n; i++) {
+        struct stat st;
+        bytes[i] = stat(paths[i], &st) == 0 ? (double)st.st_size : 0;
+    }
+    if (bytes && order && ps_heaviest_first(bytes, n, order) == 0)
+        ps_parallel_for_order(p->threads, n, order, prep_range, &J);
+    else
+        ps_parallel_for(p->threads, n, 1, prep_range, &J);
+    free(bytes), free(order);
     int rc = ps_first_error(rcs, errs, n, err);
     if (rc)
         for (size_t i = 0; i < n; i++)

@@ -280,7 +280,14 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
     ps_error *errs = calloc(ns, sizeof *errs);
     uint32_t **raw = calloc(ns * ng, sizeof *raw), *map[NG_MAX] = {NULL};
     const ps_shape **shp = malloc(ns * sizeof *shp);
-    int rc = sc && rcs && errs && raw && shp ? PS_OK : PS_EFAIL;
+    /* the largest shapes first, so none is left to one worker at the end */
+    size_t *order = malloc((ns + 1) * sizeof *order);
+    double *size = malloc((ns + 1) * sizeof *size);
+    int rc = sc && rcs && errs && raw && shp && order && size ? PS_OK : PS_EFAIL;
+    for (size_t i = 0; rc == PS_OK && i < ns; i++)
+        size[i] = (double)sh[i].shape.mesh.nt;
+    if (rc == PS_OK && ps_heaviest_first(size, ns, order))
+        rc = PS_EFAIL;
     for (size_t i = 0; rc == PS_OK && i < ns * ng; i++)
         if (!(raw[i] = malloc((sh[i % ns].shape.mesh.nf + 1) * sizeof **raw)))
             rc = PS_EFAIL;
@@ -294,7 +301,7 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
     raw_m.join = what & PS_TUNE_JOINS ? NULL : m->join; /* joins are chosen afresh, or the model's kept */
     job j = {&raw_m, by, &m->params, sh, ref, ns, ng, gam, raw, map, sc, rcs, errs};
     if (rc == PS_OK) {
-        ps_parallel_for(m->params.threads, ns, 1, segment_range, &j);
+        ps_parallel_for_order(m->params.threads, ns, order, segment_range, &j);
         rc = ps_first_error(j.rc, j.err, ns, err);
     }
     for (size_t g = 0; rc == PS_OK && (what & PS_TUNE_JOINS) && g < ng; g++) {
@@ -303,7 +310,7 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
         rc = ps_label_join(shp, (const uint32_t *const *)(raw + g * ns), ref, ns, m->k, map[g], NULL, err);
     }
     if (rc == PS_OK) {
-        ps_parallel_for(m->params.threads, ns, 1, grid_range, &j);
+        ps_parallel_for_order(m->params.threads, ns, order, grid_range, &j);
         rc = ps_first_error(j.rc, j.err, ns, err);
     }
     if (rc == PS_OK) {
@@ -340,6 +347,6 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
         free(raw[i]);
     for (size_t g = 0; g < NG_MAX; g++)
         free(map[g]);
-    free(sc), free(rcs), free(errs), free(raw), free(shp);
+    free(sc), free(rcs), free(errs), free(raw), free(shp), free(order), free(size);
     return rc;
 }

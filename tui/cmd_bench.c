@@ -518,10 +518,15 @@ static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt
         final_job fj = {sh, hum, &vs->m, &mt, vs->lab, vs->offset, nt, mode, fl_out, NULL, NULL, NULL, NULL};
         fj.t = calloc((size_t)n, sizeof *fj.t), fj.rc = calloc((size_t)n, sizeof *fj.rc);
         fj.err = calloc((size_t)n, sizeof *fj.err), fj.took_model = calloc((size_t)n, 1);
-        if (!fj.t || !fj.rc || !fj.err || !fj.took_model)
+        size_t *order = malloc(((size_t)n + 1) * sizeof *order);
+        double *size = malloc(((size_t)n + 1) * sizeof *size);
+        for (int i = 0; size && i < n; i++)
+            size[i] = (double)sh[i].shape.mesh.nt;
+        if (!fj.t || !fj.rc || !fj.err || !fj.took_model || !order || !size || ps_heaviest_first(size, (size_t)n, order))
             rc = ps_fail(err, PS_EFAIL, "out of memory");
-        else
-            ps_parallel_for(g->threads, (size_t)n, 1, final_range, &fj);
+        else /* the largest shapes first, so none is left to one worker at the end */
+            ps_parallel_for_order(g->threads, (size_t)n, order, final_range, &fj);
+        free(order), free(size);
         for (int i = 0; rc == PS_OK && i < n; i++) { /* summed in shape order: the same for any thread count */
             if (fj.rc[i]) {
                 rc = fj.rc[i], *err = fj.err[i];
