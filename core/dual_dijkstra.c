@@ -41,7 +41,13 @@ void ps_heap_free(ps_heap *h)
     h->key = NULL;
 }
 
-int ps_heap_push(ps_heap *h, uint32_t v, double k)
+/* One d-ary heap for both arities: the binary ps_heap for callers (disc averaging sums in settling order,
+ * so its order of equal keys must stay as it is), a 4-ary one inside the full searches (half the levels,
+ * the children's keys side by side). Among equal children the first is taken, so d = 2 is exactly the
+ * classic binary heap. Which of two equal keys comes out first differs between the arities, but a
+ * Dijkstra's distances do not depend on it (each is the minimum over its settled neighbours), and the two
+ * searches keep nothing else of the order. */
+static inline int heap_push_d(ps_heap *h, uint32_t v, double k, size_t d)
 {
     if (h->size == h->n) {
         size_t n = h->n * 2;
@@ -57,7 +63,7 @@ int ps_heap_push(ps_heap *h, uint32_t v, double k)
     }
     size_t i = h->size++;
     while (i > 0) {
-        size_t p = (i - 1) / 2;
+        size_t p = (i - 1) / d;
         if (h->key[p] <= k)
             break;
         h->node[i] = h->node[p];
@@ -69,7 +75,7 @@ int ps_heap_push(ps_heap *h, uint32_t v, double k)
     return 1;
 }
 
-void ps_heap_pop(ps_heap *h, uint32_t *v, double *k)
+static inline void heap_pop_d(ps_heap *h, uint32_t *v, double *k, size_t d)
 {
     *v = h->node[0];
     *k = h->key[0];
@@ -78,66 +84,10 @@ void ps_heap_pop(ps_heap *h, uint32_t *v, double *k)
     double lk = h->key[n];
     size_t i = 0;
     for (;;) {
-        size_t c = 2 * i + 1;
+        size_t c = d * i + 1;
         if (c >= n)
             break;
-        if (c + 1 < n && h->key[c + 1] < h->key[c])
-            c++;
-        if (h->key[c] >= lk)
-            break;
-        h->node[i] = h->node[c];
-        h->key[i] = h->key[c];
-        i = c;
-    }
-    h->node[i] = lv;
-    h->key[i] = lk;
-}
-
-/* The full searches use a 4-ary heap on the same storage: half the levels of the binary one and the
- * children's keys side by side. Which of two equal keys comes out first may differ from ps_heap_pop, but
- * a Dijkstra's distances do not depend on it (each is the minimum over its settled neighbours), and these
- * two searches keep nothing else of the order. */
-static int heap4_push(ps_heap *h, uint32_t v, double k)
-{
-    if (h->size == h->n) {
-        size_t n = h->n * 2;
-        uint32_t *a = realloc(h->node, n * sizeof *a);
-        if (!a)
-            return 0;
-        h->node = a;
-        double *b = realloc(h->key, n * sizeof *b);
-        if (!b)
-            return 0;
-        h->key = b;
-        h->n = n;
-    }
-    size_t i = h->size++;
-    while (i > 0) {
-        size_t p = (i - 1) / 4;
-        if (h->key[p] <= k)
-            break;
-        h->node[i] = h->node[p];
-        h->key[i] = h->key[p];
-        i = p;
-    }
-    h->node[i] = v;
-    h->key[i] = k;
-    return 1;
-}
-
-static void heap4_pop(ps_heap *h, uint32_t *v, double *k)
-{
-    *v = h->node[0];
-    *k = h->key[0];
-    size_t n = --h->size;
-    uint32_t lv = h->node[n];
-    double lk = h->key[n];
-    size_t i = 0;
-    for (;;) {
-        size_t c = 4 * i + 1;
-        if (c >= n)
-            break;
-        size_t e = c + 4 < n ? c + 4 : n, best = c;
+        size_t e = c + d < n ? c + d : n, best = c;
         for (size_t q = c + 1; q < e; q++)
             if (h->key[q] < h->key[best])
                 best = q;
@@ -150,6 +100,11 @@ static void heap4_pop(ps_heap *h, uint32_t *v, double *k)
     h->node[i] = lv;
     h->key[i] = lk;
 }
+
+int ps_heap_push(ps_heap *h, uint32_t v, double k) { return heap_push_d(h, v, k, 2); }
+void ps_heap_pop(ps_heap *h, uint32_t *v, double *k) { heap_pop_d(h, v, k, 2); }
+static int heap4_push(ps_heap *h, uint32_t v, double k) { return heap_push_d(h, v, k, 4); }
+static void heap4_pop(ps_heap *h, uint32_t *v, double *k) { heap_pop_d(h, v, k, 4); }
 
 size_t ps_dual_dijkstra(const ps_topology *t, const double *w, uint32_t src, double *dist, uint32_t *visited,
                         ps_heap *h)

@@ -234,7 +234,7 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
     uint64_t s = p->seed ^ 0xA5A5A5A5ull;
     for (size_t r = 0; r < n; r++)
         ord[r] = r;
-    double b1 = 0.9, b2 = 0.999, b1t = 1, b2t = 1;
+    double b1t = 1, b2t = 1;
     for (int ep = 0; ep < p->epochs; ep++) {
         for (size_t r = n - 1; r > 0; r--) { /* Fisher-Yates with the seeded stream */
             size_t k = (size_t)(next(&s) % (r + 1)), t = ord[r];
@@ -274,7 +274,7 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
             gk.mmt(pr, nb, O, h2, H, G.W3, G.b3);
             gk.mmt(d2, nb, H, h1, H, G.W2, G.b2);
             gk.mmt(d1, nb, H, z, I, G.W1, G.b1);
-            b1t *= b1, b2t *= b2;
+            b1t *= PS_ADAM_B1, b2t *= PS_ADAM_B2;
             gk.adam(m->w, g, mom, vel, nw, wsum > 0 ? wsum : 1, p->l2, p->lr, 1 - b1t, 1 - b2t);
             ps_mlp_sync(m);
         }

@@ -96,7 +96,7 @@
                                 double *restrict vel, size_t n, double div, double l2, double lr, double c1,    \
                                 double c2)                                                                      \
     {                                                                                                          \
-        const double b1 = 0.9, b2 = 0.999;                                                                     \
+        const double b1 = PS_ADAM_B1, b2 = PS_ADAM_B2;                                                         \
         for (size_t k = 0; k < n; k++) {                                                                       \
             double gr = g[k] / div + l2 * w[k];                                                                \
             mom[k] = b1 * mom[k] + (1 - b1) * gr;                                                              \

@@ -6,13 +6,17 @@
 
 #include <stddef.h>
 
+/* Adam's moment decays */
+#define PS_ADAM_B1 0.9
+#define PS_ADAM_B2 0.999
+
 typedef struct ps_gemm {
     /* C[r][j] = bias[j] + sum_k A[r][k] * B[k][j], r < rows, j < N, k = 0..K-1 (bias NULL: from 0) */
     void (*mm)(const double *A, int rows, int K, const double *B, int N, const double *bias, double *C);
     /* C[m][n] = sum_r A[r][m] * B[r][n] and sum[m] = sum_r A[r][m], r = 0..rows-1 (A rows x M, B rows x N) */
     void (*mmt)(const double *A, int rows, int M, const double *B, int N, double *C, double *sum);
     /* one Adam step on n weights: gr = g / div + l2 * w; mom, vel updated; w -= lr * mom^ / (sqrt(vel^) + 1e-8)
-     * with the bias corrections c1 = 1 - beta1^t, c2 = 1 - beta2^t (beta 0.9, 0.999) */
+     * with the bias corrections c1 = 1 - PS_ADAM_B1^t, c2 = 1 - PS_ADAM_B2^t */
     void (*adam)(double *w, const double *g, double *mom, double *vel, size_t n, double div, double l2, double lr,
                  double c1, double c2);
     const char *name; /* "avx2" or "generic" */
