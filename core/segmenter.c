@@ -773,6 +773,20 @@ static double *self_prior(const ps_model *m, const ps_prepared *s, ps_error *err
     return P;
 }
 
+int ps_model_patch_probs(const ps_model *m, const ps_prepared *s, double *prob, ps_error *err)
+{
+    const ps_patch_graph *g = &s->pg;
+    size_t np = g->np, dim = g->dim, nin = ps_net_inputs(m->params.context, dim);
+    double *xin = malloc((np * nin + 1) * sizeof *xin);
+    if (!xin)
+        return ps_fail(err, PS_EFAIL, "out of memory segmenting");
+    for (size_t i = 0; i < np; i++)
+        net_input(g, m->params.context, g->feat + i * dim, i, xin + i * nin);
+    int rc = ps_model_predict_rows(m, xin, np, prob, err);
+    free(xin);
+    return rc;
+}
+
 int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *prior, const uint32_t *init, uint32_t *pl,
                        ps_error *err)
 {
@@ -782,20 +796,16 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pr
         prior = own; /* when it cannot be had (one cluster), the network alone decides */
     }
     const ps_patch_graph *g = &s->pg;
-    size_t k = m->k, np = g->np, dim = g->dim;
+    size_t k = m->k, np = g->np;
     const ps_seg_params *p = &m->params;
-    size_t nin = ps_net_inputs(p->context, dim);
     double *un = malloc((np * k + 1) * sizeof *un), *prob = malloc((np * k + 1) * sizeof *prob);
-    double *xin = malloc((np * nin + 1) * sizeof *xin);
     int rc = PS_OK;
-    if (!un || !prob || !xin) {
+    if (!un || !prob) {
         rc = ps_fail(err, PS_EFAIL, "out of memory segmenting");
         goto done;
     }
     /* patch level: the network (and the prior, where given), as in training */
-    for (size_t i = 0; i < np; i++)
-        net_input(g, p->context, g->feat + i * dim, i, xin + i * nin);
-    if ((rc = ps_model_predict_rows(m, xin, np, prob, err)))
+    if ((rc = ps_model_patch_probs(m, s, prob, err)))
         goto done;
     for (size_t i = 0; i < np; i++) {
         const double *pr = prob + i * k;
@@ -810,7 +820,7 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pr
     }
     rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, pl, err);
 done:
-    free(un), free(prob), free(xin), free(own);
+    free(un), free(prob), free(own);
     return rc;
 }
 

@@ -140,6 +140,10 @@ int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, 
 int ps_segment(const ps_model *m, const ps_prepared *s, const double *patch_prior, const uint32_t *patch_init,
                uint32_t *face_labels, ps_error *err);
 
+/* The network's label probabilities prob[np * k] for each patch of a prepared shape: the rows
+ * segmentation's patch level starts from. Errors: PS_EFAIL (memory). */
+int ps_model_patch_probs(const ps_model *m, const ps_prepared *s, double *prob, ps_error *err);
+
 /* Segmentation's patch level alone: the network (with patch_prior where given) and the patch cut, labels
  * into pl[np]. ps_segment is ps_segment_patches then ps_segment_faces. */
 int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *patch_prior, const uint32_t *patch_init,

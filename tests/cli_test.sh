@@ -164,17 +164,27 @@ check bench-final-review 0 "training shapes end as the model segments them" -- "
     --patches 200 --tune-post --train-final review --json "$T/fr.json" --out "$T/fro"
 check bench-final-model 0 "training shapes end as the model segments them" -- "$P" bench category "$T/cat5" \
     --patches 200 --tune-post --train-final model --tune-folds 2 --fold-nets 2 --json "$T/fm.json"
+# as the user accepted them (the workstation's labels/), and the review of all three: the demo has one human
+# segmentation a shape, the intent, so the review's training score is at most each of the others'
+check bench-final-accepted 0 "as the user accepted them" -- "$P" bench category "$T/cat5" --patches 200 --tune-post \
+    --train-final accepted --json "$T/fa.json" --out "$T/fao"
+check bench-final-best 0 "as the user accepted them" -- "$P" bench category "$T/cat5" --patches 200 --tune-post \
+    --train-final best --json "$T/fb.json" --out "$T/fbo"
 python3 -c '
 import json, sys, filecmp
-l, r, m = (json.load(open(f))["categories"][0] for f in sys.argv[1:4])
-assert l["test"] == r["test"] and "train_final" not in l, (l["test"], r["test"])
-assert r["train_final"] == "review" and 0 <= r["train_from_model"] <= len(r["train_ids"])
+l, r, m, a, b = (json.load(open(f))["categories"][0] for f in sys.argv[1:6])
+assert l["test"] == r["test"] == a["test"] == b["test"] and "train_final" not in l, (l["test"], r["test"])
+assert r["train_final"] == "review" and 0 <= r["train_from_model"] <= len(r["train_ids"]) and r["train_from_accepted"] == 0
 assert m["train_final"] == "model" and m["train_from_model"] == len(m["train_ids"])
+assert a["train_final"] == "accepted" and a["train_from_accepted"] == len(a["train_ids"]) and a["train_from_model"] == 0
+assert b["train_final"] == "best" and b["train_from_model"] + b["train_from_accepted"] <= len(b["train_ids"])
+assert b["train"]["rand_index"] <= min(r["train"]["rand_index"], a["train"]["rand_index"], l["train"]["rand_index"])
 for i in l["test_ids"]:
     d = l["name"]
-    assert filecmp.cmp(f"{sys.argv[4]}/flo/{d}/{i}.seg", f"{sys.argv[4]}/fro/{d}/{i}.seg", shallow=False)
-' "$T/fl.json" "$T/fr.json" "$T/fm.json" "$T" && echo "ok   bench-final-json" || { echo "FAIL bench-final-json"; fails=$((fails + 1)); }
-check bench-bad-final 2 "--train-final: expected labels, model or review" -- "$P" bench category "$T/cat5" --train-final best
+    for o in ("fro", "fao", "fbo"):
+        assert filecmp.cmp(f"{sys.argv[6]}/flo/{d}/{i}.seg", f"{sys.argv[6]}/{o}/{d}/{i}.seg", shallow=False)
+' "$T/fl.json" "$T/fr.json" "$T/fm.json" "$T/fa.json" "$T/fb.json" "$T" && echo "ok   bench-final-json" || { echo "FAIL bench-final-json"; fails=$((fails + 1)); }
+check bench-bad-final 2 "--train-final: expected labels, model, review, accepted or best" -- "$P" bench category "$T/cat5" --train-final all
 check bench-bad-folds 2 "--tune-folds: expected an integer in 2..15" -- "$P" bench category "$T/cat5" --tune-folds 1
 check bench-bad-fold-nets 2 "--fold-nets: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --fold-nets 9
 check bench-bad-pick-top 2 "--pick-top: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --pick-top 0

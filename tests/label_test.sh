@@ -91,6 +91,30 @@ fresh; label "$U" '<Space>u<C-r>' "$T/du" "$T/cat" $ENGINE
 expect redo-accept "grep -q '1/6 labeled' '$T/du' && grep -q '^shape 0 [^ ]* [^ ]* [0-9]' '$U/session.txt'"
 fresh; label "$U" 'u' "$T/du" "$T/cat" $ENGINE
 expect undo-nothing "grep -q 'nothing to undo' '$T/du'"
+# the labels/ files follow undo and redo
+fresh; label "$U" '<Space>u' "$T/du" "$T/cat" $ENGINE
+expect undo-accept-files "[ ! -e '$U/labels/1.seg' ] && [ ! -e '$U/labels/1.labels' ]"
+fresh; label "$U" '<Space>u<C-r>' "$T/du" "$T/cat" $ENGINE
+expect redo-accept-files "[ -s '$U/labels/1.seg' ] && [ -s '$U/labels/1.labels' ]"
+
+# --- t: a shape labelled as the model segments it --------------------------------------------------------
+# a predicted shape taken as training data: its labels are the model's prediction, file for file, and
+# undo gives the prediction back; a labelled shape's labelling replaced: exactly what `segment` writes
+# with the session's model; training on the result runs
+K=$T/take
+cp -r "$S" "$K"
+label "$K" '<Home>nnnt' "$T/dk"
+expect take-exit "[ $? = 0 ]"
+expect take-predicted "cmp -s '$K/labels/4.seg' '$K/predicted/4.seg' && grep -q '4/6 labeled' '$T/dk' && grep -q ' take 4 ' '$K/history.log'"
+cp -r "$S" "$K.u"
+label "$K.u" '<Home>nnntu' "$T/dku"
+expect take-undo "[ ! -e '$K.u/labels/4.seg' ] && grep -q '3/6 labeled' '$T/dku'"
+cp "$K/labels/1.seg" "$T/own1.seg"
+label "$K" '<Home>t' "$T/dk1"
+"$P" -q segment -m "$K/model.psm" "$T/cat/data/off/1.off" -o "$T/segk" >"$T/out" 2>&1
+expect take-labeled "cmp -s '$K/labels/1.seg' '$T/segk/1.seg' && grep -q '4/6 labeled' '$T/dk1'"
+"$P" -q train --session "$K" -o "$T/mk.psm" >"$T/out" 2>&1
+expect take-trains "[ $? = 0 ] && [ -s '$T/mk.psm' ]"
 
 # --- growing the box never loses a centre (the automatic start sits exactly on its weakest centre) ----------
 centres() { grep -o 'centres [0-9]*' "$1" | grep -o '[0-9]*'; }

@@ -132,9 +132,11 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* --train-final: a training shape ends as its labelling through the face level (the labels the user
- * accepted), as the model segments a new shape, or whichever of the two the user's review keeps. */
-enum { TRAIN_FINAL_LABELS, TRAIN_FINAL_MODEL, TRAIN_FINAL_REVIEW };
+/* --train-final: a training shape ends as its trained labelling through the face level, as the model
+ * segments a new shape, whichever of the two the user's review keeps, as the user accepted it (the
+ * workstation's labels/<name>.seg), or whichever of all three the review keeps. */
+enum { TRAIN_FINAL_LABELS, TRAIN_FINAL_MODEL, TRAIN_FINAL_REVIEW, TRAIN_FINAL_ACCEPTED, TRAIN_FINAL_BEST };
+static const char *const train_final_name[] = {"labels", "model", "review", "accepted", "best"};
 
 /* How the simulated user works: with the oracle or automatic centres, which intent, the joint or per-shape
  * graph, and the grid of box corners it tries. */
@@ -173,7 +175,8 @@ typedef struct result {
     size_t joined; /* labels the tuned clean-up joins into others (--tune-join) */
     double face_gamma; /* the model's face-level smoothness (--tune-smooth) */
     double split_crease; /* the crease-split threshold kept (--tune-post) */
-    int reviewed; /* training shapes whose final segmentation is the model's (--train-final model|review) */
+    int reviewed; /* training shapes whose final segmentation is the model's (--train-final model|review|best) */
+    int accepted; /* training shapes that end as the user accepted them (--train-final accepted|best) */
     double cv;    /* --tune-folds: the folds' segmentations of the training shapes, tuned, against the intent */
 } result;
 
@@ -425,32 +428,47 @@ typedef struct final_job {
     const ps_prepared *sh;
     const human *hum;
     const ps_model *m, *mt; /* the model; the model with training's clean-up, for training shapes */
-    const uint32_t *lab;
+    const uint32_t *lab, *acc; /* final patch labels; the labels the user accepted (NULL: not weighed) */
+    ps_seg_params accp;        /* the clean-up of an accepted labelling: as the user's previews were scored */
     const size_t *offset;
     int nt, mode; /* mode: TRAIN_FINAL_* */
     uint32_t **fl;
     tally *t;
     int *rc;
-    unsigned char *took_model; /* per training shape: its final segmentation is the model's */
+    unsigned char *took; /* per training shape: its final segmentation is the trained (0), model's (1), accepted (2) */
     ps_error *err;
 } final_job;
 
-/* The review: the model's segmentation of training shape i against its labelling's, both by their
- * segments' 1 - RI to the user's intent; the labelling's stays on a tie. fl holds the labelling's. */
+/* The review: training shape i's trained labelling, the model's segmentation of it and (with acc) the
+ * labelling the user accepted, as the workstation writes it, each by its segments' 1 - RI to the user's
+ * intent; the earlier stays on a tie. fl holds the trained labelling's and ends as the kept one. */
 static int review_shape(const final_job *f, size_t i)
 {
     const ps_shape *sh = &f->sh[i].shape;
     size_t nf = sh->mesh.nf;
     uint32_t *mine = malloc((nf + 1) * sizeof *mine), *sg = malloc((nf + 1) * sizeof *sg);
-    int rc = mine && sg ? ps_segment(f->m, &f->sh[i], NULL, NULL, mine, &f->err[i])
-                        : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
+    int rc = mine && sg ? PS_OK : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
+    double best = INFINITY;
     if (rc == PS_OK) {
         ps_segments_from_labels(sh, f->fl[i], sg);
-        double own = ps_rand_index(nf, sg, f->hum[i].intent);
+        best = ps_rand_index(nf, sg, f->hum[i].intent);
+    }
+    for (int c = 1; rc == PS_OK && c <= 2; c++) { /* 1: the model's; 2: the accepted labelling */
+        if (c == 1)
+            rc = ps_segment(f->m, &f->sh[i], NULL, NULL, mine, &f->err[i]);
+        else if (f->acc) {
+            ps_patch_to_faces(&f->sh[i], f->acc + f->offset[i], mine);
+            rc = ps_finish_labels(sh, mine, &f->accp, &f->err[i]);
+        } else
+            break;
+        if (rc)
+            break;
         ps_segments_from_labels(sh, mine, sg);
-        if (ps_rand_index(nf, sg, f->hum[i].intent) < own) {
+        double sc = ps_rand_index(nf, sg, f->hum[i].intent);
+        if (sc < best) {
+            best = sc;
             memcpy(f->fl[i], mine, nf * sizeof *mine);
-            f->took_model[i] = 1;
+            f->took[i] = (unsigned char)c;
         }
     }
     free(mine), free(sg);
@@ -466,10 +484,14 @@ static void final_range(void *ctx, size_t b, size_t e, int w)
         if (!train || f->mode == TRAIN_FINAL_MODEL) {
             rc = ps_segment(f->m, &f->sh[i], NULL, NULL, f->fl[i], &f->err[i]);
             if (train)
-                f->took_model[i] = 1;
+                f->took[i] = 1;
+        } else if (f->mode == TRAIN_FINAL_ACCEPTED) { /* as the workstation's accept writes it */
+            ps_patch_to_faces(&f->sh[i], f->acc + f->offset[i], f->fl[i]);
+            rc = ps_finish_labels(&f->sh[i].shape, f->fl[i], &f->accp, &f->err[i]);
+            f->took[i] = 2;
         } else {
             rc = ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], &f->err[i]);
-            if (rc == PS_OK && f->mode == TRAIN_FINAL_REVIEW)
+            if (rc == PS_OK && (f->mode == TRAIN_FINAL_REVIEW || f->mode == TRAIN_FINAL_BEST))
                 rc = review_shape(f, i);
         }
         if (rc == PS_OK)
@@ -484,7 +506,7 @@ static void final_range(void *ctx, size_t b, size_t e, int w)
 typedef struct variant_state {
     ps_model m;
     ps_seg_params p;
-    uint32_t *lab;
+    uint32_t *lab, *acc; /* final patch labels; the patch labels the user accepted */
     size_t *offset;
     double **feat;
 } variant_state;
@@ -492,7 +514,7 @@ typedef struct variant_state {
 static void variant_state_free(variant_state *v, int n)
 {
     ps_model_free(&v->m);
-    free(v->lab), free(v->offset);
+    free(v->lab), free(v->acc), free(v->offset);
     for (int i = 0; v->feat && i < n; i++)
         free(v->feat[i]);
     free(v->feat);
@@ -514,15 +536,21 @@ static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt
         ps_model mt = vs->m; /* a shallow copy: the network is only read */
         mt.params = vs->p, mt.join = NULL;
         /* without an intent (--select auto) there is nothing to review against */
-        int mode = !bo->oracle && bo->train_final == TRAIN_FINAL_REVIEW ? TRAIN_FINAL_LABELS : bo->train_final;
-        final_job fj = {sh, hum, &vs->m, &mt, vs->lab, vs->offset, nt, mode, fl_out, NULL, NULL, NULL, NULL};
+        int mode = bo->train_final;
+        if (!bo->oracle && (mode == TRAIN_FINAL_REVIEW || mode == TRAIN_FINAL_BEST))
+            mode = TRAIN_FINAL_LABELS;
+        int weigh_acc = mode == TRAIN_FINAL_BEST || mode == TRAIN_FINAL_ACCEPTED;
+        final_job fj = {sh, hum, &vs->m, &mt, vs->lab, weigh_acc ? vs->acc : NULL, vs->p, vs->offset, nt, mode, fl_out,
+                        NULL, NULL, NULL, NULL};
+        if (!bo->preview_split) /* the user's previews were scored without the crease split */
+            fj.accp.split_crease = 0;
         fj.t = calloc((size_t)n, sizeof *fj.t), fj.rc = calloc((size_t)n, sizeof *fj.rc);
-        fj.err = calloc((size_t)n, sizeof *fj.err), fj.took_model = calloc((size_t)n, 1);
+        fj.err = calloc((size_t)n, sizeof *fj.err), fj.took = calloc((size_t)n, 1);
         size_t *order = malloc(((size_t)n + 1) * sizeof *order);
         double *size = malloc(((size_t)n + 1) * sizeof *size);
         for (int i = 0; size && i < n; i++)
             size[i] = (double)sh[i].shape.mesh.nt;
-        if (!fj.t || !fj.rc || !fj.err || !fj.took_model || !order || !size || ps_heaviest_first(size, (size_t)n, order))
+        if (!fj.t || !fj.rc || !fj.err || !fj.took || !order || !size || ps_heaviest_first(size, (size_t)n, order))
             rc = ps_fail(err, PS_EFAIL, "out of memory");
         else /* the largest shapes first, so none is left to one worker at the end */
             ps_parallel_for_order(g->threads, (size_t)n, order, final_range, &fj);
@@ -533,7 +561,7 @@ static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt
                 break;
             }
             tally *t = i < nt ? &r->tr : &r->te;
-            r->reviewed += fj.took_model[i];
+            r->reviewed += i < nt && fj.took[i] == 1, r->accepted += i < nt && fj.took[i] == 2;
             t->ri += fj.t[i].ri, t->cd += fj.t[i].cd, t->hd += fj.t[i].hd, t->gce += fj.t[i].gce;
             t->acc += fj.t[i].acc, t->segs += fj.t[i].segs, t->n += fj.t[i].n, t->ncd += fj.t[i].ncd;
             if (i < nt) {
@@ -542,7 +570,7 @@ static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt
                 *intent += ps_rand_index(nf, sg, hum[i].intent) / nt;
             }
         }
-        free(fj.t), free(fj.rc), free(fj.err), free(fj.took_model);
+        free(fj.t), free(fj.rc), free(fj.err), free(fj.took);
     }
     free(sg);
     r->t_seg = now() - t3;
@@ -562,7 +590,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     *intent = 0;
     ps_joint j;
     memset(&j, 0, sizeof j);
-    uint32_t *lab = NULL, *fl = NULL, *sg = NULL;
+    uint32_t *lab = NULL, *fl = NULL, *sg = NULL, *acc = NULL;
     double *P = NULL;
     ps_model m;
     memset(&m, 0, sizeof m);
@@ -644,6 +672,13 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     r->labels = k;
     r->t_user = now() - t1;
     double t2 = now();
+    int want_acc = bo->train_final == TRAIN_FINAL_ACCEPTED || bo->train_final == TRAIN_FINAL_BEST;
+    if (rc == PS_OK && want_acc) { /* training rewrites lab: the accepted labelling is kept as it was */
+        if (!(acc = malloc((j.n + 1) * sizeof *acc)))
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        else
+            memcpy(acc, lab, j.n * sizeof *acc);
+    }
     if (rc == PS_OK)
         rc = ps_train(sh, &j, lab, P, k, &p, NULL, NULL, &m, err);
     r->t_train = now() - t2;
@@ -712,18 +747,18 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     }
     r->cv = cv;
     if (rc == PS_OK && defer) { /* the final stage waits until the top variants have been compared */
-        defer->m = m, defer->p = p, defer->lab = lab, defer->offset = j.offset;
-        memset(&m, 0, sizeof m), lab = NULL, j.offset = NULL;
+        defer->m = m, defer->p = p, defer->lab = lab, defer->acc = acc, defer->offset = j.offset;
+        memset(&m, 0, sizeof m), lab = NULL, acc = NULL, j.offset = NULL;
         *intent = cv;
     } else if (rc == PS_OK) {
-        variant_state vs = {m, p, lab, j.offset, NULL};
+        variant_state vs = {m, p, lab, acc, j.offset, NULL};
         rc = finish_variant(sh, hum, n, nt, maxf, bo, g, &vs, r, fl_out, intent, err);
     }
     if (rc == PS_OK && bo->pick_top > 1 && isfinite(cv))
         *intent = cv; /* the top variants compete on shapes their networks never saw */
     ps_model_free(&m);
     ps_joint_free(&j);
-    free(lab), free(fl), free(sg), free(P);
+    free(lab), free(fl), free(sg), free(P), free(acc);
     return rc;
 }
 /* The simulated user's best preview on the joint graph of the training shapes as they are weighted now. */
@@ -1052,12 +1087,16 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             o.pick_top = (int)x;
         } else if (strcmp(s, "--train-final") == 0) {
-            if (!(v = cli_value(&a, s)) || (strcmp(v, "labels") && strcmp(v, "model") && strcmp(v, "review"))) {
-                cli_error("--train-final: expected labels, model or review");
+            if (!(v = cli_value(&a, s)))
+                return EXIT_USAGE;
+            int f = 0;
+            while (f <= TRAIN_FINAL_BEST && strcmp(v, train_final_name[f]))
+                f++;
+            if (f > TRAIN_FINAL_BEST) {
+                cli_error("--train-final: expected labels, model, review, accepted or best");
                 return EXIT_USAGE;
             }
-            o.train_final = strcmp(v, "labels") == 0 ? TRAIN_FINAL_LABELS
-                            : strcmp(v, "model") == 0 ? TRAIN_FINAL_MODEL : TRAIN_FINAL_REVIEW;
+            o.train_final = f;
         } else if (strcmp(s, "--tune-smooth") == 0) {
             o.tune_post = o.tune_smooth = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
@@ -1155,7 +1194,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (o.nrates)
             printf("%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
         if (o.train_final != TRAIN_FINAL_LABELS)
-            printf("%-10s %d of %d training shapes end as the model segments them\n", "", r->reviewed, r->ntrain);
+            printf("%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them\n", "",
+                   r->reviewed, r->ntrain, r->accepted);
         fflush(stdout);
     }
     if (!nres) {
@@ -1210,8 +1250,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 json_num(af.f, r->cv);
             }
             if (o.train_final != TRAIN_FINAL_LABELS)
-                fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d",
-                        o.train_final == TRAIN_FINAL_MODEL ? "model" : "review", r->reviewed);
+                fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d, \"train_from_accepted\": %d",
+                        train_final_name[o.train_final], r->reviewed, r->accepted);
             if (nw)
                 fprintf(af.f, ", \"weights\": [%g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0], wlist[r->variant][1],
                         wlist[r->variant][2], wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
@@ -1265,9 +1305,10 @@ const ps_command cmd_bench = {
     "       segmentations of the training shapes agree better with the intent), --tune-smooth (it also picks\n"
     "       the model's face-level smoothness among 0.5, 1, 2, 4), --try-rates P,P,... (the user also redraws\n"
     "       the kept decision graph with d_c at each neighbour rate, in percent, and keeps the best preview),\n"
-    "       --train-final labels|model|review (a training shape ends as its labels through the face level, the\n"
-    "       default; as the model segments a new shape; or, after the user's review of each training shape,\n"
-    "       whichever of the two agrees better with its intent), --tune-folds F (--tune-post on each training\n"
+    "       --train-final labels|model|review|accepted|best (a training shape ends as its trained labels through\n"
+    "       the face level, the default; as the model segments a new shape; after the user's review of each\n"
+    "       training shape, whichever of the two agrees better with its intent; as the user accepted it, the\n"
+    "       workstation's labels/<name>.seg; or whichever of all three agrees best), --tune-folds F (--tune-post on each training\n"
     "       shape as segmented by networks of F cross-validation folds that never saw it, as a new shape is),\n"
     "       --fold-nets N (networks per fold, default 1), --pick-top N (--pick-variant preview trains the N best\n"
     "       previews and keeps the one whose folds agree best with the intent; without --tune-folds, the one\n"

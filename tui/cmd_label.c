@@ -126,6 +126,7 @@ static int handle(loop *L, lb_key k)
     case 'W': write_png(L, 1); break;
     case 'm': lb_app_train(a); break;
     case 's': lb_app_segment(a); break;
+    case 't': lb_app_take(a); break;
     case 'c': case LB_K_ESC: lb_app_cancel(a); break;
     case '?': case LB_K_F1: v->help = 1; break;
     case 12: clearok(curscr, TRUE); break; /* C-l */

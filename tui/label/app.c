@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "../../core/hash.h"
 #include "../../core/hungarian.h"
@@ -742,6 +743,67 @@ int lb_app_accept(lb_app *a, int all)
     return 0;
 }
 
+int lb_app_take(lb_app *a)
+{
+    size_t i = a->doc.cur;
+    if (!a->doc.model) {
+        note(a, "no model yet: accept shapes and train (m) first");
+        return -1;
+    }
+    if (atomic_load(&a->ready[i]) != 1) {
+        note(a, "not ready: features are still being computed");
+        return -1;
+    }
+    const ps_model *m = &a->doc.model->m;
+    const ps_prepared *s = &a->prep[i];
+    size_t np = s->pg.np, k = m->k, nf = s->shape.mesh.nf;
+    double *prob = malloc((np * k + 1) * sizeof *prob);
+    lb_blob *b = lb_blob_new(np, k, nf, 1, a->ses.next_serial);
+    ps_error e;
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s/labels", a->ses.dir);
+    int rc = prob && b ? PS_OK : ps_fail(&e, PS_EFAIL, "out of memory");
+    /* the labelling as segmentation makes it (face labels), and as training will read it: the patch
+     * labels before the face level and the network's rows as their soft probabilities, both through the
+     * model's label joins, so that retraining learns what the user saw */
+    if (rc == PS_OK && !(rc = ps_model_patch_probs(m, s, prob, &e)) &&
+        !(rc = ps_segment_patches(m, s, NULL, NULL, b->patch, &e)) &&
+        !(rc = ps_segment_faces(m, s, b->patch, b->face, &e))) {
+        for (size_t q = 0; q < np * k; q++)
+            b->P[q] = 0;
+        for (size_t q = 0; q < np; q++) {
+            for (size_t l = 0; l < k; l++)
+                b->P[q * k + (m->join ? m->join[l] : l)] += prob[q * k + l];
+            if (m->join)
+                b->patch[q] = m->join[b->patch[q]];
+        }
+    }
+    free(prob);
+    if (rc)
+        note(a, "take %s: %s", a->ses.stem[i], e.msg);
+    if (rc || begin(a)) {
+        lb_blob_unref(b);
+        return -1;
+    }
+    if (seg_output_write(&s->shape, b->face, dir, a->ses.stem[i], 1, NULL, &e)) {
+        note(a, "take %s: %s", a->ses.stem[i], e.msg);
+        lb_blob_unref(b);
+        lb_doc_free(&a->doc);
+        a->doc = a->undo[--a->nundo];
+        return -1;
+    }
+    a->ses.next_serial++;
+    lb_blob_unref(a->doc.lab[i]);
+    a->doc.lab[i] = b;
+    a->box_dirty = 0;
+    lb_app_relabel(a);
+    char w[300];
+    snprintf(w, sizeof w, "take %s %zu labels", a->ses.stem[i], k);
+    commit(a, w);
+    note(a, "%s labeled as the model segments it (u undoes)", a->ses.stem[i]);
+    return 0;
+}
+
 int lb_app_toggle_mode(lb_app *a)
 {
     if (begin(a))
@@ -774,6 +836,31 @@ int lb_app_toggle_axes(lb_app *a)
     return 0;
 }
 
+/* The session's labels/ and predicted/ files follow the document: after an undo or redo, each shape whose
+ * accepted labelling or prediction changed gets its files rewritten, or removed when it has none. */
+static void sync_files(lb_app *a, const lb_doc *old)
+{
+    static const char *const sub[2] = {"labels", "predicted"};
+    for (size_t i = 0; i < a->ses.ns; i++)
+        for (int w = 0; w < 2; w++) {
+            const lb_blob *now = w ? a->doc.pred[i] : a->doc.lab[i], *was = w ? old->pred[i] : old->lab[i];
+            if (now == was)
+                continue;
+            char dir[4200], path[4400];
+            snprintf(dir, sizeof dir, "%s/%s", a->ses.dir, sub[w]);
+            ps_error e;
+            if (now && atomic_load(&a->ready[i]) == 1 && now->nf == a->prep[i].shape.mesh.nf) {
+                if (seg_output_write(&a->prep[i].shape, now->face, dir, a->ses.stem[i], 1, NULL, &e))
+                    note(a, "%s", e.msg);
+            } else if (!now) {
+                snprintf(path, sizeof path, "%s/%s.seg", dir, a->ses.stem[i]);
+                unlink(path);
+                snprintf(path, sizeof path, "%s/%s.labels", dir, a->ses.stem[i]);
+                unlink(path);
+            }
+        }
+}
+
 static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t *nto, size_t *capto, const char *what)
 {
     if (atomic_load(&a->job) != LB_JOB_NONE) {
@@ -790,6 +877,7 @@ static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t
     lb_doc_free(&a->doc);
     a->doc = (*from)[--*nfrom];
     a->doc.view = v;
+    sync_files(a, &(*to)[*nto - 1]); /* the document just left, kept on the other stack */
     a->box_dirty = 0;
     lb_app_relabel(a);
     commit(a, what);

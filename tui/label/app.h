@@ -95,6 +95,9 @@ const uint32_t *lb_app_preview(lb_app *a);
 int lb_app_move_box(lb_app *a, int dx, int dy, int big);
 int lb_app_set_shape(lb_app *a, long delta);
 int lb_app_accept(lb_app *a, int all);
+/* The current shape's accepted labelling becomes the model's segmentation of it (a labeled shape's is
+ * replaced; undo restores it): the user's review of a training shape, or a prediction taken as training data. */
+int lb_app_take(lb_app *a);
 int lb_app_toggle_mode(lb_app *a);
 /* Per-shape mode: clusters take the joint labels by vote, or the category's labels by their mean features. */
 int lb_app_toggle_match(lb_app *a);

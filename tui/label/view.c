@@ -23,6 +23,7 @@ const char lb_view_keys_help[] =
     "  w  W              write the preview / a 2x2 sheet to PNG\n"
     "  m                 train on the accepted shapes\n"
     "  s                 segment the other shapes with the model\n"
+    "  t                 label this shape as the model segments it (u undoes)\n"
     "  c                 cancel training or segmentation\n"
     "  ?  F1             this help (any key closes it)\n"
     "  q                 quit (asks only when the box is not accepted or a job runs)\n";
@@ -349,7 +350,7 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
         const char *hint = a->ncenters < 2 ? "arrows move the box" :
                            nl < 2 ? "Space accept  A accept all" :
                            !a->doc.model ? "Space accept  m train" :
-                           np ? "n/p review  Space accept  m retrain" : "s segment the rest  m retrain";
+                           np ? "n/p review  t take  m retrain" : "s segment the rest  t take  m retrain";
         snprintf(s + n, sizeof s - n, " | %s  ? help", hint);
     }
     attron(A_REVERSE);
