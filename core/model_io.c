@@ -67,7 +67,8 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     put_f64(&b, m->feat_sigma);
     put_u64(&b, p->patches), put_f64(&b, p->lambda), put_f64(&b, p->gamma), put_f64(&b, p->face_gamma);
     put_u32(&b, (uint32_t)p->iters), put_u32(&b, (uint32_t)p->rep);
-    put_f64(&b, p->weight[0]), put_f64(&b, p->weight[1]), put_f64(&b, p->weight[2]), put_f64(&b, p->min_segment);
+    put_f64(&b, p->weight[0]), put_f64(&b, p->weight[1]), put_f64(&b, p->weight[2]), put_f64(&b, p->weight[3]);
+    put_f64(&b, p->min_segment);
     put_f64(&b, p->merge_flat), put_f64(&b, p->prior_weight), put_f64(&b, p->split_crease);
     put_u32(&b, (uint32_t)p->context), put_u32(&b, (uint32_t)p->self_prior);
     put_f64(&b, p->feat.sdf_cone_deg), put_u32(&b, (uint32_t)p->feat.sdf_rays), put_u32(&b, (uint32_t)p->feat.agd_sources);
@@ -123,8 +124,14 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     }
     memcpy(&ver, raw + 8, 4);
     memcpy(&plen, raw + 12, 8);
-    /* 7 is 8 with GC per vertex; 6 is 7 with SDF's plain min-max; 5 is 6 with one network */
-    if (ver != PS_MODEL_VERSION && ver != 7 && ver != 6 && ver != 5) {
+    if (ver >= 5 && ver < PS_MODEL_VERSION) { /* their networks read three descriptors, not four */
+        free(raw);
+        return ps_fail(err, PS_EINPUT,
+                       "%s: model format version %u, trained on three descriptors; this peakseg reads version %u "
+                       "(four, with the anisotropy): train it again",
+                       path, ver, PS_MODEL_VERSION);
+    }
+    if (ver != PS_MODEL_VERSION) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: model format version %u; this peakseg reads version %u", path, ver,
                        PS_MODEL_VERSION);
@@ -153,14 +160,15 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     m->feat_sigma = get_f64(&b);
     p->patches = (size_t)get_u64(&b), p->lambda = get_f64(&b), p->gamma = get_f64(&b), p->face_gamma = get_f64(&b);
     p->iters = (int)get_u32(&b), p->rep = (ps_patch_rep)get_u32(&b);
-    p->weight[0] = get_f64(&b), p->weight[1] = get_f64(&b), p->weight[2] = get_f64(&b), p->min_segment = get_f64(&b);
+    p->weight[0] = get_f64(&b), p->weight[1] = get_f64(&b), p->weight[2] = get_f64(&b), p->weight[3] = get_f64(&b);
+    p->min_segment = get_f64(&b);
     p->merge_flat = get_f64(&b), p->prior_weight = get_f64(&b), p->split_crease = get_f64(&b);
     p->context = (int)get_u32(&b), p->self_prior = (int)get_u32(&b);
     p->feat.sdf_cone_deg = get_f64(&b), p->feat.sdf_rays = (int)get_u32(&b), p->feat.agd_sources = (int)get_u32(&b);
-    p->feat.sdf_clip = ver >= 7 ? get_f64(&b) : 0; /* earlier models were trained on SDF's plain min-max */
-    p->feat.gc_scale = ver >= 8 ? get_f64(&b) : 0; /* and on GC per vertex */
+    p->feat.sdf_clip = get_f64(&b);
+    p->feat.gc_scale = get_f64(&b);
     p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);
-    p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b), p->nets = ver >= 6 ? (int)get_u32(&b) : 1;
+    p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b), p->nets = (int)get_u32(&b);
     ps_error pe;
     if (b.bad || ps_seg_params_check(p, &pe) || m->k < 2 || m->k > PS_MAX_LABELS) {
         free(raw);

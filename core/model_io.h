@@ -6,10 +6,11 @@
 
 #include "segmenter.h"
 
-#define PS_MODEL_VERSION 8 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last;
+#define PS_MODEL_VERSION 9 /* 2: merge_flat after min_segment; 3: prior_weight after it; 4: label joins last;
                             * 5: split_crease after prior_weight; 6: a network count after the seed, then
                             * that many networks; 7: SDF's clipped share after the AGD sources; 8: GC's disc
-                            * radius after it */
+                            * radius after it; 9: the anisotropy descriptor (four inputs a network) and
+                            * its weight after GC's */
 
 /* Writes m atomically. */
 int ps_model_write(const ps_model *m, const char *path, ps_error *err);

@@ -120,52 +120,21 @@ static void ensemble(void)
         CHECK(same_net(&r.mlp[i], &a.mlp[i]));
     CHECK(r.mlp[3].w == NULL);
     ps_model_free(&r);
-    /* a format-7 file (GC per vertex: no disc radius), a format-6 file (also SDF's plain min-max: no clip
-     * field) and a format-5 file (also one network, no count) still read: the single model written, those
-     * fields removed */
-    one.params.feat.sdf_clip = 0.01, one.params.feat.gc_scale = 0.05; /* format 8 keeps both */
+    /* the clip and the disc radius round-trip; files of formats 5 to 8 hold networks of three descriptors,
+     * so they are refused with what to do, not misread */
+    one.params.feat.sdf_clip = 0.01, one.params.feat.gc_scale = 0.05, one.params.weight[3] = 0.7;
     CHECK_OK(ps_model_write(&one, path, &e), &e);
     CHECK_OK(ps_model_read(path, &r, &e), &e);
-    CHECK(r.params.feat.sdf_clip == 0.01 && r.params.feat.gc_scale == 0.05);
+    CHECK(r.params.feat.sdf_clip == 0.01 && r.params.feat.gc_scale == 0.05 && r.params.weight[3] == 0.7);
     ps_model_free(&r);
-    for (uint32_t ver = 7; ver >= 5; ver--) {
+    for (uint32_t ver = 5; ver <= 8; ver++) {
         CHECK_OK(ps_model_write(&one, path, &e), &e);
-        FILE *f = fopen(path, "rb");
-        static unsigned char raw[1 << 20];
-        size_t len = fread(raw, 1, sizeof raw, f);
+        FILE *f = fopen(path, "r+b");
+        fseek(f, 8, SEEK_SET);
+        fwrite(&ver, 4, 1, f); /* the version sits before the checksummed payload */
         fclose(f);
-        size_t at = 20 + 4; /* magic, version, length; then the label count and names */
-        for (uint32_t l = 0; l < one.k; l++) {
-            uint32_t nl;
-            memcpy(&nl, raw + at, 4);
-            at += 4 + nl;
-        }
-        at += 8 + 8 + 3 * 8 + 2 * 4 + 3 * 8 + 4 * 8 + 2 * 4 + 8 + 2 * 4; /* up to the AGD sources' end */
-        double clip, gcs;
-        memcpy(&clip, raw + at, 8), memcpy(&gcs, raw + at + 8, 8);
-        CHECK(clip == 0.01 && gcs == 0.05);
-        size_t cut = ver == 7 ? 8 : 16; /* the GC radius, and from 6 down the clip before it */
-        memmove(raw + at + (ver == 7 ? 8 : 0), raw + at + 16, len - at - 16);
-        len -= cut;
-        at += (ver == 7 ? 8 : 0) + 2 * 4 + 8 + 8 + 8; /* up to the seed's end */
-        uint32_t count;
-        memcpy(&count, raw + at, 4);
-        CHECK(count == 1);
-        if (ver == 5) {
-            memmove(raw + at, raw + at + 4, len - at - 4);
-            len -= 4;
-        }
-        uint64_t plen = len - 28, sum = ps_fnv1a64(PS_FNV1A_INIT, raw + 20, plen);
-        memcpy(raw + 8, &ver, 4), memcpy(raw + 12, &plen, 8), memcpy(raw + 20 + plen, &sum, 8);
-        f = fopen(path, "wb");
-        fwrite(raw, 1, len, f);
-        fclose(f);
-        CHECK_OK(ps_model_read(path, &r, &e), &e);
-        CHECK(r.params.nets == 1 && same_net(&r.mlp[0], &one.mlp[0]));
-        CHECK(r.params.feat.gc_scale == 0); /* trained on GC per vertex, so segmented with it */
-        CHECK(r.params.feat.sdf_clip == (ver == 7 ? 0.01 : 0)); /* from 6 down: min-max SDF */
-        CHECK(r.params.mlp.seed == one.params.mlp.seed && r.params.feat.agd_sources == one.params.feat.agd_sources);
-        ps_model_free(&r);
+        CHECK(ps_model_read(path, &r, &e) == PS_EINPUT && strstr(e.msg, "three descriptors") &&
+              strstr(e.msg, "train it again"));
     }
     unlink(path);
     free(la), free(lb), free(lo);

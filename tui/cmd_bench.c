@@ -135,6 +135,8 @@ static int cmp_double(const void *a, const void *b)
 /* --train-final: a training shape ends as its trained labelling through the face level, as the model
  * segments a new shape, whichever of the two the user's review keeps, as the user accepted it (the
  * workstation's labels/<name>.seg), or whichever of all three the review keeps. */
+enum { MAX_VARIANTS = 16 }; /* --try-weights */
+
 enum { TRAIN_FINAL_LABELS, TRAIN_FINAL_MODEL, TRAIN_FINAL_REVIEW, TRAIN_FINAL_ACCEPTED, TRAIN_FINAL_BEST };
 static const char *const train_final_name[] = {"labels", "model", "review", "accepted", "best"};
 
@@ -333,8 +335,9 @@ static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w
     for (size_t i = 0; i < n; i++) {
         size_t nt = sh[i].shape.mesh.nt;
         for (size_t t = 0; t < nt; t++)
-            for (size_t d = 0; d < nd && d < 3; d++)
-                sh[i].tri_feat[t * nd + d] *= w1[d] / w0[d];
+            for (size_t d = 0; d < nd && d < 4; d++)
+                if (w1[d] != w0[d]) /* both > 0 (the variants' parse sees to it) */
+                    sh[i].tri_feat[t * nd + d] *= w1[d] / w0[d];
     }
     return rebuild_patches(sh, n, rep, err);
 }
@@ -786,7 +789,7 @@ static int variant_preview(const ps_prepared *sh, ps_patch_rand *pr, int nt, con
     return rc;
 }
 
-static int bench_category(const char *root, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base, const double (*wlist)[3],
+static int bench_category(const char *root, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base, const double (*wlist)[4],
                           const ps_patch_rep *wrep, size_t nw, const ps_globals *g, result *r, ps_error *err)
 {
     memset(r, 0, sizeof *r);
@@ -854,12 +857,12 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     double best_intent = INFINITY;
     result keep = *r;
     size_t cur_v = 0; /* the weighting sh has now */
-    unsigned char chosen[8]; /* the variants trained */
+    unsigned char chosen[MAX_VARIANTS]; /* the variants trained */
     memset(chosen, 1, sizeof chosen);
     if (rc == PS_OK && nw > 1 && o->pick_preview && o->oracle) {
         /* the user compares the variants' decision graphs by their best previews, and trains the best
          * (with --pick-top N the best N, keeping the one its cross-validation folds find best) */
-        double t1 = now(), prev[8];
+        double t1 = now(), prev[MAX_VARIANTS];
         for (size_t v = 0; v < nw; v++)
             prev[v] = INFINITY;
         for (size_t v = 0; rc == PS_OK && v < nw; v++) {
@@ -901,7 +904,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     /* the top variants compete by their tuned folds, known before the final stage: only the one kept
      * segments the shapes, from its model and from the face features it was trained on */
     int defer = o->pick_top > 1 && o->oracle && o->tune_post;
-    variant_state vs[8];
+    variant_state vs[MAX_VARIANTS];
     memset(vs, 0, sizeof vs);
     size_t nd = ps_n_descriptors, best_v = 0;
     for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
@@ -951,7 +954,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
             rc = finish_variant(sh, hum, n, nt, maxf, o, g, &vs[best_v], r, best_fl, &sink, err);
         r->t_seg += tsg;
     }
-    for (size_t v = 0; v < 8; v++)
+    for (size_t v = 0; v < MAX_VARIANTS; v++)
         variant_state_free(&vs[v], ready);
     char dir[4096];
     if (rc == PS_OK && outdir) {
@@ -999,8 +1002,8 @@ static int run(int argc, char **argv, const ps_globals *g)
     int is_opt, h;
     long x;
     bench_opts o = {.oracle = 1, .grid = 14, .fold_nets = 1};
-    double wlist[8][3];
-    ps_patch_rep wrep[8];
+    double wlist[MAX_VARIANTS][4];
+    ps_patch_rep wrep[MAX_VARIANTS];
     size_t nw = 0;
     ps_seg_params base;
     ps_seg_params_default(&base);
@@ -1020,16 +1023,24 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             if (strcmp(v, "standard") == 0) /* the eight variants measured in BENCHMARKS.md */
                 v = "0.3,1,0.15/1,1,1/0.3,1,1/1,1,0.15/0.3,1,0.15:closest/1,1,1:closest/0.3,1,1:closest/1,1,0.15:closest";
+            else if (strcmp(v, "wide") == 0) /* the same eight at the anisotropy's default and at 1 */
+                v = "0.3,1,0.15,0.25/1,1,1,0.25/0.3,1,1,0.25/1,1,0.15,0.25/0.3,1,0.15,0.25:closest/1,1,1,0.25:closest/"
+                    "0.3,1,1,0.25:closest/1,1,0.15,0.25:closest/0.3,1,0.15,1/1,1,1,1/0.3,1,1,1/1,1,0.15,1/"
+                    "0.3,1,0.15,1:closest/1,1,1,1:closest/0.3,1,1,1:closest/1,1,0.15,1:closest";
             nw = 0;
-            for (const char *q = v; *q && nw < 8;) {
+            for (const char *q = v; *q && nw < MAX_VARIANTS;) {
                 char *end;
-                for (int d = 0; d < 3; d++) {
+                wlist[nw][3] = 0; /* the anisotropy's, when not given: --weights' (filled in below) */
+                for (int d = 0; d < 4; d++) {
                     wlist[nw][d] = strtod(q, &end);
                     if (end == q || !(wlist[nw][d] > 0 && wlist[nw][d] <= 100) || (d < 2 && *end != ',')) {
-                        cli_error("--try-weights: expected A,S,G/A,S,G/... with weights in (0, 100], got '%s'", v);
+                        cli_error("--try-weights: expected A,S,G[,T]/A,S,G[,T]/... with weights in (0, 100], got '%s'",
+                                  v);
                         return EXIT_USAGE;
                     }
-                    q = end + (d < 2);
+                    q = end + (d < 3 && *end == ',');
+                    if (d == 2 && *end != ',')
+                        break;
                 }
                 wrep[nw] = base.rep;
                 if (strncmp(q, ":mean", 5) == 0)
@@ -1147,6 +1158,14 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     if (!what || (strcmp(what, "psb") != 0 && strcmp(what, "category") != 0) || !root)
         return cli_usage(&cmd_bench, 0);
+    for (size_t v = 0; v < nw; v++) { /* a variant without its own anisotropy weight takes --weights' */
+        if (wlist[v][3] == 0)
+            wlist[v][3] = base.weight[3];
+        if (wlist[v][3] != wlist[0][3] && (wlist[v][3] == 0 || wlist[0][3] == 0)) {
+            cli_error("--try-weights: an anisotropy weight of 0 (from --weights) cannot be mixed with others");
+            return EXIT_USAGE;
+        }
+    }
     const psb_category folder = {"Category", 0, NAN, NAN};
     const psb_category *list = psb_categories;
     size_t nlist = PSB_NCATEGORIES;
@@ -1166,7 +1185,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 continue;
         }
         result *r = &res[nres];
-        int rc = bench_category(root, &list[c], &o, outdir, &base, (const double(*)[3])wlist,
+        int rc = bench_category(root, &list[c], &o, outdir, &base, (const double(*)[4])wlist,
                                 wrep, nw, g, r, &err);
         if (rc)
             return cli_report(&err);
@@ -1179,8 +1198,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                r->te.ncd ? r->te.cd / r->te.ncd : NAN, r->te.hd / r->te.n, r->te.gce / r->te.n, r->te.acc / r->te.n,
                r->te.segs / r->te.n, r->labels, r->moves, r->preview, tt);
         if (nw > 1)
-            printf("%-10s weights %g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1], wlist[r->variant][2],
-                   wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
+            printf("%-10s weights %g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
+                   wlist[r->variant][2], wlist[r->variant][3], wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
         if (o.nflat)
             printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
         if (r->tuned)
@@ -1253,8 +1272,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d, \"train_from_accepted\": %d",
                         train_final_name[o.train_final], r->reviewed, r->accepted);
             if (nw)
-                fprintf(af.f, ", \"weights\": [%g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0], wlist[r->variant][1],
-                        wlist[r->variant][2], wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
+                fprintf(af.f, ", \"weights\": [%g, %g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0],
+                        wlist[r->variant][1], wlist[r->variant][2], wlist[r->variant][3],
+                        wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
             fputs(", \"paper\": {\"train\": ", af.f);
             json_num(af.f, r->c->paper_train); /* null for a category of our own */
             fputs(", \"test\": ", af.f);
@@ -1283,11 +1303,12 @@ const ps_command cmd_bench = {
     "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
     "       --prior-weight X (of -log P_sdpc in training's unary, default 1), --nets N (networks averaged, 1..8,\n"
     "       default 1; also for train), --seed N (the networks' initialisation and shuffling, default 1),\n"
-    "       --weights A,S,G, --rep closest|mean, --sdf-clip Q (area share clipped at each end of SDF's range,\n"
+    "       --weights A,S,G[,T], --rep closest|mean, --sdf-clip Q (area share clipped at each end of SDF's range,\n"
     "       default 0: plain min-max), --gc-scale R (GC averaged over discs of radius R * sqrt(area), default 0),\n"
-    "       --try-weights A,S,G[:mean|:closest]/... (the simulated user trains\n"
+    "       --try-weights A,S,G[,T][:mean|:closest]/... (T: the anisotropy's, default --weights'; the simulated user trains\n"
     "       with each descriptor weighting and keeps the one whose training result agrees best with its intent),\n"
-    "       --try-weights standard: eight variants (AGD 0.3|1 x GC 0.15|1 x closest|mean); --pick-variant preview:\n"
+    "       --try-weights standard: eight variants (AGD 0.3|1 x GC 0.15|1 x closest|mean), wide: the same eight\n"
+    "       at anisotropy 0.25 and 1 (sixteen); --pick-variant preview:\n"
     "       compare the variants by their best previews and train only the best one (default: train each),\n"
     "       --try-merge-flat D,D,... (after training, the simulated user tries each flat-border merge threshold,\n"
     "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"

@@ -11,10 +11,12 @@
 
 const ps_descriptor ps_descriptors[] = {
     {"agd", "average geodesic distance to the surface (farthest-point sources, dual graph)", ps_agd_compute,
-     ps_normalize_minmax},
+     ps_normalize_minmax, NULL, 0},
     {"sdf", "shape diameter function (Embree rays in a cone about the inward normal)", ps_sdf_compute,
-     ps_sdf_normalize},
-    {"gc", "Gaussian curvature (angle defect over mixed Voronoi area)", ps_gc_compute, ps_gc_normalize},
+     ps_sdf_normalize, ps_sdf_pair_compute, 3},
+    {"gc", "Gaussian curvature (angle defect over mixed Voronoi area)", ps_gc_compute, ps_gc_normalize, NULL, 0},
+    {"aniso", "anisotropy of the SDF rays' thickness about the normal: a tube's, a slab's or a ball's",
+     ps_sdf_aniso_compute, ps_aniso_normalize, NULL, 0},
 };
 const size_t ps_n_descriptors = sizeof ps_descriptors / sizeof ps_descriptors[0];
 
@@ -122,6 +124,12 @@ void ps_fill_from_neighbours(const ps_shape *s, double *vals, unsigned char *val
     free(next);
 }
 
+void ps_aniso_normalize(const ps_shape *s, const ps_feature_params *p, double *vals)
+{
+    if (ps_normalize_quantile(s, vals, 0.01) != 0)
+        ps_normalize_minmax(s, p, vals);
+}
+
 void ps_normalize_minmax(const ps_shape *s, const ps_feature_params *p, double *vals)
 {
     (void)p;
@@ -183,17 +191,28 @@ int ps_normalize_quantile(const ps_shape *s, double *vals, double q)
 int ps_features_compute(const ps_shape *s, const ps_feature_params *p, double *out, ps_error *err)
 {
     size_t nt = s->mesh.nt, nd = ps_n_descriptors;
-    double *col = malloc((nt + 1) * sizeof *col);
+    double *col = malloc((nt + 1) * sizeof *col), *also = NULL;
     unsigned char *valid = malloc(nt + 1);
+    int also_for = -1; /* the descriptor whose raw values an earlier one's pass left in also */
     if (!col || !valid) {
         free(col);
         free(valid);
         return ps_fail(err, PS_EFAIL, "out of memory for features of %zu triangles", nt);
     }
     for (size_t d = 0; d < nd; d++) {
-        int rc = ps_descriptors[d].compute(s, p, col, err);
+        const ps_descriptor *ds = &ps_descriptors[d];
+        int rc = PS_OK;
+        if ((int)d == also_for) {
+            memcpy(col, also, nt * sizeof *col);
+        } else if (ds->compute_pair && (size_t)ds->pair > d && (size_t)ds->pair < nd &&
+                   (also || (also = malloc((nt + 1) * sizeof *also)))) {
+            rc = ds->compute_pair(s, p, col, also, err);
+            also_for = ds->pair;
+        } else {
+            rc = ds->compute(s, p, col, err);
+        }
         if (rc) {
-            free(col);
+            free(col), free(also);
             free(valid);
             return rc;
         }
@@ -205,7 +224,7 @@ int ps_features_compute(const ps_shape *s, const ps_feature_params *p, double *o
         for (size_t i = 0; i < nt; i++)
             out[i * nd + d] = col[i];
     }
-    free(col);
+    free(col), free(also);
     free(valid);
     return PS_OK;
 }

@@ -27,6 +27,10 @@ typedef struct ps_descriptor {
     int (*compute)(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err);
     /* Maps raw values to the documented per-shape normalised scale, in place. */
     void (*normalize)(const ps_shape *s, const ps_feature_params *p, double *vals);
+    /* Optional: fills raw[nt] and, from the same work, also[nt] with descriptor `pair`'s raw values (a later
+     * entry), so two descriptors of one ray cast cost one cast. NULL: none. */
+    int (*compute_pair)(const ps_shape *s, const ps_feature_params *p, double *raw, double *also, ps_error *err);
+    int pair;
 } ps_descriptor;
 
 extern const ps_descriptor ps_descriptors[];
@@ -45,6 +49,7 @@ void ps_fill_from_neighbours(const ps_shape *s, double *vals, unsigned char *val
 
 /* Normalisations shared by descriptors (documented in README): */
 void ps_normalize_minmax(const ps_shape *s, const ps_feature_params *p, double *vals);
+void ps_aniso_normalize(const ps_shape *s, const ps_feature_params *p, double *vals);
 /* (x - lo) / (hi - lo) clamped to [0, 1], lo and hi the values below which a share q of the surface area lies
  * and above which q lies: a few faces of extreme value no longer set the scale for the whole shape. q = 0 is
  * the plain min-max. Returns -1 (vals unchanged) when out of memory. */

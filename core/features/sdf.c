@@ -84,8 +84,29 @@ typedef struct sdf_job {
     int nrays;
     double origin[3];
     double tnear;
-    double *out;
+    double *out, *aniso; /* the SDF (or NULL) and the rays' anisotropy (or NULL) per triangle */
 } sdf_job;
+
+double ps_sdf_anisotropy(const double *len, const double *dir, int n)
+{
+    /* q = length x cos(theta): the thickness a ray measures along the inward normal. Constant on a slab
+     * (t / cos * cos) and on a sphere up to a polar factor; on a tube it runs from d along the axis to
+     * d cos^2 across. Its second azimuthal moment, less the rays' own (their azimuths are not balanced once
+     * some are dropped), weighted by sin^2 theta since near-axial rays carry no azimuth */
+    double sq = 0, cq = 0, s1 = 0, c1 = 0, wq = 0, w1 = 0;
+    for (int i = 0; i < n; i++) {
+        double x = dir[3 * i], y = dir[3 * i + 1], z = dir[3 * i + 2], r2 = x * x + y * y;
+        if (r2 <= 0)
+            continue;
+        double c2 = (x * x - y * y) / r2, s2 = 2 * x * y / r2, q = len[i] * z, w = r2;
+        cq += w * q * c2, sq += w * q * s2, wq += w * q;
+        c1 += w * c2, s1 += w * s2, w1 += w;
+    }
+    if (!(wq > 0) || !(w1 > 0))
+        return NAN;
+    double a = cq / wq - c1 / w1, b = sq / wq - s1 / w1;
+    return sqrt(a * a + b * b);
+}
 
 static void frame(const double *n, double *u, double *w)
 {
@@ -101,14 +122,17 @@ static void sdf_range(void *ctx, size_t begin, size_t end, int worker)
     (void)worker;
     sdf_job *j = ctx;
     const ps_geometry *g = &j->s->geom;
-    double len[512], cw[512];
+    double len[512], cw[512], rd[3 * 512];
 #if RTC_VERSION_MAJOR < 4
     struct RTCIntersectContext ictx;
     rtcInitIntersectContext(&ictx);
 #endif
     for (size_t t = begin; t < end; t++) {
         if (g->area[t] == 0.0) {
-            j->out[t] = NAN;
+            if (j->out)
+                j->out[t] = NAN;
+            if (j->aniso)
+                j->aniso[t] = NAN;
             continue;
         }
         double axis[3] = {-g->normal[3 * t], -g->normal[3 * t + 1], -g->normal[3 * t + 2]}, u[3], w[3];
@@ -144,9 +168,15 @@ static void sdf_range(void *ctx, size_t begin, size_t end, int worker)
                 continue;
             len[nv] = rh.ray.tfar;
             cw[nv] = d[2];
+            memcpy(rd + 3 * nv, d, 3 * sizeof *d);
             nv++;
         }
-        j->out[t] = ps_sdf_combine(len, cw, nv);
+        /* every valid ray: SDF's outlier cut (1.5 MAD) would drop a tube's long axial rays, the signal
+         * (computed first: the SDF's combine reorders len) */
+        if (j->aniso)
+            j->aniso[t] = ps_sdf_anisotropy(len, rd, nv);
+        if (j->out)
+            j->out[t] = ps_sdf_combine(len, cw, nv);
     }
 }
 
@@ -158,6 +188,16 @@ static void embree_error(void *user, enum RTCError code, const char *str)
 }
 
 int ps_sdf_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err)
+{
+    return ps_sdf_pair_compute(s, p, raw, NULL, err);
+}
+
+int ps_sdf_aniso_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err)
+{
+    return ps_sdf_pair_compute(s, p, NULL, raw, err);
+}
+
+int ps_sdf_pair_compute(const ps_shape *s, const ps_feature_params *p, double *raw, double *aniso, ps_error *err)
 {
     const ps_mesh *m = &s->mesh;
     int nrays = p->sdf_rays;
@@ -175,7 +215,7 @@ int ps_sdf_compute(const ps_shape *s, const ps_feature_params *p, double *raw, p
     rtcSetDeviceErrorFunction(dev, embree_error, &eerr);
     double lo[3], hi[3];
     ps_mesh_bbox(m, lo, hi);
-    sdf_job j = {.s = s, .nrays = nrays, .out = raw};
+    sdf_job j = {.s = s, .nrays = nrays, .out = raw, .aniso = aniso};
     for (int k = 0; k < 3; k++)
         j.origin[k] = 0.5 * (lo[k] + hi[k]);
     j.tnear = 1e-6 * ps_mesh_diag(m);

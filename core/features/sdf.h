@@ -22,4 +22,16 @@ void ps_sdf_normalize(const ps_shape *s, const ps_feature_params *p, double *val
  * weighted mean); NaN when n == 0. len and cosw are reordered. Exposed for tests. */
 double ps_sdf_combine(double *len, double *cosw, int n);
 
+/* Anisotropy of the same rays (mesh-independent, in [0, 1)): 0 on a slab or a ball, large on a tube,
+ * so it tells a finger from a palm or a handle from a cup's wall where their thickness is the same. NaN
+ * when no ray is valid. */
+int ps_sdf_aniso_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err);
+
+/* Both from one cast of the rays: raw[nt] the SDF, aniso[nt] the anisotropy (either may be NULL). */
+int ps_sdf_pair_compute(const ps_shape *s, const ps_feature_params *p, double *raw, double *aniso, ps_error *err);
+
+/* The anisotropy of one ray set: len[n] lengths, dir[3n] their cone-frame directions (axis +z). Exposed
+ * for tests. */
+double ps_sdf_anisotropy(const double *len, const double *dir, int n);
+
 #endif
