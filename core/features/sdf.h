@@ -1,6 +1,7 @@
 /* sdf.h — the Shape Diameter Function (Shapira et al. 2008) with Embree: from each triangle's centroid,
  * rays in a cone about the inward normal; hits on faces seen from their front (wrong side) are dropped,
- * lengths outside median +- 1.5 MAD are dropped, the rest averaged with cosine weights. */
+ * lengths outside median +- 1.5 MAD are dropped, the rest averaged with cosine weights. The same rays
+ * also give the anisotropy descriptor (a tube's against a slab's), from one cast. */
 #ifndef PS_SDF_H
 #define PS_SDF_H
 
