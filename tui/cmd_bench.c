@@ -1023,9 +1023,10 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             if (strcmp(v, "standard") == 0) /* the eight variants measured in BENCHMARKS.md */
                 v = "0.3,1,0.15/1,1,1/0.3,1,1/1,1,0.15/0.3,1,0.15:closest/1,1,1:closest/0.3,1,1:closest/1,1,0.15:closest";
-            else if (strcmp(v, "wide") == 0) /* the same eight at the anisotropy's default and at 1 */
-                v = "0.3,1,0.15,0.25/1,1,1,0.25/0.3,1,1,0.25/1,1,0.15,0.25/0.3,1,0.15,0.25:closest/1,1,1,0.25:closest/"
-                    "0.3,1,1,0.25:closest/1,1,0.15,0.25:closest/0.3,1,0.15,1/1,1,1,1/0.3,1,1,1/1,1,0.15,1/"
+            else if (strcmp(v, "wide") == 0) /* the same eight with the anisotropy nearly out of the decision
+                                              * graph (0.01; the network still reads it) and at 1 */
+                v = "0.3,1,0.15,0.01/1,1,1,0.01/0.3,1,1,0.01/1,1,0.15,0.01/0.3,1,0.15,0.01:closest/1,1,1,0.01:closest/"
+                    "0.3,1,1,0.01:closest/1,1,0.15,0.01:closest/0.3,1,0.15,1/1,1,1,1/0.3,1,1,1/1,1,0.15,1/"
                     "0.3,1,0.15,1:closest/1,1,1,1:closest/0.3,1,1,1:closest/1,1,0.15,1:closest";
             nw = 0;
             for (const char *q = v; *q && nw < MAX_VARIANTS;) {
@@ -1308,7 +1309,7 @@ const ps_command cmd_bench = {
     "       --try-weights A,S,G[,T][:mean|:closest]/... (T: the anisotropy's, default --weights'; the simulated user trains\n"
     "       with each descriptor weighting and keeps the one whose training result agrees best with its intent),\n"
     "       --try-weights standard: eight variants (AGD 0.3|1 x GC 0.15|1 x closest|mean), wide: the same eight\n"
-    "       at anisotropy 0.25 and 1 (sixteen); --pick-variant preview:\n"
+    "       at anisotropy 0.01 and 1 (sixteen); --pick-variant preview:\n"
     "       compare the variants by their best previews and train only the best one (default: train each),\n"
     "       --try-merge-flat D,D,... (after training, the simulated user tries each flat-border merge threshold,\n"
     "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"
