@@ -442,6 +442,14 @@ typedef struct final_job {
     ps_error *err;
 } final_job;
 
+/* Training shape i as the user accepted it, into faces[nf]: its kept box's patch labels, finished as the
+ * workstation's accept finishes them. */
+static int accepted_faces(const final_job *f, size_t i, uint32_t *faces)
+{
+    ps_patch_to_faces(&f->sh[i], f->acc + f->offset[i], faces);
+    return ps_finish_labels(&f->sh[i].shape, faces, &f->accp, &f->err[i]);
+}
+
 /* The review: training shape i's trained labelling, the model's segmentation of it and (with acc) the
  * labelling the user accepted, as the workstation writes it, each by its segments' 1 - RI to the user's
  * intent; the earlier stays on a tie. fl holds the trained labelling's and ends as the kept one. */
@@ -459,10 +467,9 @@ static int review_shape(const final_job *f, size_t i)
     for (int c = 1; rc == PS_OK && c <= 2; c++) { /* 1: the model's; 2: the accepted labelling */
         if (c == 1)
             rc = ps_segment(f->m, &f->sh[i], NULL, NULL, mine, &f->err[i]);
-        else if (f->acc) {
-            ps_patch_to_faces(&f->sh[i], f->acc + f->offset[i], mine);
-            rc = ps_finish_labels(sh, mine, &f->accp, &f->err[i]);
-        } else
+        else if (f->acc)
+            rc = accepted_faces(f, i, mine);
+        else
             break;
         if (rc)
             break;
@@ -488,9 +495,8 @@ static void final_range(void *ctx, size_t b, size_t e, int w)
             rc = ps_segment(f->m, &f->sh[i], NULL, NULL, f->fl[i], &f->err[i]);
             if (train)
                 f->took[i] = 1;
-        } else if (f->mode == TRAIN_FINAL_ACCEPTED) { /* as the workstation's accept writes it */
-            ps_patch_to_faces(&f->sh[i], f->acc + f->offset[i], f->fl[i]);
-            rc = ps_finish_labels(&f->sh[i].shape, f->fl[i], &f->accp, &f->err[i]);
+        } else if (f->mode == TRAIN_FINAL_ACCEPTED) {
+            rc = accepted_faces(f, i, f->fl[i]);
             f->took[i] = 2;
         } else {
             rc = ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], &f->err[i]);

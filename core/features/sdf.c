@@ -168,7 +168,8 @@ static void sdf_range(void *ctx, size_t begin, size_t end, int worker)
                 continue;
             len[nv] = rh.ray.tfar;
             cw[nv] = d[2];
-            memcpy(rd + 3 * nv, d, 3 * sizeof *d);
+            if (j->aniso) /* the directions matter only to the anisotropy */
+                memcpy(rd + 3 * nv, d, 3 * sizeof *d);
             nv++;
         }
         /* every valid ray: SDF's outlier cut (1.5 MAD) would drop a tube's long axial rays, the signal
