@@ -2,6 +2,7 @@
  * computed from the same sums in the same order whatever the thread count. d_c comes from the pairwise distance distribution:
  * every pair for small n, a fixed pseudo-random sample of 4M pairs beyond. */
 #include "dpc.h"
+#include "dpc_density.h"
 #include "parallel.h"
 
 #include <math.h>
@@ -74,67 +75,6 @@ static double dist2(const double *a, const double *b, size_t dim)
     for (size_t k = 0; k < dim; k++)
         s += (a[k] - b[k]) * (a[k] - b[k]);
     return s;
-}
-
-/* The density as a sum over pairs, each pair computed once: the points are cut into tiles, and a task
- * takes a pair of tiles (a <= b), adding every term to both points' partial sums for the other's tile
- * (sum[i * nt + b] and sum[k * nt + a]). No two tasks write the same entry, and every partial sum takes
- * its terms in increasing index order, so the result does not depend on threads or scheduling. The
- * Gaussian terms beyond 6 d_c (each below e^-36 of a neighbour's) are left out: exp was most of the cost,
- * and they cannot change which of two points is denser. */
-typedef struct dens_job {
-    const job *j;
-    size_t tile, nt;  /* tile size, tile count */
-    double *g;        /* n * nt Gaussian partial sums */
-    uint32_t *cnt;    /* n * nt neighbour counts */
-} dens_job;
-
-static void density_tiles(void *ctx, size_t b0, size_t e0, int w)
-{
-    (void)w;
-    dens_job *D = ctx;
-    const job *j = D->j;
-    size_t n = j->n, dim = j->dim, nt = D->nt, T = D->tile;
-    double dc = j->d->dc, dc2 = dc * dc, far2 = 36 * dc2;
-    for (size_t t = b0; t < e0; t++) {
-        /* task t: the t-th pair (a, b), a <= b, in row order */
-        size_t a = 0, rem = t;
-        while (rem >= nt - a)
-            rem -= nt - a, a++;
-        size_t b = a + rem;
-        size_t ie = (a + 1) * T < n ? (a + 1) * T : n, ke = (b + 1) * T < n ? (b + 1) * T : n;
-        for (size_t i = a * T; i < ie; i++) {
-            const double *xi = j->x + i * dim;
-            for (size_t k = a == b ? i + 1 : b * T; k < ke; k++) {
-                double dd2 = dist2(xi, j->x + k * dim, dim);
-                if (dd2 >= far2)
-                    continue;
-                double e = exp(-dd2 / dc2);
-                uint32_t c = sqrt(dd2) < dc;
-                D->g[i * nt + b] += e, D->cnt[i * nt + b] += c;
-                D->g[k * nt + a] += e, D->cnt[k * nt + a] += c;
-            }
-        }
-    }
-}
-
-static int density(const job *j, int threads)
-{
-    size_t n = j->n, T = n / 128 + 1 > 256 ? n / 128 + 1 : 256, nt = (n + T - 1) / T;
-    dens_job D = {j, T, nt, calloc(n * nt, sizeof *D.g), calloc(n * nt, sizeof *D.cnt)};
-    if (!D.g || !D.cnt) {
-        free(D.g), free(D.cnt);
-        return -1;
-    }
-    ps_parallel_for(threads, nt * (nt + 1) / 2, 1, density_tiles, &D);
-    for (size_t i = 0; i < n; i++) {
-        double g = 0, cnt = 0;
-        for (size_t b = 0; b < nt; b++)
-            g += D.g[i * nt + b], cnt += D.cnt[i * nt + b];
-        j->d->rho[i] = j->p->kernel == PS_DPC_GAUSSIAN ? g : cnt + g / (double)(n + 1);
-    }
-    free(D.g), free(D.cnt);
-    return 0;
 }
 
 /* i is denser than k: higher rho, ties to the lower index */
@@ -328,7 +268,7 @@ int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p
         d->dc = far > 0 ? 1e-3 * far : 1.0;
     }
     job j = {x, n, dim, p, d};
-    if (density(&j, p->threads)) {
+    if (ps_dpc_density(x, n, dim, d->dc, p->kernel == PS_DPC_GAUSSIAN, p->threads, d->rho)) {
         ps_dpc_free(d);
         return ps_fail(err, PS_EFAIL, "out of memory for density peaks of %zu points", n);
     }
