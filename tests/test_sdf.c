@@ -1,7 +1,8 @@
 /* test_sdf.c — the SDF against geometry: on a sphere every ray in the cone is a chord of length
  * 2 r cos(phi), so the estimator's exact answer is known; a narrow cone reads the diameter itself; on a
  * long cylinder the rays averaged around the axis read the diameter. The rays' anisotropy against the
- * exact chord lengths of a slab, a ball and a tube, and on meshes of each. */
+ * exact chord lengths of a slab, a ball and a tube, and on meshes of each. Lengths are double precision:
+ * a thin plate far from the origin reads its thickness to 1e-9. */
 #include "shapes.h"
 #include "testlib.h"
 
@@ -103,10 +104,37 @@ static void scale(void)
     shape_icosphere(&a, 1.0, 3);
     shape_icosphere(&b, 10.0, 3);
     double *va = sdf_of(&a, &sa, 120, 30), *vb = sdf_of(&b, &sb, 120, 30);
-    for (size_t t = 0; t < sa.mesh.nt; t += 13)
-        CHECK_NEAR(vb[t], 10 * va[t], 1e-4 * vb[t]);
+    for (size_t t = 0; t < sa.mesh.nt; t += 13) /* the same triangles hit, lengths in double */
+        CHECK_NEAR(vb[t], 10 * va[t], 1e-12 * vb[t]);
     free(va), free(vb);
     ps_shape_free(&sa), ps_shape_free(&sb);
+}
+
+/* A 20 x 20 plate 0.01 thick: every ray from a big face meets the other face at 0.01 / cos(theta), so the
+ * SDF there is known. To 1e-9 it holds only with lengths computed in double: Embree's float distance from
+ * a ray origin 10 units out is off by about 1e-4 of the thickness. */
+static void thin_plate(void)
+{
+    ps_mesh m;
+    ps_shape s;
+    shape_cube(&m, 0, 0, 0);
+    for (size_t i = 0; i < m.nv; i++)
+        m.v[3 * i] *= 20, m.v[3 * i + 1] *= 20, m.v[3 * i + 2] *= 0.01;
+    double *v = sdf_of(&m, &s, 120, 30);
+    double d[3 * 30], len[30], cw[30];
+    ps_sdf_cone_dirs(120, 30, d);
+    for (int i = 0; i < 30; i++)
+        len[i] = 0.01 / d[3 * i + 2], cw[i] = d[3 * i + 2];
+    double want = ps_sdf_combine(len, cw, 30);
+    int big = 0;
+    for (size_t t = 0; t < s.mesh.nt; t++)
+        if (fabs(s.geom.normal[3 * t + 2]) > 0.5) {
+            CHECK_NEAR(v[t], want, 1e-9 * want);
+            big++;
+        }
+    CHECK(big == 4);
+    free(v);
+    ps_shape_free(&s);
 }
 
 static double *aniso_of(ps_mesh *m, ps_shape *s)
@@ -206,5 +234,6 @@ int main(void)
     RUN(sphere);
     RUN(cylinder);
     RUN(scale);
+    RUN(thin_plate);
     TEST_END();
 }
