@@ -245,21 +245,25 @@ int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p
         size_t k = 0;
         for (size_t i = 0; i < n; i++)
             for (size_t j = i + 1; j < n; j++)
-                pd[k++] = dist(x + i * dim, x + j * dim, dim);
+                pd[k++] = dist2(x + i * dim, x + j * dim, dim);
     } else {
         uint64_t r = 0x9E3779B97F4A7C15ull;
+        int small = n <= UINT32_MAX;
         for (size_t k = 0; k < ns; k++) {
             size_t i, j;
             do {
+                /* 32-bit remainders where n fits, the same numbers as 64-bit ones at a fraction of the
+                 * cost: the sample was most of the serial part */
                 r = r * 6364136223846793005ull + 1442695040888963407ull;
-                i = (size_t)(r >> 33) % n;
+                i = small ? (uint32_t)(r >> 33) % (uint32_t)n : (size_t)(r >> 33) % n;
                 r = r * 6364136223846793005ull + 1442695040888963407ull;
-                j = (size_t)(r >> 33) % n;
+                j = small ? (uint32_t)(r >> 33) % (uint32_t)n : (size_t)(r >> 33) % n;
             } while (i == j);
-            pd[k] = dist(x + i * dim, x + j * dim, dim);
+            pd[k] = dist2(x + i * dim, x + j * dim, dim);
         }
     }
-    d->dc = select_kth(pd, ns, (size_t)(p->neighbour_rate * (double)(ns - 1)));
+    /* squared distances, one square root for the one selected: sqrt keeps the order, so it is the same */
+    d->dc = sqrt(select_kth(pd, ns, (size_t)(p->neighbour_rate * (double)(ns - 1))));
     free(pd);
     if (!(d->dc > 0)) { /* many identical points: fall back to a scale that still separates the rest */
         double far = 0;

@@ -18,20 +18,54 @@ typedef double vd __attribute__((vector_size(LANES * sizeof(double))));
 typedef int64_t vi __attribute__((vector_size(LANES * sizeof(int64_t))));
 
 typedef struct dens_job {
-    const double *xt; /* dim * (n + LANES): coordinates column by column, each column padded */
+    const double *xt; /* dim * (n + 2 LANES): coordinates column by column, each column padded */
     size_t n, dim, tile, nt, stride;
     double dc2, cut2, inv_dc2; /* cut2: the count's bound, sqrt(d2) < dc exactly when d2 < cut2 */
     double *g, *cnt;           /* n * nt partial sums: Gaussian terms and neighbour counts */
-    double *scratch;           /* per worker: a tile's column sums, 2 * (tile + LANES) */
+    double *scratch;           /* per worker: a tile's column sums, 2 * (tile + 2 LANES) */
 } dens_job;
 
+/* One step: point i against the four points from k (those at ke or beyond masked out): the Gaussian terms
+ * within 6 dc into *e, the neighbours closer than dc into *c (1 or 0). exp(-v), v in [0, 36], to about
+ * 2e-16 relative: 2^-(v log2 e) split into an integer n (rounded by adding 1.5 * 2^52) and f in [-1/2, 1/2];
+ * 2^f by its Taylor series in f ln 2 to degree 12 (remainder below 2e-16; Estrin's scheme, whose short
+ * dependency chains keep the lanes busy), then n added to the exponent. */
+#define DENSITY_STEP(SUF, ATTR)                                                                                \
+    ATTR static inline void step_##SUF(const dens_job *D, size_t i, size_t k, size_t ke, vd *e, vd *c)         \
+    {                                                                                                          \
+        const vd far = {36, 36, 36, 36}, zero = {0, 0, 0, 0}, big = zero + 0x1.8p52;                           \
+        size_t S = D->stride;                                                                                  \
+        vd d2 = zero;                                                                                          \
+        for (size_t q = 0; q < D->dim; q++) {                                                                  \
+            vd xk, xi = zero + D->xt[q * S + i];                                                               \
+            memcpy(&xk, D->xt + q * S + k, sizeof xk);                                                         \
+            d2 += (xk - xi) * (xk - xi);                                                                       \
+        }                                                                                                      \
+        vi idx = {(int64_t)k, (int64_t)k + 1, (int64_t)k + 2, (int64_t)k + 3};                                 \
+        vi in = idx < (int64_t)ke;                                                                             \
+        vd v = d2 * D->inv_dc2;                                                                                \
+        vi near = v < far;                                                                                     \
+        v = (vd)(((vi)v & near) | ((vi)far & ~near));                                                          \
+        vd t = v * -1.4426950408889634, rn = (t + big) - big;                                                  \
+        vd z = (t - rn) * 0.6931471805599453, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;                         \
+        vd q0 = (z + 1) + (z * (1.0 / 6) + 0.5) * z2;                                                          \
+        vd q1 = (z * (1.0 / 120) + (1.0 / 24)) + (z * (1.0 / 5040) + (1.0 / 720)) * z2;                        \
+        vd q2 = (z * (1.0 / 362880) + (1.0 / 40320)) + (z * (1.0 / 39916800) + (1.0 / 3628800)) * z2;          \
+        vd p = (q0 + q1 * z4) + (q2 + z4 * (1.0 / 479001600)) * z8;                                            \
+        p = (vd)((vi)p + (((vi)(t + big) - (vi)big) << 52));                                                   \
+        *e = (vd)((vi)p & near & in);                                                                          \
+        *c = (vd)((vi)(zero + 1) & (d2 < D->cut2) & in);                                                       \
+    }
+
+/* Two steps an iteration, so the two exp chains overlap; their terms are still added in index order. */
 #define DENSITY_TILES(SUF, ATTR)                                                                               \
+    DENSITY_STEP(SUF, ATTR)                                                                                    \
     ATTR static void tiles_##SUF(void *ctx, size_t b0, size_t e0, int w)                                       \
     {                                                                                                          \
         dens_job *D = ctx;                                                                                     \
-        size_t n = D->n, dim = D->dim, nt = D->nt, T = D->tile, S = D->stride;                                 \
-        double *colg = D->scratch + (size_t)w * 2 * (T + LANES), *colc = colg + T + LANES;                     \
-        const vd far = {36, 36, 36, 36}, zero = {0, 0, 0, 0};                                                  \
+        size_t n = D->n, nt = D->nt, T = D->tile;                                                              \
+        double *colg = D->scratch + (size_t)w * 2 * (T + 2 * LANES), *colc = colg + T + 2 * LANES;             \
+        const vd zero = {0, 0, 0, 0};                                                                          \
         for (size_t t = b0; t < e0; t++) {                                                                     \
             /* task t: the t-th pair of tiles (a, b), a <= b, in row order */                                  \
             size_t a = 0, rem = t;                                                                             \
@@ -39,35 +73,20 @@ typedef struct dens_job {
                 rem -= nt - a, a++;                                                                            \
             size_t b = a + rem, k0 = b * T;                                                                    \
             size_t ie = (a + 1) * T < n ? (a + 1) * T : n, ke = (b + 1) * T < n ? (b + 1) * T : n;             \
-            memset(colg, 0, 2 * (T + LANES) * sizeof *colg);                                                   \
+            memset(colg, 0, 2 * (T + 2 * LANES) * sizeof *colg);                                               \
             for (size_t i = a * T; i < ie; i++) {                                                              \
                 vd rg = zero, rc = zero;                                                                       \
-                for (size_t k = a == b ? i + 1 : k0; k < ke; k += LANES) {                                     \
-                    vd d2 = zero;                                                                              \
-                    for (size_t c = 0; c < dim; c++) {                                                         \
-                        vd xk, xi = zero + D->xt[c * S + i];                                                   \
-                        memcpy(&xk, D->xt + c * S + k, sizeof xk);                                             \
-                        d2 += (xk - xi) * (xk - xi);                                                           \
+                for (size_t k = a == b ? i + 1 : k0; k < ke; k += 2 * LANES) {                                 \
+                    vd e[2], c[2], cg, cc;                                                                     \
+                    step_##SUF(D, i, k, ke, &e[0], &c[0]);                                                     \
+                    step_##SUF(D, i, k + LANES, ke, &e[1], &c[1]);                                             \
+                    for (int h = 0; h < 2; h++) {                                                              \
+                        double *pg = colg + (k - k0) + h * LANES, *pc = colc + (k - k0) + h * LANES;           \
+                        rg += e[h], rc += c[h];                                                                \
+                        memcpy(&cg, pg, sizeof cg), memcpy(&cc, pc, sizeof cc);                                \
+                        cg += e[h], cc += c[h];                                                                \
+                        memcpy(pg, &cg, sizeof cg), memcpy(pc, &cc, sizeof cc);                                \
                     }                                                                                          \
-                    vi idx = {(int64_t)k, (int64_t)k + 1, (int64_t)k + 2, (int64_t)k + 3};                     \
-                    vi in = idx < (int64_t)ke;                                                                 \
-                    vd v = d2 * D->inv_dc2;                                                                    \
-                    vi near = (v < far) & in;                                                                  \
-                    vd vc = (vd)(((vi)v & (v < far)) | ((vi)far & ~(v < far)));                                \
-                    /* exp(-vc), vc in [0, 36], to about 1e-14 relative: exp(-vc/64) by its Taylor series   \
-                     * to degree 14 (the remainder is below 2e-16 on [0, 0.5625]), then squared six times */ \
-                    vd y = vc * -(1.0 / 64), p = y * (1.0 / 14) + 1;                                           \
-                    for (int q = 13; q >= 1; q--)                                                              \
-                        p = p * y * (1.0 / q) + 1;                                                             \
-                    for (int s = 0; s < 6; s++)                                                                \
-                        p = p * p;                                                                             \
-                    vd e = (vd)((vi)p & near);                                                                 \
-                    vd c = (vd)((vi)(zero + 1) & (d2 < D->cut2) & in);                                         \
-                    rg += e, rc += c;                                                                          \
-                    vd cg, cc;                                                                                 \
-                    memcpy(&cg, colg + (k - k0), sizeof cg), memcpy(&cc, colc + (k - k0), sizeof cc);          \
-                    cg += e, cc += c;                                                                          \
-                    memcpy(colg + (k - k0), &cg, sizeof cg), memcpy(colc + (k - k0), &cc, sizeof cc);          \
                 }                                                                                              \
                 D->g[i * nt + b] += (rg[0] + rg[1]) + (rg[2] + rg[3]);                                         \
                 D->cnt[i * nt + b] += (rc[0] + rc[1]) + (rc[2] + rc[3]);                                       \
@@ -94,7 +113,7 @@ static tiles_fn pick(void) { return tiles_generic; }
 
 int ps_dpc_density(const double *x, size_t n, size_t dim, double dc, int gaussian, int threads, double *rho)
 {
-    size_t T = n / 128 + 1 > 256 ? n / 128 + 1 : 256, nt = (n + T - 1) / T, S = n + LANES;
+    size_t T = n / 128 + 1 > 256 ? n / 128 + 1 : 256, nt = (n + T - 1) / T, S = n + 2 * LANES;
     double cut2 = dc * dc;
     while (sqrt(cut2) < dc) /* the least d2 with sqrt(d2) >= dc: counts agree with the scalar test */
         cut2 = nextafter(cut2, INFINITY);
@@ -102,7 +121,7 @@ int ps_dpc_density(const double *x, size_t n, size_t dim, double dc, int gaussia
         cut2 = nextafter(cut2, 0);
     dens_job D = {calloc(dim * S, sizeof(double)), n, dim, T, nt, S, dc * dc, cut2, 1 / (dc * dc),
                   calloc(n * nt, sizeof(double)), calloc(n * nt, sizeof(double)),
-                  malloc((size_t)(threads > 1 ? threads : 1) * 2 * (T + LANES) * sizeof(double))};
+                  malloc((size_t)(threads > 1 ? threads : 1) * 2 * (T + 2 * LANES) * sizeof(double))};
     if (!D.xt || !D.g || !D.cnt || !D.scratch) {
         free((void *)D.xt), free(D.g), free(D.cnt), free(D.scratch);
         return -1;
