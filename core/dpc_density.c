@@ -102,16 +102,26 @@ typedef void (*tiles_fn)(void *, size_t, size_t, int);
 
 #if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
 DENSITY_TILES(avx2, __attribute__((target("avx2"))))
-static tiles_fn pick(void)
+static tiles_fn pick(int generic)
 {
     __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") ? tiles_avx2 : tiles_generic;
+    return !generic && __builtin_cpu_supports("avx2") ? tiles_avx2 : tiles_generic;
 }
 #else
-static tiles_fn pick(void) { return tiles_generic; }
+static tiles_fn pick(int generic)
+{
+    (void)generic;
+    return tiles_generic;
+}
 #endif
 
 int ps_dpc_density(const double *x, size_t n, size_t dim, double dc, int gaussian, int threads, double *rho)
+{
+    return ps_dpc_density_kernel(x, n, dim, dc, gaussian, threads, 0, rho);
+}
+
+int ps_dpc_density_kernel(const double *x, size_t n, size_t dim, double dc, int gaussian, int threads, int generic,
+                          double *rho)
 {
     size_t T = n / 128 + 1 > 256 ? n / 128 + 1 : 256, nt = (n + T - 1) / T, S = n + 2 * LANES;
     double cut2 = dc * dc;
@@ -130,7 +140,7 @@ int ps_dpc_density(const double *x, size_t n, size_t dim, double dc, int gaussia
     for (size_t i = 0; i < n; i++)
         for (size_t c = 0; c < dim; c++)
             xt[c * S + i] = x[i * dim + c];
-    ps_parallel_for(threads, nt * (nt + 1) / 2, 1, pick(), &D);
+    ps_parallel_for(threads, nt * (nt + 1) / 2, 1, pick(generic), &D);
     for (size_t i = 0; i < n; i++) {
         double g = 0, cnt = 0;
         for (size_t b = 0; b < nt; b++)

@@ -10,5 +10,8 @@
  * gaussian = 1: the sum of exp(-(d/dc)^2) over 6 dc. Terms beyond 6 dc (below e^-36 of a neighbour's)
  * cannot change which of two points is denser. Returns -1 when out of memory. */
 int ps_dpc_density(const double *x, size_t n, size_t dim, double dc, int gaussian, int threads, double *rho);
+/* The same with the generic kernel forced (generic = 1) even where AVX2 is there: for the tests. */
+int ps_dpc_density_kernel(const double *x, size_t n, size_t dim, double dc, int gaussian, int threads, int generic,
+                          double *rho);
 
 #endif

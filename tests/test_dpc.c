@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "../core/dpc.h"
+#include "../core/dpc_density.h"
 #include "../core/metrics.h"
 #include "../core/segmenter.h"
 
@@ -93,7 +94,7 @@ static void blobs(void)
 
 /* The density over tiles of points (pairs computed once, several tiles and a partial last one here)
  * against the per-point sums of the definition: the cutoff count exactly (the integer part), the
- * Gaussian to rounding, and bit for bit the same for one thread or three. */
+ * Gaussian to rounding, and bit for bit the same for one thread or three and for the generic kernel. */
 static void tiled_density(void)
 {
     size_t n = 1100;
@@ -129,6 +130,11 @@ static void tiled_density(void)
             badcount += !kern && (size_t)floor(d.rho[i]) != cnt;
         }
         CHECK(worst < 1e-12 && badcount == 0);
+        /* the generic kernel gives the AVX2 one's bits */
+        double *rg = malloc(n * sizeof *rg);
+        CHECK(ps_dpc_density_kernel(x, n, 3, d.dc, kern, 2, 1, rg) == 0);
+        CHECK(memcmp(rg, d.rho, n * sizeof *rg) == 0);
+        free(rg);
         ps_dpc_free(&d), ps_dpc_free(&d3);
     }
     free(x);
