@@ -16,6 +16,7 @@
 
 typedef double vd __attribute__((vector_size(LANES * sizeof(double))));
 typedef int64_t vi __attribute__((vector_size(LANES * sizeof(int64_t))));
+typedef uint64_t vu __attribute__((vector_size(LANES * sizeof(uint64_t))));
 
 typedef struct dens_job {
     const double *xt; /* dim * (n + 2 LANES): coordinates column by column, each column padded */
@@ -52,7 +53,8 @@ typedef struct dens_job {
         vd q1 = (z * (1.0 / 120) + (1.0 / 24)) + (z * (1.0 / 5040) + (1.0 / 720)) * z2;                        \
         vd q2 = (z * (1.0 / 362880) + (1.0 / 40320)) + (z * (1.0 / 39916800) + (1.0 / 3628800)) * z2;          \
         vd p = (q0 + q1 * z4) + (q2 + z4 * (1.0 / 479001600)) * z8;                                            \
-        p = (vd)((vi)p + (((vi)(t + big) - (vi)big) << 52));                                                   \
+        /* unsigned: n < 0 wraps, and no negative number is shifted */                                         \
+        p = (vd)((vu)p + (((vu)(t + big) - (vu)big) << 52));                                                   \
         *e = (vd)((vi)p & near & in);                                                                          \
         *c = (vd)((vi)(zero + 1) & (d2 < D->cut2) & in);                                                       \
     }
