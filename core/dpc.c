@@ -1,6 +1,7 @@
-/* dpc.c — work split in fixed chunks (points, or pairs of tiles of points for the density): every result is
- * computed from the same sums in the same order whatever the thread count. d_c comes from the pairwise distance distribution:
- * every pair for small n, a fixed pseudo-random sample of 4M pairs beyond. */
+/* dpc.c — work split in fixed chunks of points (the density, in dpc_density.c, in pairs of tiles of points):
+ * every result is computed from the same sums in the same order whatever the thread count. d_c comes from
+ * the pairwise distance distribution: every pair for small n, a fixed pseudo-random sample of 4M pairs
+ * beyond. */
 #include "dpc.h"
 #include "dpc_density.h"
 #include "parallel.h"

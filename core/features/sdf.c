@@ -166,9 +166,9 @@ static void sdf_range(void *ctx, size_t begin, size_t end, int worker)
             /* from inside, the far wall is seen from its back: its outward normal runs with the ray */
             if (v3_dot(hn, dir) <= 0.0 || rh.hit.primID == t)
                 continue;
-            /* the distance to the hit triangle's plane in double, not Embree's float tfar: that one
-             * changes in its last bits with the instruction set Embree picks (SSE, AVX2, AVX-512), and
-             * features must not depend on the machine */
+            /* the distance to the hit triangle's plane in double, not Embree's float tfar: that one is
+             * off by about 1e-7 of the ray origin's coordinates, and its last bits change with the
+             * kernels Embree picks */
             const double *v0 = j->s->mesh.v + 3 * (size_t)j->s->mesh.tri[3 * (size_t)rh.hit.primID];
             double rel[3] = {v0[0] - g->centroid[3 * t], v0[1] - g->centroid[3 * t + 1], v0[2] - g->centroid[3 * t + 2]};
             len[nv] = v3_dot(hn, rel) / v3_dot(hn, dir);
@@ -212,9 +212,9 @@ int ps_sdf_pair_compute(const ps_shape *s, const ps_feature_params *p, double *r
     if (!(p->sdf_cone_deg > 0 && p->sdf_cone_deg < 180))
         return ps_fail(err, PS_EUSAGE, "SDF cone angle must be in (0, 180) degrees (got %g)", p->sdf_cone_deg);
     char cfg[64];
-    /* Embree's BVH and triangle layout change with the instruction set it picks (AVX2 and AVX-512 builds
-     * of the same scene find a different triangle now and then), so it is capped at SSE4.2: the same
-     * features on every x86-64 machine, for a few per cent of the ray casting's time */
+    /* Embree's BVH and triangle layout change with the instruction set it picks: its AVX2 kernels gave
+     * other features than its SSE2, SSE4.2 and AVX ones (which agree). Capped at SSE4.2, the machine's
+     * instruction set does not change the features, for a few per cent of the ray casting's time. */
 #if defined(__x86_64__) || defined(__i386__)
     snprintf(cfg, sizeof cfg, "threads=%d,max_isa=sse4.2", p->threads > 0 ? p->threads : 1);
 #else
