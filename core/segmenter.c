@@ -524,11 +524,11 @@ static void fresh_range(void *ctx, size_t b, size_t e, int w)
     }
 }
 
-/* fresh_job over nmodels models with count networks each, trained for twice the first round's epochs;
+/* fresh_job over nmodels models with count networks each, trained for `epochs` (0: twice the first round's);
  * with warm, that network also goes on training (wmp) on the rows of model 0, alongside */
 static int train_fresh(ps_model *models, size_t nmodels, const double *const *x, const uint32_t *const *y,
                        const double *const *cw, const size_t *n, size_t in, size_t k, int first, int count, uint64_t salt,
-                       const ps_seg_params *p, ps_mlp *warm, const ps_mlp_train_params *wmp, ps_error *err)
+                       const ps_seg_params *p, int epochs, ps_mlp *warm, const ps_mlp_train_params *wmp, ps_error *err)
 {
     size_t nf = nmodels * (size_t)count, nt = nf + (warm != NULL);
     int *rcs = calloc(nt + 1, sizeof *rcs);
@@ -540,7 +540,7 @@ static int train_fresh(ps_model *models, size_t nmodels, const double *const *x,
     fresh_job J = {models, x, cw, y, n, in, k, first, count, p->mlp.seed, salt, p->mlp, nf, warm, p->mlp, rcs, errs};
     if (warm)
         J.wmp = *wmp;
-    J.mp.epochs = 2 * p->mlp.epochs;
+    J.mp.epochs = epochs > 0 ? epochs : 2 * p->mlp.epochs;
     ps_parallel_for(p->threads, nt, 1, fresh_range, &J);
     int rc = ps_first_error(rcs, errs, (unsigned long)nt, err);
     free(rcs), free(errs);
@@ -660,7 +660,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
          * trained as long as the alternating one was in all (twice the first round's epochs), while the
          * alternating one takes its last round on them */
         rc = train_fresh(out, 1, (const double *const *)&xm, (const uint32_t *const *)&labels, (const double *const *)&cw, &n, in, k, 1,
-                         p->nets - 1, 0, p, &out->mlp[0], &mp, err);
+                         p->nets - 1, 0, p, 0, &out->mlp[0], &mp, err);
     else
         rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err);
     free(cw), free(larea);
@@ -672,7 +672,7 @@ done:
 }
 
 int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
-                   int nets, ps_model *folds, ps_error *err)
+                   int nets, int epochs, ps_model *folds, ps_error *err)
 {
     if (nfolds < 2 || nfolds > j->ns || nets < 1 || nets > PS_MAX_NETS)
         return ps_fail(err, PS_EUSAGE, "folds: %zu folds of %zu shapes with %d networks each is not possible", nfolds,
@@ -709,9 +709,9 @@ int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, 
     }
     if (rc != PS_OK)
         rc = ps_fail(err, PS_EFAIL, "out of memory");
-    else /* as the ensemble's members are trained */
+    else /* as the ensemble's members are trained, or for `epochs` */
         rc = train_fresh(folds, nfolds, (const double *const *)x, (const uint32_t *const *)y, (const double *const *)cw,
-                         n, in, k, 0, nets, 104729u, p, NULL, NULL, err);
+                         n, in, k, 0, nets, 104729u, p, epochs, NULL, NULL, err);
     for (size_t f = 0; f < nfolds; f++) {
         if (rc == PS_OK) {
             folds[f].k = m->k, folds[f].feat_sigma = m->feat_sigma, folds[f].params = m->params;

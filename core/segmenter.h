@@ -133,10 +133,11 @@ int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, con
  * ensemble's members are, on the final labels[j->n] of every shape s with s % nfolds != f, so shape s is one
  * the networks of folds[s % nfolds] never saw. Each fold keeps m's parameters (nets excepted), k and feature
  * scale: segmenting a training shape with its fold is how m would do on a new shape. folds[nfolds] are the
- * caller's (ps_model_free each). Errors: PS_EUSAGE for fewer than 2 folds, more than j->ns, or nets outside
+ * caller's (ps_model_free each). epochs > 0: each network trains that long instead (the members' twice the
+ * first round's, epochs 0). Errors: PS_EUSAGE for fewer than 2 folds, more than j->ns, or nets outside
  * 1..PS_MAX_NETS; PS_EFAIL. */
 int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
-                   int nets, ps_model *folds, ps_error *err);
+                   int nets, int epochs, ps_model *folds, ps_error *err);
 
 /* Segments a prepared shape with the model: labels per file face (face_labels[nf]). With patch_prior
  * (P_sdpc rows of this shape's patches, or NULL) the prior joins the unary as in training. */

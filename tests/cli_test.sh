@@ -193,6 +193,18 @@ check bench-bad-final 2 "--train-final: expected labels, model, review, accepted
 check bench-bad-folds 2 "--tune-folds: expected an integer in 2..15" -- "$P" bench category "$T/cat5" --tune-folds 1
 check bench-bad-fold-nets 2 "--fold-nets: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --fold-nets 9
 check bench-bad-pick-top 2 "--pick-top: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --pick-top 0
+check bench-bad-fold-epochs 2 "--fold-epochs: expected an integer in 1..100000" -- "$P" bench category "$T/cat5" --fold-epochs 0
+# the folds' networks train twice bench's 20 epochs unless told: 40 is the default exactly, 3 is not
+check bench-fold-epochs 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --tune-post --train-final model \
+    --tune-folds 2 --fold-nets 2 --fold-epochs 40 --json "$T/fe40.json"
+check bench-fold-epochs-short 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --tune-post --train-final model \
+    --tune-folds 2 --fold-nets 2 --fold-epochs 3 --json "$T/fe3.json"
+python3 -c '
+import json, sys
+m, a, b = (json.load(open(f))["categories"][0] for f in sys.argv[1:4])
+assert m["fold_rand_index"] == a["fold_rand_index"] and m["test"] == a["test"], (m["fold_rand_index"], a["fold_rand_index"])
+assert b["fold_rand_index"] != m["fold_rand_index"], b["fold_rand_index"]
+' "$T/fm.json" "$T/fe40.json" "$T/fe3.json" && echo "ok   bench-fold-epochs-json" || { echo "FAIL bench-fold-epochs-json"; fails=$((fails + 1)); }
 # the two best previews trained, kept by their folds: the JSON has the folds' score and one of the two
 check bench-pick-top 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1/1,1,0.15 \
     --pick-variant preview --pick-top 2 --tune-folds 3 --json "$T/pt.json"

@@ -374,8 +374,8 @@ static void folds(void)
     CHECK_OK(ps_joint_rows(sh, NTRAIN, &j, &e), &e);
     ps_model fa[2], fb[2], fc[2], m2 = m;
     m2.params.threads = 2;
-    CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, fa, &e), &e);
-    CHECK_OK(ps_train_folds(&m2, sh, &j, lab, 2, 2, fb, &e), &e);
+    CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, 0, fa, &e), &e);
+    CHECK_OK(ps_train_folds(&m2, sh, &j, lab, 2, 2, 0, fb, &e), &e);
     for (int f = 0; f < 2; f++) {
         CHECK(fa[f].k == m.k && fa[f].feat_sigma == m.feat_sigma && fa[f].params.nets == 2);
         CHECK(same_net(&fa[f].mlp[0], &fb[f].mlp[0]) && same_net(&fa[f].mlp[1], &fb[f].mlp[1]));
@@ -386,13 +386,13 @@ static void folds(void)
     for (size_t s = 0; s < NTRAIN; s += 2) /* the shapes of fold 0 */
         for (size_t i = j.offset[s]; i < j.offset[s + 1]; i++)
             poison[i] = (poison[i] + 1) % m.k;
-    CHECK_OK(ps_train_folds(&m, sh, &j, poison, 2, 2, fc, &e), &e);
+    CHECK_OK(ps_train_folds(&m, sh, &j, poison, 2, 2, 0, fc, &e), &e);
     CHECK(same_net(&fa[0].mlp[0], &fc[0].mlp[0]) && same_net(&fa[0].mlp[1], &fc[0].mlp[1]));
     CHECK(!same_net(&fa[1].mlp[0], &fc[1].mlp[0]));
     ps_model bad[NTRAIN + 1];
-    CHECK(ps_train_folds(&m, sh, &j, lab, 1, 1, bad, &e) == PS_EUSAGE);
-    CHECK(ps_train_folds(&m, sh, &j, lab, NTRAIN + 1, 1, bad, &e) == PS_EUSAGE);
-    CHECK(ps_train_folds(&m, sh, &j, lab, 2, PS_MAX_NETS + 1, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, 1, 1, 0, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, NTRAIN + 1, 1, 0, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, 2, PS_MAX_NETS + 1, 0, bad, &e) == PS_EUSAGE);
 
     ps_model q = m; /* references as in tune_cleanup */
     q.params.min_segment = 0.02, q.params.merge_flat = 4 * M_PI / 180;

@@ -154,6 +154,7 @@ typedef struct bench_opts {
     int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
     int tune_folds;    /* >= 2: the clean-up is tuned on each training shape as segmented by a fold's networks */
     int fold_nets;     /* networks per fold */
+    int fold_epochs;   /* their epochs (0: as the model's fresh members) */
     int pick_top;      /* --pick-variant preview: the best pick_top previews are trained, kept by their folds */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
     double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
@@ -730,7 +731,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
             double t5 = now();
             if (!(by = malloc((size_t)nt * sizeof *by)))
                 rc = ps_fail(err, PS_EFAIL, "out of memory");
-            else if ((rc = ps_train_folds(&m, sh, &j, lab, nfold, bo->fold_nets, folds, err)) == PS_OK)
+            else if ((rc = ps_train_folds(&m, sh, &j, lab, nfold, bo->fold_nets, bo->fold_epochs, folds, err)) == PS_OK)
                 for (int i = 0; i < nt; i++)
                     by[i] = &folds[(size_t)i % nfold];
             else
@@ -1100,6 +1101,10 @@ static int run(int argc, char **argv, const ps_globals *g)
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, PS_MAX_NETS, &x))
                 return EXIT_USAGE;
             o.fold_nets = (int)x;
+        } else if (strcmp(s, "--fold-epochs") == 0) {
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 100000, &x))
+                return EXIT_USAGE;
+            o.fold_epochs = (int)x;
         } else if (strcmp(s, "--pick-top") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 8, &x))
                 return EXIT_USAGE;
@@ -1339,7 +1344,8 @@ const ps_command cmd_bench = {
     "       workstation's labels/<name>.seg; or whichever of all three agrees best), --tune-folds F (--tune-post\n"
     "       on each training shape as segmented by networks of F cross-validation folds that never saw it, as a\n"
     "       new shape is),\n"
-    "       --fold-nets N (networks per fold, default 1), --pick-top N (--pick-variant preview trains the N best\n"
+    "       --fold-nets N (networks per fold, default 1), --fold-epochs E (their epochs, default twice --epochs),\n"
+    "       --pick-top N (--pick-variant preview trains the N best\n"
     "       previews and keeps the one whose folds agree best with the intent; without --tune-folds, the one\n"
     "       whose training shapes do)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
