@@ -131,7 +131,7 @@ int ps_dpc_density_kernel(const double *x, size_t n, size_t dim, double dc, int 
         cut2 = nextafter(cut2, INFINITY);
     while (cut2 > 0 && sqrt(nextafter(cut2, 0)) >= dc)
         cut2 = nextafter(cut2, 0);
-    dens_job D = {calloc(dim * S, sizeof(double)), n, dim, T, nt, S, dc * dc, cut2, 1 / (dc * dc),
+    dens_job D = {calloc(dim * S + 1, sizeof(double)), n, dim, T, nt, S, dc * dc, cut2, 1 / (dc * dc),
                   calloc(n * nt, sizeof(double)), calloc(n * nt, sizeof(double)),
                   malloc((size_t)(threads > 1 ? threads : 1) * 2 * (T + 2 * LANES) * sizeof(double))};
     if (!D.xt || !D.g || !D.cnt || !D.scratch) {
