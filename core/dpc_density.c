@@ -21,7 +21,7 @@ typedef uint64_t vu __attribute__((vector_size(LANES * sizeof(uint64_t))));
 typedef struct dens_job {
     const double *xt; /* dim * (n + 2 LANES): coordinates column by column, each column padded */
     size_t n, dim, tile, nt, stride;
-    double dc2, cut2, inv_dc2; /* cut2: the count's bound, sqrt(d2) < dc exactly when d2 < cut2 */
+    double cut2, inv_dc2; /* cut2: the count's bound, sqrt(d2) < dc exactly when d2 < cut2 */
     double *g, *cnt;           /* n * nt partial sums: Gaussian terms and neighbour counts */
     double *scratch;           /* per worker: a tile's column sums, 2 * (tile + 2 LANES) */
 } dens_job;
@@ -131,7 +131,7 @@ int ps_dpc_density_kernel(const double *x, size_t n, size_t dim, double dc, int 
         cut2 = nextafter(cut2, INFINITY);
     while (cut2 > 0 && sqrt(nextafter(cut2, 0)) >= dc)
         cut2 = nextafter(cut2, 0);
-    dens_job D = {calloc(dim * S + 1, sizeof(double)), n, dim, T, nt, S, dc * dc, cut2, 1 / (dc * dc),
+    dens_job D = {calloc(dim * S + 1, sizeof(double)), n, dim, T, nt, S, cut2, 1 / (dc * dc),
                   calloc(n * nt, sizeof(double)), calloc(n * nt, sizeof(double)),
                   malloc((size_t)(threads > 1 ? threads : 1) * 2 * (T + 2 * LANES) * sizeof(double))};
     if (!D.xt || !D.g || !D.cnt || !D.scratch) {
