@@ -149,6 +149,36 @@ int ps_patch_rand_init(ps_patch_rand *r, const ps_shape *s, const ps_patch_graph
     return PS_OK;
 }
 
+static void *dup_array(const void *src, size_t n, size_t size)
+{
+    void *d = malloc(n * size + 1);
+    if (d && n)
+        memcpy(d, src, n * size);
+    return d;
+}
+
+int ps_patch_rand_clone(ps_patch_rand *dst, const ps_patch_rand *src, ps_error *err)
+{
+    size_t np = src->np, nc = src->cstart[np], nadj = src->astart[np], nref = src->nref;
+    *dst = *src;
+    dst->upatch = src->upatch ? dup_array(src->upatch, np, sizeof *src->upatch) : NULL;
+    dst->ulab = src->upatch ? malloc((np + 1) * sizeof *dst->ulab) : NULL;
+    dst->cstart = dup_array(src->cstart, np + 1, sizeof *src->cstart);
+    dst->cref = dup_array(src->cref, nc, sizeof *src->cref);
+    dst->ccount = dup_array(src->ccount, nc, sizeof *src->ccount);
+    dst->psize = dup_array(src->psize, np, sizeof *src->psize);
+    dst->astart = dup_array(src->astart, np + 1, sizeof *src->astart);
+    dst->adj = dup_array(src->adj, nadj, sizeof *src->adj);
+    dst->seen = malloc((np + 1) * sizeof *dst->seen), dst->stack = malloc((np + 1) * sizeof *dst->stack);
+    dst->acc = calloc(nref + 1, sizeof *dst->acc), dst->touched = malloc((nref + 1) * sizeof *dst->touched);
+    if (!dst->cstart || !dst->cref || !dst->ccount || !dst->psize || !dst->astart || !dst->adj || !dst->seen ||
+        !dst->stack || !dst->acc || !dst->touched || (src->upatch && (!dst->upatch || !dst->ulab))) {
+        ps_patch_rand_free(dst);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    return PS_OK;
+}
+
 double ps_patch_rand_score(ps_patch_rand *r, const uint32_t *labels, size_t *nseg)
 {
     size_t np = r->np, ns = 0;

@@ -31,6 +31,9 @@ int ps_patch_rand_init(ps_patch_rand *r, const ps_shape *s, const ps_patch_graph
 /* 1 - RI of the connected segments of labels[patches] against the reference (split at sharp creases when
  * r was made with a split); *nseg (may be NULL) their count. */
 double ps_patch_rand_score(ps_patch_rand *r, const uint32_t *labels, size_t *nseg);
+/* dst: a copy of src with scratch of its own, so two threads can score against one reference at once.
+ * Errors: PS_EFAIL when out of memory (dst is then empty). */
+int ps_patch_rand_clone(ps_patch_rand *dst, const ps_patch_rand *src, ps_error *err);
 void ps_patch_rand_free(ps_patch_rand *r);
 
 #endif

@@ -214,33 +214,88 @@ static void corners_at(const corners *c, int a, int b, double *rho0, double *del
 
 static void corners_free(corners *c) { free(c->rho), free(c->delta); }
 
+/* One box corner of the user's grid per task: each worker assigns into its own rows and scores against its own
+ * copies of the intents, and each cell's score goes to its own slot, so the pick is the serial one. */
+typedef struct search_job {
+    const ps_dpc *d;
+    const ps_joint *j;
+    const corners *cn;
+    int grid;
+    size_t s0, s1;
+    ps_patch_rand **pr; /* per worker: its scorers of shapes [s0, s1) */
+    uint32_t **lab;     /* per worker: d->n rows */
+    double *score;      /* per cell: INFINITY when not tried */
+    unsigned char *moved;
+} search_job;
+
+static void search_range(void *ctx, size_t b, size_t e, int w)
+{
+    const search_job *J = ctx;
+    ps_error err;
+    for (size_t c = b; c < e; c++) {
+        double r0, d0;
+        corners_at(J->cn, (int)c / J->grid, (int)c % J->grid, &r0, &d0);
+        uint32_t cs[256];
+        size_t k = ps_dpc_centers_box(J->d, r0, d0, cs, 256);
+        J->score[c] = INFINITY, J->moved[c] = 0;
+        if (k < 2 || k > 40)
+            continue;
+        J->moved[c] = 1;
+        uint32_t *lab = J->lab[w];
+        if (ps_dpc_assign(J->d, cs, k, lab, &err))
+            continue;
+        double sc = 0;
+        for (size_t i = J->s0; i < J->s1; i++) /* lab holds rows of this graph: shape i's start at offset[i] - offset[s0] */
+            sc += ps_patch_rand_score(&J->pr[w][i - J->s0], lab + (J->j->offset[i] - J->j->offset[J->s0]), NULL) /
+                  (double)(J->s1 - J->s0);
+        J->score[c] = sc;
+    }
+}
+
 /* The simulated user on one decision graph d over rows [o, o + ni) of j.x: the box of the grid x grid
  * corner positions whose preview on the shapes [s0, s1) matches their intent best (each shape's intent as a
- * patch-level scorer in pr[]). Returns the best preview score. */
+ * patch-level scorer in pr[]), ties to the first corner in row order. Returns the best preview score
+ * (INFINITY when out of memory or no box has 2..40 centres). lab[d->n]: scratch. */
 static double user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, size_t s0, size_t s1, int grid,
-                          uint32_t *lab, ps_selection *sel, int *moves)
+                          int threads, uint32_t *lab, ps_selection *sel, int *moves)
 {
     double best = INFINITY, r0, d0;
     corners cn;
     if (corners_init(&cn, d, grid))
         return INFINITY;
+    size_t cells = (size_t)grid * (size_t)grid, ns = s1 - s0;
+    int nw = threads < 1 ? 1 : threads > 64 ? 64 : threads;
+    nw = (size_t)nw > cells ? (int)cells : nw;
+    ps_patch_rand *prw[64] = {pr + s0};
+    uint32_t *labw[64] = {lab};
+    double *score = malloc((cells + 1) * sizeof *score);
+    unsigned char *moved = malloc(cells + 1);
+    int ok = score && moved;
     ps_error e;
-    for (int a = 0; a < grid; a++)
-        for (int b = 0; b < grid; b++) {
-            corners_at(&cn, a, b, &r0, &d0);
-            uint32_t cs[256];
-            size_t k = ps_dpc_centers_box(d, r0, d0, cs, 256);
-            if (k < 2 || k > 40)
-                continue;
-            (*moves)++;
-            if (ps_dpc_assign(d, cs, k, lab, &e))
-                continue;
-            double sc = 0;
-            for (size_t i = s0; i < s1; i++) /* lab holds rows of this graph: shape i's start at offset[i] - offset[s0] */
-                sc += ps_patch_rand_score(&pr[i], lab + (j->offset[i] - j->offset[s0]), NULL) / (double)(s1 - s0);
-            if (sc < best)
-                best = sc, sel->mode = PS_SELECT_BOX, sel->rho0 = r0, sel->delta0 = d0;
+    for (int w = 1; ok && w < nw; w++) { /* the other workers' copies */
+        prw[w] = calloc(ns + 1, sizeof *prw[w]), labw[w] = malloc((d->n + 1) * sizeof *labw[w]);
+        ok = prw[w] && labw[w];
+        for (size_t i = 0; ok && i < ns; i++)
+            ok = ps_patch_rand_clone(&prw[w][i], &pr[s0 + i], &e) == PS_OK;
+    }
+    if (ok) {
+        search_job J = {d, j, &cn, grid, s0, s1, prw, labw, score, moved};
+        ps_parallel_for(nw, cells, 1, search_range, &J);
+        for (size_t c = 0; c < cells; c++) {
+            *moves += moved[c];
+            if (score[c] < best) {
+                best = score[c];
+                corners_at(&cn, (int)c / grid, (int)c % grid, &r0, &d0);
+                sel->mode = PS_SELECT_BOX, sel->rho0 = r0, sel->delta0 = d0;
+            }
         }
+    }
+    for (int w = 1; w < nw; w++) {
+        for (size_t i = 0; prw[w] && i < ns; i++)
+            ps_patch_rand_free(&prw[w][i]);
+        free(prw[w]), free(labw[w]);
+    }
+    free(score), free(moved);
     corners_free(&cn);
     return best;
 }
@@ -632,7 +687,9 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
             if ((rc = ps_dpc_compute(j.x + o * j.dim, ni, j.dim, &dp, &dpcs[i], err)))
                 break;
             if (oracle)
-                prev += user_search(&dpcs[i], &j, pr, (size_t)i, (size_t)i + 1, bo->grid, lab, &sels[i], &r->moves) / nt;
+                prev += user_search(&dpcs[i], &j, pr, (size_t)i, (size_t)i + 1, bo->grid, g->threads, lab, &sels[i],
+                                    &r->moves) /
+                        nt;
         }
         r->preview = prev;
         if (rc == PS_OK)
@@ -642,7 +699,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         free(dpcs), free(sels);
     } else if (rc == PS_OK) {
         if (oracle)
-            r->preview = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, lab, &sel, &r->moves);
+            r->preview = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, g->threads, lab, &sel, &r->moves);
         rc = ps_joint_label(&j, &sel, lab, &P, &k, err);
         if (rc == PS_OK && oracle && bo->refine) {
             /* as the workstation's per-shape accept: a redrawn shape's soft rows come from its own graph,
@@ -790,7 +847,7 @@ static int variant_preview(const ps_prepared *sh, ps_patch_rand *pr, int nt, con
     ps_selection sel;
     int moves = 0;
     if (rc == PS_OK)
-        *score = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, lab, &sel, &moves);
+        *score = user_search(&j.dpc, &j, pr, 0, (size_t)nt, bo->grid, g->threads, lab, &sel, &moves);
     free(lab);
     ps_joint_free(&j);
     return rc;
