@@ -1,7 +1,6 @@
 /* mlp.c — forward and backward passes for the three weight layers. One sample's prediction runs over
- * contiguous outputs (from a transposed copy of the weights), in double; training runs a whole mini-batch
- * through mlp_gemm's blocked float products, on float copies of the double weights it updates. Both keep
- * every sum in the textbook order, so the CPU changes only speed. */
+ * contiguous outputs (from a transposed copy of the weights); training runs a whole mini-batch through
+ * mlp_gemm's blocked products. Both keep every sum in the textbook order, so the CPU changes only speed. */
 #include "mlp.h"
 
 #include "mlp_gemm.h"
@@ -78,42 +77,6 @@ static layers split(const ps_mlp *m, double *w)
     L.W2 = L.b1 + H, L.b2 = L.W2 + (size_t)H * H;
     L.W3 = L.b2 + H, L.b3 = L.W3 + (size_t)m->out * H;
     return L;
-}
-
-/* the same pointers into a float copy of the weights */
-typedef struct layersf {
-    float *W1, *b1, *W2, *b2, *W3, *b3;
-} layersf;
-
-static layersf splitf(const ps_mlp *m, float *w)
-{
-    layersf L;
-    int I = m->in, H = m->hidden;
-    L.W1 = w, L.b1 = L.W1 + (size_t)H * I;
-    L.W2 = L.b1 + H, L.b2 = L.W2 + (size_t)H * H;
-    L.W3 = L.b2 + H, L.b3 = L.W3 + (size_t)m->out * H;
-    return L;
-}
-
-/* training's float copies of m's weights: wf as w is laid out, wtf as wt is (see ps_mlp_sync) */
-static void sync_float(const ps_mlp *m, float *wf, float *wtf)
-{
-    int I = m->in, H = m->hidden, O = m->out;
-    for (size_t i = 0; i < m->nw; i++)
-        wf[i] = (float)m->w[i];
-    layersf L = splitf(m, wf), T = splitf(m, wtf);
-    for (int j = 0; j < H; j++) {
-        for (int i = 0; i < I; i++)
-            T.W1[(size_t)i * H + j] = L.W1[(size_t)j * I + i];
-        for (int i = 0; i < H; i++)
-            T.W2[(size_t)i * H + j] = L.W2[(size_t)j * H + i];
-        T.b1[j] = L.b1[j], T.b2[j] = L.b2[j];
-    }
-    for (int o = 0; o < O; o++) {
-        for (int i = 0; i < H; i++)
-            T.W3[(size_t)i * O + o] = L.W3[(size_t)o * H + i];
-        T.b3[o] = L.b3[o];
-    }
 }
 
 void ps_mlp_sync(ps_mlp *m)
@@ -229,14 +192,8 @@ static void relu(double *v, size_t n)
         v[i] = v[i] > 0 ? v[i] : 0;
 }
 
-static void reluf(float *v, size_t n)
-{
-    for (size_t i = 0; i < n; i++)
-        v[i] = v[i] > 0 ? v[i] : 0;
-}
-
 /* g = 0 where the unit's activation is 0: the ReLU passes no gradient there */
-static void relu_maskf(float *restrict g, const float *restrict h, size_t n)
+static void relu_mask(double *restrict g, const double *restrict h, size_t n)
 {
     for (size_t i = 0; i < n; i++)
         g[i] = h[i] > 0 ? g[i] : 0;
@@ -264,21 +221,16 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
     }
     size_t nw = m->nw, B = (size_t)p->batch;
     double *g = calloc(nw, sizeof *g), *mom = calloc(nw, sizeof *mom), *vel = calloc(nw, sizeof *vel);
-    /* the batch's activations and gradients in float, row-major, one row per sample; the weights in float
-     * for the products (wf as w, wtf transposed), the master weights and Adam's moments in double */
-    float *z = malloc(B * I * sizeof *z), *h1 = malloc(B * H * sizeof *h1), *h2 = malloc(B * H * sizeof *h2);
-    float *pr = malloc(B * O * sizeof *pr), *d2 = malloc(B * H * sizeof *d2), *d1 = malloc(B * H * sizeof *d1);
-    float *wf = malloc(nw * sizeof *wf), *wtf = malloc(nw * sizeof *wtf);
+    /* the batch's activations and gradients, row-major, one row per sample */
+    double *z = malloc(B * I * sizeof *z), *h1 = malloc(B * H * sizeof *h1), *h2 = malloc(B * H * sizeof *h2);
+    double *pr = malloc(B * O * sizeof *pr), *d2 = malloc(B * H * sizeof *d2), *d1 = malloc(B * H * sizeof *d1);
     size_t *ord = malloc(n * sizeof *ord);
-    if (!g || !mom || !vel || !z || !h1 || !h2 || !pr || !d2 || !d1 || !wf || !wtf || !ord) {
+    if (!g || !mom || !vel || !z || !h1 || !h2 || !pr || !d2 || !d1 || !ord) {
         free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d2), free(d1), free(ord);
-        free(wf), free(wtf);
         return ps_fail(err, PS_EFAIL, "out of memory training a network");
     }
-    layers G = split(m, g);
-    layersf L = splitf(m, wf), T = splitf(m, wtf);
+    layers L = split(m, m->w), G = split(m, g), T = split(m, m->wt);
     ps_gemm gk = ps_gemm_pick();
-    sync_float(m, wf, wtf);
     uint64_t s = p->seed ^ 0xA5A5A5A5ull;
     for (size_t r = 0; r < n; r++)
         ord[r] = r;
@@ -294,42 +246,39 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
             for (int bi = 0; bi < nb; bi++) {
                 size_t r = ord[b0 + bi];
                 for (int i = 0; i < I; i++)
-                    z[(size_t)bi * I + i] = (float)((x[r * I + i] - m->mu[i]) / m->sd[i]);
+                    z[(size_t)bi * I + i] = (x[r * I + i] - m->mu[i]) / m->sd[i];
             }
-            gk.mmf(z, nb, I, T.W1, H, T.b1, h1);
-            reluf(h1, (size_t)nb * H);
-            gk.mmf(h1, nb, H, T.W2, H, T.b2, h2);
-            reluf(h2, (size_t)nb * H);
-            gk.mmf(h2, nb, H, T.W3, O, T.b3, pr);
-            for (int bi = 0; bi < nb; bi++) { /* the loss in double, from the float logits */
+            gk.mm(z, nb, I, T.W1, H, T.b1, h1);
+            relu(h1, (size_t)nb * H);
+            gk.mm(h1, nb, H, T.W2, H, T.b2, h2);
+            relu(h2, (size_t)nb * H);
+            gk.mm(h2, nb, H, T.W3, O, T.b3, pr);
+            for (int bi = 0; bi < nb; bi++) {
                 size_t r = ord[b0 + bi];
-                double wr = weight ? weight[r] : 1.0, mx = -INFINITY, sum = 0, q[4096];
-                float *lo = pr + (size_t)bi * O;
+                double wr = weight ? weight[r] : 1.0, *q = pr + (size_t)bi * O, mx = -INFINITY, sum = 0;
                 wsum += wr;
                 for (int o = 0; o < O; o++)
-                    mx = lo[o] > mx ? lo[o] : mx;
+                    mx = q[o] > mx ? q[o] : mx;
                 for (int o = 0; o < O; o++)
-                    sum += (q[o] = exp(lo[o] - mx));
+                    sum += (q[o] = exp(q[o] - mx));
                 for (int o = 0; o < O; o++) { /* softmax + cross-entropy: dL/dlogit = p - target */
                     double po = q[o] / sum;
-                    lo[o] = (float)(wr * (po - (target ? target[r * O + o] : (uint32_t)o == y[r] ? 1.0 : 0.0)));
+                    q[o] = wr * (po - (target ? target[r * O + o] : (uint32_t)o == y[r] ? 1.0 : 0.0));
                 }
             }
             /* pr now holds the logits' gradients; back through the layers */
-            gk.mmf(pr, nb, O, L.W3, H, NULL, d2);
-            relu_maskf(d2, h2, (size_t)nb * H);
-            gk.mmf(d2, nb, H, L.W2, H, NULL, d1);
-            relu_maskf(d1, h1, (size_t)nb * H);
-            gk.mmtf(pr, nb, O, h2, H, G.W3, G.b3);
-            gk.mmtf(d2, nb, H, h1, H, G.W2, G.b2);
-            gk.mmtf(d1, nb, H, z, I, G.W1, G.b1);
+            gk.mm(pr, nb, O, L.W3, H, NULL, d2);
+            relu_mask(d2, h2, (size_t)nb * H);
+            gk.mm(d2, nb, H, L.W2, H, NULL, d1);
+            relu_mask(d1, h1, (size_t)nb * H);
+            gk.mmt(pr, nb, O, h2, H, G.W3, G.b3);
+            gk.mmt(d2, nb, H, h1, H, G.W2, G.b2);
+            gk.mmt(d1, nb, H, z, I, G.W1, G.b1);
             b1t *= PS_ADAM_B1, b2t *= PS_ADAM_B2;
             gk.adam(m->w, g, mom, vel, nw, wsum > 0 ? wsum : 1, p->l2, p->lr, 1 - b1t, 1 - b2t);
-            sync_float(m, wf, wtf);
+            ps_mlp_sync(m);
         }
     }
-    ps_mlp_sync(m);
-    free(wf), free(wtf);
     free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d2), free(d1), free(ord);
     return PS_OK;
 }

@@ -36,8 +36,7 @@ void ps_mlp_free(ps_mlp *m);
 void ps_mlp_sync(ps_mlp *m);
 
 /* Trains on n rows x[n*in] with targets: hard labels y (target == NULL) or soft rows target[n*out]
- * (y == NULL); weight[n] per row or NULL. Also sets the standardisation from x. The passes run in float
- * on float copies of m->w; the loss and Adam's step on m->w are double. */
+ * (y == NULL); weight[n] per row or NULL. Also sets the standardisation from x. */
 int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *target, const double *weight, size_t n,
                  const ps_mlp_train_params *p, ps_error *err);
 

@@ -1,5 +1,5 @@
-/* mlp_gemm.h — the small matrix products a mini-batch of the MLP needs (in float for training, in double for
- * prediction), register-blocked, and the Adam step, run on the widest SIMD the CPU offers. Every output is summed from its start value in increasing index order,
+/* mlp_gemm.h — the two small matrix products a mini-batch of the MLP needs, register-blocked, and the Adam
+ * step, run on the widest SIMD the CPU offers. Every output is summed from its start value in increasing index order,
  * as a scalar loop would, so each kernel gives bit for bit the same numbers on every CPU. */
 #ifndef PS_MLP_GEMM_H
 #define PS_MLP_GEMM_H
@@ -13,11 +13,8 @@
 typedef struct ps_gemm {
     /* C[r][j] = bias[j] + sum_k A[r][k] * B[k][j], r < rows, j < N, k = 0..K-1 (bias NULL: from 0) */
     void (*mm)(const double *A, int rows, int K, const double *B, int N, const double *bias, double *C);
-    /* the same in float: each product and sum rounded to float, as a scalar float loop would (training) */
-    void (*mmf)(const float *A, int rows, int K, const float *B, int N, const float *bias, float *C);
-    /* C[m][n] = sum_r A[r][m] * B[r][n] and sum[m] = sum_r A[r][m], r = 0..rows-1 (A rows x M, B rows x N),
-     * summed in float, stored as double */
-    void (*mmtf)(const float *A, int rows, int M, const float *B, int N, double *C, double *sum);
+    /* C[m][n] = sum_r A[r][m] * B[r][n] and sum[m] = sum_r A[r][m], r = 0..rows-1 (A rows x M, B rows x N) */
+    void (*mmt)(const double *A, int rows, int M, const double *B, int N, double *C, double *sum);
     /* one Adam step on n weights: gr = g / div + l2 * w; mom, vel updated; w -= lr * mom^ / (sqrt(vel^) + 1e-8)
      * with the bias corrections c1 = 1 - PS_ADAM_B1^t, c2 = 1 - PS_ADAM_B2^t */
     void (*adam)(double *w, const double *g, double *mom, double *vel, size_t n, double div, double l2, double lr,

@@ -82,9 +82,7 @@ static void soft_targets(void)
 
 /* The oracle: mini-batch Adam written the textbook way, one sample at a time, every dot product over
  * the weight matrices W[out][in] as stored, each sum from its bias (or 0) in increasing index order and
- * each gradient summed over the batch in sample order. Same seeded shuffle as the library. As the library
- * does, the passes run in float on float copies of the weights; the loss, the Adam step and the weights
- * themselves are double. */
+ * each gradient summed over the batch in sample order. Same seeded shuffle as the library. */
 static uint64_t ref_next(uint64_t *s)
 {
     uint64_t z = (*s += 0x9E3779B97F4A7C15ull);
@@ -107,11 +105,10 @@ static void ref_train(ps_mlp *m, const double *x, const uint32_t *y, const doubl
         m->mu[i] = mu;
         m->sd[i] = sqrt(s2 / (double)n) > 1e-12 ? sqrt(s2 / (double)n) : 1.0;
     }
-    double *w = m->w, *g = calloc(m->nw, sizeof *g), *mom = calloc(m->nw, sizeof *mom), *vel = calloc(m->nw, sizeof *vel);
-    float *wf = malloc(m->nw * sizeof *wf), *gf = malloc(m->nw * sizeof *gf);
-    float *W1 = wf, *c1 = W1 + H * I, *W2 = c1 + H, *c2 = W2 + H * H, *W3 = c2 + H, *c3 = W3 + O * H;
-    float *G1 = gf, *g1 = G1 + H * I, *G2 = g1 + H, *g2 = G2 + H * H, *G3 = g2 + H, *g3 = G3 + O * H;
-    float z[16], h1[80], h2[80], pr[16], d3[16], d2[80], d1[80];
+    double *w = m->w, *W1 = w, *c1 = W1 + H * I, *W2 = c1 + H, *c2 = W2 + H * H, *W3 = c2 + H, *c3 = W3 + O * H;
+    double *g = calloc(m->nw, sizeof *g), *mom = calloc(m->nw, sizeof *mom), *vel = calloc(m->nw, sizeof *vel);
+    double *G1 = g, *g1 = G1 + H * I, *G2 = g1 + H, *g2 = G2 + H * H, *G3 = g2 + H, *g3 = G3 + O * H;
+    double z[16], h1[80], h2[80], pr[16], d3[16], d2[80], d1[80];
     size_t *ord = malloc(n * sizeof *ord);
     uint64_t s = p->seed ^ 0xA5A5A5A5ull;
     for (size_t r = 0; r < n; r++)
@@ -124,46 +121,45 @@ static void ref_train(ps_mlp *m, const double *x, const uint32_t *y, const doubl
         }
         for (size_t b0 = 0; b0 < n; b0 += (size_t)p->batch) {
             size_t be = b0 + (size_t)p->batch < n ? b0 + (size_t)p->batch : n;
-            for (size_t k = 0; k < m->nw; k++)
-                wf[k] = (float)w[k], gf[k] = 0;
+            memset(g, 0, m->nw * sizeof *g);
             double wsum = 0;
             for (size_t bi = b0; bi < be; bi++) {
                 size_t r = ord[bi];
                 double wr = weight ? weight[r] : 1.0;
                 wsum += wr;
                 for (int i = 0; i < I; i++)
-                    z[i] = (float)((x[r * I + i] - m->mu[i]) / m->sd[i]);
+                    z[i] = (x[r * I + i] - m->mu[i]) / m->sd[i];
                 for (int j = 0; j < H; j++) {
-                    float a = c1[j];
+                    double a = c1[j];
                     for (int i = 0; i < I; i++)
                         a += W1[j * I + i] * z[i];
                     h1[j] = a > 0 ? a : 0;
                 }
                 for (int j = 0; j < H; j++) {
-                    float a = c2[j];
+                    double a = c2[j];
                     for (int i = 0; i < H; i++)
                         a += W2[j * H + i] * h1[i];
                     h2[j] = a > 0 ? a : 0;
                 }
-                double mx = -INFINITY, sum = 0, q[16];
+                double mx = -INFINITY, sum = 0;
                 for (int o = 0; o < O; o++) {
-                    float a = c3[o];
+                    double a = c3[o];
                     for (int i = 0; i < H; i++)
                         a += W3[o * H + i] * h2[i];
                     pr[o] = a, mx = a > mx ? a : mx;
                 }
                 for (int o = 0; o < O; o++)
-                    sum += (q[o] = exp(pr[o] - mx));
+                    sum += (pr[o] = exp(pr[o] - mx));
                 for (int o = 0; o < O; o++)
-                    d3[o] = (float)(wr * (q[o] / sum - (target ? target[r * O + o] : (uint32_t)o == y[r] ? 1.0 : 0.0)));
+                    d3[o] = wr * (pr[o] / sum - (target ? target[r * O + o] : (uint32_t)o == y[r] ? 1.0 : 0.0));
                 for (int j = 0; j < H; j++) {
-                    float a = 0;
+                    double a = 0;
                     for (int o = 0; o < O; o++)
                         a += W3[o * H + j] * d3[o];
                     d2[j] = h2[j] > 0 ? a : 0;
                 }
                 for (int j = 0; j < H; j++) {
-                    float a = 0;
+                    double a = 0;
                     for (int k = 0; k < H; k++)
                         a += W2[k * H + j] * d2[k];
                     d1[j] = h1[j] > 0 ? a : 0;
@@ -186,7 +182,7 @@ static void ref_train(ps_mlp *m, const double *x, const uint32_t *y, const doubl
             }
             b1t *= b1, b2t *= b2;
             for (size_t k = 0; k < m->nw; k++) {
-                double gk = (double)gf[k] / (wsum > 0 ? wsum : 1) + p->l2 * w[k];
+                double gk = g[k] / (wsum > 0 ? wsum : 1) + p->l2 * w[k];
                 mom[k] = b1 * mom[k] + (1 - b1) * gk;
                 vel[k] = b2 * vel[k] + (1 - b2) * gk * gk;
                 w[k] -= p->lr * (mom[k] / (1 - b1t)) / (sqrt(vel[k] / (1 - b2t)) + 1e-8);
@@ -194,7 +190,7 @@ static void ref_train(ps_mlp *m, const double *x, const uint32_t *y, const doubl
         }
     }
     ps_mlp_sync(m);
-    free(g), free(mom), free(vel), free(ord), free(wf), free(gf);
+    free(g), free(mom), free(vel), free(ord);
 }
 
 /* shapes chosen so no dimension is a multiple of the library's register blocks (4 rows, 8 outputs) and
@@ -283,35 +279,13 @@ static void gemm_kernels_agree(void)
         for (int k = 0; k < K; k++)
             naive += A[(size_t)(R - 1) * K + k] * B[(size_t)k * N + N - 1];
         CHECK(c1[(size_t)R * N - 1] == naive);
-        /* the float kernels: products, then the transposed products summed in float */
-        float *Af = malloc((size_t)R * K * sizeof *Af), *Bf = malloc((size_t)K * N * sizeof *Bf);
-        float *Btf = malloc((size_t)R * N * sizeof *Btf), *bf = malloc((size_t)N * sizeof *bf);
-        float *f1 = malloc((size_t)R * N * sizeof *f1), *f2 = malloc((size_t)R * N * sizeof *f2);
-        for (int i = 0; i < R * K; i++)
-            Af[i] = (float)A[i];
-        for (int i = 0; i < K * N; i++)
-            Bf[i] = (float)B[i];
-        for (int i = 0; i < R * N; i++)
-            Btf[i] = (float)Bt[i];
-        for (int i = 0; i < N; i++)
-            bf[i] = (float)bias[i];
-        for (int wb = 0; wb < 2; wb++) {
-            f.mmf(Af, R, K, Bf, N, wb ? bf : NULL, f1);
-            g.mmf(Af, R, K, Bf, N, wb ? bf : NULL, f2);
-            CHECK(memcmp(f1, f2, (size_t)R * N * sizeof *f1) == 0);
-        }
-        float nf = bf[N - 1];
-        for (int k = 0; k < K; k++)
-            nf += Af[(size_t)(R - 1) * K + k] * Bf[(size_t)k * N + N - 1];
-        CHECK(f1[(size_t)R * N - 1] == nf);
-        f.mmtf(Af, R, K, Btf, N, t1, s1);
-        g.mmtf(Af, R, K, Btf, N, t2, s2);
+        f.mmt(A, R, K, Bt, N, t1, s1);
+        g.mmt(A, R, K, Bt, N, t2, s2);
         CHECK(memcmp(t1, t2, (size_t)K * N * sizeof *t1) == 0 && memcmp(s1, s2, (size_t)K * sizeof *s1) == 0);
-        float ntf = 0, nsf = 0;
+        double nt = 0, ns = 0;
         for (int r = 0; r < R; r++)
-            ntf += Af[(size_t)r * K + K - 1] * Btf[(size_t)r * N + N - 1], nsf += Af[(size_t)r * K + K - 1];
-        CHECK(t1[(size_t)K * N - 1] == (double)ntf && s1[K - 1] == (double)nsf);
-        free(Af), free(Bf), free(Btf), free(bf), free(f1), free(f2);
+            nt += A[(size_t)r * K + K - 1] * Bt[(size_t)r * N + N - 1], ns += A[(size_t)r * K + K - 1];
+        CHECK(t1[(size_t)K * N - 1] == nt && s1[K - 1] == ns);
         free(A), free(B), free(Bt), free(bias), free(c1), free(c2), free(t1), free(t2);
     }
     /* the Adam step too, on a length that leaves a remainder */
