@@ -37,8 +37,10 @@ static void check_mesh(ps_mesh *mesh, size_t npatch, double split)
     for (int mode = 0; mode < 2; mode++) {
         for (size_t f = 0; f < nf; f++) /* a few large regions by face order, or noise */
             ref[f] = mode == 0 ? (uint32_t)(f * 5 / nf) * 7 + 3 : rnd(1000);
-        ps_patch_rand r;
+        ps_patch_rand r, c; /* c: a clone, scored alongside and after r is gone */
         CHECK_OK(ps_patch_rand_init(&r, &s, &g, ref, split, &e), &e);
+        CHECK_OK(ps_patch_rand_clone(&c, &r, &e), &e);
+        double last = 0;
         for (int round = 0; round < 20; round++) {
             uint32_t k = 1 + (uint32_t)round % 6;
             for (size_t p = 0; p < g.np; p++)
@@ -53,8 +55,13 @@ static void check_mesh(ps_mesh *mesh, size_t npatch, double split)
             double want = ps_rand_index(nf, sg, ref), got = ps_patch_rand_score(&r, pl, &ns_patch);
             CHECK_NEAR(got, want, 1e-12);
             CHECK(ns_patch == ns_face);
+            size_t ns_clone = 0;
+            CHECK(ps_patch_rand_score(&c, pl, &ns_clone) == got && ns_clone == ns_patch);
+            last = got;
         }
         ps_patch_rand_free(&r);
+        CHECK(ps_patch_rand_score(&c, pl, NULL) == last); /* it owns its arrays */
+        ps_patch_rand_free(&c);
     }
     CHECK(split == 0 || pieces > 0); /* the split did cut something */
     free(ref), free(pl), free(fl), free(sg), free(feat);
