@@ -263,11 +263,12 @@ static double user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr,
     corners cn;
     if (corners_init(&cn, d, grid))
         return INFINITY;
+    enum { MAX_WORKERS = 64 }; /* the grid runs on at most this many threads */
     size_t cells = (size_t)grid * (size_t)grid, ns = s1 - s0;
-    int nw = threads < 1 ? 1 : threads > 64 ? 64 : threads;
+    int nw = threads < 1 ? 1 : threads > MAX_WORKERS ? MAX_WORKERS : threads;
     nw = (size_t)nw > cells ? (int)cells : nw;
-    ps_patch_rand *prw[64] = {pr + s0};
-    uint32_t *labw[64] = {lab};
+    ps_patch_rand *prw[MAX_WORKERS] = {pr + s0};
+    uint32_t *labw[MAX_WORKERS] = {lab};
     double *score = malloc((cells + 1) * sizeof *score);
     unsigned char *moved = malloc(cells + 1);
     int ok = score && moved;
