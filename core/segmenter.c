@@ -576,6 +576,8 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
              const ps_seg_params *p, ps_progress_fn progress, void *pctx, ps_model *out, ps_error *err)
 {
     memset(out, 0, sizeof *out);
+    if (p->nets < 1 || p->nets > PS_TRAIN_NETS)
+        return ps_fail(err, PS_EUSAGE, "training trains 1..%d networks (asked for %d)", PS_TRAIN_NETS, p->nets);
     size_t n = j->n, dim = j->dim;
     size_t in = ps_net_inputs(p->context, dim);
     int rc = ps_mlp_init(&out->mlp[0], (int)in, 64, (int)k, p->mlp.seed, err);
@@ -674,7 +676,7 @@ done:
 int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
                    int nets, int epochs, ps_model *folds, ps_error *err)
 {
-    if (nfolds < 2 || nfolds > j->ns || nets < 1 || nets > PS_MAX_NETS)
+    if (nfolds < 2 || nfolds > j->ns || nets < 1 || nets > PS_TRAIN_NETS)
         return ps_fail(err, PS_EUSAGE, "folds: %zu folds of %zu shapes with %d networks each is not possible", nfolds,
                        j->ns, nets);
     memset(folds, 0, nfolds * sizeof *folds);

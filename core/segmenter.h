@@ -29,7 +29,8 @@ typedef struct ps_seg_params {
     int context;         /* 1: the network also sees each patch's neighbourhood (its inputs double) */
     double prior_weight; /* weight of -log P_sdpc against -log P_mlp in training's unary, default 1 */
     int self_prior;      /* 1: a new shape's own density peaks, matched to the network's labels, act as P_sdpc */
-    int nets;            /* networks whose probabilities are averaged (1..PS_MAX_NETS), default 1 */
+    int nets;            /* networks whose probabilities are averaged (1..PS_MAX_NETS; training trains at most
+                          * PS_TRAIN_NETS, the rest a model adopts: ensemble.h), default 1 */
     ps_feature_params feat;
     ps_mlp_train_params mlp;
     int threads;
@@ -103,7 +104,9 @@ int ps_label_per_shape(const ps_joint *j, const ps_dpc *dpc, const ps_selection 
 void ps_patch_to_faces(const ps_prepared *s, const uint32_t *patch_labels, uint32_t *face_labels);
 
 /* A trained model: the network and what segmentation needs to repeat training's conditions. */
-enum { PS_MAX_NETS = 8, PS_MAX_LABELS = 256 /* what a selection may give, and a model may hold */ };
+/* PS_TRAIN_NETS: the networks one training trains (more were measured no better, BENCHMARKS.md);
+ * PS_MAX_NETS: what a model holds, its own and those it adopts from its cross-validation folds. */
+enum { PS_TRAIN_NETS = 8, PS_MAX_NETS = 32, PS_MAX_LABELS = 256 /* what a selection may give, and a model may hold */ };
 
 typedef struct ps_model {
     ps_mlp mlp[PS_MAX_NETS]; /* params.nets of them: the first is the one training alternates with */
@@ -135,7 +138,7 @@ int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, con
  * scale: segmenting a training shape with its fold is how m would do on a new shape. folds[nfolds] are the
  * caller's (ps_model_free each). epochs > 0: each network trains that long instead (the members' twice the
  * first round's, epochs 0). Errors: PS_EUSAGE for fewer than 2 folds, more than j->ns, or nets outside
- * 1..PS_MAX_NETS; PS_EFAIL. */
+ * 1..PS_TRAIN_NETS; PS_EFAIL. */
 int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
                    int nets, int epochs, ps_model *folds, ps_error *err);
 

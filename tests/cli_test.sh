@@ -205,6 +205,17 @@ m, a, b = (json.load(open(f))["categories"][0] for f in sys.argv[1:4])
 assert m["fold_rand_index"] == a["fold_rand_index"] and m["test"] == a["test"], (m["fold_rand_index"], a["fold_rand_index"])
 assert b["fold_rand_index"] != m["fold_rand_index"], b["fold_rand_index"]
 ' "$T/fm.json" "$T/fe40.json" "$T/fe3.json" && echo "ok   bench-fold-epochs-json" || { echo "FAIL bench-fold-epochs-json"; fails=$((fails + 1)); }
+# the folds' networks kept in the model's ensemble: two folds of two join it after the tuning, which they
+# do not change (the same fold score and clean-up as without)
+check bench-fold-ensemble 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --tune-post --train-final model \
+    --tune-folds 2 --fold-nets 2 --fold-ensemble --json "$T/fen.json"
+python3 -c '
+import json, sys
+m, x = (json.load(open(f))["categories"][0] for f in sys.argv[1:3])
+assert x["model_nets"] == m["model_nets"] + 4 and m["model_nets"] == 1, (m["model_nets"], x["model_nets"])
+for k in ("fold_rand_index", "min_segment", "merge_flat_degrees", "split_crease_degrees"):
+    assert m[k] == x[k], k
+' "$T/fm.json" "$T/fen.json" && echo "ok   bench-fold-ensemble-json" || { echo "FAIL bench-fold-ensemble-json"; fails=$((fails + 1)); }
 # the two best previews trained, kept by their folds: the JSON has the folds' score and one of the two
 check bench-pick-top 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1/1,1,0.15 \
     --pick-variant preview --pick-top 2 --tune-folds 3 --json "$T/pt.json"

@@ -3,8 +3,8 @@
  * round-trips and refuses truncated, corrupt, foreign and newer files; an ensemble predicts its members' mean; a training shape's face level keeps
  * its patch labels without smoothness and never raises the energy with it; the clean-up tuner recovers a
  * clean-up that produced its references exactly and leaves the network alone, and likewise label joins and a
- * face-level smoothness; cross-validation folds never see their own shapes, and the tuner scores shapes
- * segmented by their folds exactly. */
+ * face-level smoothness; cross-validation folds never see their own shapes, the tuner scores shapes
+ * segmented by their folds exactly, and a model adopting the folds' networks predicts the ensemble's mean. */
 #include "testlib.h"
 
 #include <math.h>
@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "../core/demo/creature.h"
+#include "../core/ensemble.h"
 #include "../core/hash.h"
 #include "../core/metrics.h"
 #include "../core/model_io.h"
@@ -392,7 +393,7 @@ static void folds(void)
     ps_model bad[NTRAIN + 1];
     CHECK(ps_train_folds(&m, sh, &j, lab, 1, 1, 0, bad, &e) == PS_EUSAGE);
     CHECK(ps_train_folds(&m, sh, &j, lab, NTRAIN + 1, 1, 0, bad, &e) == PS_EUSAGE);
-    CHECK(ps_train_folds(&m, sh, &j, lab, 2, PS_MAX_NETS + 1, 0, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, 2, PS_TRAIN_NETS + 1, 0, bad, &e) == PS_EUSAGE);
 
     ps_model q = m; /* references as in tune_cleanup */
     q.params.min_segment = 0.02, q.params.merge_flat = 4 * M_PI / 180;
@@ -428,6 +429,54 @@ static void folds(void)
     CHECK(ps_tune_cleanup_by(&t3, by, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s3, &e) == PS_EUSAGE);
     for (int i = 0; i < NTRAIN + NTEST; i++)
         free(ref[i]);
+
+    /* the folds' networks adopted into the model: an ensemble of 1 + 2 + 2 that predicts the count-weighted
+     * mean of the three models; a mismatched or too large adoption leaves both sides unchanged; the model
+     * file carries an ensemble larger than one training trains (1 + 6 * 2 = 13 networks) */
+    const ps_patch_graph *g = &sh[NTRAIN].pg;
+    double *want = malloc(g->np * m.k * sizeof *want);
+    for (size_t q = 0; q < g->np; q++) {
+        double p0[64], p1[64], p2[64];
+        ps_model_predict(&m, g->feat + q * g->dim, p0);
+        ps_model_predict(&fa[0], g->feat + q * g->dim, p1), ps_model_predict(&fa[1], g->feat + q * g->dim, p2);
+        for (uint32_t l = 0; l < m.k; l++)
+            want[q * m.k + l] = (p0[l] + 2 * p1[l] + 2 * p2[l]) / 5;
+    }
+    ps_model wrong = fa[0];
+    wrong.k = m.k + 1;
+    CHECK(ps_model_adopt(&m, &wrong, &e) == PS_EUSAGE && m.params.nets == 1 && wrong.params.nets == 2);
+    ps_model full = m;
+    full.params.nets = PS_MAX_NETS - 1;
+    CHECK(ps_model_adopt(&full, &fa[0], &e) == PS_EUSAGE && full.params.nets == PS_MAX_NETS - 1 &&
+          fa[0].params.nets == 2 && fa[0].mlp[1].w);
+    const double *w1 = fa[0].mlp[1].w;
+    CHECK_OK(ps_model_adopt(&m, &fa[0], &e), &e);
+    CHECK_OK(ps_model_adopt(&m, &fa[1], &e), &e);
+    CHECK(m.params.nets == 5 && fa[0].params.nets == 0 && !fa[0].mlp[0].w && m.mlp[2].w == w1);
+    double worst = 0;
+    for (size_t q = 0; q < g->np; q++) {
+        double pr[64];
+        ps_model_predict(&m, g->feat + q * g->dim, pr);
+        for (uint32_t l = 0; l < m.k; l++)
+            worst = fmax(worst, fabs(pr[l] - want[q * m.k + l]));
+    }
+    CHECK(worst < 1e-12);
+    for (int f = 0; f < 2; f++) {
+        CHECK_OK(ps_model_adopt(&m, &fb[f], &e), &e);
+        CHECK_OK(ps_model_adopt(&m, &fc[f], &e), &e);
+    }
+    CHECK(m.params.nets == 13);
+    char path[64];
+    snprintf(path, sizeof path, "/tmp/peakseg-adopt-%d.psm", (int)getpid());
+    ps_model back;
+    CHECK_OK(ps_model_write(&m, path, &e), &e);
+    CHECK_OK(ps_model_read(path, &back, &e), &e);
+    CHECK(back.params.nets == 13);
+    for (int i = 0; i < 13; i++)
+        CHECK(same_net(&back.mlp[i], &m.mlp[i]));
+    ps_model_free(&back);
+    unlink(path);
+    free(want);
     for (int f = 0; f < 2; f++)
         ps_model_free(&fa[f]), ps_model_free(&fb[f]), ps_model_free(&fc[f]);
     free(poison), free(lab);

@@ -138,7 +138,7 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
             return -1;
         p->iters = (int)n;
     } else if (strcmp(s, "--nets") == 0) { /* networks averaged: the alternating one and fresh ones */
-        if (!(v = cli_value(a, s)) || !cli_int(s, v, 1, PS_MAX_NETS, &n))
+        if (!(v = cli_value(a, s)) || !cli_int(s, v, 1, PS_TRAIN_NETS, &n))
             return -1;
         p->nets = (int)n;
     } else if (strcmp(s, "--seed") == 0) { /* the networks' initialisation and shuffling */

@@ -16,6 +16,7 @@
 #include "psb_categories.h"
 
 #include "../core/atomic_file.h"
+#include "../core/ensemble.h"
 #include "../core/label_vote.h"
 #include "../core/metrics.h"
 #include "../core/parallel.h"
@@ -154,6 +155,7 @@ typedef struct bench_opts {
     int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
     int tune_folds;    /* >= 2: the clean-up is tuned on each training shape as segmented by a fold's networks */
     int fold_nets;     /* networks per fold */
+    int fold_ensemble; /* the folds' networks join the tuned model's ensemble */
     int fold_epochs;   /* their epochs (0: as the model's fresh members) */
     int pick_top;      /* --pick-variant preview: the best pick_top previews are trained, kept by their folds */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
@@ -181,6 +183,7 @@ typedef struct result {
     int reviewed; /* training shapes whose final segmentation is the model's (--train-final model|review|best) */
     int accepted; /* training shapes that end as the user accepted them (--train-final accepted|best) */
     double cv;    /* --tune-folds: the folds' segmentations of the training shapes, tuned, against the intent */
+    int nets;     /* networks in the kept model's ensemble */
 } result;
 
 /* The box corners the simulated user tries on a decision graph: quantiles of rho and delta that halve the
@@ -801,6 +804,10 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
             rc = ps_tune_cleanup_by(&m, by, sh, (size_t)nt, ref,
                                     (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0), &cv,
                                     err);
+        /* --fold-ensemble: the folds' networks, each trained on all but a fold of the shapes, average with
+         * the model's own from here on (bagging: they are already trained) */
+        for (size_t f = 0; rc == PS_OK && bo->fold_ensemble && f < nfold; f++)
+            rc = ps_model_adopt(&m, &folds[f], err);
         for (size_t f = 0; by && f < nfold; f++)
             ps_model_free(&folds[f]);
         free(by);
@@ -814,6 +821,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         r->t_user += now() - t4 - t_folds; /* the user's time, as the labelling is */
     }
     r->cv = cv;
+    r->nets = m.params.nets;
     if (rc == PS_OK && defer) { /* the final stage waits until the top variants have been compared */
         defer->m = m, defer->p = p, defer->lab = lab, defer->acc = acc, defer->offset = j.offset;
         memset(&m, 0, sizeof m), lab = NULL, acc = NULL, j.offset = NULL;
@@ -1156,9 +1164,11 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             o.tune_folds = (int)x, o.tune_post = 1;
         } else if (strcmp(s, "--fold-nets") == 0) {
-            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, PS_MAX_NETS, &x))
+            if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, PS_TRAIN_NETS, &x))
                 return EXIT_USAGE;
             o.fold_nets = (int)x;
+        } else if (strcmp(s, "--fold-ensemble") == 0) {
+            o.fold_ensemble = 1;
         } else if (strcmp(s, "--fold-epochs") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 1, 100000, &x))
                 return EXIT_USAGE;
@@ -1338,6 +1348,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"folds\": %d, \"fold_rand_index\": ", o.tune_folds);
                 json_num(af.f, r->cv);
             }
+            fprintf(af.f, ", \"model_nets\": %d", r->nets);
             if (o.train_final != TRAIN_FINAL_LABELS)
                 fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d, \"train_from_accepted\": %d",
                         train_final_name[o.train_final], r->reviewed, r->accepted);
@@ -1403,6 +1414,7 @@ const ps_command cmd_bench = {
     "       on each training shape as segmented by networks of F cross-validation folds that never saw it, as a\n"
     "       new shape is),\n"
     "       --fold-nets N (networks per fold, default 1), --fold-epochs E (their epochs, default twice --epochs),\n"
+    "       --fold-ensemble (after the tuning, the folds' networks join the model's ensemble for segmenting),\n"
     "       --pick-top N (--pick-variant preview trains the N best\n"
     "       previews and keeps the one whose folds agree best with the intent; without --tune-folds, the one\n"
     "       whose training shapes do)\n\n"
