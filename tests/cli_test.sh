@@ -182,7 +182,8 @@ assert l["test"] == r["test"] == a["test"] == b["test"] and "train_final" not in
 assert r["train_final"] == "review" and 0 <= r["train_from_model"] <= len(r["train_ids"]) and r["train_from_accepted"] == 0
 assert m["train_final"] == "model" and m["train_from_model"] == len(m["train_ids"])
 assert a["train_final"] == "accepted" and a["train_from_accepted"] == len(a["train_ids"]) and a["train_from_model"] == 0
-assert b["train_final"] == "best" and b["train_from_model"] + b["train_from_accepted"] <= len(b["train_ids"])
+assert b["train_final"] == "best" and b["train_from_model"] + b["train_from_accepted"] + b["train_from_cleaned"] <= len(b["train_ids"])
+assert r["train_from_cleaned"] == 0 and a["train_from_cleaned"] == 0
 assert b["train"]["rand_index"] <= min(r["train"]["rand_index"], a["train"]["rand_index"], l["train"]["rand_index"])
 for i in l["test_ids"]:
     d = l["name"]

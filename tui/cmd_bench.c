@@ -135,7 +135,8 @@ static int cmp_double(const void *a, const void *b)
 
 /* --train-final: a training shape ends as its trained labelling through the face level, as the model
  * segments a new shape, whichever of the two the user's review keeps, as the user accepted it (the
- * workstation's labels/<name>.seg), or whichever of all three the review keeps. */
+ * workstation's labels/<name>.seg), or whichever the review keeps of those three and the trained
+ * labelling finished with the model's (tuned) clean-up. */
 enum { MAX_VARIANTS = 16 }; /* --try-weights */
 
 enum { TRAIN_FINAL_LABELS, TRAIN_FINAL_MODEL, TRAIN_FINAL_REVIEW, TRAIN_FINAL_ACCEPTED, TRAIN_FINAL_BEST };
@@ -182,6 +183,7 @@ typedef struct result {
     double split_crease; /* the crease-split threshold kept (--tune-post) */
     int reviewed; /* training shapes whose final segmentation is the model's (--train-final model|review|best) */
     int accepted; /* training shapes that end as the user accepted them (--train-final accepted|best) */
+    int cleaned;  /* training shapes that end as trained, with the model's clean-up (--train-final best) */
     double cv;    /* --tune-folds: the folds' segmentations of the training shapes, tuned, against the intent */
     int nets;     /* networks in the kept model's ensemble */
 } result;
@@ -498,7 +500,8 @@ typedef struct final_job {
     uint32_t **fl;
     tally *t;
     int *rc;
-    unsigned char *took; /* per training shape: its final segmentation is the trained (0), model's (1), accepted (2) */
+    unsigned char *took; /* per training shape: its final segmentation is the trained (0), model's (1), accepted (2),
+                          * trained with the model's clean-up (3) */
     ps_error *err;
 } final_job;
 
@@ -511,26 +514,33 @@ static int accepted_faces(const final_job *f, size_t i, uint32_t *faces)
 }
 
 /* The review: training shape i's trained labelling, the model's segmentation of it and (with acc) the
- * labelling the user accepted, as the workstation writes it, each by its segments' 1 - RI to the user's
- * intent; the earlier stays on a tie. fl holds the trained labelling's and ends as the kept one. */
-static int review_shape(const final_job *f, size_t i)
+ * labelling the user accepted, as the workstation writes it, and (--train-final best) the trained labelling
+ * finished as the model finishes a segmentation (its joins and tuned clean-up, which the training's own face
+ * level predates), each by its segments' 1 - RI to the user's intent; the earlier stays on a tie. fl holds
+ * the trained labelling's and ends as the kept one. pred, have: the model's predictions of faces so far
+ * (ps_segment_faces_cached), shared by the candidates the model makes. */
+static int review_shape(const final_job *f, size_t i, double *pred, unsigned char *have)
 {
     const ps_shape *sh = &f->sh[i].shape;
     size_t nf = sh->mesh.nf;
     uint32_t *mine = malloc((nf + 1) * sizeof *mine), *sg = malloc((nf + 1) * sizeof *sg);
-    int rc = mine && sg ? PS_OK : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
+    uint32_t *pl = malloc((f->sh[i].pg.np + 1) * sizeof *pl);
+    int rc = mine && sg && pl ? PS_OK : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
     double best = INFINITY;
     if (rc == PS_OK) {
         ps_segments_from_labels(sh, f->fl[i], sg);
         best = ps_rand_index(nf, sg, f->hum[i].intent);
     }
-    for (int c = 1; rc == PS_OK && c <= 2; c++) { /* 1: the model's; 2: the accepted labelling */
-        if (c == 1)
-            rc = ps_segment(f->m, &f->sh[i], NULL, NULL, mine, &f->err[i]);
-        else if (f->acc)
+    for (int c = 1; rc == PS_OK && c <= 3; c++) { /* 1: the model's; 2: the accepted; 3: trained, model's clean-up */
+        if (c == 1) { /* ps_segment, through the shared predictions */
+            if ((rc = ps_segment_patches(f->m, &f->sh[i], NULL, NULL, pl, &f->err[i])) == PS_OK)
+                rc = ps_segment_faces_cached(f->m, &f->sh[i], pl, pred, have, mine, &f->err[i]);
+        } else if (c == 2 && f->acc)
             rc = accepted_faces(f, i, mine);
+        else if (c == 3 && f->mode == TRAIN_FINAL_BEST)
+            rc = ps_segment_faces_cached(f->m, &f->sh[i], f->lab + f->offset[i], pred, have, mine, &f->err[i]);
         else
-            break;
+            continue;
         if (rc)
             break;
         ps_segments_from_labels(sh, mine, sg);
@@ -541,7 +551,7 @@ static int review_shape(const final_job *f, size_t i)
             f->took[i] = (unsigned char)c;
         }
     }
-    free(mine), free(sg);
+    free(mine), free(sg), free(pl);
     return rc;
 }
 
@@ -560,8 +570,15 @@ static void final_range(void *ctx, size_t b, size_t e, int w)
             f->took[i] = 2;
         } else {
             rc = ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], &f->err[i]);
-            if (rc == PS_OK && (f->mode == TRAIN_FINAL_REVIEW || f->mode == TRAIN_FINAL_BEST))
-                rc = review_shape(f, i);
+            if (rc == PS_OK && (f->mode == TRAIN_FINAL_REVIEW || f->mode == TRAIN_FINAL_BEST)) {
+                /* the review's model-made candidates share their faces' predictions (mt, the trained
+                 * labelling's, averages only the networks training trained: not shared) */
+                size_t nt = f->sh[i].shape.mesh.nt, k = f->m->k;
+                double *pred = malloc((nt * k + 1) * sizeof *pred);
+                unsigned char *have = calloc(nt + 1, 1);
+                rc = pred && have ? review_shape(f, i, pred, have) : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
+                free(pred), free(have);
+            }
         }
         if (rc == PS_OK)
             rc = score(&f->sh[i].shape, f->fl[i], &f->hum[i], &f->t[i], &f->err[i]);
@@ -631,6 +648,7 @@ static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt
             }
             tally *t = i < nt ? &r->tr : &r->te;
             r->reviewed += i < nt && fj.took[i] == 1, r->accepted += i < nt && fj.took[i] == 2;
+            r->cleaned += i < nt && fj.took[i] == 3;
             t->ri += fj.t[i].ri, t->cd += fj.t[i].cd, t->hd += fj.t[i].hd, t->gce += fj.t[i].gce;
             t->acc += fj.t[i].acc, t->segs += fj.t[i].segs, t->n += fj.t[i].n, t->ncd += fj.t[i].ncd;
             if (i < nt) {
@@ -1293,8 +1311,10 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (o.nrates)
             printf("%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
         if (o.train_final != TRAIN_FINAL_LABELS)
-            printf("%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them\n", "",
-                   r->reviewed, r->ntrain, r->accepted);
+            printf("%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them%s", "",
+                   r->reviewed, r->ntrain, r->accepted, o.train_final == TRAIN_FINAL_BEST ? "," : "\n");
+        if (o.train_final == TRAIN_FINAL_BEST)
+            printf(" %d as trained with the model's clean-up\n", r->cleaned);
         fflush(stdout);
     }
     if (!nres) {
@@ -1350,8 +1370,9 @@ static int run(int argc, char **argv, const ps_globals *g)
             }
             fprintf(af.f, ", \"model_nets\": %d", r->nets);
             if (o.train_final != TRAIN_FINAL_LABELS)
-                fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d, \"train_from_accepted\": %d",
-                        train_final_name[o.train_final], r->reviewed, r->accepted);
+                fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d, \"train_from_accepted\": %d, "
+                              "\"train_from_cleaned\": %d",
+                        train_final_name[o.train_final], r->reviewed, r->accepted, r->cleaned);
             if (nw)
                 fprintf(af.f, ", \"weights\": [%g, %g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0],
                         wlist[r->variant][1], wlist[r->variant][2], wlist[r->variant][3],
@@ -1410,7 +1431,8 @@ const ps_command cmd_bench = {
     "       --train-final labels|model|review|accepted|best (a training shape ends as its trained labels through\n"
     "       the face level, the default; as the model segments a new shape; after the user's review of each\n"
     "       training shape, whichever of the two agrees better with its intent; as the user accepted it, the\n"
-    "       workstation's labels/<name>.seg; or whichever of all three agrees best), --tune-folds F (--tune-post\n"
+    "       workstation's labels/<name>.seg; or whichever agrees best of those three and the trained labels\n"
+    "       finished with the model's tuned clean-up), --tune-folds F (--tune-post\n"
     "       on each training shape as segmented by networks of F cross-validation folds that never saw it, as a\n"
     "       new shape is),\n"
     "       --fold-nets N (networks per fold, default 1), --fold-epochs E (their epochs, default twice --epochs),\n"
