@@ -8,7 +8,7 @@
 
 /* Moves every network of `from` to the end of m's ensemble (m->params.nets grows by from's); from keeps its
  * parameters and no network (ps_model_free it). Errors: PS_EUSAGE when the label counts or the networks'
- * input or hidden sizes differ, or the ensemble would pass PS_MAX_NETS; m and from are then unchanged. */
+ * layer sizes differ, or the ensemble would pass PS_MAX_NETS; m and from are then unchanged. */
 int ps_model_adopt(ps_model *m, ps_model *from, ps_error *err);
 
 #endif

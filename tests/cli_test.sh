@@ -217,6 +217,8 @@ assert x["model_nets"] == m["model_nets"] + 4 and m["model_nets"] == 1, (m["mode
 for k in ("fold_rand_index", "min_segment", "merge_flat_degrees", "split_crease_degrees"):
     assert m[k] == x[k], k
 ' "$T/fm.json" "$T/fen.json" && echo "ok   bench-fold-ensemble-json" || { echo "FAIL bench-fold-ensemble-json"; fails=$((fails + 1)); }
+check bench-bad-fold-ensemble 2 "--fold-ensemble: the folds' networks come from --tune-folds" -- "$P" bench category \
+    "$T/cat5" --fold-ensemble
 # the two best previews trained, kept by their folds: the JSON has the folds' score and one of the two
 check bench-pick-top 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1/1,1,0.15 \
     --pick-variant preview --pick-top 2 --tune-folds 3 --json "$T/pt.json"

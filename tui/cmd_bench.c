@@ -1264,6 +1264,10 @@ static int run(int argc, char **argv, const ps_globals *g)
             return EXIT_USAGE;
         }
     }
+    if (o.fold_ensemble && o.tune_folds < 2) {
+        cli_error("--fold-ensemble: the folds' networks come from --tune-folds F, which is not given");
+        return EXIT_USAGE;
+    }
     const psb_category folder = {"Category", 0, NAN, NAN};
     const psb_category *list = psb_categories;
     size_t nlist = PSB_NCATEGORIES;
