@@ -1,8 +1,8 @@
 /* dpc.c — work split in fixed chunks of points (the density, in dpc_density.c, in pairs of tiles of points):
  * every result is computed from the same sums in the same order whatever the thread count. d_c comes from
- * the pairwise distance distribution: every pair for small n, a fixed pseudo-random sample of 4M pairs
- * beyond. */
+ * the pairwise distance distribution (dpc_cutoff.c). */
 #include "dpc.h"
+#include "dpc_cutoff.h"
 #include "dpc_density.h"
 #include "parallel.h"
 
@@ -31,36 +31,6 @@ static double dist(const double *a, const double *b, size_t dim)
     for (size_t k = 0; k < dim; k++)
         s += (a[k] - b[k]) * (a[k] - b[k]);
     return sqrt(s);
-}
-
-static double select_kth(double *a, size_t n, size_t k) /* quickselect, deterministic middle pivot */
-{
-    size_t lo = 0, hi = n - 1;
-    while (lo < hi) {
-        double piv = a[lo + (hi - lo) / 2];
-        size_t i = lo, j = hi;
-        while (i <= j) {
-            while (a[i] < piv)
-                i++;
-            while (a[j] > piv)
-                j--;
-            if (i <= j) {
-                double t = a[i];
-                a[i] = a[j], a[j] = t;
-                i++;
-                if (j == 0)
-                    break;
-                j--;
-            }
-        }
-        if (k <= j)
-            hi = j;
-        else if (k >= i)
-            lo = i;
-        else
-            return a[k];
-    }
-    return a[k];
 }
 
 typedef struct job {
@@ -235,37 +205,10 @@ int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p
     d->n = n, d->dim = dim;
     d->rho = malloc(n * sizeof *d->rho), d->delta = malloc(n * sizeof *d->delta);
     d->nh = malloc(n * sizeof *d->nh), d->order = malloc(n * sizeof *d->order);
-    size_t npairs = n * (n - 1) / 2, ns = npairs < 4000000 ? npairs : 4000000;
-    double *pd = malloc(ns * sizeof *pd);
-    if (!d->rho || !d->delta || !d->nh || !d->order || !pd) {
-        free(pd);
+    if (!d->rho || !d->delta || !d->nh || !d->order || ps_dpc_cutoff(x, n, dim, p->neighbour_rate, p->threads, &d->dc)) {
         ps_dpc_free(d);
         return ps_fail(err, PS_EFAIL, "out of memory for density peaks of %zu points", n);
     }
-    if (ns == npairs) {
-        size_t k = 0;
-        for (size_t i = 0; i < n; i++)
-            for (size_t j = i + 1; j < n; j++)
-                pd[k++] = dist2(x + i * dim, x + j * dim, dim);
-    } else {
-        uint64_t r = 0x9E3779B97F4A7C15ull;
-        int small = n <= UINT32_MAX;
-        for (size_t k = 0; k < ns; k++) {
-            size_t i, j;
-            do {
-                /* 32-bit remainders where n fits, the same numbers as 64-bit ones at a fraction of the
-                 * cost: the sample was most of the serial part */
-                r = r * 6364136223846793005ull + 1442695040888963407ull;
-                i = small ? (uint32_t)(r >> 33) % (uint32_t)n : (size_t)(r >> 33) % n;
-                r = r * 6364136223846793005ull + 1442695040888963407ull;
-                j = small ? (uint32_t)(r >> 33) % (uint32_t)n : (size_t)(r >> 33) % n;
-            } while (i == j);
-            pd[k] = dist2(x + i * dim, x + j * dim, dim);
-        }
-    }
-    /* squared distances, one square root for the one selected: sqrt keeps the order, so it is the same */
-    d->dc = sqrt(select_kth(pd, ns, (size_t)(p->neighbour_rate * (double)(ns - 1))));
-    free(pd);
     if (!(d->dc > 0)) { /* many identical points: fall back to a scale that still separates the rest */
         double far = 0;
         for (size_t i = 1; i < n; i++)

@@ -1,13 +1,14 @@
 /* test_dpc.c — density peaks on well-separated Gaussian blobs (the centres are found, each blob becomes
  * one cluster, by the automatic rule and by a box), the decision graph against a naive re-computation,
- * soft probabilities that sum to 1 and agree with the hard labels, cluster rows folded onto labels, and
- * thread-count invariance. */
+ * soft probabilities that sum to 1 and agree with the hard labels, cluster rows folded onto labels, d_c
+ * against sorting every sampled distance, and thread-count invariance. */
 #include "testlib.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "../core/dpc.h"
+#include "../core/dpc_cutoff.h"
 #include "../core/dpc_density.h"
 #include "../core/metrics.h"
 #include "../core/segmenter.h"
@@ -347,6 +348,76 @@ static void fold_onto_labels(void)
     ps_dpc_free(&d);
 }
 
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The cutoff as the one-array method computes it: every sampled squared distance, sorted. */
+static double *sorted_sample(const double *x, size_t n)
+{
+    size_t m = ps_dpc_cutoff_pairs(n), k = 0;
+    double *pd = malloc(m * sizeof *pd);
+    if (m == n * (n - 1) / 2) {
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = i + 1; j < n; j++) {
+                double s = 0;
+                for (int q = 0; q < DIM; q++)
+                    s += (x[i * DIM + q] - x[j * DIM + q]) * (x[i * DIM + q] - x[j * DIM + q]);
+                pd[k++] = s;
+            }
+    } else {
+        uint64_t r = 0x9E3779B97F4A7C15ull;
+        while (k < m) {
+            r = r * 6364136223846793005ull + 1442695040888963407ull;
+            size_t i = (r >> 33) % n;
+            r = r * 6364136223846793005ull + 1442695040888963407ull;
+            size_t j = (r >> 33) % n;
+            if (i == j)
+                continue;
+            double s = 0;
+            for (int q = 0; q < DIM; q++)
+                s += (x[i * DIM + q] - x[j * DIM + q]) * (x[i * DIM + q] - x[j * DIM + q]);
+            pd[k++] = s;
+        }
+    }
+    qsort(pd, m, sizeof *pd, by_value);
+    return pd;
+}
+
+/* Exactly the order statistic, for all pairs (small n) and for the sampled stream, whose few draws of
+ * i == j are made up for after the parallel chunks (n = 3000: about 1300 of them; sampling starts at 2829);
+ * also with most points
+ * identical, so one bucket holds nearly every distance. */
+static void cutoff_exact(void)
+{
+    size_t sizes[] = {2, 7, 300, 3000};
+    for (size_t s = 0; s < sizeof sizes / sizeof *sizes; s++) {
+        size_t n = sizes[s];
+        double *x = malloc(n * DIM * sizeof *x);
+        for (int variant = 0; variant < 2; variant++) {
+            for (size_t i = 0; i < n * DIM; i++)
+                x[i] = variant && i % 5 ? 0.25 : gauss();
+            double rates[] = {0.02, 0.5, 0.999}, *pd = sorted_sample(x, n);
+            for (int q = 0; q < 3; q++) {
+                double want = sqrt(pd[(size_t)(rates[q] * (double)(ps_dpc_cutoff_pairs(n) - 1))]);
+                for (int t = 1; t <= 3; t++) {
+                    double got = -1;
+                    CHECK(ps_dpc_cutoff(x, n, DIM, rates[q], t, &got) == 0);
+                    if (got != want)
+                        fprintf(stderr, "n %zu variant %d rate %g threads %d: %.17g, sorting %.17g\n", n, variant,
+                                rates[q], t, got, want);
+                    CHECK(got == want);
+                }
+            }
+            free(pd);
+        }
+        free(x);
+    }
+    CHECK(ps_dpc_cutoff_pairs(2829) == 4000000 && ps_dpc_cutoff_pairs(2828) == 2828u * 2827 / 2);
+}
+
 int main(void)
 {
     RUN(blobs);
@@ -355,5 +426,6 @@ int main(void)
     RUN(naive_graph);
     RUN(tiled_density);
     RUN(fold_onto_labels);
+    RUN(cutoff_exact); /* last: the other cases' points come from the shared generator's earlier draws */
     TEST_END();
 }
