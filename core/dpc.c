@@ -7,6 +7,7 @@
 #include "parallel.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -202,7 +203,7 @@ int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p
         return ps_fail(err, PS_EUSAGE, "density peaks need at least 2 points (got %zu)", n);
     if (!(p->neighbour_rate > 0 && p->neighbour_rate < 1))
         return ps_fail(err, PS_EUSAGE, "neighbour rate must be in (0, 1) (got %g)", p->neighbour_rate);
-    d->n = n, d->dim = dim;
+    d->n = n, d->dim = dim, d->threads = p->threads;
     d->rho = malloc(n * sizeof *d->rho), d->delta = malloc(n * sizeof *d->delta);
     d->nh = malloc(n * sizeof *d->nh), d->order = malloc(n * sizeof *d->order);
     if (!d->rho || !d->delta || !d->nh || !d->order || ps_dpc_cutoff(x, n, dim, p->neighbour_rate, p->threads, &d->dc)) {
@@ -356,37 +357,60 @@ int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t 
     return ps_dpc_soft_rows(d, x, label, k, 0, d->n, P, err);
 }
 
+typedef struct soft_job {
+    const ps_dpc *d;
+    const double *x;
+    const uint32_t *label;
+    size_t k, r0;
+    double *P;
+    atomic_int oom;
+} soft_job;
+
+static void soft_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    soft_job *S = ctx;
+    const ps_dpc *d = S->d;
+    const double *x = S->x;
+    size_t k = S->k;
+    double *near = malloc((k + 1) * sizeof *near);
+    if (!near) {
+        atomic_store(&S->oom, 1);
+        return;
+    }
+    double s2 = 2 * d->dc * d->dc;
+    for (size_t i = S->r0 + b; i < S->r0 + e; i++) {
+        for (size_t l = 0; l < k; l++)
+            near[l] = INFINITY;
+        for (size_t j = 0; j < d->n; j++) { /* squared distances: the kernel needs no square root */
+            double dd = j == i ? 0 : dist2(x + i * d->dim, x + j * d->dim, d->dim);
+            if (dd < near[S->label[j]])
+                near[S->label[j]] = dd;
+        }
+        /* relative to the nearest cluster, so exp never underflows for all of them at once */
+        double m = INFINITY, sum = 0;
+        double *row = S->P + (i - S->r0) * k;
+        for (size_t l = 0; l < k; l++)
+            m = fmin(m, near[l]);
+        for (size_t l = 0; l < k; l++) {
+            double ex = isfinite(near[l]) ? exp(-(near[l] - m) / s2) : 0;
+            row[l] = ex;
+            sum += ex;
+        }
+        for (size_t l = 0; l < k; l++)
+            row[l] /= sum;
+    }
+    free(near);
+}
+
 int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, size_t r0, size_t r1,
                      double *P, ps_error *err)
 {
     if (r0 > r1 || r1 > d->n)
         return ps_fail(err, PS_EUSAGE, "rows %zu..%zu outside 0..%zu", r0, r1, d->n);
-    double *near = malloc((k + 1) * sizeof *near);
-    if (!near)
-        return ps_fail(err, PS_EFAIL, "out of memory");
-    double s2 = 2 * d->dc * d->dc;
-    for (size_t i = r0; i < r1; i++) {
-        for (size_t l = 0; l < k; l++)
-            near[l] = INFINITY;
-        for (size_t j = 0; j < d->n; j++) { /* squared distances: the kernel needs no square root */
-            double dd = j == i ? 0 : dist2(x + i * d->dim, x + j * d->dim, d->dim);
-            if (dd < near[label[j]])
-                near[label[j]] = dd;
-        }
-        /* relative to the nearest cluster, so exp never underflows for all of them at once */
-        double m = INFINITY, sum = 0;
-        for (size_t l = 0; l < k; l++)
-            m = fmin(m, near[l]);
-        for (size_t l = 0; l < k; l++) {
-            double e = isfinite(near[l]) ? exp(-(near[l] - m) / s2) : 0;
-            P[(i - r0) * k + l] = e;
-            sum += e;
-        }
-        for (size_t l = 0; l < k; l++)
-            P[(i - r0) * k + l] /= sum;
-    }
-    free(near);
-    return PS_OK;
+    soft_job S = {d, x, label, k, r0, P, 0};
+    ps_parallel_for(d->threads, r1 - r0, 64, soft_range, &S);
+    return atomic_load(&S.oom) ? ps_fail(err, PS_EFAIL, "out of memory") : PS_OK;
 }
 
 void ps_dpc_fold(const double *Pc, size_t n, size_t kc, const uint32_t *map, size_t k, double *P)

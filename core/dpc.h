@@ -23,6 +23,7 @@ void ps_dpc_params_default(ps_dpc_params *p); /* cutoff, 2 %, 1 thread */
 typedef struct ps_dpc {
     size_t n, dim;
     double dc;
+    int threads;   /* what ps_dpc_compute was given; ps_dpc_soft runs on as many */
     double *rho;   /* n. Cutoff: neighbours within d_c (the paper's integer count) plus the Gaussian density
                     * scaled below 1, which only breaks ties. Gaussian: sum of exp(-(d/dc)^2). */
     double *delta; /* n: distance to the nearest denser point; the densest point gets its largest distance */
@@ -51,7 +52,8 @@ size_t ps_dpc_centers_auto(const ps_dpc *d, size_t kmax, uint32_t *centers, size
 int ps_dpc_assign(const ps_dpc *d, const uint32_t *centers, size_t k, uint32_t *label, ps_error *err);
 
 /* Soft probabilities P[n*k]: P[i][l] proportional to exp(-D(i,l)^2 / (2 sigma^2)) with D(i,l) the distance
- * from i to the nearest point labelled l, sigma = d_c; rows sum to 1. */
+ * from i to the nearest point labelled l, sigma = d_c; rows sum to 1. Rows are independent: parallel on
+ * d->threads, the same numbers for any count. */
 int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, double *P, ps_error *err);
 /* The same for rows r0..r1-1 only, into P[(r1-r0)*k] (one shape's patches of a joint graph: the same
  * numbers as the full computation, at a fraction of its cost). */

@@ -88,8 +88,12 @@ static void blobs(void)
     p.threads = 2;
     CHECK_OK(ps_dpc_compute(x, n, DIM, &p, &d2, &e), &e);
     CHECK(memcmp(d.rho, d2.rho, n * sizeof *d.rho) == 0 && memcmp(d.delta, d2.delta, n * sizeof *d.delta) == 0);
+    CHECK(d.threads == 1 && d2.threads == 2);
+    double *P2 = malloc(n * k * sizeof *P2); /* rows in chunks of 64 on two threads, 800 rows: 13 chunks */
+    CHECK_OK(ps_dpc_soft(&d2, x, lab, k, P2, &e), &e);
+    CHECK(memcmp(P, P2, n * k * sizeof *P) == 0);
     ps_dpc_free(&d2);
-    free(P), free(x);
+    free(P), free(P2), free(x);
     ps_dpc_free(&d);
 }
 

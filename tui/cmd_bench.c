@@ -63,6 +63,24 @@ static int load_humans(const char *root, int id, size_t nf, int intent_first, hu
     return PS_OK;
 }
 
+typedef struct humans_job {
+    const char *root;
+    const int *ids;
+    const ps_prepared *sh;
+    int intent_first;
+    human *hum;
+    int *rc;
+    ps_error *err;
+} humans_job;
+
+static void humans_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    humans_job *J = ctx;
+    for (size_t i = b; i < e; i++)
+        J->rc[i] = load_humans(J->root, J->ids[i], J->sh[i].shape.mesh.nf, J->intent_first, &J->hum[i], &J->err[i]);
+}
+
 static void free_humans(human *h)
 {
     for (int k = 0; k < h->n; k++)
@@ -925,8 +943,18 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     if (rc == PS_OK && (rc = ps_prepare_all(pp, (size_t)n, &p, sh, err)) == PS_OK)
         ready = n;
     free(paths), free(pp);
-    for (int i = 0; rc == PS_OK && i < n; i++)
-        rc = load_humans(root, r->ids[i], sh[i].shape.mesh.nf, o->intent_first, &hum[i], err);
+    if (rc == PS_OK) {
+        humans_job hj = {root, r->ids, sh, o->intent_first, hum, calloc((size_t)n, sizeof *hj.rc),
+                         calloc((size_t)n, sizeof *hj.err)};
+        if (!hj.rc || !hj.err)
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        else
+            ps_parallel_for(g->threads, (size_t)n, 1, humans_range, &hj);
+        for (int i = 0; rc == PS_OK && i < n; i++) /* the first shape's failure, as one at a time would */
+            if ((rc = hj.rc[i]))
+                *err = hj.err[i];
+        free(hj.rc), free(hj.err);
+    }
     r->t_prep = now() - t0;
     size_t maxf = 0;
     for (int i = 0; i < ready; i++)
