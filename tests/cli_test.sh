@@ -219,6 +219,33 @@ for k in ("fold_rand_index", "min_segment", "merge_flat_degrees", "split_crease_
 ' "$T/fm.json" "$T/fen.json" && echo "ok   bench-fold-ensemble-json" || { echo "FAIL bench-fold-ensemble-json"; fails=$((fails + 1)); }
 check bench-bad-fold-ensemble 2 "--fold-ensemble: the folds' networks come from --tune-folds" -- "$P" bench category \
     "$T/cat5" --fold-ensemble
+# --models: the kept variant's final model, with which `segment` gives each test shape exactly the bench's
+# prediction; the top variants deferred to the folds (an ensemble of 1 + 2 * 2 networks), and variants each
+# trained and finished in turn (the first is kept here: the better one's model, not the last one's)
+check bench-models-deferred 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1 \
+    --pick-variant preview --pick-top 2 --tune-post --tune-folds 2 --fold-nets 2 --fold-ensemble --out "$T/bmd" \
+    --models "$T/bmd-models" --json "$T/bmd.json"
+check bench-models-each 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 1,1,1:closest/0.3,1,0.15 \
+    --out "$T/bme" --models "$T/bme-models" --json "$T/bme.json"
+cat >"$T/models.py" <<'PY'
+import json, subprocess, sys
+P, T, run, nets = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+c = json.load(open(f"{T}/{run}.json"))["categories"][0]
+assert c["model_nets"] == nets, c["model_nets"]
+for i in c["test_ids"]:
+    subprocess.run([P, "segment", "-m", f"{T}/{run}-models/{c['name']}.psm", f"{T}/cat5/data/off/{i}.off", "-o",
+                    f"{T}/{run}-seg"], check=True, stdout=subprocess.DEVNULL)
+    with open(f"{T}/{run}-seg/{i}.seg", "rb") as a, open(f"{T}/{run}/{c['name']}/{i}.seg", "rb") as b:
+        assert a.read() == b.read(), (run, i)
+PY
+for run in "bmd 5" "bme 1"; do
+    read -r name nets <<<"$run"
+    python3 "$T/models.py" "$P" "$T" "$name" "$nets" && echo "ok   bench-models-$name-segment" ||
+        { echo "FAIL bench-models-$name-segment"; fails=$((fails + 1)); }
+done
+touch "$T/not-a-dir"
+check bench-models-unwritable 1 "cannot write there" -- "$P" bench category "$T/cat5" --models "$T/not-a-dir/m"
+check bench-out-unwritable 1 "cannot write there" -- "$P" bench category "$T/cat5" --out "$T/not-a-dir/o"
 # the two best previews trained, kept by their folds: the JSON has the folds' score and one of the two
 check bench-pick-top 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1/1,1,0.15 \
     --pick-variant preview --pick-top 2 --tune-folds 3 --json "$T/pt.json"

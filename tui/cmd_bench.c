@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "psb_categories.h"
 
@@ -19,6 +20,7 @@
 #include "../core/ensemble.h"
 #include "../core/label_vote.h"
 #include "../core/metrics.h"
+#include "../core/model_io.h"
 #include "../core/parallel.h"
 #include "../core/patch_rand.h"
 #include "../core/seg_io.h"
@@ -182,6 +184,7 @@ typedef struct bench_opts {
     size_t nrates;
     double flat[8]; /* --try-merge-flat candidates (radians), nflat of them */
     size_t nflat;
+    const char *models; /* --models DIR: each category's final model written to DIR/<category>.psm */
 } bench_opts;
 
 typedef struct result {
@@ -687,7 +690,7 @@ static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt
  * stops before the final stage, leaves the model and labels in *defer and its folds' score in *intent. */
 static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int n, int nt, size_t maxf,
                        const bench_opts *bo, const ps_seg_params *pp, const ps_globals *g, result *r, uint32_t **fl_out,
-                       double *intent, variant_state *defer, ps_error *err)
+                       double *intent, variant_state *defer, ps_model *keep, ps_error *err)
 {
     int rc = PS_OK;
     int oracle = bo->oracle, per_shape = bo->per_shape;
@@ -868,6 +871,8 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
     }
     if (rc == PS_OK && bo->pick_top > 1 && isfinite(cv))
         *intent = cv; /* the top variants compete on shapes their networks never saw */
+    if (rc == PS_OK && keep) /* finished here: the caller keeps the model of the variant it keeps */
+        *keep = m, memset(&m, 0, sizeof m);
     ps_model_free(&m);
     ps_joint_free(&j);
     free(lab), free(fl), free(sg), free(P), free(acc);
@@ -1025,6 +1030,8 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     int defer = o->pick_top > 1 && o->oracle && o->tune_post;
     variant_state vs[MAX_VARIANTS];
     memset(vs, 0, sizeof vs);
+    ps_model best_m; /* the kept variant's final model */
+    memset(&best_m, 0, sizeof best_m);
     size_t nd = ps_n_descriptors, best_v = 0;
     for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
         if (!chosen[v])
@@ -1047,8 +1054,11 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
             else
                 memcpy(vs[v].feat[i], sh[i].tri_feat, len * sizeof **vs[v].feat);
         }
+        ps_model mv; /* the variant's model when it was finished in run_variant */
+        memset(&mv, 0, sizeof mv);
         if (rc == PS_OK)
-            rc = run_variant(sh, hum, pr, n, nt, maxf, o, &pv, g, &rv, fl, &intent, defer ? &vs[v] : NULL, err);
+            rc = run_variant(sh, hum, pr, n, nt, maxf, o, &pv, g, &rv, fl, &intent, defer ? &vs[v] : NULL,
+                             defer ? NULL : &mv, err);
         r->t_user += rv.t_user, r->t_train += rv.t_train, r->t_seg += rv.t_seg;
         if (rc == PS_OK && intent < best_intent) {
             double tu = r->t_user, ttr = r->t_train, tsg = r->t_seg, tp = r->t_prep;
@@ -1058,7 +1068,10 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
             best_intent = intent, best_v = v;
             for (int i = 0; !defer && i < n; i++)
                 memcpy(best_fl[i], fl[i], sh[i].shape.mesh.nf * sizeof **fl);
+            ps_model_free(&best_m);
+            best_m = mv, memset(&mv, 0, sizeof mv);
         }
+        ps_model_free(&mv);
     }
     if (rc == PS_OK && defer && isfinite(best_intent)) {
         /* the kept variant's face features back exactly as it trained on them (reweighting there again
@@ -1072,10 +1085,22 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         if (rc == PS_OK)
             rc = finish_variant(sh, hum, n, nt, maxf, o, g, &vs[best_v], r, best_fl, &sink, err);
         r->t_seg += tsg;
+        if (rc == PS_OK)
+            ps_model_free(&best_m), best_m = vs[best_v].m, memset(&vs[best_v].m, 0, sizeof vs[best_v].m);
     }
     for (size_t v = 0; v < MAX_VARIANTS; v++)
         variant_state_free(&vs[v], ready);
     char dir[4096];
+    if (rc == PS_OK && o->models && ready) { /* the kept variant's model, as `train` would write it */
+        snprintf(dir, sizeof dir, "%s/%s.psm", o->models, c->name);
+        if (!best_m.k)
+            rc = ps_fail(err, PS_EFAIL, "%s: no model was trained for %s", dir, c->name);
+        else if (fs_mkdirs(o->models))
+            rc = ps_fail(err, PS_EFAIL, "%s: cannot create", o->models);
+        else
+            rc = ps_model_write(&best_m, dir, err);
+    }
+    ps_model_free(&best_m);
     if (rc == PS_OK && outdir) {
         snprintf(dir, sizeof dir, "%s/%s", outdir, c->name);
         if (fs_mkdirs(dir))
@@ -1265,6 +1290,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--json") == 0) {
             if (!(json = cli_value(&a, s)))
                 return EXIT_USAGE;
+        } else if (strcmp(s, "--models") == 0) {
+            if (!(o.models = cli_value(&a, s)))
+                return EXIT_USAGE;
         } else if (strcmp(s, "--select") == 0) {
             if (!(v = cli_value(&a, s)) || (strcmp(v, "oracle") && strcmp(v, "auto"))) {
                 cli_error("--select: expected oracle or auto");
@@ -1296,6 +1324,13 @@ static int run(int argc, char **argv, const ps_globals *g)
         cli_error("--fold-ensemble: the folds' networks come from --tune-folds F, which is not given");
         return EXIT_USAGE;
     }
+    /* the folders are written at each category's end: one that cannot be is refused before any work */
+    const char *dirs[2] = {outdir, o.models};
+    for (int q = 0; q < 2; q++)
+        if (dirs[q] && (fs_mkdirs(dirs[q]) || access(dirs[q], W_OK) != 0)) {
+            cli_error("%s: cannot write there", dirs[q]);
+            return EXIT_FAIL;
+        }
     const psb_category folder = {"Category", 0, NAN, NAN};
     const psb_category *list = psb_categories;
     size_t nlist = PSB_NCATEGORIES;
@@ -1432,8 +1467,10 @@ static int run(int argc, char **argv, const ps_globals *g)
 
 const ps_command cmd_bench = {
     "bench", "the PSB benchmark protocol of the paper's Table 2",
-    "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--select oracle|auto] [--intent typical|first]\n"
+    "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--models DIR] [--select oracle|auto]\n"
+    "       [--intent typical|first]\n"
     "       category DIR [same options]\n"
+    "--models DIR: each category's final model as DIR/<category>.psm, for `peakseg segment -m`\n"
     "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
     "       --prior-weight X (of -log P_sdpc in training's unary, default 1), --nets N (networks averaged, 1..8,\n"
     "       default 1; also for train), --seed N (the networks' initialisation and shuffling, default 1),\n"
