@@ -8,9 +8,11 @@
 #include "merge_flat.h"
 #include "split_creases.h"
 #include "metrics.h"
+#include "overseg.h"
 #include "vec3.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -95,6 +97,22 @@ int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_err
     return rc ? rc : ps_prepare_shape(p, out, err);
 }
 
+typedef struct overseg_job {
+    const ps_shape *s;
+    size_t n;
+    uint32_t *patch;
+    size_t np;
+    int rc;
+    ps_error err;
+} overseg_job;
+
+static void *overseg_thread(void *arg)
+{
+    overseg_job *o = arg;
+    o->rc = ps_overseg(o->s, o->n, o->patch, &o->np, &o->err);
+    return NULL;
+}
+
 int ps_prepare_shape(const ps_seg_params *p, ps_prepared *out, ps_error *err)
 {
     int rc;
@@ -107,12 +125,29 @@ int ps_prepare_shape(const ps_seg_params *p, ps_prepared *out, ps_error *err)
     ps_feature_params fp = p->feat;
     fp.threads = p->threads;
     fp.raw = 0;
+    /* the over-segmentation needs only the mesh: given threads, it runs on one more beside the descriptors
+     * (METIS is serial; alone after them it was a third of segmenting one mesh) */
+    overseg_job oj = {&out->shape, p->patches, malloc((nt + 1) * sizeof(uint32_t)), 0, PS_OK, {0, {0}}};
+    if (!oj.patch) {
+        ps_prepared_free(out);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    pthread_t th;
+    int beside = p->threads > 1 && pthread_create(&th, NULL, overseg_thread, &oj) == 0;
     rc = ps_features_compute(&out->shape, &fp, out->tri_feat, err);
+    if (beside)
+        pthread_join(th, NULL);
+    else if (!rc)
+        overseg_thread(&oj);
+    if (!rc && oj.rc)
+        rc = oj.rc, *err = oj.err;
     for (size_t t = 0; !rc && t < nt; t++)
         for (size_t d = 0; d < nd && d < 4; d++)
             out->tri_feat[t * nd + d] *= p->weight[d];
-    if (!rc)
-        rc = ps_patch_graph_build(&out->shape, out->tri_feat, nd, p->patches, p->rep, &out->pg, err);
+    if (rc)
+        free(oj.patch);
+    else /* the graph owns the patches from here, also when it fails */
+        rc = ps_patch_graph_from_patches(&out->shape, out->tri_feat, nd, oj.patch, oj.np, p->rep, &out->pg, err);
     if (rc)
         ps_prepared_free(out);
     return rc;
@@ -464,23 +499,53 @@ void ps_model_predict(const ps_model *m, const double *in, double *prob)
         prob[l] /= nn;
 }
 
-int ps_model_predict_rows(const ps_model *m, const double *in, size_t n, double *prob, ps_error *err)
+/* One block of rows through every network of the ensemble, summed in network order: a row's numbers do
+ * not depend on the block it is in (ps_mlp_predict_rows is bit for bit one row at a time). */
+typedef struct predict_job {
+    const ps_model *m;
+    const double *in;
+    double *prob;
+    int nn;
+    int *rc;
+    ps_error *err;
+} predict_job;
+
+#define PREDICT_BLOCK 2048 /* rows a task: large enough that a thread's start costs nothing beside it */
+
+static void predict_range(void *ctx, size_t b, size_t e, int w)
 {
-    int nn = m->params.nets > 1 ? m->params.nets : 1;
-    size_t k = m->k;
-    int rc = ps_mlp_predict_rows(&m->mlp[0], in, n, prob, err);
-    if (rc || nn == 1)
-        return rc;
-    double *pr = malloc((n * k + 1) * sizeof *pr);
-    if (!pr)
-        return ps_fail(err, PS_EFAIL, "out of memory predicting");
-    for (int i = 1; rc == PS_OK && i < nn; i++)
-        if ((rc = ps_mlp_predict_rows(&m->mlp[i], in, n, pr, err)) == PS_OK)
+    (void)w;
+    const predict_job *J = ctx;
+    const ps_model *m = J->m;
+    size_t k = m->k, in = (size_t)m->mlp[0].in, n = e - b, c = b / PREDICT_BLOCK;
+    double *prob = J->prob + b * k;
+    int rc = ps_mlp_predict_rows(&m->mlp[0], J->in + b * in, n, prob, &J->err[c]);
+    double *pr = rc || J->nn == 1 ? NULL : malloc((n * k + 1) * sizeof *pr);
+    if (!rc && J->nn > 1 && !pr)
+        rc = ps_fail(&J->err[c], PS_EFAIL, "out of memory predicting");
+    for (int i = 1; rc == PS_OK && i < J->nn; i++)
+        if ((rc = ps_mlp_predict_rows(&m->mlp[i], J->in + b * in, n, pr, &J->err[c])) == PS_OK)
             for (size_t r = 0; r < n * k; r++)
                 prob[r] += pr[r];
-    for (size_t r = 0; rc == PS_OK && r < n * k; r++)
-        prob[r] /= nn;
+    for (size_t r = 0; rc == PS_OK && J->nn > 1 && r < n * k; r++)
+        prob[r] /= J->nn;
     free(pr);
+    J->rc[c] = rc;
+}
+
+int ps_model_predict_rows(const ps_model *m, const double *in, size_t n, double *prob, ps_error *err)
+{
+    size_t nb = (n + PREDICT_BLOCK - 1) / PREDICT_BLOCK;
+    int *rcs = calloc(nb + 1, sizeof *rcs);
+    ps_error *errs = calloc(nb + 1, sizeof *errs);
+    if (!rcs || !errs) {
+        free(rcs), free(errs);
+        return ps_fail(err, PS_EFAIL, "out of memory predicting");
+    }
+    predict_job J = {m, in, prob, m->params.nets > 1 ? m->params.nets : 1, rcs, errs};
+    ps_parallel_for(m->params.threads, n, PREDICT_BLOCK, predict_range, &J);
+    int rc = ps_first_error(rcs, errs, (unsigned long)nb, err);
+    free(rcs), free(errs);
     return rc;
 }
 

@@ -36,6 +36,21 @@ static void prepare_all(void)
         gt[i] = malloc(c.mesh.nt * sizeof **gt);
         memcpy(gt[i], c.segment, c.mesh.nt * sizeof **gt);
         CHECK_OK(ps_prepare_mesh(&c.mesh, &p, &sh[i], &e), &e);
+        if (i == 0) { /* on two threads, the over-segmentation beside the descriptors: the same shape */
+            ps_seg_params p2 = p;
+            p2.threads = 2;
+            ps_creature c2; /* the prepared shape took the first one's mesh */
+            ps_prepared two;
+            CHECK_OK(ps_creature_make(11, i, 6000, 1, &c2, &e), &e);
+            CHECK_OK(ps_prepare_mesh(&c2.mesh, &p2, &two, &e), &e);
+            size_t nt = sh[0].shape.mesh.nt;
+            CHECK(nt > 0 && two.shape.mesh.nt == nt && two.pg.np == sh[0].pg.np && two.pg.np > 100);
+            CHECK(memcmp(two.pg.patch, sh[0].pg.patch, nt * sizeof *two.pg.patch) == 0);
+            CHECK(memcmp(two.tri_feat, sh[0].tri_feat, nt * ps_n_descriptors * sizeof *two.tri_feat) == 0);
+            CHECK(memcmp(two.pg.feat, sh[0].pg.feat, two.pg.np * two.pg.dim * sizeof *two.pg.feat) == 0);
+            ps_prepared_free(&two);
+            ps_creature_free(&c2);
+        }
         ps_creature_free(&c);
     }
 }
@@ -83,6 +98,7 @@ static int same_net(const ps_mlp *a, const ps_mlp *b)
  * predictions that are the members' mean (rows summing to 1), and a model file that carries all three. */
 static void ensemble(void)
 {
+    ps_error e0;
     ps_model a, b, one;
     uint32_t *la, *lb, *lo;
     if (train_nets(1, 3, &a, &la) || train_nets(2, 3, &b, &lb) || train_nets(1, 1, &one, &lo))
@@ -110,6 +126,22 @@ static void ensemble(void)
         sumerr = fmax(sumerr, fabs(s - 1));
     }
     CHECK(worst < 1e-12 && sumerr < 1e-12);
+    /* many rows at once, in blocks of 2048 on one to three threads: each row bit for bit the one-row call */
+    size_t nr = 5000, dim = g->dim;
+    double *rows = malloc(nr * dim * sizeof *rows), *one_at = malloc(nr * a.k * sizeof *one_at);
+    for (size_t q = 0; q < nr; q++) {
+        memcpy(rows + q * dim, g->feat + (q % g->np) * dim, dim * sizeof *rows);
+        ps_model_predict(&a, rows + q * dim, one_at + q * a.k);
+    }
+    for (int t = 1; t <= 3; t++) {
+        double *blk = malloc(nr * a.k * sizeof *blk);
+        ps_model at = a; /* a shallow copy with another thread count */
+        at.params.threads = t;
+        CHECK_OK(ps_model_predict_rows(&at, rows, nr, blk, &e0), &e0);
+        CHECK(memcmp(blk, one_at, nr * a.k * sizeof *blk) == 0);
+        free(blk);
+    }
+    free(rows), free(one_at);
     char path[64];
     snprintf(path, sizeof path, "/tmp/peakseg-ens-%d.psm", (int)getpid());
     ps_error e;
