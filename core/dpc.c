@@ -206,7 +206,8 @@ int ps_dpc_compute(const double *x, size_t n, size_t dim, const ps_dpc_params *p
     d->n = n, d->dim = dim, d->threads = p->threads;
     d->rho = malloc(n * sizeof *d->rho), d->delta = malloc(n * sizeof *d->delta);
     d->nh = malloc(n * sizeof *d->nh), d->order = malloc(n * sizeof *d->order);
-    if (!d->rho || !d->delta || !d->nh || !d->order || ps_dpc_cutoff(x, n, dim, p->neighbour_rate, p->threads, &d->dc)) {
+    if (!d->rho || !d->delta || !d->nh || !d->order ||
+        ps_dpc_cutoff(x, n, dim, p->neighbour_rate, p->threads, &d->dc)) {
         ps_dpc_free(d);
         return ps_fail(err, PS_EFAIL, "out of memory for density peaks of %zu points", n);
     }
