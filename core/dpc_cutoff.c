@@ -216,7 +216,8 @@ int ps_dpc_cutoff(const double *x, size_t n, size_t dim, double rate, int thread
     else {
         size_t o = 0;
         for (int w = 0; w < MAX_WORKERS; w++) /* worker order: the selection does not depend on it */
-            memcpy(all + o, J->got[w].v, J->got[w].n * sizeof *all), o += J->got[w].n;
+            if (J->got[w].n)
+                memcpy(all + o, J->got[w].v, J->got[w].n * sizeof *all), o += J->got[w].n;
         *dc = sqrt(select_kth(all, total, k - below));
     }
     free(all);
