@@ -953,11 +953,10 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
                          calloc((size_t)n, sizeof *hj.err)};
         if (!hj.rc || !hj.err)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
-        else
+        else {
             ps_parallel_for(g->threads, (size_t)n, 1, humans_range, &hj);
-        for (int i = 0; rc == PS_OK && i < n; i++) /* the first shape's failure, as one at a time would */
-            if ((rc = hj.rc[i]))
-                *err = hj.err[i];
+            rc = ps_first_error(hj.rc, hj.err, (unsigned long)n, err); /* as one shape at a time would fail */
+        }
         free(hj.rc), free(hj.err);
     }
     r->t_prep = now() - t0;
