@@ -1,5 +1,5 @@
 /* dpc_density.h — density peaks' local density rho: every pair of points once, in tiles of points, four
- * pairs a step; the same bits for any thread count and either instruction set. */
+ * pairs a step; the same bits for any thread count and every instruction set. */
 #ifndef PS_DPC_DENSITY_H
 #define PS_DPC_DENSITY_H
 
@@ -10,8 +10,10 @@
  * gaussian = 1: the sum of exp(-(d/dc)^2) over 6 dc. Terms beyond 6 dc (below e^-36 of a neighbour's)
  * cannot change which of two points is denser. Returns -1 when out of memory. */
 int ps_dpc_density(const double *x, size_t n, size_t dim, double dc, int gaussian, int threads, double *rho);
-/* The same with the generic kernel forced (generic = 1) even where AVX2 is there: for the tests. */
-int ps_dpc_density_kernel(const double *x, size_t n, size_t dim, double dc, int gaussian, int threads, int generic,
+/* The widest instruction set the kernel may use: the CPU's best up to it. */
+enum { PS_DENSITY_GENERIC = 0, PS_DENSITY_AVX2 = 1, PS_DENSITY_AVX512 = 2 };
+/* The same with the instruction set capped at isa: for the tests, which compare the kernels. */
+int ps_dpc_density_kernel(const double *x, size_t n, size_t dim, double dc, int gaussian, int threads, int isa,
                           double *rho);
 
 #endif

@@ -8,8 +8,9 @@ core_src = files(
   'atomic_file.c', 'seg_io.c', 'hungarian.c', 'metrics.c', 'maxflow.c', 'alpha_expansion.c', 'dpc.c', 'dpc_cutoff.c', 'dpc_density.c', 'mlp.c', 'mlp_gemm.c', 'overseg.c', 'patch_graph.c', 'segmenter.c', 'patch_rand.c', 'merge_flat.c', 'merge_small.c', 'split_creases.c', 'disc_average.c', 'label_vote.c', 'label_join.c', 'tune_cleanup.c', 'ensemble.c', 'model_io.c', 'prep_cache.c',
 )
 # OpenMesh headers trip -Wextra's unused-parameter checks; silence them for the shim only.
-# errno from sqrt and friends is never read; without it the compiler may vectorise loops that call them
-core_c_args = meson.get_compiler('c').get_supported_arguments(['-fno-math-errno'])
+# errno from sqrt and friends is never read; without it the compiler may vectorise loops that call them.
+# No fused multiply-add where the source has a product and a sum: results must not depend on the CPU.
+core_c_args = meson.get_compiler('c').get_supported_arguments(['-fno-math-errno', '-ffp-contract=off'])
 core_lib = static_library('peaksegcore', core_src,
   c_args : core_c_args,
   dependencies : [m_dep, thread_dep, openmesh_dep, embree_dep, metis_dep],

@@ -19,11 +19,15 @@ typedef struct ps_gemm {
      * with the bias corrections c1 = 1 - PS_ADAM_B1^t, c2 = 1 - PS_ADAM_B2^t */
     void (*adam)(double *w, const double *g, double *mom, double *vel, size_t n, double div, double l2, double lr,
                  double c1, double c2);
-    const char *name; /* "avx2" or "generic" */
+    const char *name; /* "avx512", "avx2" or "generic" */
 } ps_gemm;
 
 /* The kernels for this CPU (checked at each call: cheap, and no global state). */
 ps_gemm ps_gemm_pick(void);
+
+/* Every kernel set this CPU can run, widest first, at most cap of them: the first is ps_gemm_pick's.
+ * Returns how many. What tests compare with the portable set. */
+int ps_gemm_supported(ps_gemm *out, int cap);
 
 /* The portable kernels, whatever the CPU: what tests compare the fast ones with. */
 ps_gemm ps_gemm_generic(void);

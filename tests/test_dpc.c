@@ -135,10 +135,12 @@ static void tiled_density(void)
             badcount += !kern && (size_t)floor(d.rho[i]) != cnt;
         }
         CHECK(worst < 1e-12 && badcount == 0);
-        /* the generic kernel gives the AVX2 one's bits */
+        /* the generic kernel and AVX2's (where the CPU has it) give the bits of the widest one's */
         double *rg = malloc(n * sizeof *rg);
-        CHECK(ps_dpc_density_kernel(x, n, 3, d.dc, kern, 2, 1, rg) == 0);
-        CHECK(memcmp(rg, d.rho, n * sizeof *rg) == 0);
+        for (int isa = PS_DENSITY_GENERIC; isa <= PS_DENSITY_AVX2; isa++) {
+            CHECK(ps_dpc_density_kernel(x, n, 3, d.dc, kern, 2, isa, rg) == 0);
+            CHECK(memcmp(rg, d.rho, n * sizeof *rg) == 0);
+        }
         free(rg);
         ps_dpc_free(&d), ps_dpc_free(&d3);
     }

@@ -248,13 +248,13 @@ static void matches_textbook(void)
     }
 }
 
-/* the kernels this CPU runs (AVX2 where it has it) against the portable ones, on sizes that leave
- * remainders in both block directions, bit for bit */
-static void gemm_kernels_agree(void)
+/* one kernel set against the portable one, on sizes that leave remainders in every block direction (full
+ * and half tiles, fewer rows than a block, outputs narrower than a tile), bit for bit */
+static void gemm_kernels_agree_with(ps_gemm f)
 {
-    ps_gemm f = ps_gemm_pick(), g = ps_gemm_generic();
-    printf("  kernels in use: %s\n", f.name);
-    int dims[][3] = {{64, 6, 64}, {13, 7, 5}, {1, 1, 1}, {9, 64, 3}, {17, 3, 33}, {8, 8, 8}};
+    ps_gemm g = ps_gemm_generic();
+    int dims[][3] = {{64, 6, 64}, {13, 7, 5}, {1, 1, 1}, {9, 64, 3}, {17, 3, 33}, {8, 8, 8},
+                     {64, 64, 9}, {64, 9, 64}, {61, 4, 12}, {7, 5, 6}, {64, 64, 4}, {3, 16, 15}};
     uint64_t s = 5;
     for (size_t c = 0; c < sizeof dims / sizeof *dims; c++) {
         int R = dims[c][0], K = dims[c][1], N = dims[c][2];
@@ -300,6 +300,18 @@ static void gemm_kernels_agree(void)
     f.adam(w1, gg, m1, v1, NA, 3.0, 1e-4, 3e-3, 1 - 0.9 * 0.9, 1 - 0.999 * 0.999);
     g.adam(w2, gg, m2, v2, NA, 3.0, 1e-4, 3e-3, 1 - 0.9 * 0.9, 1 - 0.999 * 0.999);
     CHECK(memcmp(w1, w2, sizeof w1) == 0 && memcmp(m1, m2, sizeof m1) == 0 && memcmp(v1, v2, sizeof v1) == 0);
+}
+
+/* every kernel set this CPU runs (AVX-512 and AVX2 where it has them) against the portable one */
+static void gemm_kernels_agree(void)
+{
+    ps_gemm k[4];
+    int n = ps_gemm_supported(k, 4);
+    CHECK(n >= 1 && strcmp(k[0].name, ps_gemm_pick().name) == 0 && strcmp(k[n - 1].name, "generic") == 0);
+    for (int i = 0; i < n; i++) {
+        printf("  kernels %s%s\n", k[i].name, i == 0 ? " (in use)" : "");
+        gemm_kernels_agree_with(k[i]);
+    }
 }
 
 int main(void)
