@@ -84,6 +84,7 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     }
     for (uint32_t l = 0; l < m->k; l++) /* the clean-up's label joins: each label's output label */
         put_u32(&b, m->join ? m->join[l] : l);
+    put_f64(&b, p->seg_price);
     if (b.bad) {
         free(b.p);
         return ps_fail(err, PS_EFAIL, "out of memory writing the model");
@@ -124,14 +125,14 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     }
     memcpy(&ver, raw + 8, 4);
     memcpy(&plen, raw + 12, 8);
-    if (ver >= 5 && ver < PS_MODEL_VERSION) { /* their networks read three descriptors, not four */
+    if (ver >= 5 && ver < 9) { /* their networks read three descriptors, not four */
         free(raw);
         return ps_fail(err, PS_EINPUT,
                        "%s: model format version %u, trained on three descriptors; this peakseg reads version %u "
                        "(four, with the anisotropy): train it again",
                        path, ver, PS_MODEL_VERSION);
     }
-    if (ver != PS_MODEL_VERSION) {
+    if (ver != PS_MODEL_VERSION && ver != 9) { /* 9 lacks only the segment price: 0 */
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: model format version %u; this peakseg reads version %u", path, ver,
                        PS_MODEL_VERSION);
@@ -214,6 +215,10 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
         m->join = join;
     else
         free(join);
+    if (ver >= 10)
+        p->seg_price = get_f64(&b);
+    ps_error pe2;
+    joins_ok &= ps_seg_params_check(p, &pe2) == PS_OK;
     if (b.bad || b.at != b.n || !finite || !joins_ok) {
         free(raw);
         ps_model_free(m);

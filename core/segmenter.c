@@ -2,6 +2,7 @@
  * length (both relative to their means), so the balance of lambda and gamma does not depend on how finely
  * a mesh is tessellated or over-segmented. */
 #include "segmenter.h"
+#include "segment_penalty.h"
 #include "parallel.h"
 #include "alpha_expansion.h"
 #include "hungarian.h"
@@ -35,6 +36,7 @@ void ps_seg_params_default(ps_seg_params *p)
     p->min_segment = 0.001;
     p->merge_flat = 0;
     p->split_crease = 0;
+    p->seg_price = 0;
     p->context = 0;
     p->self_prior = 0;
     p->nets = 1;
@@ -58,6 +60,7 @@ int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
                       : !(p->min_segment >= 0 && p->min_segment <= 0.5)    ? "min-segment"
                       : !(p->merge_flat >= 0 && p->merge_flat <= 2)        ? "merge-flat"
                       : !(p->split_crease >= 0 && p->split_crease <= 3.15) ? "split-crease"
+                      : !(p->seg_price >= 0 && p->seg_price <= 1e6)        ? "segment-price"
                       : !(p->prior_weight >= 0 && p->prior_weight <= 100)  ? "prior-weight"
                       : p->context < 0 || p->context > 1                   ? "context"
                       : p->nets < 1 || p->nets > PS_MAX_NETS               ? "nets"
@@ -446,13 +449,12 @@ static double feature_sigma(const ps_prepared *sh, size_t ns)
     return n && s > 0 ? s / (double)n : 1.0;
 }
 
-/* alpha-expansion on one patch graph; unary[np*k] given, pairwise from the graph */
-static int patch_cut(const ps_patch_graph *g, const double *unary, size_t k, double lambda, double gamma, double sigma,
-                     uint32_t *labels, ps_error *err)
+/* the pairwise weights of a patch graph: feature term and dihedral smoothness, by border length */
+static double *patch_weights(const ps_patch_graph *g, double lambda, double gamma, double sigma)
 {
     double *w = malloc((g->ne + 1) * sizeof *w);
     if (!w)
-        return ps_fail(err, PS_EFAIL, "out of memory");
+        return NULL;
     for (size_t e = 0; e < g->ne; e++) {
         double d2 = 0;
         for (size_t c = 0; c < g->dim; c++) {
@@ -461,8 +463,22 @@ static int patch_cut(const ps_patch_graph *g, const double *unary, size_t k, dou
         }
         w[e] = g->border[e] * (lambda * exp(-d2 / (2 * sigma * sigma)) + gamma * g->smooth[e]);
     }
+    return w;
+}
+
+/* alpha-expansion on one patch graph; unary[np*k] given, pairwise from the graph; then, with a price per
+ * segment (seg_price > 0), segments that do not pay for themselves are relabelled. Segments of the model's
+ * labels, not of joined ones (cls NULL): the price is tuned before the joins are chosen. */
+static int patch_cut(const ps_patch_graph *g, const double *unary, size_t k, double lambda, double gamma, double sigma,
+                     double seg_price, const uint32_t *cls, uint32_t *labels, ps_error *err)
+{
+    double *w = patch_weights(g, lambda, gamma, sigma);
+    if (!w)
+        return ps_fail(err, PS_EFAIL, "out of memory");
     ps_mrf mrf = {g->np, k, unary, g->ne, g->edge, w};
     int rc = ps_alpha_expansion(&mrf, labels, 8, NULL, err);
+    if (rc == PS_OK && seg_price > 0)
+        rc = ps_segment_penalty(&mrf, cls, seg_price, labels, err);
     free(w);
     return rc;
 }
@@ -632,7 +648,7 @@ static void cut_range(void *ctx, size_t b, size_t e, int w)
     const cut_job *c = ctx;
     for (size_t s = b; s < e; s++) {
         size_t o = c->j->offset[s];
-        c->rc[s] = patch_cut(&c->sh[s].pg, c->un + o * c->k, c->k, c->p->lambda, c->p->gamma, c->sigma, c->labels + o,
+        c->rc[s] = patch_cut(&c->sh[s].pg, c->un + o * c->k, c->k, c->p->lambda, c->p->gamma, c->sigma, 0, NULL, c->labels + o,
                              &c->err[s]);
     }
 }
@@ -889,7 +905,7 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pr
         }
         pl[i] = init ? init[i] : arg;
     }
-    rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, pl, err);
+    rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, p->seg_price, NULL, pl, err);
 done:
     free(un), free(prob), free(own);
     return rc;

@@ -26,6 +26,7 @@ typedef struct ps_seg_params {
     double min_segment;  /* segments below this share of the area merge into their longest-border neighbour */
     double merge_flat;   /* radians: neighbouring segments whose border is less concave than this join (0: off) */
     double split_crease; /* radians: segments split along closed loops of edges more concave than this (0: off) */
+    double seg_price;    /* segmentation's price per patch-level segment, in unary units of a mean patch (0: off) */
     int context;         /* 1: the network also sees each patch's neighbourhood (its inputs double) */
     double prior_weight; /* weight of -log P_sdpc against -log P_mlp in training's unary, default 1 */
     int self_prior;      /* 1: a new shape's own density peaks, matched to the network's labels, act as P_sdpc */

@@ -1,4 +1,4 @@
-/* tune_cleanup.c — one patch-level segmentation per shape, a face level per smoothness candidate, then only
+/* tune_cleanup.c — one patch-level segmentation per shape and price, a face level per candidate, then only
  * the cheap steps: the label joins are scored from segment tables, the grid by clean-ups of the kept
  * segmentations, so the whole costs ns patch cuts and ns * candidates face cuts, not ns times the grid. Shapes run in parallel; each writes its own row of scores, summed
  * in shape order afterwards, so the choice is the same for any thread count. */
@@ -15,12 +15,12 @@
 #include <string.h>
 
 static const double share[] = PS_CLEANUP_SHARES, flat_deg[] = PS_CLEANUP_FLAT_DEG, split_deg[] = PS_CLEANUP_SPLIT_DEG,
-                    face_gammas[] = PS_CLEANUP_FACE_GAMMA;
+                    face_gammas[] = PS_CLEANUP_FACE_GAMMA, seg_prices[] = PS_CLEANUP_SEG_PRICE;
 enum {
     NS = sizeof share / sizeof share[0],
     NF = sizeof flat_deg / sizeof flat_deg[0] * (sizeof split_deg / sizeof split_deg[0]), /* flat x split pairs */
     NSPLIT = sizeof split_deg / sizeof split_deg[0],
-    NG_MAX = sizeof face_gammas / sizeof face_gammas[0]
+    NG_MAX = sizeof face_gammas / sizeof face_gammas[0] * (sizeof seg_prices / sizeof seg_prices[0])
 };
 
 typedef struct job {
@@ -30,7 +30,7 @@ typedef struct job {
     const ps_prepared *sh;
     const uint32_t *const *ref;
     size_t ns, ng;
-    const double *gam; /* ng face-level smoothness candidates */
+    const double *gam, *price; /* ng candidates: face-level smoothness and segment price, price-major */
     uint32_t **raw;    /* ng * ns: each shape's segmentation by raw_m at each candidate, then with its joins */
     uint32_t **map;    /* ng: the joins kept at each candidate (label -> label), NULL for none */
     double *sc;        /* ns rows of ng * NS * NF */
@@ -49,12 +49,14 @@ static int segment_one(const job *j, size_t i)
     /* the patch level and the network's face predictions do not depend on the candidate: made once */
     double *pred = j->ng > 1 ? malloc((nt * k + 1) * sizeof *pred) : NULL;
     unsigned char *have = j->ng > 1 ? calloc(nt + 1, 1) : NULL;
-    int rc = pl && (j->ng < 2 || (pred && have)) ? ps_segment_patches(&rm, s, NULL, NULL, pl, &j->err[i])
-                                                 : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
+    int rc = pl && (j->ng < 2 || (pred && have)) ? PS_OK : ps_fail(&j->err[i], PS_EFAIL, "out of memory");
     for (size_t g = 0; rc == PS_OK && g < j->ng; g++) {
         ps_model q = rm;
-        q.params.face_gamma = j->gam[g];
-        rc = ps_segment_faces_cached(&q, s, pl, pred, have, j->raw[g * j->ns + i], &j->err[i]);
+        q.params.face_gamma = j->gam[g], q.params.seg_price = j->price[g];
+        if (g == 0 || j->price[g] != j->price[g - 1]) /* the patch level, once a price */
+            rc = ps_segment_patches(&q, s, NULL, NULL, pl, &j->err[i]);
+        if (rc == PS_OK)
+            rc = ps_segment_faces_cached(&q, s, pl, pred, have, j->raw[g * j->ns + i], &j->err[i]);
     }
     free(pl), free(pred), free(have);
     return rc;
@@ -268,13 +270,14 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
     for (size_t i = 0; by && i < ns; i++)
         if (by[i] && by[i]->k != m->k)
             return ps_fail(err, PS_EUSAGE, "shape %zu's model has %u labels, the tuned one %u", i, by[i]->k, m->k);
-    double gam[NG_MAX];
-    size_t ng = 0;
-    if (what & PS_TUNE_FACE_GAMMA)
-        for (size_t g = 0; g < NG_MAX; g++)
-            gam[ng++] = face_gammas[g];
-    else
-        gam[ng++] = m->params.face_gamma;
+    double gam[NG_MAX], price[NG_MAX];
+    size_t ng = 0, npr = what & PS_TUNE_SEG_PRICE ? sizeof seg_prices / sizeof seg_prices[0] : 1;
+    size_t nga = what & PS_TUNE_FACE_GAMMA ? sizeof face_gammas / sizeof face_gammas[0] : 1;
+    for (size_t a = 0; a < npr; a++)
+        for (size_t g = 0; g < nga; g++, ng++) {
+            price[ng] = what & PS_TUNE_SEG_PRICE ? seg_prices[a] : m->params.seg_price;
+            gam[ng] = what & PS_TUNE_FACE_GAMMA ? face_gammas[g] : m->params.face_gamma;
+        }
     double *sc = calloc(ns * ng * NS * NF, sizeof *sc);
     int *rcs = calloc(ns, sizeof *rcs);
     ps_error *errs = calloc(ns, sizeof *errs);
@@ -299,7 +302,7 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
     ps_model raw_m = *m; /* a shallow copy: the network is only read */
     raw_m.params.min_segment = 0, raw_m.params.merge_flat = 0, raw_m.params.split_crease = 0;
     raw_m.join = what & PS_TUNE_JOINS ? NULL : m->join; /* joins are chosen afresh, or the model's kept */
-    job j = {&raw_m, by, &m->params, sh, ref, ns, ng, gam, raw, map, sc, rcs, errs};
+    job j = {&raw_m, by, &m->params, sh, ref, ns, ng, gam, price, raw, map, sc, rcs, errs};
     if (rc == PS_OK) {
         ps_parallel_for_order(m->params.threads, ns, order, segment_range, &j);
         rc = ps_first_error(j.rc, j.err, ns, err);
@@ -326,7 +329,7 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
                 best = c;
         if (total) {
             size_t g = best / (NS * NF), ab = best % (NS * NF);
-            m->params.face_gamma = gam[g];
+            m->params.face_gamma = gam[g], m->params.seg_price = price[g];
             m->params.min_segment = share[ab / NF], m->params.merge_flat = flat_deg[ab % NF / NSPLIT] * M_PI / 180;
             m->params.split_crease = split_deg[ab % NF % NSPLIT] * M_PI / 180;
             if (score)

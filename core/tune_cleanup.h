@@ -14,15 +14,19 @@
 #define PS_CLEANUP_SPLIT_DEG {0, 5, 8, 12, 18, 30}
 /* With PS_TUNE_FACE_GAMMA, the face-level smoothness candidates tried under the whole grid. */
 #define PS_CLEANUP_FACE_GAMMA {0.5, 1, 2, 4}
+/* With PS_TUNE_SEG_PRICE, the prices per patch-level segment tried (0: off), each with every smoothness. */
+#define PS_CLEANUP_SEG_PRICE {0, 30}
 
-enum { PS_TUNE_JOINS = 1, PS_TUNE_FACE_GAMMA = 2 };
+enum { PS_TUNE_JOINS = 1, PS_TUNE_FACE_GAMMA = 2, PS_TUNE_SEG_PRICE = 4 };
 
 /* Segments each shape with m and no clean-up; with PS_TUNE_FACE_GAMMA in `what`, at each face-level
- * smoothness of PS_CLEANUP_FACE_GAMMA (else at m's own); with PS_TUNE_JOINS, chooses at each which labels to
- * join (ps_label_join against ref); then applies each point of the grid and keeps in m the smoothness, joins
- * (m->join, replaced: NULL when none helps), share, threshold and split whose segments agree best (mean
- * 1 - RI) with the segments of ref[i] (file-face labels of shape i, any ids). *score (may be NULL) gets that
- * mean. Ties keep the earlier choice (smaller smoothness, share, threshold, then split). Shapes run on m->params.threads threads;
+ * smoothness of PS_CLEANUP_FACE_GAMMA (else at m's own), and with PS_TUNE_SEG_PRICE at each of those for
+ * each segment price of PS_CLEANUP_SEG_PRICE (else at m's own); with PS_TUNE_JOINS, chooses at each which
+ * labels to join (ps_label_join against ref); then applies each point of the grid and keeps in m the price,
+ * smoothness, joins (m->join, replaced: NULL when none helps), share, threshold and split whose segments
+ * agree best (mean 1 - RI) with the segments of ref[i] (file-face labels of shape i, any ids). *score (may
+ * be NULL) gets that mean. Ties keep the earlier choice (smaller price, smoothness, share, threshold, then
+ * split). Shapes run on m->params.threads threads;
  * the result does not depend on their number. Errors: PS_EUSAGE for no shapes; those of ps_segment. m is
  * unchanged on error. */
 int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, int what,

@@ -223,8 +223,10 @@ check bench-bad-fold-ensemble 2 "--fold-ensemble: the folds' networks come from 
 # prediction; the top variants deferred to the folds (an ensemble of 1 + 2 * 2 networks), and variants each
 # trained and finished in turn (the first is kept here: the better one's model, not the last one's)
 check bench-models-deferred 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1 \
-    --pick-variant preview --pick-top 2 --tune-post --tune-folds 2 --fold-nets 2 --fold-ensemble --out "$T/bmd" \
-    --models "$T/bmd-models" --json "$T/bmd.json"
+    --pick-variant preview --pick-top 2 --tune-post --tune-price --tune-folds 2 --fold-nets 2 --fold-ensemble \
+    --out "$T/bmd" --models "$T/bmd-models" --json "$T/bmd.json"
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["seg_price"] in (0, 30)' \
+    "$T/bmd.json" && echo "ok   bench-tune-price-json" || { echo "FAIL bench-tune-price-json"; fails=$((fails + 1)); }
 check bench-models-each 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 1,1,1:closest/0.3,1,0.15 \
     --out "$T/bme" --models "$T/bme-models" --json "$T/bme.json"
 cat >"$T/models.py" <<'PY'

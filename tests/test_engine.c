@@ -203,13 +203,14 @@ static void end_to_end(void)
     char path[64];
     snprintf(path, sizeof path, "/tmp/peakseg-model-%d.psm", (int)getpid());
     a.params.split_crease = 0.25; /* not the default, so the round trip is seen to carry it */
+    a.params.seg_price = 7.5;
     CHECK_OK(ps_model_write(&a, path, &e), &e);
     ps_model r;
     CHECK_OK(ps_model_read(path, &r, &e), &e);
     CHECK(r.k == a.k && r.mlp[0].nw == a.mlp[0].nw && memcmp(r.mlp[0].w, a.mlp[0].w, a.mlp[0].nw * sizeof *a.mlp[0].w) == 0);
     CHECK(r.params.patches == a.params.patches && r.params.lambda == a.params.lambda && r.feat_sigma == a.feat_sigma);
     CHECK(r.params.prior_weight == a.params.prior_weight && r.params.merge_flat == a.params.merge_flat);
-    CHECK(r.params.split_crease == 0.25);
+    CHECK(r.params.split_crease == 0.25 && r.params.seg_price == 7.5);
     ps_model_free(&r);
     FILE *f = fopen(path, "rb");
     fseek(f, 0, SEEK_END);
@@ -218,6 +219,22 @@ static void end_to_end(void)
     unsigned char *raw = malloc((size_t)len);
     CHECK(fread(raw, 1, (size_t)len, f) == (size_t)len);
     fclose(f);
+    { /* the same model in format 9, which ends before the segment price: read with price 0 */
+        uint64_t plen = (uint64_t)len - 28 - 8, sum;
+        unsigned ver = 9;
+        unsigned char *v9 = malloc((size_t)len);
+        memcpy(v9, raw, (size_t)len);
+        memcpy(v9 + 8, &ver, 4), memcpy(v9 + 12, &plen, 8);
+        sum = ps_fnv1a64(PS_FNV1A_INIT, v9 + 20, (size_t)plen);
+        memcpy(v9 + 20 + plen, &sum, 8);
+        f = fopen(path, "wb");
+        fwrite(v9, 1, (size_t)len - 8, f);
+        fclose(f);
+        CHECK_OK(ps_model_read(path, &r, &e), &e);
+        CHECK(r.params.seg_price == 0 && r.params.split_crease == 0.25 && r.k == a.k);
+        ps_model_free(&r);
+        free(v9);
+    }
     struct { long cut; long flip; unsigned version; const char *expect; } cases[] = {
         {len / 2, -1, 0, "truncated"}, {len, len / 2, 0, "corrupt"}, {len, 0, 0, "not a peakseg model"},
         {len, -1, 99, "model format version 99"}, {10, -1, 0, "truncated"}};
@@ -599,6 +616,41 @@ static void tune_smooth(void)
     ps_model_free(&m);
 }
 
+/* references made by the model with a price per segment: the price tuning finds that price (the references
+ * become reachable exactly), choosing no price cannot, and the kept model segments as the tuner scored.
+ * The trained model is made unsure first, averaged with three untrained networks, so that the price
+ * relabels some of its segments. */
+static void tune_price(void)
+{
+    ps_model m;
+    uint32_t *lab;
+    if (train(1, &m, &lab))
+        return;
+    free(lab);
+    ps_error e;
+    ps_model fresh = m;
+    fresh.join = NULL;
+    for (int i = 0; i < 3; i++)
+        CHECK_OK(ps_mlp_init(&fresh.mlp[i], m.mlp[0].in, m.mlp[0].hidden, m.mlp[0].out, 100 + (uint64_t)i, &e), &e);
+    fresh.params.nets = 3;
+    CHECK_OK(ps_model_adopt(&m, &fresh, &e), &e);
+    ps_model_free(&fresh);
+    ps_model q = m;
+    q.params.seg_price = 30;
+    uint32_t *ref[NTRAIN + NTEST];
+    make_refs(&q, ref);
+    ps_model plain = m;
+    double s_plain = 1, s_price = 1;
+    CHECK_OK(ps_tune_cleanup(&plain, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s_plain, &e), &e);
+    CHECK_OK(ps_tune_cleanup(&m, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, PS_TUNE_SEG_PRICE, &s_price, &e), &e);
+    printf("  segment price %g kept: 1-RI %.4f, %.4f without choosing it\n", m.params.seg_price, s_price, s_plain);
+    CHECK(s_price < 1e-12 && s_plain > 1e-6 && m.params.seg_price == 30 && plain.params.seg_price == 0);
+    CHECK(fabs(model_score(&m, ref) - s_price) < 1e-12);
+    for (int i = 0; i < NTRAIN + NTEST; i++)
+        free(ref[i]);
+    ps_model_free(&m);
+}
+
 /* every parameter the check knows, one out of range at a time, is named; the defaults pass */
 static void params_check(void)
 {
@@ -617,6 +669,7 @@ static void params_check(void)
     SPOIL(min_segment, 0.6, "min-segment")
     SPOIL(merge_flat, -0.1, "merge-flat")
     SPOIL(split_crease, 4, "split-crease")
+    SPOIL(seg_price, -1, "segment-price")
     SPOIL(prior_weight, INFINITY, "prior-weight")
     SPOIL(context, 2, "context")
     SPOIL(feat.sdf_rays, 0, "sdf-rays")
@@ -657,6 +710,7 @@ int main(void)
     RUN(folds);
     RUN(tune_joins);
     RUN(tune_smooth);
+    RUN(tune_price);
     RUN(params_check);
     RUN(bad_selection);
     for (int i = 0; i < NTRAIN + NTEST; i++)

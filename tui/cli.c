@@ -205,6 +205,9 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
     } else if (strcmp(s, "--gamma") == 0) {
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->gamma))
             return -1;
+    } else if (strcmp(s, "--segment-price") == 0) { /* segmentation's price per patch-level segment */
+        if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1e6, &p->seg_price))
+            return -1;
     } else if (strcmp(s, "--face-gamma") == 0) { /* smoothness of segmentation's face-level cut */
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->face_gamma))
             return -1;

@@ -171,6 +171,7 @@ typedef struct bench_opts {
     int tune_post;    /* the clean-up is tuned on the model's segmentations of the training shapes (intent) */
     int tune_join;    /* that tuning also joins labels */
     int tune_smooth;  /* and chooses the face-level smoothness */
+    int tune_price;   /* and the price per patch-level segment */
     int refine_means; /* the refinement also tries matching clusters to the category's label means */
     int preview_split; /* previews are scored after the crease split of --split-crease, as the workstation's */
     int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
@@ -201,6 +202,7 @@ typedef struct result {
     int tuned;
     size_t joined; /* labels the tuned clean-up joins into others (--tune-join) */
     double face_gamma; /* the model's face-level smoothness (--tune-smooth) */
+    double seg_price;  /* the model's price per segment (--tune-price) */
     double split_crease; /* the crease-split threshold kept (--tune-post) */
     int reviewed; /* training shapes whose final segmentation is the model's (--train-final model|review|best) */
     int accepted; /* training shapes that end as the user accepted them (--train-final accepted|best) */
@@ -841,8 +843,9 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         }
         if (rc == PS_OK)
             rc = ps_tune_cleanup_by(&m, by, sh, (size_t)nt, ref,
-                                    (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0), &cv,
-                                    err);
+                                    (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0) |
+                                        (bo->tune_price ? PS_TUNE_SEG_PRICE : 0),
+                                    &cv, err);
         /* --fold-ensemble: the folds' networks, each trained on all but a fold of the shapes, average with
          * the model's own from here on (bagging: they are already trained) */
         for (size_t f = 0; rc == PS_OK && bo->fold_ensemble && f < nfold; f++)
@@ -853,7 +856,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         if (rc == PS_OK)
             r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
         r->split_crease = m.params.split_crease;
-        r->face_gamma = m.params.face_gamma;
+        r->face_gamma = m.params.face_gamma, r->seg_price = m.params.seg_price;
         for (uint32_t l = 0; rc == PS_OK && m.join && l < m.k; l++)
             r->joined += m.join[l] != l;
         free(ref);
@@ -1260,6 +1263,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.train_final = f;
         } else if (strcmp(s, "--tune-smooth") == 0) {
             o.tune_post = o.tune_smooth = 1;
+        } else if (strcmp(s, "--tune-price") == 0) {
+            o.tune_post = o.tune_price = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
             if (!(v = cli_value(&a, s)))
                 return EXIT_USAGE;
@@ -1372,6 +1377,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                    o.tune_join ? (r->joined ? ", joins" : ", no join") : "");
         if (r->tuned && o.tune_smooth)
             printf("%-10s           face-level smoothness %g kept\n", "", r->face_gamma);
+        if (r->tuned && o.tune_price)
+            printf("%-10s           segment price %g kept\n", "", r->seg_price);
         if (r->tuned && o.tune_join && r->joined)
             printf("%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
         if (o.nrates)
@@ -1428,6 +1435,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 fprintf(af.f, ", \"labels_joined\": %zu", r->joined);
             if (r->tuned && o.tune_smooth)
                 fprintf(af.f, ", \"face_gamma\": %g", r->face_gamma);
+            if (r->tuned && o.tune_price)
+                fprintf(af.f, ", \"seg_price\": %g", r->seg_price);
             if (o.nrates)
                 fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
             if (o.tune_folds) { /* null where nothing was tuned (--select auto) */
@@ -1494,7 +1503,9 @@ const ps_command cmd_bench = {
     "       flat-border threshold and crease split (off, 5, 8, 12, 18, 30 degrees) that agree best with its\n"
     "       intent), --tune-join (--tune-post that also joins labels, best join first, while the model's\n"
     "       segmentations of the training shapes agree better with the intent), --tune-smooth (it also picks\n"
-    "       the model's face-level smoothness among 0.5, 1, 2, 4), --try-rates P,P,... (the user also redraws\n"
+    "       the model's face-level smoothness among 0.5, 1, 2, 4), --tune-price (it also picks a price per\n"
+    "       patch-level segment, 0 or 30: segments not worth it to the energy are relabelled; also\n"
+    "       --segment-price X, fixed), --try-rates P,P,... (the user also redraws\n"
     "       the kept decision graph with d_c at each neighbour rate, in percent, and keeps the best preview),\n"
     "       --train-final labels|model|review|accepted|best (a training shape ends as its trained labels through\n"
     "       the face level, the default; as the model segments a new shape; after the user's review of each\n"

@@ -253,7 +253,7 @@ const ps_command cmd_train = {
     "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
     "       --session DIR -o MODEL\n"
     "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--face-gamma 0.5] [--context] [--self-prior] [--prior-weight 1]\n"
-    "       [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0]\n\n"
+    "       [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0] [--segment-price 0]\n\n"
     "Over-segments every training shape into patches, computes their AGD/SDF/GC features, builds one density\n"
     "peaks decision graph over all of them, takes the centres the selection gives (box: rho >= RHO0 and\n"
     "delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap in rho * delta),\n"
