@@ -262,7 +262,9 @@ const ps_command cmd_train = {
     "tree (data/off), a COSEG tree (shapes/) or a folder of meshes. --seg-out writes each training shape's\n"
     "segmentation (.seg) and "
     "labels (.labels). --session trains on a workstation session's accepted shapes with the session's own\n"
-    "parameters: the same model, bit for bit, as training from the workstation.\n",
+    "parameters: the same model, bit for bit, as training from the workstation. --segment-price X: the\n"
+    "model's segmentations relabel whole patch-level segments while that lowers the cut's energy plus X per\n"
+    "segment (0, the default: off; the model file keeps X).\n",
     run,
     NULL,
 };
