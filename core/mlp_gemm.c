@@ -54,6 +54,7 @@
  * CB lanes, then of CB / 2 lanes, then one at a time, so narrow outputs (a few labels, a few inputs) stay
  * in vector lanes. Leftover rows take the same tiles with fewer rows. */
 #define GEMM_KERNELS(SUF, RB, CB, ATTR)                                                                        \
+    _Static_assert(RB >= 1 && RB <= 8, "a tile holds 1 to 8 rows");                                            \
     typedef double vec_##SUF __attribute__((vector_size(CB * sizeof(double))));                                \
     typedef double half_##SUF __attribute__((vector_size((CB > 1 ? CB / 2 : 1) * sizeof(double))));            \
     MM_TILE(mmw_##SUF, vec_##SUF, ATTR)                                                                        \
