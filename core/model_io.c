@@ -217,9 +217,8 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
         free(join);
     if (ver >= 10)
         p->seg_price = get_f64(&b);
-    ps_error pe2;
-    joins_ok &= ps_seg_params_check(p, &pe2) == PS_OK;
-    if (b.bad || b.at != b.n || !finite || !joins_ok) {
+    int price_ok = p->seg_price >= 0 && p->seg_price <= 1e6; /* ps_seg_params_check's range */
+    if (b.bad || b.at != b.n || !finite || !joins_ok || !price_ok) {
         free(raw);
         ps_model_free(m);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (payload does not match its shape)", path);

@@ -449,12 +449,15 @@ static double feature_sigma(const ps_prepared *sh, size_t ns)
     return n && s > 0 ? s / (double)n : 1.0;
 }
 
-/* the pairwise weights of a patch graph: feature term and dihedral smoothness, by border length */
-static double *patch_weights(const ps_patch_graph *g, double lambda, double gamma, double sigma)
+/* alpha-expansion on one patch graph; unary[np*k] given, pairwise from the graph; then, with a price per
+ * segment (seg_price > 0), segments that do not pay for themselves are relabelled. Segments of the model's
+ * labels, not of joined ones (no classes): the price is tuned before the joins are chosen. */
+static int patch_cut(const ps_patch_graph *g, const double *unary, size_t k, double lambda, double gamma, double sigma,
+                     double seg_price, uint32_t *labels, ps_error *err)
 {
     double *w = malloc((g->ne + 1) * sizeof *w);
     if (!w)
-        return NULL;
+        return ps_fail(err, PS_EFAIL, "out of memory");
     for (size_t e = 0; e < g->ne; e++) {
         double d2 = 0;
         for (size_t c = 0; c < g->dim; c++) {
@@ -463,22 +466,10 @@ static double *patch_weights(const ps_patch_graph *g, double lambda, double gamm
         }
         w[e] = g->border[e] * (lambda * exp(-d2 / (2 * sigma * sigma)) + gamma * g->smooth[e]);
     }
-    return w;
-}
-
-/* alpha-expansion on one patch graph; unary[np*k] given, pairwise from the graph; then, with a price per
- * segment (seg_price > 0), segments that do not pay for themselves are relabelled. Segments of the model's
- * labels, not of joined ones (cls NULL): the price is tuned before the joins are chosen. */
-static int patch_cut(const ps_patch_graph *g, const double *unary, size_t k, double lambda, double gamma, double sigma,
-                     double seg_price, const uint32_t *cls, uint32_t *labels, ps_error *err)
-{
-    double *w = patch_weights(g, lambda, gamma, sigma);
-    if (!w)
-        return ps_fail(err, PS_EFAIL, "out of memory");
     ps_mrf mrf = {g->np, k, unary, g->ne, g->edge, w};
     int rc = ps_alpha_expansion(&mrf, labels, 8, NULL, err);
     if (rc == PS_OK && seg_price > 0)
-        rc = ps_segment_penalty(&mrf, cls, seg_price, labels, err);
+        rc = ps_segment_penalty(&mrf, NULL, seg_price, labels, err);
     free(w);
     return rc;
 }
@@ -648,7 +639,7 @@ static void cut_range(void *ctx, size_t b, size_t e, int w)
     const cut_job *c = ctx;
     for (size_t s = b; s < e; s++) {
         size_t o = c->j->offset[s];
-        c->rc[s] = patch_cut(&c->sh[s].pg, c->un + o * c->k, c->k, c->p->lambda, c->p->gamma, c->sigma, 0, NULL, c->labels + o,
+        c->rc[s] = patch_cut(&c->sh[s].pg, c->un + o * c->k, c->k, c->p->lambda, c->p->gamma, c->sigma, 0, c->labels + o,
                              &c->err[s]);
     }
 }
@@ -905,7 +896,7 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pr
         }
         pl[i] = init ? init[i] : arg;
     }
-    rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, p->seg_price, NULL, pl, err);
+    rc = patch_cut(g, un, k, p->lambda, p->gamma, m->feat_sigma, p->seg_price, pl, err);
 done:
     free(un), free(prob), free(own);
     return rc;
