@@ -67,7 +67,8 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     put_f64(&b, m->feat_sigma);
     put_u64(&b, p->patches), put_f64(&b, p->lambda), put_f64(&b, p->gamma), put_f64(&b, p->face_gamma);
     put_u32(&b, (uint32_t)p->iters), put_u32(&b, (uint32_t)p->rep);
-    put_f64(&b, p->weight[0]), put_f64(&b, p->weight[1]), put_f64(&b, p->weight[2]), put_f64(&b, p->weight[3]);
+    for (int d = 0; d < PS_N_DESCRIPTORS; d++)
+        put_f64(&b, p->weight[d]);
     put_f64(&b, p->min_segment);
     put_f64(&b, p->merge_flat), put_f64(&b, p->prior_weight), put_f64(&b, p->split_crease);
     put_u32(&b, (uint32_t)p->context), put_u32(&b, (uint32_t)p->self_prior);
@@ -125,14 +126,14 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     }
     memcpy(&ver, raw + 8, 4);
     memcpy(&plen, raw + 12, 8);
-    if (ver >= 5 && ver < 9) { /* their networks read three descriptors, not four */
+    if (ver >= 5 && ver < PS_MODEL_VERSION) { /* their networks read three (5-8) or four (9, 10) descriptors */
         free(raw);
         return ps_fail(err, PS_EINPUT,
-                       "%s: model format version %u, trained on three descriptors; this peakseg reads version %u "
-                       "(four, with the anisotropy): train it again",
-                       path, ver, PS_MODEL_VERSION);
+                       "%s: model format version %u, trained on %s descriptors; this peakseg reads version %u "
+                       "(five, with the tube): train it again",
+                       path, ver, ver < 9 ? "three" : "four", PS_MODEL_VERSION);
     }
-    if (ver != PS_MODEL_VERSION && ver != 9) { /* 9 lacks only the segment price: 0 */
+    if (ver != PS_MODEL_VERSION) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: model format version %u; this peakseg reads version %u", path, ver,
                        PS_MODEL_VERSION);
@@ -161,7 +162,8 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     m->feat_sigma = get_f64(&b);
     p->patches = (size_t)get_u64(&b), p->lambda = get_f64(&b), p->gamma = get_f64(&b), p->face_gamma = get_f64(&b);
     p->iters = (int)get_u32(&b), p->rep = (ps_patch_rep)get_u32(&b);
-    p->weight[0] = get_f64(&b), p->weight[1] = get_f64(&b), p->weight[2] = get_f64(&b), p->weight[3] = get_f64(&b);
+    for (int d = 0; d < PS_N_DESCRIPTORS; d++)
+        p->weight[d] = get_f64(&b);
     p->min_segment = get_f64(&b);
     p->merge_flat = get_f64(&b), p->prior_weight = get_f64(&b), p->split_crease = get_f64(&b);
     p->context = (int)get_u32(&b), p->self_prior = (int)get_u32(&b);
@@ -215,8 +217,7 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
         m->join = join;
     else
         free(join);
-    if (ver >= 10)
-        p->seg_price = get_f64(&b);
+    p->seg_price = get_f64(&b);
     int price_ok = p->seg_price >= 0 && p->seg_price <= 1e6; /* ps_seg_params_check's range */
     if (b.bad || b.at != b.n || !finite || !joins_ok || !price_ok) {
         free(raw);

@@ -31,6 +31,7 @@ void ps_seg_params_default(ps_seg_params *p)
     /* measured on the demo category: AGD at full weight splits limbs into bands of equal geodesic
      * distance and GC is noisy; thickness (SDF) tells parts apart best */
     p->weight[0] = 0.3, p->weight[1] = 1.0, p->weight[2] = 0.15, p->weight[3] = PS_ANISO_WEIGHT;
+    p->weight[4] = 0;
     /* 0.1 %: at 1 % every table leg and many fingers were merged away (Table train 0.332 -> 0.091 with
      * 1,1,1 weights); over the 13 PSB categories 0.001 gives 0.145 / 0.153 against 0.149 / 0.157 */
     p->min_segment = 0.001;
@@ -57,6 +58,7 @@ int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
                       : !(p->weight[1] >= 0 && p->weight[1] <= 100)        ? "weight-sdf"
                       : !(p->weight[2] >= 0 && p->weight[2] <= 100)        ? "weight-gc"
                       : !(p->weight[3] >= 0 && p->weight[3] <= 100)        ? "weight-aniso"
+                      : !(p->weight[4] >= 0 && p->weight[4] <= 100)        ? "weight-tube"
                       : !(p->min_segment >= 0 && p->min_segment <= 0.5)    ? "min-segment"
                       : !(p->merge_flat >= 0 && p->merge_flat <= 2)        ? "merge-flat"
                       : !(p->split_crease >= 0 && p->split_crease <= 3.15) ? "split-crease"
@@ -145,7 +147,7 @@ int ps_prepare_shape(const ps_seg_params *p, ps_prepared *out, ps_error *err)
     if (!rc && oj.rc)
         rc = oj.rc, *err = oj.err;
     for (size_t t = 0; !rc && t < nt; t++)
-        for (size_t d = 0; d < nd && d < 4; d++)
+        for (size_t d = 0; d < nd; d++)
             out->tri_feat[t * nd + d] *= p->weight[d];
     if (rc)
         free(oj.patch);

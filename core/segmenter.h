@@ -12,8 +12,11 @@
 #include "mlp.h"
 #include "patch_graph.h"
 
-/* The anisotropy descriptor's default scale: the others' are 0.3 (AGD), 1 (SDF) and 0.15 (GC). */
+/* The anisotropy's default scale (the others' are 0.3 AGD, 1 SDF, 0.15 GC, 0 the tube), and the tube's scale
+ * where it is in: it helps some categories and hurts others, which the folds tell and previews do not
+ * (BENCHMARKS.md), so it is out unless asked for or chosen by `bench --try-weights tube`. */
 #define PS_ANISO_WEIGHT 0.25
+#define PS_TUBE_WEIGHT 0.3
 
 typedef struct ps_seg_params {
     size_t patches;      /* over-segmentation size, default 750 */
@@ -22,7 +25,8 @@ typedef struct ps_seg_params {
     double face_gamma;   /* smoothness of the face-level refinement, default 0.5 */
     int iters;           /* MLP / graph-cut alternations, default 4 */
     ps_patch_rep rep;    /* patch feature: area-weighted mean (default, measured) or the face closest to it */
-    double weight[4];    /* per-descriptor scale (AGD, SDF, GC, anisotropy) before clustering and learning */
+    double weight[PS_N_DESCRIPTORS]; /* per-descriptor scale (AGD, SDF, GC, anisotropy, tube) before clustering
+                                      * and learning; 0 takes a descriptor out of both */
     double min_segment;  /* segments below this share of the area merge into their longest-border neighbour */
     double merge_flat;   /* radians: neighbouring segments whose border is less concave than this join (0: off) */
     double split_crease; /* radians: segments split along closed loops of edges more concave than this (0: off) */

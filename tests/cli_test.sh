@@ -46,7 +46,7 @@ m="$T/demo/data/off/1.off"
 nf=$(sed -n 2p "$m" | cut -d' ' -f2)
 check features 0 "" -- "$P" features "$m" -o "$T/f.tsv"
 rows=$(($(wc -l <"$T/f.tsv") - 1))
-[ "$rows" = "$nf" ] && head -1 "$T/f.tsv" | grep -q "^face	agd	sdf	gc	aniso$" && echo "ok   features-rows" ||
+[ "$rows" = "$nf" ] && head -1 "$T/f.tsv" | grep -q "^face	agd	sdf	gc	aniso	tube$" && echo "ok   features-rows" ||
     { echo "FAIL features-rows: $rows rows for $nf faces"; fails=$((fails + 1)); }
 "$P" --threads 1 features "$m" -o "$T/f1.tsv" && "$P" --threads 2 features "$m" -o "$T/f2.tsv" &&
     cmp -s "$T/f1.tsv" "$T/f2.tsv" && echo "ok   threads-identical" || { echo "FAIL threads-identical"; fails=$((fails + 1)); }
@@ -119,9 +119,9 @@ check train-one 2 "at least 2 are needed" -- "$P" train "$m" --select auto -o "$
 check train-bad-select 2 "--select: expected" -- "$P" train "$T/demo" --select maybe -o "$T/x.psm"
 check train-empty-box 2 "at least 2 are needed" -- "$P" train "$T/demo" --select box:0,1e30 -o "$T/x.psm" --patches 50
 # the descriptor weights: three (the anisotropy keeps its default) or four, each in 0..100
-check train-bad-weights 2 "--weights: expected AGD,SDF,GC[,ANISO]" -- "$P" train "$T/demo" --weights 1,1,1,1,1 -o "$T/x.psm"
-check train-bad-weights2 2 "--weights: expected AGD,SDF,GC[,ANISO]" -- "$P" train "$T/demo" --weights 1,1 -o "$T/x.psm"
-check train-bad-weights3 2 "--weights: expected AGD,SDF,GC[,ANISO]" -- "$P" train "$T/demo" --weights 1,1,1,-2 -o "$T/x.psm"
+check train-bad-weights 2 "--weights: expected AGD,SDF,GC[,ANISO[,TUBE]]" -- "$P" train "$T/demo" --weights 1,1,1,1,1,1 -o "$T/x.psm"
+check train-bad-weights2 2 "--weights: expected AGD,SDF,GC[,ANISO[,TUBE]]" -- "$P" train "$T/demo" --weights 1,1 -o "$T/x.psm"
+check train-bad-weights3 2 "--weights: expected AGD,SDF,GC[,ANISO[,TUBE]]" -- "$P" train "$T/demo" --weights 1,1,1,-2 -o "$T/x.psm"
 head -c 100 "$T/m.psm" >"$T/trunc.psm"
 check segment-truncated-model 3 "trunc.psm: truncated model" -- "$P" segment -m "$T/trunc.psm" "$m" -o "$T/segd"
 check segment-foreign-model 3 "not a peakseg model" -- "$P" segment -m "$m" "$m" -o "$T/segd"
@@ -152,7 +152,8 @@ check bench-refine-means 0 "face-level smoothness" -- "$P" bench category "$T/ca
 python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert 0 <= c["preview_rand_index"] < 1 and c["face_gamma"] in (0.5, 1, 2, 4) and 0 <= c["labels_joined"] < c["labels"]' \
     "$T/rm.json" && echo "ok   bench-refine-means-json" || { echo "FAIL bench-refine-means-json"; fails=$((fails + 1)); }
 check bench-bad-rates 2 "--try-rates: expected up to 4 percentages" -- "$P" bench category "$T/cat5" --try-rates 2,60
-check bench-bad-try-weights 2 "--try-weights: expected A,S,G[,T]" -- "$P" bench category "$T/cat5" --try-weights 1,1,1,0
+check bench-bad-try-weights 2 "--try-weights: expected A,S,G[,T[,U]]" -- "$P" bench category "$T/cat5" --try-weights 1,1,0
+check bench-bad-try-weights6 2 "--try-weights: expected A,S,G[,T[,U]]" -- "$P" bench category "$T/cat5" --try-weights 1,1,1,1,1,1
 # the crease split for training shapes, with previews scored after it: runs and reports the split the
 # tuned clean-up kept (one of its candidates)
 check bench-split 0 "crease split" -- "$P" bench category "$T/cat5" --split-crease 12 --preview-split --tune-post \
@@ -251,8 +252,20 @@ check bench-out-unwritable 1 "cannot write there" -- "$P" bench category "$T/cat
 # the two best previews trained, kept by their folds: the JSON has the folds' score and one of the two
 check bench-pick-top 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 --try-weights 0.3,1,0.15/1,1,1/1,1,0.15 \
     --pick-variant preview --pick-top 2 --tune-folds 3 --json "$T/pt.json"
-python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["folds"] == 3 and 0 <= c["fold_rand_index"] < 1 and c["weights"][:3] in ([0.3, 1, 0.15], [1, 1, 1], [1, 1, 0.15]) and len(c["weights"]) == 4' \
+python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["folds"] == 3 and 0 <= c["fold_rand_index"] < 1 and c["weights"][:3] in ([0.3, 1, 0.15], [1, 1, 1], [1, 1, 0.15]) and len(c["weights"]) == 5' \
     "$T/pt.json" && echo "ok   bench-pick-top-json" || { echo "FAIL bench-pick-top-json"; fails=$((fails + 1)); }
+# --pick-top N takes the N best previews of each tube weight: two weightings with the tube out and one with it
+# in train two with N = 1, one when all three leave it out
+check bench-pick-tube 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 \
+    --try-weights 0.3,1,0.15,0.25,0/1,1,1,0.25,0/1,1,0.15,0.25,0.3 --pick-variant preview --pick-top 1 --tune-folds 2 \
+    --json "$T/ptt.json"
+check bench-pick-notube 0 "weights" -- "$P" bench category "$T/cat5" --patches 200 \
+    --try-weights 0.3,1,0.15,0.25,0/1,1,1,0.25,0/1,1,0.15,0.25,0 --pick-variant preview --pick-top 1 --tune-folds 2 \
+    --json "$T/ptn.json"
+python3 -c 'import json, sys
+t, n = (json.load(open(f))["categories"][0] for f in sys.argv[1:])
+assert t["variants_trained"] == 2 and n["variants_trained"] == 1 and len(t["weights"]) == 5' "$T/ptt.json" "$T/ptn.json" &&
+    echo "ok   bench-pick-tube-json" || { echo "FAIL bench-pick-tube-json"; fails=$((fails + 1)); }
 # with automatic centres nothing is tuned: the folds' score is null, and the JSON still parses
 check bench-folds-auto 0 "mean" -- "$P" bench category "$T/cat5" --patches 200 --select auto --tune-folds 2 --json "$T/fa.json"
 python3 -c 'import json, sys; c = json.load(open(sys.argv[1]))["categories"][0]; assert c["folds"] == 2 and c["fold_rand_index"] is None' \

@@ -153,21 +153,23 @@ static void ensemble(void)
         CHECK(same_net(&r.mlp[i], &a.mlp[i]));
     CHECK(r.mlp[3].w == NULL);
     ps_model_free(&r);
-    /* the clip and the disc radius round-trip; files of formats 5 to 8 hold networks of three descriptors,
-     * so they are refused with what to do, not misread */
+    /* the clip, the disc radius and the weights round-trip; files of formats 5 to 10 hold networks of three
+     * or four descriptors, so they are refused with what to do, not misread */
     one.params.feat.sdf_clip = 0.01, one.params.feat.gc_scale = 0.05, one.params.weight[3] = 0.7;
+    one.params.weight[4] = 0.45;
     CHECK_OK(ps_model_write(&one, path, &e), &e);
     CHECK_OK(ps_model_read(path, &r, &e), &e);
-    CHECK(r.params.feat.sdf_clip == 0.01 && r.params.feat.gc_scale == 0.05 && r.params.weight[3] == 0.7);
+    CHECK(r.params.feat.sdf_clip == 0.01 && r.params.feat.gc_scale == 0.05 && r.params.weight[3] == 0.7 &&
+          r.params.weight[4] == 0.45);
     ps_model_free(&r);
-    for (uint32_t ver = 5; ver <= 8; ver++) {
+    for (uint32_t ver = 5; ver <= 10; ver++) {
         CHECK_OK(ps_model_write(&one, path, &e), &e);
         FILE *f = fopen(path, "r+b");
         fseek(f, 8, SEEK_SET);
         fwrite(&ver, 4, 1, f); /* the version sits before the checksummed payload */
         fclose(f);
-        CHECK(ps_model_read(path, &r, &e) == PS_EINPUT && strstr(e.msg, "three descriptors") &&
-              strstr(e.msg, "train it again"));
+        CHECK(ps_model_read(path, &r, &e) == PS_EINPUT &&
+              strstr(e.msg, ver < 9 ? "three descriptors" : "four descriptors") && strstr(e.msg, "train it again"));
     }
     unlink(path);
     free(la), free(lb), free(lo);
@@ -219,22 +221,6 @@ static void end_to_end(void)
     unsigned char *raw = malloc((size_t)len);
     CHECK(fread(raw, 1, (size_t)len, f) == (size_t)len);
     fclose(f);
-    { /* the same model in format 9, which ends before the segment price: read with price 0 */
-        uint64_t plen = (uint64_t)len - 28 - 8, sum;
-        unsigned ver = 9;
-        unsigned char *v9 = malloc((size_t)len);
-        memcpy(v9, raw, (size_t)len);
-        memcpy(v9 + 8, &ver, 4), memcpy(v9 + 12, &plen, 8);
-        sum = ps_fnv1a64(PS_FNV1A_INIT, v9 + 20, (size_t)plen);
-        memcpy(v9 + 20 + plen, &sum, 8);
-        f = fopen(path, "wb");
-        fwrite(v9, 1, (size_t)len - 8, f);
-        fclose(f);
-        CHECK_OK(ps_model_read(path, &r, &e), &e);
-        CHECK(r.params.seg_price == 0 && r.params.split_crease == 0.25 && r.k == a.k);
-        ps_model_free(&r);
-        free(v9);
-    }
     struct { long cut; long flip; unsigned version; const char *expect; } cases[] = {
         {len / 2, -1, 0, "truncated"}, {len, len / 2, 0, "corrupt"}, {len, 0, 0, "not a peakseg model"},
         {len, -1, 99, "model format version 99"}, {10, -1, 0, "truncated"}};

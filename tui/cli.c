@@ -152,19 +152,20 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
     } else if (strcmp(s, "--lambda") == 0) {
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->lambda))
             return -1;
-    } else if (strcmp(s, "--weights") == 0) { /* AGD,SDF,GC[,ANISO] scales before clustering and learning */
-        double w[4] = {0, 0, 0, PS_ANISO_WEIGHT};
+    } else if (strcmp(s, "--weights") == 0) { /* AGD,SDF,GC[,ANISO[,TUBE]] scales before clustering and learning */
+        double w[PS_N_DESCRIPTORS] = {0, 0, 0, PS_ANISO_WEIGHT, 0};
         char *end;
         if (!(v = cli_value(a, s)))
             return -1;
         const char *q = v;
-        for (int i = 0; i < 4; i++) {
+        for (int i = 0; i < PS_N_DESCRIPTORS; i++) {
             errno = 0;
             w[i] = strtod(q, &end);
-            /* the fourth (the anisotropy) may be left out: it keeps its default */
+            /* the fourth and fifth (the anisotropy, the tube) may be left out: they keep their defaults */
             int last = *end == 0 && i >= 2;
-            if (end == q || errno || !(w[i] >= 0 && w[i] <= 100) || (!last && (i == 3 || *end != ','))) {
-                cli_error("--weights: expected AGD,SDF,GC[,ANISO] (numbers in 0..100), got '%s'", v);
+            if (end == q || errno || !(w[i] >= 0 && w[i] <= 100) ||
+                (!last && (i == PS_N_DESCRIPTORS - 1 || *end != ','))) {
+                cli_error("--weights: expected AGD,SDF,GC[,ANISO[,TUBE]] (numbers in 0..100), got '%s'", v);
                 return -1;
             }
             if (last)

@@ -157,7 +157,7 @@ static int cmp_double(const void *a, const void *b)
  * segments a new shape, whichever of the two the user's review keeps, as the user accepted it (the
  * workstation's labels/<name>.seg), or whichever the review keeps of those three and the trained
  * labelling finished with the model's (tuned) clean-up. */
-enum { MAX_VARIANTS = 16 }; /* --try-weights */
+enum { MAX_VARIANTS = 32 }; /* --try-weights */
 
 enum { TRAIN_FINAL_LABELS, TRAIN_FINAL_MODEL, TRAIN_FINAL_REVIEW, TRAIN_FINAL_ACCEPTED, TRAIN_FINAL_BEST };
 static const char *const train_final_name[] = {"labels", "model", "review", "accepted", "best"};
@@ -196,6 +196,7 @@ typedef struct result {
     size_t labels;
     double preview, t_prep, t_user, t_train, t_seg;
     int variant; /* the descriptor weighting kept (--try-weights) */
+    int trained; /* the weightings trained (all, or those --pick-variant preview chose) */
     double rate; /* the neighbour rate kept (--try-rates) */
     double merge_flat; /* the flat-border threshold kept (--try-merge-flat, --tune-post) */
     double min_segment; /* the small-segment share kept (--tune-post) */
@@ -412,17 +413,18 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
 
 static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err);
 
-/* Rescales the descriptors of prepared shapes from weights w0 to w1 and rebuilds their patch graphs on the
- * same patches (the over-segmentation does not depend on the descriptors). */
-static int reweight(ps_prepared *sh, size_t n, const double *w0, const double *w1, ps_patch_rep rep, ps_error *err)
+/* Reweights prepared shapes and rebuilds their patch graphs on the same patches (the over-segmentation does
+ * not depend on the descriptors): each shape's face features as preparing it with weights w would have made them (one product from the
+ * unweighted ones, as there), and its patch features from those */
+static int reweight(ps_prepared *sh, size_t n, double *const *unweighted, const double *w, ps_patch_rep rep,
+                    ps_error *err)
 {
     size_t nd = ps_n_descriptors;
     for (size_t i = 0; i < n; i++) {
         size_t nt = sh[i].shape.mesh.nt;
         for (size_t t = 0; t < nt; t++)
-            for (size_t d = 0; d < nd && d < 4; d++)
-                if (w1[d] != w0[d]) /* both > 0 (the variants' parse sees to it) */
-                    sh[i].tri_feat[t * nd + d] *= w1[d] / w0[d];
+            for (size_t d = 0; d < nd; d++)
+                sh[i].tri_feat[t * nd + d] = unweighted[i][t * nd + d] * w[d];
     }
     return rebuild_patches(sh, n, rep, err);
 }
@@ -610,23 +612,18 @@ static void final_range(void *ctx, size_t b, size_t e, int w)
 }
 
 /* A variant trained and tuned, before its final stage: the model, the parameters its training shapes'
- * face level uses, the final patch labels and their offsets per shape; feat, where the final stage is
- * deferred, the training shapes' face features as the variant weighted them (per shape, nt * descriptors). */
+ * face level uses, the final patch labels and their offsets per shape. */
 typedef struct variant_state {
     ps_model m;
     ps_seg_params p;
     uint32_t *lab, *acc; /* final patch labels; the patch labels the user accepted */
     size_t *offset;
-    double **feat;
 } variant_state;
 
-static void variant_state_free(variant_state *v, int n)
+static void variant_state_free(variant_state *v)
 {
     ps_model_free(&v->m);
     free(v->lab), free(v->acc), free(v->offset);
-    for (int i = 0; v->feat && i < n; i++)
-        free(v->feat[i]);
-    free(v->feat);
     memset(v, 0, sizeof *v);
 }
 
@@ -869,7 +866,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         memset(&m, 0, sizeof m), lab = NULL, acc = NULL, j.offset = NULL;
         *intent = cv;
     } else if (rc == PS_OK) {
-        variant_state vs = {m, p, lab, acc, j.offset, NULL};
+        variant_state vs = {m, p, lab, acc, j.offset};
         rc = finish_variant(sh, hum, n, nt, maxf, bo, g, &vs, r, fl_out, intent, err);
     }
     if (rc == PS_OK && bo->pick_top > 1 && isfinite(cv))
@@ -906,7 +903,8 @@ static int variant_preview(const ps_prepared *sh, ps_patch_rand *pr, int nt, con
     return rc;
 }
 
-static int bench_category(const char *root, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base, const double (*wlist)[4],
+static int bench_category(const char *root, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base,
+                          const double (*wlist)[PS_N_DESCRIPTORS],
                           const ps_patch_rep *wrep, size_t nw, const ps_globals *g, result *r, ps_error *err)
 {
     memset(r, 0, sizeof *r);
@@ -933,11 +931,12 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     int n = r->nids, nt = r->ntrain;
     ps_seg_params p = *base;
     p.threads = g->threads;
-    if (nw)
-        memcpy(p.weight, wlist[0], sizeof p.weight), p.rep = wrep[0];
     ps_prepared *sh = calloc((size_t)n, sizeof *sh);
+    double **unw = nw ? calloc((size_t)n, sizeof *unw) : NULL; /* with variants: the face features unweighted */
     human *hum = calloc((size_t)n, sizeof *hum);
-    int rc = sh && hum ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
+    int rc = sh && hum && (unw || !nw) ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
+    for (int d = 0; nw && d < PS_N_DESCRIPTORS; d++) /* prepared unweighted, each variant weighted from those */
+        p.weight[d] = 1;
     double t0 = now();
     int ready = 0;
     char(*paths)[4096] = rc == PS_OK ? malloc((size_t)n * sizeof *paths) : NULL;
@@ -951,6 +950,18 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     if (rc == PS_OK && (rc = ps_prepare_all(pp, (size_t)n, &p, sh, err)) == PS_OK)
         ready = n;
     free(paths), free(pp);
+    for (int i = 0; rc == PS_OK && nw && i < ready; i++) {
+        size_t len = sh[i].shape.mesh.nt * ps_n_descriptors;
+        if (!(unw[i] = malloc((len + 1) * sizeof **unw)))
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        else
+            memcpy(unw[i], sh[i].tri_feat, len * sizeof **unw);
+    }
+    if (nw) {
+        memcpy(p.weight, wlist[0], sizeof p.weight), p.rep = wrep[0];
+        if (rc == PS_OK)
+            rc = reweight(sh, (size_t)ready, unw, wlist[0], wrep[0], err);
+    }
     if (rc == PS_OK) {
         humans_job hj = {root, r->ids, sh, o->intent_first, hum, calloc((size_t)n, sizeof *hj.rc),
                          calloc((size_t)n, sizeof *hj.err)};
@@ -987,28 +998,36 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     memset(chosen, 1, sizeof chosen);
     if (rc == PS_OK && nw > 1 && o->pick_preview && o->oracle) {
         /* the user compares the variants' decision graphs by their best previews, and trains the best
-         * (with --pick-top N the best N, keeping the one its cross-validation folds find best) */
+         * (with --pick-top N the best N of each tube weight tried, keeping the one its cross-validation folds
+         * find best: previews cannot tell whether the tube descriptor helps, the folds can, BENCHMARKS.md) */
         double t1 = now(), prev[MAX_VARIANTS];
         for (size_t v = 0; v < nw; v++)
             prev[v] = INFINITY;
         for (size_t v = 0; rc == PS_OK && v < nw; v++) {
-            if (v > 0 && (rc = reweight(sh, (size_t)ready, wlist[v - 1], wlist[v], wrep[v], err)))
+            if (v > 0 && (rc = reweight(sh, (size_t)ready, unw, wlist[v], wrep[v], err)))
                 break;
             rc = variant_preview(sh, pr, nt, o, g, &prev[v], err);
             cur_v = v;
         }
         for (size_t v = 0; v < nw; v++) { /* ranked by preview, ties to the earlier variant */
-            size_t better = 0;
-            for (size_t u = 0; u < nw; u++)
-                better += prev[u] < prev[v] || (prev[u] == prev[v] && u < v);
-            chosen[v] = better < (size_t)(o->pick_top > 1 ? o->pick_top : 1);
+            size_t better = 0, better_here = 0; /* of all; of those with v's tube weight */
+            for (size_t u = 0; u < nw; u++) {
+                int b = prev[u] < prev[v] || (prev[u] == prev[v] && u < v);
+                better += b;
+                better_here += b && wlist[u][PS_DESC_TUBE] == wlist[v][PS_DESC_TUBE];
+            }
+            chosen[v] = better_here < (size_t)(o->pick_top > 1 ? o->pick_top : 1);
             if (rc == PS_OK && better == 0 && v != cur_v) { /* the best preview's graph, for --try-rates */
-                rc = reweight(sh, (size_t)ready, wlist[cur_v], wlist[v], wrep[v], err);
+                rc = reweight(sh, (size_t)ready, unw, wlist[v], wrep[v], err);
                 cur_v = v;
             }
         }
         r->t_user += now() - t1;
     }
+    keep.trained = 0;
+    for (size_t v = 0; v < (nw ? nw : 1); v++)
+        keep.trained += chosen[v];
+    r->trained = keep.trained;
     bench_opts oo = *o; /* with the neighbour rate the user keeps */
     if (rc == PS_OK && o->nrates && o->oracle) {
         /* the user also redraws the kept variant's decision graph at other neighbour rates, and keeps the
@@ -1034,11 +1053,11 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     memset(vs, 0, sizeof vs);
     ps_model best_m; /* the kept variant's final model */
     memset(&best_m, 0, sizeof best_m);
-    size_t nd = ps_n_descriptors, best_v = 0;
+    size_t best_v = 0;
     for (size_t v = 0; rc == PS_OK && v < (nw ? nw : 1); v++) {
         if (!chosen[v])
             continue;
-        if (v != cur_v && (rc = reweight(sh, (size_t)ready, wlist[cur_v], wlist[v], wrep[v], err)))
+        if (v != cur_v && (rc = reweight(sh, (size_t)ready, unw, wlist[v], wrep[v], err)))
             break;
         cur_v = v;
         result rv = keep;
@@ -1046,16 +1065,6 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         ps_seg_params pv = p; /* what the model of this variant records */
         if (nw)
             memcpy(pv.weight, wlist[v], sizeof pv.weight), pv.rep = wrep[v];
-        int snap = defer && nw > 1; /* several variants: each keeps its face features for the final stage */
-        if (snap && !(vs[v].feat = calloc((size_t)ready, sizeof *vs[v].feat)))
-            rc = ps_fail(err, PS_EFAIL, "out of memory");
-        for (int i = 0; rc == PS_OK && snap && i < ready; i++) {
-            size_t len = sh[i].shape.mesh.nt * nd;
-            if (!(vs[v].feat[i] = malloc((len + 1) * sizeof **vs[v].feat)))
-                rc = ps_fail(err, PS_EFAIL, "out of memory");
-            else
-                memcpy(vs[v].feat[i], sh[i].tri_feat, len * sizeof **vs[v].feat);
-        }
         ps_model mv; /* the variant's model when it was finished in run_variant */
         memset(&mv, 0, sizeof mv);
         if (rc == PS_OK)
@@ -1076,13 +1085,10 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         ps_model_free(&mv);
     }
     if (rc == PS_OK && defer && isfinite(best_intent)) {
-        /* the kept variant's face features back exactly as it trained on them (reweighting there again
-         * would round differently), its patch features rebuilt from them, then its final stage */
-        if (best_v != cur_v) {
-            for (int i = 0; i < ready; i++)
-                memcpy(sh[i].tri_feat, vs[best_v].feat[i], sh[i].shape.mesh.nt * nd * sizeof *sh[i].tri_feat);
-            rc = rebuild_patches(sh, (size_t)ready, wrep[best_v], err);
-        }
+        /* the kept variant's features back (the same bits it trained on: reweighting is one product from the
+         * unweighted features), then its final stage */
+        if (best_v != cur_v)
+            rc = reweight(sh, (size_t)ready, unw, wlist[best_v], wrep[best_v], err);
         double sink = 0, tsg = r->t_seg;
         if (rc == PS_OK)
             rc = finish_variant(sh, hum, n, nt, maxf, o, g, &vs[best_v], r, best_fl, &sink, err);
@@ -1091,7 +1097,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
             ps_model_free(&best_m), best_m = vs[best_v].m, memset(&vs[best_v].m, 0, sizeof vs[best_v].m);
     }
     for (size_t v = 0; v < MAX_VARIANTS; v++)
-        variant_state_free(&vs[v], ready);
+        variant_state_free(&vs[v]);
     char dir[4096];
     if (rc == PS_OK && o->models && ready) { /* the kept variant's model, as `train` would write it */
         snprintf(dir, sizeof dir, "%s/%s.psm", o->models, c->name);
@@ -1121,7 +1127,9 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     free(pr);
     for (int i = 0; i < ready; i++)
         ps_prepared_free(&sh[i]), free_humans(&hum[i]);
-    free(sh), free(hum);
+    for (int i = 0; unw && i < n; i++)
+        free(unw[i]);
+    free(sh), free(hum), free(unw);
     return rc;
 }
 
@@ -1148,9 +1156,10 @@ static int run(int argc, char **argv, const ps_globals *g)
     int is_opt, h;
     long x;
     bench_opts o = {.oracle = 1, .grid = 14, .fold_nets = 1};
-    double wlist[MAX_VARIANTS][4];
+    double wlist[MAX_VARIANTS][PS_N_DESCRIPTORS];
     ps_patch_rep wrep[MAX_VARIANTS];
     size_t nw = 0;
+    int tube_both = 0; /* --try-weights tube: each variant also with the tube out */
     ps_seg_params base;
     ps_seg_params_default(&base);
     base.mlp.epochs = 20;
@@ -1169,24 +1178,29 @@ static int run(int argc, char **argv, const ps_globals *g)
                 return EXIT_USAGE;
             if (strcmp(v, "standard") == 0) /* the eight variants measured in BENCHMARKS.md */
                 v = "0.3,1,0.15/1,1,1/0.3,1,1/1,1,0.15/0.3,1,0.15:closest/1,1,1:closest/0.3,1,1:closest/1,1,0.15:closest";
-            else if (strcmp(v, "wide") == 0) /* the same eight with the anisotropy nearly out of the decision
-                                              * graph (0.01; the network still reads it) and at 1 */
+            tube_both = strcmp(v, "tube") == 0;
+            if (strcmp(v, "wide") == 0 || tube_both) /* the same eight with the anisotropy nearly out of the
+                                                      * decision graph (0.01; the network still reads it) and at 1 */
                 v = "0.3,1,0.15,0.01/1,1,1,0.01/0.3,1,1,0.01/1,1,0.15,0.01/0.3,1,0.15,0.01:closest/1,1,1,0.01:closest/"
                     "0.3,1,1,0.01:closest/1,1,0.15,0.01:closest/0.3,1,0.15,1/1,1,1,1/0.3,1,1,1/1,1,0.15,1/"
                     "0.3,1,0.15,1:closest/1,1,1,1:closest/0.3,1,1,1:closest/1,1,0.15,1:closest";
             nw = 0;
             for (const char *q = v; *q && nw < MAX_VARIANTS;) {
                 char *end;
-                wlist[nw][3] = 0; /* the anisotropy's, when not given: --weights' (filled in below) */
-                for (int d = 0; d < 4; d++) {
+                for (int d = 3; d < PS_N_DESCRIPTORS; d++)
+                    wlist[nw][d] = NAN; /* the anisotropy's and the tube's, when not given: --weights' (below) */
+                for (int d = 0; d < PS_N_DESCRIPTORS; d++) {
                     wlist[nw][d] = strtod(q, &end);
-                    if (end == q || !(wlist[nw][d] > 0 && wlist[nw][d] <= 100) || (d < 2 && *end != ',')) {
-                        cli_error("--try-weights: expected A,S,G[,T]/A,S,G[,T]/... with weights in (0, 100], got '%s'",
+                    /* AGD, SDF and GC must stay in; the anisotropy and the tube may be taken out (0) */
+                    if (end == q || !(wlist[nw][d] >= (d < 3 ? 1e-300 : 0) && wlist[nw][d] <= 100) ||
+                        (d < 2 && *end != ',')) {
+                        cli_error("--try-weights: expected A,S,G[,T[,U]]/... with A, S, G in (0, 100] and T, U in "
+                                  "[0, 100], got '%s'",
                                   v);
                         return EXIT_USAGE;
                     }
-                    q = end + (d < 3 && *end == ',');
-                    if (d == 2 && *end != ',')
+                    q = end + (d < PS_N_DESCRIPTORS - 1 && *end == ',');
+                    if (d >= 2 && *end != ',')
                         break;
                 }
                 wrep[nw] = base.rep;
@@ -1198,7 +1212,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 if (*q == '/')
                     q++;
                 else if (*q) {
-                    cli_error("--try-weights: expected A,S,G/A,S,G/..., got '%s'", v);
+                    cli_error("--try-weights: expected A,S,G[,T[,U]][:mean|:closest]/..., got '%s'", v);
                     return EXIT_USAGE;
                 }
             }
@@ -1316,14 +1330,18 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     if (!what || (strcmp(what, "psb") != 0 && strcmp(what, "category") != 0) || !root)
         return cli_usage(&cmd_bench, 0);
-    for (size_t v = 0; v < nw; v++) { /* a variant without its own anisotropy weight takes --weights' */
-        if (wlist[v][3] == 0)
-            wlist[v][3] = base.weight[3];
-        if (wlist[v][3] != wlist[0][3] && (wlist[v][3] == 0 || wlist[0][3] == 0)) {
-            cli_error("--try-weights: an anisotropy weight of 0 (from --weights) cannot be mixed with others");
-            return EXIT_USAGE;
+    for (size_t v = 0; v < nw; v++) /* a variant without its own anisotropy or tube weight takes --weights' */
+        for (int d = 3; d < PS_N_DESCRIPTORS; d++)
+            if (isnan(wlist[v][d]))
+                wlist[v][d] = base.weight[d];
+    if (tube_both) /* the sixteen with the tube out, then in (at --weights' fifth, or its scale when that is 0) */
+        for (size_t v = 0; v < nw; v++) {
+            memcpy(wlist[nw + v], wlist[v], sizeof wlist[v]), wrep[nw + v] = wrep[v];
+            wlist[v][PS_DESC_TUBE] = 0;
+            if (wlist[nw + v][PS_DESC_TUBE] == 0)
+                wlist[nw + v][PS_DESC_TUBE] = PS_TUBE_WEIGHT;
         }
-    }
+    nw *= tube_both ? 2 : 1;
     if (o.fold_ensemble && o.tune_folds < 2) {
         cli_error("--fold-ensemble: the folds' networks come from --tune-folds F, which is not given");
         return EXIT_USAGE;
@@ -1354,7 +1372,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 continue;
         }
         result *r = &res[nres];
-        int rc = bench_category(root, &list[c], &o, outdir, &base, (const double(*)[4])wlist,
+        int rc = bench_category(root, &list[c], &o, outdir, &base, (const double(*)[PS_N_DESCRIPTORS])wlist,
                                 wrep, nw, g, r, &err);
         if (rc)
             return cli_report(&err);
@@ -1367,8 +1385,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                r->te.ncd ? r->te.cd / r->te.ncd : NAN, r->te.hd / r->te.n, r->te.gce / r->te.n, r->te.acc / r->te.n,
                r->te.segs / r->te.n, r->labels, r->moves, r->preview, tt);
         if (nw > 1)
-            printf("%-10s weights %g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
-                   wlist[r->variant][2], wlist[r->variant][3], wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
+            printf("%-10s weights %g,%g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
+                   wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
+                   wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
         if (o.nflat)
             printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
         if (r->tuned)
@@ -1449,9 +1468,11 @@ static int run(int argc, char **argv, const ps_globals *g)
                               "\"train_from_cleaned\": %d",
                         train_final_name[o.train_final], r->reviewed, r->accepted, r->cleaned);
             if (nw)
-                fprintf(af.f, ", \"weights\": [%g, %g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0],
-                        wlist[r->variant][1], wlist[r->variant][2], wlist[r->variant][3],
+                fprintf(af.f, ", \"weights\": [%g, %g, %g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0],
+                        wlist[r->variant][1], wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
                         wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
+            if (nw > 1)
+                fprintf(af.f, ", \"variants_trained\": %d", r->trained);
             fputs(", \"paper\": {\"train\": ", af.f);
             json_num(af.f, r->c->paper_train); /* null for a category of our own */
             fputs(", \"test\": ", af.f);
@@ -1482,12 +1503,14 @@ const ps_command cmd_bench = {
     "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
     "       --prior-weight X (of -log P_sdpc in training's unary, default 1), --nets N (networks averaged, 1..8,\n"
     "       default 1; also for train), --seed N (the networks' initialisation and shuffling, default 1),\n"
-    "       --weights A,S,G[,T], --rep closest|mean, --sdf-clip Q (area share clipped at each end of SDF's range,\n"
+    "       --weights A,S,G[,T[,U]] (T the anisotropy's, U the tube's), --rep closest|mean, --sdf-clip Q (area share clipped at each end of SDF's range,\n"
     "       default 0: plain min-max), --gc-scale R (GC averaged over discs of radius R * sqrt(area), default 0),\n"
-    "       --try-weights A,S,G[,T][:mean|:closest]/... (T: the anisotropy's, default --weights'; the simulated\n"
+    "       --try-weights A,S,G[,T[,U]][:mean|:closest]/... (T, U: the anisotropy's and the tube's, default\n"
+    "       --weights', 0 takes them out; the simulated\n"
     "       user trains with each descriptor weighting and keeps the one whose training result agrees best\n"
     "       with its intent), --try-weights standard: eight variants (AGD 0.3|1 x GC 0.15|1 x closest|mean),\n"
-    "       wide: the same eight at anisotropy 0.01 and 1 (sixteen); --pick-variant preview: compare the\n"
+    "       wide: the same eight at anisotropy 0.01 and 1 (sixteen), tube: the sixteen with the tube out and\n"
+    "       in (32; --pick-top then takes its N best of each); --pick-variant preview: compare the\n"
     "       variants by their best previews and train only the best one (default: train each),\n"
     "       --try-merge-flat D,D,... (after training, the simulated user tries each flat-border merge threshold,\n"
     "       in degrees, on its training shapes and keeps the best), --merge-flat DEG, --min-segment X,\n"
@@ -1517,7 +1540,7 @@ const ps_command cmd_bench = {
     "       --fold-nets N (networks per fold, default 1), --fold-epochs E (their epochs, default twice --epochs),\n"
     "       --fold-ensemble (after the tuning, the folds' networks join the model's ensemble for segmenting),\n"
     "       --pick-top N (--pick-variant preview trains the N best\n"
-    "       previews and keeps the one whose folds agree best with the intent; without --tune-folds, the one\n"
+    "       previews of each tube weight tried and keeps the one whose folds agree best with the intent; without --tune-folds, the one\n"
     "       whose training shapes do)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"

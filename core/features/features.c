@@ -4,6 +4,7 @@
 #include "agd.h"
 #include "gc.h"
 #include "sdf.h"
+#include "tube.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -11,13 +12,17 @@
 
 const ps_descriptor ps_descriptors[] = {
     {"agd", "average geodesic distance to the surface (farthest-point sources, dual graph)", ps_agd_compute,
-     ps_normalize_minmax, NULL, 0},
+     ps_normalize_minmax, NULL, 0, -1},
     {"sdf", "shape diameter function (Embree rays in a cone about the inward normal)", ps_sdf_compute,
-     ps_sdf_normalize, ps_sdf_pair_compute, 3},
-    {"gc", "Gaussian curvature (angle defect over mixed Voronoi area)", ps_gc_compute, ps_gc_normalize, NULL, 0},
+     ps_sdf_normalize, ps_sdf_pair_compute, PS_DESC_ANISO, -1},
+    {"gc", "Gaussian curvature (angle defect over mixed Voronoi area)", ps_gc_compute, ps_gc_normalize,
+     ps_gc_pair_compute, PS_DESC_TUBE, -1},
     {"aniso", "anisotropy of the SDF rays' thickness about the normal: a tube's, a slab's or a ball's",
-     ps_sdf_aniso_compute, ps_aniso_normalize, NULL, 0},
+     ps_sdf_aniso_compute, ps_aniso_normalize, NULL, 0, -1},
+    {"tube", "mean curvature times SDF: about 1 on a tube, 0 on a slab, whatever their thickness",
+     ps_mean_curvature_compute, ps_tube_normalize, NULL, 0, PS_DESC_SDF},
 };
+_Static_assert(sizeof ps_descriptors / sizeof ps_descriptors[0] == PS_N_DESCRIPTORS, "one entry per descriptor");
 const size_t ps_n_descriptors = sizeof ps_descriptors / sizeof ps_descriptors[0];
 
 void ps_feature_params_default(ps_feature_params *p)
@@ -191,42 +196,40 @@ int ps_normalize_quantile(const ps_shape *s, double *vals, double q)
 int ps_features_compute(const ps_shape *s, const ps_feature_params *p, double *out, ps_error *err)
 {
     size_t nt = s->mesh.nt, nd = ps_n_descriptors;
-    double *col = malloc((nt + 1) * sizeof *col), *also = NULL;
-    unsigned char *valid = malloc(nt + 1);
-    int also_for = -1; /* the descriptor whose raw values an earlier one's pass left in also */
-    if (!col || !valid) {
-        free(col);
-        free(valid);
+    /* every descriptor's raw column, kept until the end: a pass may fill a later one's (pair), and a
+     * descriptor may be a product with an earlier one's raw values (times) */
+    double *raw = malloc((nd * nt + 1) * sizeof *raw), *col = malloc((nt + 1) * sizeof *col);
+    unsigned char *valid = malloc(nt + 1), have[PS_N_DESCRIPTORS] = {0};
+    if (!raw || !col || !valid) {
+        free(raw), free(col), free(valid);
         return ps_fail(err, PS_EFAIL, "out of memory for features of %zu triangles", nt);
     }
-    for (size_t d = 0; d < nd; d++) {
+    int rc = PS_OK;
+    for (size_t d = 0; d < nd && !rc; d++) {
         const ps_descriptor *ds = &ps_descriptors[d];
-        int rc = PS_OK;
-        if ((int)d == also_for) {
-            memcpy(col, also, nt * sizeof *col);
-        } else if (ds->compute_pair && (size_t)ds->pair > d && (size_t)ds->pair < nd &&
-                   (also || (also = malloc((nt + 1) * sizeof *also)))) {
-            rc = ds->compute_pair(s, p, col, also, err);
-            also_for = ds->pair;
-        } else {
-            rc = ds->compute(s, p, col, err);
+        double *r = raw + d * nt;
+        if (!have[d] && ds->compute_pair && (size_t)ds->pair > d && (size_t)ds->pair < nd) {
+            rc = ds->compute_pair(s, p, r, raw + (size_t)ds->pair * nt, err);
+            have[ds->pair] = 1;
+        } else if (!have[d]) {
+            rc = ds->compute(s, p, r, err);
         }
-        if (rc) {
-            free(col), free(also);
-            free(valid);
-            return rc;
-        }
+        if (rc)
+            break;
         for (size_t i = 0; i < nt; i++)
-            valid[i] = s->geom.area[i] > 0.0 && isfinite(col[i]);
-        ps_fill_from_neighbours(s, col, valid);
+            valid[i] = s->geom.area[i] > 0.0 && isfinite(r[i]);
+        ps_fill_from_neighbours(s, r, valid);
+        if (ds->times >= 0 && (size_t)ds->times < d)
+            for (size_t i = 0; i < nt; i++)
+                r[i] *= raw[(size_t)ds->times * nt + i];
+        memcpy(col, r, nt * sizeof *col);
         if (!p->raw)
-            ps_descriptors[d].normalize(s, p, col);
+            ds->normalize(s, p, col);
         for (size_t i = 0; i < nt; i++)
             out[i * nd + d] = col[i];
     }
-    free(col), free(also);
-    free(valid);
-    return PS_OK;
+    free(raw), free(col), free(valid);
+    return rc;
 }
 
 void ps_features_per_face(const ps_shape *s, const double *tri_vals, size_t dims, double *out)

@@ -1,4 +1,4 @@
-/* features.h — the table of per-face shape descriptors (AGD, SDF, GC) and the one call that computes
+/* features.h — the table of per-face shape descriptors (AGD, SDF, GC, anisotropy, tube) and the one call that computes
  * them all. Callers iterate the table, so adding a descriptor touches only its own file and one entry.
  * Values are computed per triangle, then aggregated (area-weighted) to the file's faces. */
 #ifndef PS_FEATURES_H
@@ -19,6 +19,9 @@ typedef struct ps_feature_params {
 
 void ps_feature_params_default(ps_feature_params *p);
 
+/* The descriptors' columns, in table order. */
+enum { PS_DESC_AGD, PS_DESC_SDF, PS_DESC_GC, PS_DESC_ANISO, PS_DESC_TUBE, PS_N_DESCRIPTORS };
+
 typedef struct ps_descriptor {
     const char *name;    /* column name in TSV output */
     const char *summary; /* one line for --help */
@@ -31,6 +34,9 @@ typedef struct ps_descriptor {
      * entry), so two descriptors of one ray cast cost one cast. NULL: none. */
     int (*compute_pair)(const ps_shape *s, const ps_feature_params *p, double *raw, double *also, ps_error *err);
     int pair;
+    /* >= 0: the raw values (neighbour-filled) are multiplied by those of this earlier descriptor before
+     * normalising, so a size-free product is one entry; -1: none. */
+    int times;
 } ps_descriptor;
 
 extern const ps_descriptor ps_descriptors[];

@@ -65,39 +65,70 @@ int ps_gc_vertex(const ps_shape *s, double *defect_out, double *area_out, ps_err
     return PS_OK;
 }
 
-int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err)
+/* Per triangle: its share of the integrated mean curvature (a quarter of |e| * turning angle from each of its
+ * manifold edges, so an edge's half |e| theta is split between its two triangles), over its area. */
+static void mean_curvature_density(const ps_shape *s, double *h)
 {
-    size_t nv = s->mesh.nv;
-    double *def = malloc((nv + 1) * sizeof *def), *area = malloc((nv + 1) * sizeof *area);
-    if (!def || !area) {
-        free(def), free(area);
+    const ps_mesh *m = &s->mesh;
+    const ps_topology *tp = &s->topo;
+    for (size_t t = 0; t < m->nt; t++) {
+        double acc = 0;
+        for (uint32_t j = tp->adj_start[t]; j < tp->adj_start[t + 1]; j++) {
+            uint32_t e = tp->adj_edge[j];
+            double d[3];
+            v3_sub(m->v + 3 * (size_t)tp->edge_v[2 * e + 1], m->v + 3 * (size_t)tp->edge_v[2 * e], d);
+            acc += 0.25 * sqrt(v3_dot(d, d)) * s->geom.dihedral[j];
+        }
+        h[t] = s->geom.area[t] > 0 ? acc / s->geom.area[t] : NAN;
+    }
+}
+
+int ps_gc_pair_compute(const ps_shape *s, const ps_feature_params *p, double *raw, double *mean, ps_error *err)
+{
+    size_t nv = s->mesh.nv, nt = s->mesh.nt, dim = mean ? 2 : 1;
+    double *def = malloc((nv + 1) * sizeof *def), *area = malloc((nv + 1) * sizeof *area),
+           *val = malloc((dim * nt + 1) * sizeof *val), *avg = malloc((dim * nt + 1) * sizeof *avg);
+    if (!def || !area || !val || !avg) {
+        free(def), free(area), free(val), free(avg);
         return ps_fail(err, PS_EFAIL, "out of memory for curvature");
     }
     int rc = ps_gc_vertex(s, def, area, err);
-    if (!rc)
-        for (size_t t = 0; t < s->mesh.nt; t++) {
-            double k = 0;
-            for (int c = 0; c < 3; c++) {
-                uint32_t v = s->mesh.tri[3 * t + c];
-                k += area[v] > 0 ? def[v] / area[v] : 0.0;
-            }
-            raw[t] = k / 3.0;
+    for (size_t t = 0; !rc && t < nt; t++) {
+        double k = 0;
+        for (int c = 0; c < 3; c++) {
+            uint32_t v = s->mesh.tri[3 * t + c];
+            k += area[v] > 0 ? def[v] / area[v] : 0.0;
         }
-    free(def), free(area);
-    if (!rc && p->gc_scale > 0) {
-        /* the curvature integrated over a disc, per unit area: per vertex the mesh's own bumps dominate (on
-         * PSB Hand 189 the palm and every finger have the same mean and spread), over a disc a palm reads
-         * flat and a finger's root a saddle */
-        size_t nt = s->mesh.nt;
-        double *avg = malloc((nt + 1) * sizeof *avg);
-        if (!avg)
-            return ps_fail(err, PS_EFAIL, "out of memory for curvature");
-        rc = ps_disc_average(s, p->gc_scale * sqrt(s->geom.total_area), p->threads, raw, 1, avg, err);
-        if (!rc)
-            memcpy(raw, avg, nt * sizeof *raw);
-        free(avg);
+        val[dim * t] = k / 3.0;
     }
+    if (!rc && mean) {
+        mean_curvature_density(s, avg);
+        for (size_t t = 0; t < nt; t++) /* a degenerate triangle has no weight in a disc */
+            val[2 * t + 1] = isfinite(avg[t]) ? avg[t] : 0.0;
+    }
+    /* the curvatures integrated over a disc, per unit area: per vertex the mesh's own bumps dominate (on
+     * PSB Hand 189 the palm and every finger have the same mean and spread), over a disc a palm reads flat
+     * and a finger's root a saddle; one pass serves both curvatures, each summed as it would be alone */
+    if (!rc)
+        rc = ps_disc_average(s, p->gc_scale * sqrt(s->geom.total_area), p->threads, val, dim, avg, err);
+    for (size_t t = 0; !rc && t < nt; t++) {
+        if (raw)
+            raw[t] = avg[dim * t];
+        if (mean)
+            mean[t] = s->geom.area[t] > 0 ? avg[2 * t + 1] : NAN;
+    }
+    free(def), free(area), free(val), free(avg);
     return rc;
+}
+
+int ps_gc_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err)
+{
+    return ps_gc_pair_compute(s, p, raw, NULL, err);
+}
+
+int ps_mean_curvature_compute(const ps_shape *s, const ps_feature_params *p, double *raw, ps_error *err)
+{
+    return ps_gc_pair_compute(s, p, NULL, raw, err);
 }
 
 static int cmp_double(const void *a, const void *b)

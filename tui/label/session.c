@@ -218,7 +218,8 @@ typedef struct pdesc {
 static const pdesc params[] = {
     P_("patches", 0, patches), P_("lambda", 2, lambda), P_("gamma", 2, gamma), P_("face-gamma", 2, face_gamma),
     P_("iters", 1, iters), P_("rep", 1, rep), P_("weight-agd", 2, weight[0]), P_("weight-sdf", 2, weight[1]),
-    P_("weight-gc", 2, weight[2]), P_("weight-aniso", 2, weight[3]), P_("min-segment", 2, min_segment), P_("merge-flat", 2, merge_flat),
+    P_("weight-gc", 2, weight[2]), P_("weight-aniso", 2, weight[3]), P_("weight-tube", 2, weight[4]),
+    P_("min-segment", 2, min_segment), P_("merge-flat", 2, merge_flat),
     P_("split-crease", 2, split_crease), P_("segment-price", 2, seg_price), P_("prior-weight", 2, prior_weight),
     P_("context", 1, context),
     P_("nets", 1, nets),
