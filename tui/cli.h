@@ -27,7 +27,7 @@ int cli_double(const char *opt, const char *s, double lo, double hi, double *out
 int cli_reader(const char *v, ps_reader *r);
 
 /* The engine's tuning options shared by train and bench: --patches N, --iters N, --epochs N, --lambda X,
- * --gamma X, --weights A,S,G[,T], --rep closest|mean, --min-segment X, --context, --self-prior. Returns 1 if opt was one of them (its value consumed from a),
+ * --gamma X, --weights A,S,G[,T[,U]], --rep closest|mean, --min-segment X, --context, --self-prior. Returns 1 if opt was one of them (its value consumed from a),
  * 0 if not, -1 on a bad value (message printed). */
 struct ps_seg_params;
 struct cli_args;
