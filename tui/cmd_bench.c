@@ -179,7 +179,8 @@ typedef struct bench_opts {
     int fold_nets;     /* networks per fold */
     int fold_ensemble; /* the folds' networks join the tuned model's ensemble */
     int fold_epochs;   /* their epochs (0: as the model's fresh members) */
-    int pick_top;      /* --pick-variant preview: the best pick_top previews are trained, kept by their folds */
+    int pick_top;      /* --pick-variant preview: the best pick_top previews of each tube weight are trained */
+    int rivals;        /* set per category: previews chose more than one variant, which compete on their folds */
     double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
     double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
     size_t nrates;
@@ -869,7 +870,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         variant_state vs = {m, p, lab, acc, j.offset};
         rc = finish_variant(sh, hum, n, nt, maxf, bo, g, &vs, r, fl_out, intent, err);
     }
-    if (rc == PS_OK && bo->pick_top > 1 && isfinite(cv))
+    if (rc == PS_OK && bo->rivals && isfinite(cv))
         *intent = cv; /* the top variants compete on shapes their networks never saw */
     if (rc == PS_OK && keep) /* finished here: the caller keeps the model of the variant it keeps */
         *keep = m, memset(&m, 0, sizeof m);
@@ -1029,6 +1030,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         keep.trained += chosen[v];
     r->trained = keep.trained;
     bench_opts oo = *o; /* with the neighbour rate the user keeps */
+    oo.rivals = o->pick_preview && keep.trained > 1;
     if (rc == PS_OK && o->nrates && o->oracle) {
         /* the user also redraws the kept variant's decision graph at other neighbour rates, and keeps the
          * rate whose best preview is best */
@@ -1048,7 +1050,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     keep.rate = oo.rate;
     /* the top variants compete by their tuned folds, known before the final stage: only the one kept
      * segments the shapes, from its model and from the face features it was trained on */
-    int defer = o->pick_top > 1 && o->oracle && o->tune_post;
+    int defer = o->rivals && o->oracle && o->tune_post;
     variant_state vs[MAX_VARIANTS];
     memset(vs, 0, sizeof vs);
     ps_model best_m; /* the kept variant's final model */
