@@ -414,9 +414,9 @@ static double refine_shape(const ps_dpc *d, const ps_prepared *s, ps_patch_rand 
 
 static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err);
 
-/* Reweights prepared shapes and rebuilds their patch graphs on the same patches (the over-segmentation does
- * not depend on the descriptors): each shape's face features as preparing it with weights w would have made them (one product from the
- * unweighted ones, as there), and its patch features from those */
+/* Reweights prepared shapes: each shape's face features become what preparing it with weights w would have
+ * made (one product from the unweighted ones, as there), and its patch graph is rebuilt from them on the same
+ * patches (the over-segmentation does not depend on the descriptors). */
 static int reweight(ps_prepared *sh, size_t n, double *const *unweighted, const double *w, ps_patch_rep rep,
                     ps_error *err)
 {
