@@ -31,7 +31,7 @@ void ps_seg_params_default(ps_seg_params *p)
     /* measured on the demo category: AGD at full weight splits limbs into bands of equal geodesic
      * distance and GC is noisy; thickness (SDF) tells parts apart best */
     p->weight[0] = 0.3, p->weight[1] = 1.0, p->weight[2] = 0.15, p->weight[3] = PS_ANISO_WEIGHT;
-    p->weight[4] = 0;
+    p->weight[4] = 0; /* the tube: out unless the user, or bench's folds, take it in (PS_TUBE_WEIGHT) */
     /* 0.1 %: at 1 % every table leg and many fingers were merged away (Table train 0.332 -> 0.091 with
      * 1,1,1 weights); over the 13 PSB categories 0.001 gives 0.145 / 0.153 against 0.149 / 0.157 */
     p->min_segment = 0.001;

@@ -1,5 +1,5 @@
-/* features.h — the table of per-face shape descriptors (AGD, SDF, GC, anisotropy, tube) and the one call that computes
- * them all. Callers iterate the table, so adding a descriptor touches only its own file and one entry.
+/* features.h — the table of per-face shape descriptors (AGD, SDF, GC, anisotropy, tube) and the one call
+ * that computes them all. Callers iterate the table, so adding a descriptor touches only its own file and one entry.
  * Values are computed per triangle, then aggregated (area-weighted) to the file's faces. */
 #ifndef PS_FEATURES_H
 #define PS_FEATURES_H
