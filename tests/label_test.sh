@@ -202,6 +202,13 @@ else
         echo "waited 60 s for '$1'; the pane shows:"; cat "$T/pane"
         return 1
     }
+    until_pane() { # until_pane CHECK...: up to 60 s for a fresh capture of the pane to pass CHECK
+        # (a capture can fall between two writes of one frame: the title already drawn, the dots not yet)
+        for _ in $(seq 600); do tm capture-pane -p -t t >"$T/pane" 2>/dev/null; "$@" && return 0; sleep 0.1; done
+        echo "waited 60 s for '$*'; the pane shows:"; cat "$T/pane"
+        return 1
+    }
+    graph_drawn() { grep -q 'joint graph' "$T/pane" && braille "$T/pane"; }
     loaded() { # the graph is up and every shape is loaded (accept and train wait for that)
         waitfor 'joint graph' >/dev/null && for _ in $(seq 600); do
             tm capture-pane -p -t t >"$T/pane"; grep -q 'loading [0-9]' "$T/pane" || return 0; sleep 0.1
@@ -209,7 +216,7 @@ else
         return 1
     }
     tm -f /dev/null new-session -d -s t -x 120 -y 40 "env LANG=C.UTF-8 TERM=tmux-256color $P label $T/cat --session $R $ENGINE; echo EXITED \$?; sleep 30"
-    expect tmux-first-frame "waitfor 'joint graph' && braille '$T/pane'"
+    expect tmux-first-frame "until_pane graph_drawn"
     # the shape count once loading is over: while shapes load, the status bar shows their progress instead
     # (on a busy machine the graph, from the cache, can be drawn before the first shape is in)
     expect tmux-shape-count "loaded && grep -q 'shapes 0/6' '$T/pane'"
