@@ -42,6 +42,7 @@ void ps_seg_params_default(ps_seg_params *p)
     p->self_prior = 0;
     p->nets = 1;
     p->prior_weight = 1;
+    p->tune_folds = 0;
     ps_feature_params_default(&p->feat);
     ps_mlp_train_params_default(&p->mlp);
     p->threads = 1;
@@ -66,6 +67,9 @@ int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
                       : !(p->prior_weight >= 0 && p->prior_weight <= 100)  ? "prior-weight"
                       : p->context < 0 || p->context > 1                   ? "context"
                       : p->nets < 1 || p->nets > PS_MAX_NETS               ? "nets"
+                      : p->tune_folds < 0 || p->tune_folds == 1 || p->tune_folds > PS_MAX_FOLDS ||
+                              (long)p->nets * (1 + p->tune_folds) > PS_MAX_NETS
+                          ? "tune-folds"
                       : p->feat.sdf_rays < 1 || p->feat.sdf_rays > 512     ? "sdf-rays"
                       : p->feat.agd_sources < 1                            ? "agd-sources"
                       : !(p->feat.sdf_clip >= 0 && p->feat.sdf_clip < 0.5) ? "sdf-clip"

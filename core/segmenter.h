@@ -36,6 +36,10 @@ typedef struct ps_seg_params {
     int self_prior;      /* 1: a new shape's own density peaks, matched to the network's labels, act as P_sdpc */
     int nets;            /* networks whose probabilities are averaged (1..PS_MAX_NETS; training trains at most
                           * PS_TRAIN_NETS, the rest a model adopts: ensemble.h), default 1 */
+    int tune_folds;      /* after training (train, the workstation; not in the model file): 0 off, or F >= 2
+                          * cross-validation folds of `nets` networks each, on whose segmentations of the
+                          * training shapes the clean-up is tuned, and whose networks then join the model's
+                          * (tune_folds.h) */
     ps_feature_params feat;
     ps_mlp_train_params mlp;
     int threads;
@@ -110,8 +114,10 @@ void ps_patch_to_faces(const ps_prepared *s, const uint32_t *patch_labels, uint3
 
 /* A trained model: the network and what segmentation needs to repeat training's conditions. */
 /* PS_TRAIN_NETS: the networks one training trains (more were measured no better, BENCHMARKS.md);
- * PS_MAX_NETS: what a model holds, its own and those it adopts from its cross-validation folds. */
-enum { PS_TRAIN_NETS = 8, PS_MAX_NETS = 32, PS_MAX_LABELS = 256 /* what a selection may give, and a model may hold */ };
+ * PS_MAX_NETS: what a model holds, its own and those it adopts from its cross-validation folds;
+ * PS_MAX_FOLDS: the most cross-validation folds a tuning takes (each holds at least one shape out). */
+enum { PS_TRAIN_NETS = 8, PS_MAX_NETS = 32, PS_MAX_FOLDS = 16,
+       PS_MAX_LABELS = 256 /* what a selection may give, and a model may hold */ };
 
 typedef struct ps_model {
     ps_mlp mlp[PS_MAX_NETS]; /* params.nets of them: the first is the one training alternates with */

@@ -115,6 +115,18 @@ check segment 0 "segments" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --lab
 check segment-shard 0 "" -- "$P" segment -m "$T/m.psm" "$T/demo" -o "$T/shard" --shard 2/2
 [ -e "$T/shard/2.seg" ] && [ ! -e "$T/shard/1.seg" ] && echo "ok   segment-shard-files" ||
     { echo "FAIL segment-shard-files"; fails=$((fails + 1)); }
+# --tune-folds: the clean-up tuned on folds that never saw their shapes, the folds' networks kept; the same
+# model on one thread or two; fold counts that cannot work are refused before any training
+check train-tune 0 "the clean-up is tuned" -- "$P" --threads 2 train "$T/demo" --select auto -o "$T/mt.psm" --patches 200 --epochs 5 --iters 1 --tune-folds 2
+check train-tune-1thread 0 "model written" -- "$P" --threads 1 train "$T/demo" --select auto -o "$T/mt1.psm" --patches 200 --epochs 5 --iters 1 --tune-folds 2
+cmp -s "$T/mt.psm" "$T/mt1.psm" && ! cmp -s "$T/mt.psm" "$T/m.psm" && echo "ok   train-tune-any-threads" ||
+    { echo "FAIL train-tune-any-threads"; fails=$((fails + 1)); }
+check segment-tuned 0 "segments" -- "$P" segment -m "$T/mt.psm" "$m" -o "$T/segt"
+check train-tune-one 2 "--tune-folds: 0 (off) or 2 to 16 folds, got 1" -- "$P" train "$T/demo" --select auto --tune-folds 1 -o "$T/x.psm"
+check train-tune-nets 2 "the model would hold 40 networks, at most 32" -- "$P" train "$T/demo" --select auto --nets 8 --tune-folds 4 -o "$T/x.psm"
+check train-tune-shapes 2 "--tune-folds 3: 2 training shapes" -- "$P" train "$T/demo" --select auto --tune-folds 3 -o "$T/x.psm"
+check train-session-options 2 "no engine options" -- "$P" train --session "$T" --nets 2 -o "$T/x.psm"
+[ ! -e "$T/x.psm" ] && echo "ok   train-tune-nothing-written" || { echo "FAIL train-tune-nothing-written"; fails=$((fails + 1)); }
 check train-one 2 "at least 2 are needed" -- "$P" train "$m" --select auto -o "$T/x.psm"
 check train-bad-select 2 "--select: expected" -- "$P" train "$T/demo" --select maybe -o "$T/x.psm"
 check train-empty-box 2 "at least 2 are needed" -- "$P" train "$T/demo" --select box:0,1e30 -o "$T/x.psm" --patches 50
@@ -191,6 +203,7 @@ for i in l["test_ids"]:
     for o in ("fro", "fao", "fbo"):
         assert filecmp.cmp(f"{sys.argv[6]}/flo/{d}/{i}.seg", f"{sys.argv[6]}/{o}/{d}/{i}.seg", shallow=False)
 ' "$T/fl.json" "$T/fr.json" "$T/fm.json" "$T/fa.json" "$T/fb.json" "$T" && echo "ok   bench-final-json" || { echo "FAIL bench-final-json"; fails=$((fails + 1)); }
+check bench-bad-tune-ref 2 "--tune-ref: expected intent or labels, got 'truth'" -- "$P" bench category "$T/cat5" --tune-ref truth
 check bench-bad-final 2 "--train-final: expected labels, model, review, accepted or best" -- "$P" bench category "$T/cat5" --train-final all
 check bench-bad-folds 2 "--tune-folds: expected an integer in 2..15" -- "$P" bench category "$T/cat5" --tune-folds 1
 check bench-bad-fold-nets 2 "--fold-nets: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --fold-nets 9

@@ -53,6 +53,18 @@ expect e2e-eval "awk '\$1==\"mean\" && \$2 >= 0 && \$2 < 0.5 {f=1} END {exit !f}
 expect train-session-bit-identical "cmp -s '$T/m1.psm' '$S/model.psm'"
 "$P" -q --threads 2 train --session "$S" -o "$T/m2.psm"
 expect train-session-any-threads "cmp -s '$T/m2.psm' '$S/model.psm'"
+# the same job in a session that tunes its clean-up on folds (--tune-folds 2): the workstation's model is
+# train --session's, bit for bit, and not the untuned one; a session of fewer accepted shapes than folds
+# is refused before training
+S2=$T/s2
+label "$S2" '<S-Left><S-Down><S-Down><S-Down><Space><Left><Space><Space>mq' "$T/d1t" "$T/cat" $ENGINE --tune-folds 2
+expect tune-exit "[ $? = 0 ] && grep -q '^param tune-folds 2$' '$S2/session.txt' && [ -s '$S2/model.psm' ]"
+"$P" -q train --session "$S2" -o "$T/m2t.psm"
+expect tune-train-session-bit-identical "cmp -s '$T/m2t.psm' '$S2/model.psm' && ! cmp -s '$S2/model.psm' '$S/model.psm'"
+cp -r "$S2" "$T/s2few"
+sed -i 's/^param tune-folds 2$/param tune-folds 4/' "$T/s2few/session.txt"
+"$P" -q train --session "$T/s2few" -o "$T/mfew.psm" >"$T/out" 2>&1
+expect tune-too-few-shapes "[ $? != 0 ] && grep -q 'tune-folds 4: 3 accepted shapes' '$T/out' && [ ! -e '$T/mfew.psm' ]"
 # a session whose parameter is out of range is refused at its line, and nothing is written
 cp -r "$S" "$T/sbad"
 sed -i 's/^param prior-weight .*/param prior-weight -5/' "$T/sbad/session.txt"

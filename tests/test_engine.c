@@ -4,7 +4,8 @@
  * its patch labels without smoothness and never raises the energy with it; the clean-up tuner recovers a
  * clean-up that produced its references exactly and leaves the network alone, and likewise label joins and a
  * face-level smoothness; cross-validation folds never see their own shapes, the tuner scores shapes
- * segmented by their folds exactly, and a model adopting the folds' networks predicts the ensemble's mean. */
+ * segmented by their folds exactly, and a model adopting the folds' networks predicts the ensemble's mean;
+ * the folds' tuning as `train --tune-folds` runs it scores what it reports and no worse than no tuning. */
 #include "testlib.h"
 
 #include <math.h>
@@ -16,7 +17,7 @@
 #include "../core/hash.h"
 #include "../core/metrics.h"
 #include "../core/model_io.h"
-#include "../core/tune_cleanup.h"
+#include "../core/tune_folds.h"
 #include "../core/vec3.h"
 
 enum { NTRAIN = 4, NTEST = 2 };
@@ -519,6 +520,91 @@ static void folds(void)
     ps_model_free(&m);
 }
 
+/* mean 1 - RI against ref of training shape s segmented with m's clean-up and the networks of folds[s % 2] */
+static double fold_score(const ps_model *m, const ps_model *folds, uint32_t *const *ref)
+{
+    ps_error e;
+    double sum = 0;
+    for (int s = 0; s < NTRAIN; s++) {
+        size_t nf = sh[s].shape.mesh.nf;
+        ps_model r = *m;
+        memcpy(r.mlp, folds[s % 2].mlp, sizeof r.mlp), r.params.nets = folds[s % 2].params.nets;
+        uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
+        CHECK_OK(ps_segment(&r, &sh[s], NULL, NULL, fl, &e), &e);
+        ps_segments_from_labels(&sh[s].shape, fl, a), ps_segments_from_labels(&sh[s].shape, ref[s], b);
+        sum += ps_rand_index(nf, a, b) / NTRAIN;
+        free(fl), free(a), free(b);
+    }
+    return sum;
+}
+
+static int cancel_at_once(void *ctx, int step, size_t changed)
+{
+    (void)changed;
+    *(int *)ctx = step;
+    return 1;
+}
+
+/* ps_tune_folds as `train --tune-folds` runs it: its score is what the folds it trains give under the
+ * clean-up it chose, recomputed here against the training's own segmentations (what a NULL reference
+ * means), and no worse than the untuned clean-up on those folds (the grid holds it); the same on two
+ * threads; the folds' networks join the model's; bad fold counts, an ensemble past PS_MAX_NETS and a
+ * cancel leave the model unchanged. */
+static void tune_folds(void)
+{
+    ps_model m, t, u;
+    uint32_t *lab, *lt, *lu;
+    if (train(1, &m, &lab) || train(1, &t, &lt) || train(1, &u, &lu))
+        return;
+    ps_error e;
+    ps_joint j;
+    CHECK_OK(ps_joint_rows(sh, NTRAIN, &j, &e), &e);
+    uint32_t *own[NTRAIN];
+    for (int s = 0; s < NTRAIN; s++) {
+        own[s] = malloc(sh[s].shape.mesh.nf * sizeof **own);
+        CHECK_OK(ps_segment_faces(&m, &sh[s], lab + j.offset[s], own[s], &e), &e);
+    }
+    ps_model fa[2];
+    CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, 0, fa, &e), &e);
+    double st = -1, su = -2, untuned = fold_score(&m, fa, own);
+    int what = PS_TUNE_JOINS | PS_TUNE_FACE_GAMMA;
+    CHECK_OK(ps_tune_folds(&t, sh, &j, lt, 2, 2, 0, NULL, what, 1, NULL, NULL, &st, &e), &e);
+    u.params.threads = 2;
+    CHECK_OK(ps_tune_folds(&u, sh, &j, lu, 2, 2, 0, (const uint32_t *const *)own, what, 1, NULL, NULL, &su, &e), &e);
+    double again = fold_score(&t, fa, own);
+    printf("  tuned on 2 folds against the training's own segmentations: 1-RI %.4g (recomputed %.4g, untuned %.4g)\n",
+           st, again, untuned);
+    CHECK(fabs(again - st) < 1e-12 && st <= untuned + 1e-12 && st == su);
+    CHECK(t.params.nets == 1 + 2 * 2 && u.params.nets == 5 && t.params.face_gamma == u.params.face_gamma &&
+          t.params.min_segment == u.params.min_segment && t.params.merge_flat == u.params.merge_flat &&
+          t.params.split_crease == u.params.split_crease && (t.join == NULL) == (u.join == NULL));
+    for (uint32_t l = 0; t.join && u.join && l < t.k; l++)
+        CHECK(t.join[l] == u.join[l]);
+    for (int i = 0; i < 5; i++)
+        CHECK(same_net(&t.mlp[i], &u.mlp[i]));
+    CHECK(same_net(&t.mlp[1], &fa[0].mlp[0]) && same_net(&t.mlp[4], &fa[1].mlp[1]));
+
+    double ms = m.params.min_segment, fg = m.params.face_gamma;
+    CHECK(ps_tune_folds(&m, sh, &j, lab, 1, 2, 0, NULL, what, 1, NULL, NULL, NULL, &e) == PS_EUSAGE);
+    CHECK(ps_tune_folds(&m, sh, &j, lab, NTRAIN + 1, 2, 0, NULL, what, 1, NULL, NULL, NULL, &e) == PS_EUSAGE);
+    CHECK(ps_tune_folds(&m, sh, &j, lab, 4, 8, 0, NULL, what, 1, NULL, NULL, NULL, &e) == PS_EUSAGE &&
+          strstr(e.msg, "at most 32"));
+    int step = -1;
+    CHECK(ps_tune_folds(&m, sh, &j, lab, 2, 1, 0, NULL, what, 1, cancel_at_once, &step, NULL, &e) == PS_EFAIL &&
+          strstr(e.msg, "cancelled") && step == 0);
+    CHECK(m.params.nets == 1 && !m.join && m.params.min_segment == ms && m.params.face_gamma == fg);
+    m.params.tune_folds = 0; /* ps_train_tune does nothing then */
+    CHECK_OK(ps_train_tune(&m, sh, &j, lab, NULL, NULL, &e), &e);
+    CHECK(m.params.nets == 1 && !m.join);
+    for (int s = 0; s < NTRAIN; s++)
+        free(own[s]);
+    for (int f = 0; f < 2; f++)
+        ps_model_free(&fa[f]);
+    ps_joint_free(&j);
+    ps_model_free(&m), ps_model_free(&t), ps_model_free(&u);
+    free(lab), free(lt), free(lu);
+}
+
 /* References made by the model with two touching labels joined: the tuner joins those two, scores better
  * than without joins, reports what segmenting with the tuned model gives, on any thread count; the model
  * file carries the joins and segments alike after a round trip. */
@@ -658,6 +744,12 @@ static void params_check(void)
     SPOIL(seg_price, -1, "segment-price")
     SPOIL(prior_weight, INFINITY, "prior-weight")
     SPOIL(context, 2, "context")
+    SPOIL(tune_folds, 1, "tune-folds")
+    SPOIL(tune_folds, PS_MAX_FOLDS + 1, "tune-folds")
+    p = d, p.nets = 8, p.tune_folds = 3; /* 8 + 3 x 8 = 32 networks: the most a model holds */
+    CHECK_OK(ps_seg_params_check(&p, &e), &e);
+    p.tune_folds = 4; /* 40 */
+    CHECK(ps_seg_params_check(&p, &e) == PS_EINPUT && strstr(e.msg, "parameter tune-folds out of range"));
     SPOIL(feat.sdf_rays, 0, "sdf-rays")
     SPOIL(feat.agd_sources, 0, "agd-sources")
     SPOIL(feat.sdf_clip, 0.5, "sdf-clip")
@@ -694,6 +786,7 @@ int main(void)
     RUN(training_faces);
     RUN(tune_cleanup);
     RUN(folds);
+    RUN(tune_folds);
     RUN(tune_joins);
     RUN(tune_smooth);
     RUN(tune_price);

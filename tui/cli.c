@@ -141,6 +141,14 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
         if (!(v = cli_value(a, s)) || !cli_int(s, v, 1, PS_TRAIN_NETS, &n))
             return -1;
         p->nets = (int)n;
+    } else if (strcmp(s, "--tune-folds") == 0) { /* after training: the clean-up tuned on F folds, adopted */
+        if (!(v = cli_value(a, s)) || !cli_int(s, v, 0, PS_MAX_FOLDS, &n))
+            return -1;
+        if (n == 1) {
+            cli_error("--tune-folds: 0 (off) or 2 to %d folds, got 1", PS_MAX_FOLDS);
+            return -1;
+        }
+        p->tune_folds = (int)n;
     } else if (strcmp(s, "--seed") == 0) { /* the networks' initialisation and shuffling */
         if (!(v = cli_value(a, s)) || !cli_int(s, v, 0, 2147483647L, &n))
             return -1;
@@ -213,6 +221,17 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
         if (!(v = cli_value(a, s)) || !cli_double(s, v, 0, 1000, &p->face_gamma))
             return -1;
     } else {
+        return 0;
+    }
+    return 1;
+}
+
+int cli_seg_check(const ps_seg_params *p)
+{
+    long all = (long)p->nets * (1 + p->tune_folds);
+    if (p->tune_folds && all > PS_MAX_NETS) {
+        cli_error("--tune-folds %d with --nets %d: the model would hold %ld networks, at most %d", p->tune_folds, p->nets,
+                  all, PS_MAX_NETS);
         return 0;
     }
     return 1;

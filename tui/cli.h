@@ -32,6 +32,9 @@ int cli_reader(const char *v, ps_reader *r);
 struct ps_seg_params;
 struct cli_args;
 int cli_seg_option(struct cli_args *a, const char *opt, struct ps_seg_params *p);
+/* The combinations of engine options one option's range cannot catch (the networks --tune-folds adds to
+ * --nets'); prints the message and returns 0 when they do not fit. */
+int cli_seg_check(const struct ps_seg_params *p);
 
 /* Walks argv: returns the index of the next positional/option, handling "--" */
 typedef struct cli_args {

@@ -25,7 +25,7 @@
 #include "../core/patch_rand.h"
 #include "../core/seg_io.h"
 #include "../core/segmenter.h"
-#include "../core/tune_cleanup.h"
+#include "../core/tune_folds.h"
 
 
 
@@ -34,6 +34,15 @@ static double now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ps_tune_folds' progress: when the folds' networks are trained (step 0), so their time counts as training's */
+static int folds_done(void *ctx, int step, size_t changed)
+{
+    (void)changed;
+    if (step == 0)
+        *(double *)ctx = now();
+    return 0;
 }
 
 typedef struct human {
@@ -172,6 +181,8 @@ typedef struct bench_opts {
     int tune_join;    /* that tuning also joins labels */
     int tune_smooth;  /* and chooses the face-level smoothness */
     int tune_price;   /* and the price per patch-level segment */
+    int tune_own;     /* --tune-ref labels: tuned against the labels training ended with, as `train --tune-folds`
+                       * is, not against the intent */
     int refine_means; /* the refinement also tries matching clusters to the category's label means */
     int preview_split; /* previews are scored after the crease split of --split-crease, as the workstation's */
     int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
@@ -823,34 +834,17 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         for (int i = 0; rc == PS_OK && i < nt; i++)
             ref[i] = hum[i].intent;
         /* with folds, each training shape is segmented by networks that never saw it, as a new shape is:
-         * the networks fit their own training shapes too well to show how much a new one needs cleaning */
-        ps_model folds[16];
-        const ps_model **by = NULL;
+         * the networks fit their own training shapes too well to show how much a new one needs cleaning;
+         * with --fold-ensemble their networks then average with the model's (bagging: already trained) */
         size_t nfold = bo->tune_folds >= 2 ? (size_t)bo->tune_folds : 0;
-        if (rc == PS_OK && nfold) {
-            double t5 = now();
-            if (!(by = malloc((size_t)nt * sizeof *by)))
-                rc = ps_fail(err, PS_EFAIL, "out of memory");
-            else if ((rc = ps_train_folds(&m, sh, &j, lab, nfold, bo->fold_nets, bo->fold_epochs, folds, err)) == PS_OK)
-                for (int i = 0; i < nt; i++)
-                    by[i] = &folds[(size_t)i % nfold];
-            else
-                nfold = 0;
-            t_folds = now() - t5;
-            r->t_train += t_folds; /* training, not the user's time */
-        }
+        double t_done = t4;
         if (rc == PS_OK)
-            rc = ps_tune_cleanup_by(&m, by, sh, (size_t)nt, ref,
-                                    (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0) |
-                                        (bo->tune_price ? PS_TUNE_SEG_PRICE : 0),
-                                    &cv, err);
-        /* --fold-ensemble: the folds' networks, each trained on all but a fold of the shapes, average with
-         * the model's own from here on (bagging: they are already trained) */
-        for (size_t f = 0; rc == PS_OK && bo->fold_ensemble && f < nfold; f++)
-            rc = ps_model_adopt(&m, &folds[f], err);
-        for (size_t f = 0; by && f < nfold; f++)
-            ps_model_free(&folds[f]);
-        free(by);
+            rc = ps_tune_folds(&m, sh, &j, lab, nfold, bo->fold_nets, bo->fold_epochs, bo->tune_own ? NULL : ref,
+                               (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0) |
+                                   (bo->tune_price ? PS_TUNE_SEG_PRICE : 0),
+                               bo->fold_ensemble, folds_done, &t_done, &cv, err);
+        t_folds = nfold ? t_done - t4 : 0;
+        r->t_train += t_folds; /* training, not the user's time */
         if (rc == PS_OK)
             r->merge_flat = m.params.merge_flat, r->min_segment = m.params.min_segment, r->tuned = 1;
         r->split_crease = m.params.split_crease;
@@ -1279,6 +1273,14 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.train_final = f;
         } else if (strcmp(s, "--tune-smooth") == 0) {
             o.tune_post = o.tune_smooth = 1;
+        } else if (strcmp(s, "--tune-ref") == 0) {
+            if (!(v = cli_value(&a, s)))
+                return EXIT_USAGE;
+            if (strcmp(v, "intent") && strcmp(v, "labels")) {
+                cli_error("--tune-ref: expected intent or labels, got '%s'", v);
+                return EXIT_USAGE;
+            }
+            o.tune_own = strcmp(v, "labels") == 0;
         } else if (strcmp(s, "--tune-price") == 0) {
             o.tune_post = o.tune_price = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
@@ -1540,6 +1542,8 @@ const ps_command cmd_bench = {
     "       finished with the model's tuned clean-up), --tune-folds F (--tune-post\n"
     "       on each training shape as segmented by networks of F cross-validation folds that never saw it, as a\n"
     "       new shape is),\n"
+    "       --tune-ref intent|labels (what the tuning agrees with: the intent, the default, or the labels\n"
+    "       training ended with, as `train --tune-folds` does),\n"
     "       --fold-nets N (networks per fold, default 1), --fold-epochs E (their epochs, default twice --epochs),\n"
     "       --fold-ensemble (after the tuning, the folds' networks join the model's ensemble for segmenting),\n"
     "       --pick-top N (--pick-variant preview trains the N best\n"

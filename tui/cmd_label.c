@@ -246,6 +246,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             goto usage;
         }
     }
+    if (!cli_seg_check(&p))
+        goto usage;
     int hw = 0, hh = 0;
     if (headless) {
         int used = 0;

@@ -14,6 +14,7 @@
 #include "../core/model_io.h"
 #include "../core/seg_io.h"
 #include "../core/prep_cache.h"
+#include "../core/tune_folds.h"
 #include "label/session.h"
 
 #include <unistd.h>
@@ -33,6 +34,15 @@ static int progress(void *ctx, int iter, size_t changed)
     return 0;
 }
 
+static int tune_progress(void *ctx, int step, size_t changed)
+{
+    (void)changed;
+    const ps_globals *g = ctx;
+    if (!g->quiet)
+        fprintf(stderr, step == 0 ? "train: the folds' networks are trained\n" : "train: the clean-up is tuned\n");
+    return 0;
+}
+
 static int read_centers(const char *path, uint32_t **c, size_t *n)
 {
     ps_error e;
@@ -41,6 +51,18 @@ static int read_centers(const char *path, uint32_t **c, size_t *n)
         return -1;
     }
     return 0;
+}
+
+/* The session's training reports its iterations, then the tuning's two steps numbered after them. */
+typedef struct session_progress_ctx {
+    const ps_globals *g;
+    int iters;
+} session_progress_ctx;
+
+static int session_progress(void *ctx, int iter, size_t changed)
+{
+    const session_progress_ctx *c = ctx;
+    return iter < c->iters ? progress((void *)c->g, iter, changed) : tune_progress((void *)c->g, iter - c->iters, changed);
 }
 
 /* The workstation's training, outside it: the session's accepted shapes and labels, its stored engine
@@ -83,7 +105,8 @@ static int train_session(const char *dir, const char *out, const ps_globals *g)
         if (!g->quiet)
             fprintf(stderr, "train: session %s: %zu accepted shapes of %zu\n", dir, n, ses.ns);
         double t0 = now();
-        if (lb_session_train(&ses, sh, &doc, progress, (void *)g, &m, &err) || ps_model_write(&m, out, &err))
+        session_progress_ctx pc = {g, p.iters > 0 ? p.iters : 1};
+        if (lb_session_train(&ses, sh, &doc, session_progress, &pc, &m, &err) || ps_model_write(&m, out, &err))
             rc = cli_report(&err);
         else if (!g->quiet)
             fprintf(stderr, "train: model written to %s (%.1f s)\n", out, now() - t0);
@@ -105,7 +128,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *session = NULL, *s;
     char **pos = calloc((size_t)argc, sizeof *pos);
     size_t npos = 0;
-    int is_opt, h;
+    int is_opt, h, nseg = 0; /* nseg: engine options given */
     ps_seg_params p;
     ps_seg_params_default(&p);
     p.threads = g->threads;
@@ -127,14 +150,21 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if ((h = cli_seg_option(&a, s, &p)) != 0) {
             if (h < 0)
                 goto usage;
+            nseg++;
         } else {
             cli_error("train: unknown option '%s'", s);
             goto usage;
         }
     }
+    if (!cli_seg_check(&p))
+        goto usage;
     if (session) {
         if (npos || sel_s || seg_out) {
             cli_error("train --session takes the shapes and labels from the session: no meshes, --select or --seg-out");
+            goto usage;
+        }
+        if (nseg) { /* they would be ignored: the model must be the workstation's, bit for bit */
+            cli_error("train --session trains with the session's own parameters (its 'param' lines): no engine options");
             goto usage;
         }
         free(pos);
@@ -182,6 +212,11 @@ static int run(int argc, char **argv, const ps_globals *g)
         mesh_list_free(&ml), free(centers);
         return EXIT_USAGE;
     }
+    if ((size_t)p.tune_folds > ml.n) {
+        cli_error("--tune-folds %d: %zu training shapes, and each fold holds at least one out", p.tune_folds, ml.n);
+        mesh_list_free(&ml), free(centers);
+        return EXIT_USAGE;
+    }
     double t0 = now();
     ps_prepared *sh = calloc(ml.n, sizeof *sh);
     size_t ready = 0;
@@ -212,7 +247,8 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     if (rc == EXIT_OK) {
         double t2 = now();
-        if (ps_train(sh, &j, labels, P, k, &p, progress, (void *)g, &m, &err) || ps_model_write(&m, out, &err))
+        if (ps_train(sh, &j, labels, P, k, &p, progress, (void *)g, &m, &err) ||
+            ps_train_tune(&m, sh, &j, labels, tune_progress, (void *)g, &err) || ps_model_write(&m, out, &err))
             rc = cli_report(&err);
         else if (!g->quiet)
             fprintf(stderr, "train: model written to %s (%.1f s training, %.1f s in all)\n", out, now() - t2, now() - t0);
@@ -253,7 +289,7 @@ const ps_command cmd_train = {
     "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
     "       --session DIR -o MODEL\n"
     "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--face-gamma 0.5] [--context] [--self-prior] [--prior-weight 1]\n"
-    "       [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0] [--segment-price 0]\n\n"
+    "       [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0] [--segment-price 0] [--tune-folds 0]\n\n"
     "Over-segments every training shape into patches, computes their AGD/SDF/GC features, builds one density\n"
     "peaks decision graph over all of them, takes the centres the selection gives (box: rho >= RHO0 and\n"
     "delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap in rho * delta),\n"
@@ -264,7 +300,11 @@ const ps_command cmd_train = {
     "labels (.labels). --session trains on a workstation session's accepted shapes with the session's own\n"
     "parameters: the same model, bit for bit, as training from the workstation. --segment-price X: the\n"
     "model's segmentations relabel whole patch-level segments while that lowers the cut's energy plus X per\n"
-    "segment (0, the default: off; the model file keeps X).\n",
+    "segment (0, the default: off; the model file keeps X). --tune-folds F: after training, F cross-validation\n"
+    "folds of --nets networks each segment the training shapes they never saw, the model's clean-up (label\n"
+    "joins, face-level smoothness, small-segment share, flat-border merge, crease split) is tuned on those\n"
+    "segmentations against the labels training ended with, and the folds' networks join the model's\n"
+    "(1 + F times --nets in all, at most 32; 0, the default: off; a session's 'param tune-folds').\n",
     run,
     NULL,
 };

@@ -989,7 +989,9 @@ int lb_app_train(lb_app *a)
         return -1;
     }
     note(a, "training on %zu shapes (c cancels)", n);
-    return start_job(a, LB_JOB_TRAIN, (size_t)(a->ses.params.iters > 0 ? a->ses.params.iters : 1));
+    /* training's iterations, then the tuning's two steps (the folds trained, the clean-up tuned) */
+    size_t steps = (size_t)(a->ses.params.iters > 0 ? a->ses.params.iters : 1) + (a->ses.params.tune_folds ? 2 : 0);
+    return start_job(a, LB_JOB_TRAIN, steps);
 }
 
 int lb_app_segment(lb_app *a)

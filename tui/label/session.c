@@ -15,6 +15,7 @@
 #include "../../core/hash.h"
 #include "../../core/io/read_file.h"
 #include "../../core/model_io.h"
+#include "../../core/tune_folds.h"
 #include "../fsutil.h"
 #include "../mesh_list.h"
 
@@ -222,7 +223,7 @@ static const pdesc params[] = {
     P_("min-segment", 2, min_segment), P_("merge-flat", 2, merge_flat),
     P_("split-crease", 2, split_crease), P_("segment-price", 2, seg_price), P_("prior-weight", 2, prior_weight),
     P_("context", 1, context),
-    P_("nets", 1, nets),
+    P_("nets", 1, nets), P_("tune-folds", 1, tune_folds),
     P_("self-prior", 1, self_prior), P_("sdf-cone", 2, feat.sdf_cone_deg), P_("sdf-rays", 1, feat.sdf_rays),
     P_("agd-sources", 1, feat.agd_sources), P_("sdf-clip", 2, feat.sdf_clip), P_("gc-scale", 2, feat.gc_scale),
     P_("epochs", 1, mlp.epochs),
@@ -565,6 +566,19 @@ void lb_session_close(lb_session *s)
     memset(s, 0, sizeof *s);
 }
 
+/* The tuning's steps numbered after training's iterations, so one progress count covers both. */
+typedef struct step_ctx {
+    ps_progress_fn fn;
+    void *ctx;
+    int base;
+} step_ctx;
+
+static int step_progress(void *ctx, int step, size_t changed)
+{
+    const step_ctx *c = ctx;
+    return c->fn(c->ctx, c->base + step, changed);
+}
+
 int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_doc *d, ps_progress_fn progress,
                      void *pctx, ps_model *out, ps_error *err)
 {
@@ -581,6 +595,9 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
         return ps_fail(err, PS_EUSAGE, "%zu accepted shape%s; training needs at least 2", m, m == 1 ? "" : "s");
     if (K < 2)
         return ps_fail(err, PS_EUSAGE, "the accepted shapes hold one label; training needs at least 2");
+    if ((size_t)s->params.tune_folds > m) /* found before training, not after it */
+        return ps_fail(err, PS_EUSAGE, "tune-folds %d: %zu accepted shapes, and each fold holds at least one out",
+                       s->params.tune_folds, m);
     ps_prepared *sub_ = malloc(m * sizeof *sub_);
     uint32_t *labels = malloc((n + 1) * sizeof *labels);
     double *P = malloc((n * K + 1) * sizeof *P);
@@ -610,6 +627,12 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
     }
     if (!(rc = ps_joint_rows(sub_, m, &j, err)))
         rc = ps_train(sub_, &j, labels, P, K, &s->params, progress, pctx, out, err);
+    if (rc == PS_OK && out->params.tune_folds) {
+        /* the clean-up as new shapes need it, tuned against the labels training ended with */
+        step_ctx sc = {progress, pctx, s->params.iters > 0 ? s->params.iters : 1};
+        if ((rc = ps_train_tune(out, sub_, &j, labels, progress ? step_progress : NULL, &sc, err)))
+            ps_model_free(out);
+    }
 done:
     ps_joint_free(&j);
     free(sub_), free(labels), free(P);
