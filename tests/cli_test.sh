@@ -204,6 +204,7 @@ for i in l["test_ids"]:
         assert filecmp.cmp(f"{sys.argv[6]}/flo/{d}/{i}.seg", f"{sys.argv[6]}/{o}/{d}/{i}.seg", shallow=False)
 ' "$T/fl.json" "$T/fr.json" "$T/fm.json" "$T/fa.json" "$T/fb.json" "$T" && echo "ok   bench-final-json" || { echo "FAIL bench-final-json"; fails=$((fails + 1)); }
 check bench-bad-tune-ref 2 "--tune-ref: expected intent or labels, got 'truth'" -- "$P" bench category "$T/cat5" --tune-ref truth
+check bench-tune-ref-alone 2 "--tune-ref labels: needs a tuning" -- "$P" bench category "$T/cat5" --tune-ref labels
 check bench-bad-final 2 "--train-final: expected labels, model, review, accepted or best" -- "$P" bench category "$T/cat5" --train-final all
 check bench-bad-folds 2 "--tune-folds: expected an integer in 2..15" -- "$P" bench category "$T/cat5" --tune-folds 1
 check bench-bad-fold-nets 2 "--fold-nets: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --fold-nets 9

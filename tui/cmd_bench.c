@@ -1242,7 +1242,7 @@ static int run(int argc, char **argv, const ps_globals *g)
             o.refine = o.refine_means = 1;
         } else if (strcmp(s, "--preview-split") == 0) {
             o.preview_split = 1;
-        } else if (strcmp(s, "--tune-folds") == 0) { /* at most 16 folds fit run_variant's array */
+        } else if (strcmp(s, "--tune-folds") == 0) { /* each fold holds at least one of the 15 training shapes out */
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 2, 15, &x))
                 return EXIT_USAGE;
             o.tune_folds = (int)x, o.tune_post = 1;
@@ -1346,6 +1346,10 @@ static int run(int argc, char **argv, const ps_globals *g)
                 wlist[nw + v][PS_DESC_TUBE] = PS_TUBE_WEIGHT;
         }
     nw *= tube_both ? 2 : 1;
+    if (o.tune_own && (!o.tune_post || o.pick_top)) { /* rivals would be compared against labels, not the intent */
+        cli_error("--tune-ref labels: needs a tuning (--tune-post, --tune-join, --tune-smooth or --tune-folds) and no --pick-top");
+        return EXIT_USAGE;
+    }
     if (o.fold_ensemble && o.tune_folds < 2) {
         cli_error("--fold-ensemble: the folds' networks come from --tune-folds F, which is not given");
         return EXIT_USAGE;
