@@ -20,18 +20,18 @@ int ps_tune_folds(ps_model *m, const ps_prepared *sh, const ps_joint *j, const u
                        nfolds, fold_nets, PS_MAX_NETS);
     ps_model folds[PS_MAX_FOLDS];
     const ps_model **by = NULL;
-    uint32_t **own = NULL; /* the reference when none is given: the training's own segmentations */
-    int rc = PS_OK;
-    if (!ref) {
-        if (!(own = calloc(ns, sizeof *own)))
-            return ps_fail(err, PS_EFAIL, "out of memory");
-        for (size_t s = 0; rc == PS_OK && s < ns; s++) {
-            if (!(own[s] = malloc((sh[s].shape.mesh.nf + 1) * sizeof **own)))
-                rc = ps_fail(err, PS_EFAIL, "out of memory");
-            else
-                rc = ps_segment_faces(m, &sh[s], labels + j->offset[s], own[s], err);
-        }
-        ref = (const uint32_t *const *)own;
+    /* the reference where none is given: the training's own segmentation of the shape */
+    uint32_t **own = calloc(ns, sizeof *own);
+    const uint32_t **use = calloc(ns, sizeof *use);
+    int rc = own && use ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
+    for (size_t s = 0; rc == PS_OK && s < ns; s++) {
+        if ((use[s] = ref ? ref[s] : NULL))
+            continue;
+        if (!(own[s] = malloc((sh[s].shape.mesh.nf + 1) * sizeof **own)))
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        else
+            rc = ps_segment_faces(m, &sh[s], labels + j->offset[s], own[s], err);
+        use[s] = own[s];
     }
     if (rc == PS_OK && nfolds) {
         if (!(by = malloc(ns * sizeof *by)))
@@ -45,7 +45,7 @@ int ps_tune_folds(ps_model *m, const ps_prepared *sh, const ps_joint *j, const u
     if (rc == PS_OK && progress && progress(pctx, 0, 0))
         rc = ps_fail(err, PS_EFAIL, "cancelled");
     if (rc == PS_OK)
-        rc = ps_tune_cleanup_by(m, by, sh, ns, ref, what, score, err);
+        rc = ps_tune_cleanup_by(m, by, sh, ns, use, what, score, err);
     for (size_t f = 0; rc == PS_OK && ensemble && f < nfolds; f++)
         rc = ps_model_adopt(m, &folds[f], err);
     for (size_t f = 0; f < nfolds; f++)
@@ -54,16 +54,16 @@ int ps_tune_folds(ps_model *m, const ps_prepared *sh, const ps_joint *j, const u
         progress(pctx, 1, 0);
     for (size_t s = 0; own && s < ns; s++)
         free(own[s]);
-    free(own), free(by);
+    free(own), free(use), free(by);
     return rc;
 }
 
 int ps_train_tune(ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels,
-                  ps_progress_fn progress, void *pctx, ps_error *err)
+                  const uint32_t *const *ref, ps_progress_fn progress, void *pctx, ps_error *err)
 {
     int f = m->params.tune_folds;
     if (f == 0)
         return PS_OK;
-    return ps_tune_folds(m, sh, j, labels, (size_t)f, m->params.nets, 0, NULL, PS_TUNE_JOINS | PS_TUNE_FACE_GAMMA, 1,
+    return ps_tune_folds(m, sh, j, labels, (size_t)f, m->params.nets, 0, ref, PS_TUNE_JOINS | PS_TUNE_FACE_GAMMA, 1,
                          progress, pctx, NULL, err);
 }

@@ -9,8 +9,9 @@
 /* Tunes m (trained by ps_train on sh[j->ns] and the final labels[j->n] it returned) as ps_tune_cleanup_by
  * does, `what` being PS_TUNE_* flags. With nfolds >= 2, shape s is segmented by fold s % nfolds of
  * ps_train_folds (fold_nets networks each, fold_epochs as there); with nfolds 0 by m's own networks.
- * ref[s] are the file-face labels shape s should get; NULL: each shape's labels[] through m's face level
- * as m stands on entry, the segmentation training gave it. With `ensemble` the folds' networks then join
+ * ref[s] are the file-face labels shape s should get (any ids: segments are compared); a NULL ref, or a
+ * NULL ref[s], stands for the shape's labels[] through m's face level as m stands on entry, the
+ * segmentation training gave it. With `ensemble` the folds' networks then join
  * m's (ps_model_adopt). progress (may be NULL) is called with step 0 once the folds are trained and step 1
  * once the clean-up is tuned (changed 0); a non-zero return cancels (PS_EFAIL "cancelled"). *score (may be
  * NULL) gets the tuned mean 1 - RI. Deterministic for any m->params.threads. Errors: PS_EUSAGE (nfolds 1 or
@@ -22,9 +23,10 @@ int ps_tune_folds(ps_model *m, const ps_prepared *sh, const ps_joint *j, const u
 
 /* What `train` and the workstation do after ps_train when m->params.tune_folds is F >= 2 (nothing at 0):
  * ps_tune_folds with F folds of m's own network count, joins and the face-level smoothness tuned against
- * the labels training ended with, and the folds' networks adopted (the benchmark's best configuration,
- * without an oracle). progress and errors as ps_tune_folds. */
+ * ref (painted segmentations where the user has them; NULL, or a NULL ref[s], for the labels training
+ * ended with), and the folds' networks adopted (the benchmark's best configuration). progress and errors
+ * as ps_tune_folds. */
 int ps_train_tune(ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels,
-                  ps_progress_fn progress, void *pctx, ps_error *err);
+                  const uint32_t *const *ref, ps_progress_fn progress, void *pctx, ps_error *err);
 
 #endif

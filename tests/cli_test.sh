@@ -127,6 +127,16 @@ check train-tune-nets 2 "the model would hold 40 networks, at most 32" -- "$P" t
 check train-tune-shapes 2 "--tune-folds 3: 2 training shapes" -- "$P" train "$T/demo" --select auto --tune-folds 3 -o "$T/x.psm"
 check train-session-options 2 "no engine options" -- "$P" train --session "$T" --nets 2 -o "$T/x.psm"
 [ ! -e "$T/x.psm" ] && echo "ok   train-tune-nothing-written" || { echo "FAIL train-tune-nothing-written"; fails=$((fails + 1)); }
+# --tune-ref DIR: painted segmentations (DIR/<name>.seg) where there are some, trained labels elsewhere
+mkdir -p "$T/ref" "$T/noref" && cp "$T/demo/data/seg/Benchmark/1/1_0.seg" "$T/ref/1.seg"
+check train-tune-ref 0 "tuned against 1 painted segmentation from $T/ref, the other 1 shapes' trained labels" -- \
+    "$P" train "$T/demo" --select auto -o "$T/mr.psm" --patches 200 --epochs 5 --iters 1 --tune-folds 2 --tune-ref "$T/ref"
+check segment-tuned-ref 0 "segments" -- "$P" segment -m "$T/mr.psm" "$m" -o "$T/segr"
+head -n 5 "$T/demo/data/seg/Benchmark/1/1_0.seg" >"$T/ref/2.seg"
+check train-tune-ref-short 3 "2.seg:6: 5 labels for a mesh of" -- "$P" train "$T/demo" --select auto -o "$T/x.psm" --patches 200 --tune-folds 2 --tune-ref "$T/ref"
+check train-tune-ref-none 3 "no <name>.seg for any of the 2 training shapes" -- "$P" train "$T/demo" --select auto -o "$T/x.psm" --patches 200 --tune-folds 2 --tune-ref "$T/noref"
+check train-tune-ref-no-folds 2 "give --tune-folds F too" -- "$P" train "$T/demo" --select auto -o "$T/x.psm" --tune-ref "$T/ref"
+[ ! -e "$T/x.psm" ] && echo "ok   train-tune-ref-nothing-written" || { echo "FAIL train-tune-ref-nothing-written"; fails=$((fails + 1)); }
 check train-one 2 "at least 2 are needed" -- "$P" train "$m" --select auto -o "$T/x.psm"
 check train-bad-select 2 "--select: expected" -- "$P" train "$T/demo" --select maybe -o "$T/x.psm"
 check train-empty-box 2 "at least 2 are needed" -- "$P" train "$T/demo" --select box:0,1e30 -o "$T/x.psm" --patches 50
@@ -203,8 +213,8 @@ for i in l["test_ids"]:
     for o in ("fro", "fao", "fbo"):
         assert filecmp.cmp(f"{sys.argv[6]}/flo/{d}/{i}.seg", f"{sys.argv[6]}/{o}/{d}/{i}.seg", shallow=False)
 ' "$T/fl.json" "$T/fr.json" "$T/fm.json" "$T/fa.json" "$T/fb.json" "$T" && echo "ok   bench-final-json" || { echo "FAIL bench-final-json"; fails=$((fails + 1)); }
-check bench-bad-tune-ref 2 "--tune-ref: expected intent or labels, got 'truth'" -- "$P" bench category "$T/cat5" --tune-ref truth
-check bench-tune-ref-alone 2 "--tune-ref labels: needs a tuning" -- "$P" bench category "$T/cat5" --tune-ref labels
+check bench-bad-tune-ref 2 "--tune-ref: expected intent, labels or intent:N (N in 0..15), got 'truth'" -- "$P" bench category "$T/cat5" --tune-ref truth
+check bench-tune-ref-alone 2 "--tune-ref labels or intent:N: needs a tuning" -- "$P" bench category "$T/cat5" --tune-ref labels
 check bench-bad-final 2 "--train-final: expected labels, model, review, accepted or best" -- "$P" bench category "$T/cat5" --train-final all
 check bench-bad-folds 2 "--tune-folds: expected an integer in 2..15" -- "$P" bench category "$T/cat5" --tune-folds 1
 check bench-bad-fold-nets 2 "--fold-nets: expected an integer in 1..8" -- "$P" bench category "$T/cat5" --fold-nets 9

@@ -552,9 +552,9 @@ static int cancel_at_once(void *ctx, int step, size_t changed)
  * cancel leave the model unchanged. */
 static void tune_folds(void)
 {
-    ps_model m, t, u;
-    uint32_t *lab, *lt, *lu;
-    if (train(1, &m, &lab) || train(1, &t, &lt) || train(1, &u, &lu))
+    ps_model m, t, u, w;
+    uint32_t *lab, *lt, *lu, *lw;
+    if (train(1, &m, &lab) || train(1, &t, &lt) || train(1, &u, &lu) || train(1, &w, &lw))
         return;
     ps_error e;
     ps_joint j;
@@ -571,6 +571,11 @@ static void tune_folds(void)
     CHECK_OK(ps_tune_folds(&t, sh, &j, lt, 2, 2, 0, NULL, what, 1, NULL, NULL, &st, &e), &e);
     u.params.threads = 2;
     CHECK_OK(ps_tune_folds(&u, sh, &j, lu, 2, 2, 0, (const uint32_t *const *)own, what, 1, NULL, NULL, &su, &e), &e);
+    const uint32_t *mixed[NTRAIN] = {own[0], NULL, own[2], NULL}; /* NULL entries: the trained labels */
+    double sw = -3;
+    CHECK_OK(ps_tune_folds(&w, sh, &j, lw, 2, 2, 0, mixed, what, 1, NULL, NULL, &sw, &e), &e);
+    CHECK(sw == st && w.params.face_gamma == t.params.face_gamma && w.params.min_segment == t.params.min_segment &&
+          w.params.nets == 5);
     double again = fold_score(&t, fa, own);
     printf("  tuned on 2 folds against the training's own segmentations: 1-RI %.4g (recomputed %.4g, untuned %.4g)\n",
            st, again, untuned);
@@ -594,15 +599,15 @@ static void tune_folds(void)
           strstr(e.msg, "cancelled") && step == 0);
     CHECK(m.params.nets == 1 && !m.join && m.params.min_segment == ms && m.params.face_gamma == fg);
     m.params.tune_folds = 0; /* ps_train_tune does nothing then */
-    CHECK_OK(ps_train_tune(&m, sh, &j, lab, NULL, NULL, &e), &e);
+    CHECK_OK(ps_train_tune(&m, sh, &j, lab, NULL, NULL, NULL, &e), &e);
     CHECK(m.params.nets == 1 && !m.join);
     for (int s = 0; s < NTRAIN; s++)
         free(own[s]);
     for (int f = 0; f < 2; f++)
         ps_model_free(&fa[f]);
     ps_joint_free(&j);
-    ps_model_free(&m), ps_model_free(&t), ps_model_free(&u);
-    free(lab), free(lt), free(lu);
+    ps_model_free(&m), ps_model_free(&t), ps_model_free(&u), ps_model_free(&w);
+    free(lab), free(lt), free(lu), free(lw);
 }
 
 /* References made by the model with two touching labels joined: the tuner joins those two, scores better

@@ -181,8 +181,10 @@ typedef struct bench_opts {
     int tune_join;    /* that tuning also joins labels */
     int tune_smooth;  /* and chooses the face-level smoothness */
     int tune_price;   /* and the price per patch-level segment */
-    int tune_own;     /* --tune-ref labels: tuned against the labels training ended with, as `train --tune-folds`
-                       * is, not against the intent */
+    int tune_own;     /* --tune-ref labels|intent:N: tuned against the labels training ended with, as `train
+                       * --tune-folds` is, except on the first tune_painted training shapes (their intent,
+                       * as `train --tune-ref` gets painted segmentations) */
+    int tune_painted;
     int refine_means; /* the refinement also tries matching clusters to the category's label means */
     int preview_split; /* previews are scored after the crease split of --split-crease, as the workstation's */
     int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
@@ -831,15 +833,15 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         const uint32_t **ref = malloc((size_t)nt * sizeof *ref);
         if (!ref)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
-        for (int i = 0; rc == PS_OK && i < nt; i++)
-            ref[i] = hum[i].intent;
+        for (int i = 0; rc == PS_OK && i < nt; i++) /* NULL: the trained labels */
+            ref[i] = !bo->tune_own || i < bo->tune_painted ? hum[i].intent : NULL;
         /* with folds, each training shape is segmented by networks that never saw it, as a new shape is:
          * the networks fit their own training shapes too well to show how much a new one needs cleaning;
          * with --fold-ensemble their networks then average with the model's (bagging: already trained) */
         size_t nfold = bo->tune_folds >= 2 ? (size_t)bo->tune_folds : 0;
         double t_done = t4;
         if (rc == PS_OK)
-            rc = ps_tune_folds(&m, sh, &j, lab, nfold, bo->fold_nets, bo->fold_epochs, bo->tune_own ? NULL : ref,
+            rc = ps_tune_folds(&m, sh, &j, lab, nfold, bo->fold_nets, bo->fold_epochs, ref,
                                (bo->tune_join ? PS_TUNE_JOINS : 0) | (bo->tune_smooth ? PS_TUNE_FACE_GAMMA : 0) |
                                    (bo->tune_price ? PS_TUNE_SEG_PRICE : 0),
                                bo->fold_ensemble, folds_done, &t_done, &cv, err);
@@ -1276,11 +1278,13 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--tune-ref") == 0) {
             if (!(v = cli_value(&a, s)))
                 return EXIT_USAGE;
-            if (strcmp(v, "intent") && strcmp(v, "labels")) {
-                cli_error("--tune-ref: expected intent or labels, got '%s'", v);
+            char *end = NULL;
+            long np = strncmp(v, "intent:", 7) == 0 ? strtol(v + 7, &end, 10) : -1;
+            if (strcmp(v, "intent") && strcmp(v, "labels") && !(end && end > v + 7 && !*end && np >= 0 && np <= 15)) {
+                cli_error("--tune-ref: expected intent, labels or intent:N (N in 0..15), got '%s'", v);
                 return EXIT_USAGE;
             }
-            o.tune_own = strcmp(v, "labels") == 0;
+            o.tune_own = strcmp(v, "intent") != 0, o.tune_painted = np > 0 ? (int)np : 0;
         } else if (strcmp(s, "--tune-price") == 0) {
             o.tune_post = o.tune_price = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
@@ -1347,7 +1351,7 @@ static int run(int argc, char **argv, const ps_globals *g)
         }
     nw *= tube_both ? 2 : 1;
     if (o.tune_own && (!o.tune_post || o.pick_top)) { /* rivals would be compared against labels, not the intent */
-        cli_error("--tune-ref labels: needs a tuning (--tune-post, --tune-join, --tune-smooth or --tune-folds) and no --pick-top");
+        cli_error("--tune-ref labels or intent:N: needs a tuning (--tune-post, --tune-join, --tune-smooth or --tune-folds) and no --pick-top");
         return EXIT_USAGE;
     }
     if (o.fold_ensemble && o.tune_folds < 2) {
@@ -1546,8 +1550,9 @@ const ps_command cmd_bench = {
     "       finished with the model's tuned clean-up), --tune-folds F (--tune-post\n"
     "       on each training shape as segmented by networks of F cross-validation folds that never saw it, as a\n"
     "       new shape is),\n"
-    "       --tune-ref intent|labels (what the tuning agrees with: the intent, the default, or the labels\n"
-    "       training ended with, as `train --tune-folds` does),\n"
+    "       --tune-ref intent|labels|intent:N (what the tuning agrees with: the intent, the default; the labels\n"
+    "       training ended with, as `train --tune-folds` does; or the intent of the first N training shapes\n"
+    "       and the labels of the others, as `train --tune-ref` with N painted segmentations),\n"
     "       --fold-nets N (networks per fold, default 1), --fold-epochs E (their epochs, default twice --epochs),\n"
     "       --fold-ensemble (after the tuning, the folds' networks join the model's ensemble for segmenting),\n"
     "       --pick-top N (--pick-variant preview trains the N best\n"

@@ -43,6 +43,44 @@ static int tune_progress(void *ctx, int step, size_t changed)
     return 0;
 }
 
+/* --tune-ref DIR: DIR/<stem>.seg for each training shape that has one (a painted segmentation, one id per
+ * face of the file, any ids: PSB's and COSEG's gt/ alike); the others keep NULL, their trained labels. */
+static int read_refs(const char *dir, const mesh_list *ml, const ps_prepared *sh, uint32_t ***out, const ps_globals *g)
+{
+    uint32_t **ref = calloc(ml->n, sizeof *ref);
+    if (!ref) {
+        cli_error("out of memory");
+        return EXIT_FAIL;
+    }
+    size_t found = 0;
+    for (size_t i = 0; i < ml->n; i++) {
+        char stem[256], path[4400];
+        mesh_list_stem(ml->path[i], stem, sizeof stem);
+        snprintf(path, sizeof path, "%.4000s/%s.seg", dir, stem);
+        if (access(path, F_OK) != 0)
+            continue;
+        size_t n;
+        ps_error e;
+        if (ps_seg_read(path, sh[i].shape.mesh.nf, &ref[i], &n, &e)) {
+            for (size_t q = 0; q < ml->n; q++) /* calloc'd: NULL where nothing was read */
+                free(ref[q]);
+            free(ref);
+            return cli_report(&e);
+        }
+        found++;
+    }
+    if (!found) {
+        cli_error("%s: no <name>.seg for any of the %zu training shapes", dir, ml->n);
+        free(ref);
+        return EXIT_INPUT;
+    }
+    if (!g->quiet)
+        fprintf(stderr, "train: the clean-up is tuned against %zu painted segmentation%s from %s, the other %zu shapes' "
+                        "trained labels\n", found, found == 1 ? "" : "s", dir, ml->n - found);
+    *out = ref;
+    return EXIT_OK;
+}
+
 static int read_centers(const char *path, uint32_t **c, size_t *n)
 {
     ps_error e;
@@ -125,7 +163,7 @@ static int run(int argc, char **argv, const ps_globals *g)
 {
     cli_args a;
     cli_args_init(&a, argc, argv);
-    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *session = NULL, *s;
+    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *session = NULL, *tune_ref = NULL, *s;
     char **pos = calloc((size_t)argc, sizeof *pos);
     size_t npos = 0;
     int is_opt, h, nseg = 0; /* nseg: engine options given */
@@ -147,6 +185,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--seg-out") == 0) {
             if (!(seg_out = cli_value(&a, s)))
                 goto usage;
+        } else if (strcmp(s, "--tune-ref") == 0) {
+            if (!(tune_ref = cli_value(&a, s)))
+                goto usage;
         } else if ((h = cli_seg_option(&a, s, &p)) != 0) {
             if (h < 0)
                 goto usage;
@@ -159,8 +200,9 @@ static int run(int argc, char **argv, const ps_globals *g)
     if (!cli_seg_check(&p))
         goto usage;
     if (session) {
-        if (npos || sel_s || seg_out) {
-            cli_error("train --session takes the shapes and labels from the session: no meshes, --select or --seg-out");
+        if (npos || sel_s || seg_out || tune_ref) {
+            cli_error("train --session takes the shapes and labels from the session: no meshes, --select, --seg-out "
+                      "or --tune-ref");
             goto usage;
         }
         if (nseg) { /* they would be ignored: the model must be the workstation's, bit for bit */
@@ -176,6 +218,10 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     if (!npos || !out || !sel_s)
         goto usage;
+    if (tune_ref && !p.tune_folds) {
+        cli_error("--tune-ref: the references tune the folds' clean-up; give --tune-folds F too");
+        goto usage;
+    }
     ps_selection sel = {PS_SELECT_AUTO, 0, 0, NULL, 0, 20};
     uint32_t *centers = NULL;
     if (strncmp(sel_s, "box:", 4) == 0) {
@@ -245,10 +291,14 @@ static int run(int argc, char **argv, const ps_globals *g)
             fprintf(stderr, "train: %zu shapes, %zu patches (%.1f s); decision graph d_c %.4g (%.1f s); %zu labels\n",
                     ml.n, j.n, t1 - t0, j.dpc.dc, now() - t1, k);
     }
+    uint32_t **ref = NULL;
+    if (rc == EXIT_OK && tune_ref)
+        rc = read_refs(tune_ref, &ml, sh, &ref, g);
     if (rc == EXIT_OK) {
         double t2 = now();
         if (ps_train(sh, &j, labels, P, k, &p, progress, (void *)g, &m, &err) ||
-            ps_train_tune(&m, sh, &j, labels, tune_progress, (void *)g, &err) || ps_model_write(&m, out, &err))
+            ps_train_tune(&m, sh, &j, labels, (const uint32_t *const *)ref, tune_progress, (void *)g, &err) ||
+            ps_model_write(&m, out, &err))
             rc = cli_report(&err);
         else if (!g->quiet)
             fprintf(stderr, "train: model written to %s (%.1f s training, %.1f s in all)\n", out, now() - t2, now() - t0);
@@ -271,6 +321,9 @@ static int run(int argc, char **argv, const ps_globals *g)
             free(fl);
         }
     }
+    for (size_t i = 0; ref && i < ml.n; i++)
+        free(ref[i]);
+    free(ref);
     ps_model_free(&m);
     free(labels), free(P), free(centers);
     ps_joint_free(&j);
@@ -289,7 +342,7 @@ const ps_command cmd_train = {
     "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
     "       --session DIR -o MODEL\n"
     "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--face-gamma 0.5] [--context] [--self-prior] [--prior-weight 1]\n"
-    "       [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0] [--segment-price 0] [--tune-folds 0]\n\n"
+    "       [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0] [--segment-price 0] [--tune-folds 0 [--tune-ref DIR]]\n\n"
     "Over-segments every training shape into patches, computes their AGD/SDF/GC features, builds one density\n"
     "peaks decision graph over all of them, takes the centres the selection gives (box: rho >= RHO0 and\n"
     "delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap in rho * delta),\n"
@@ -304,7 +357,9 @@ const ps_command cmd_train = {
     "folds of --nets networks each segment the training shapes they never saw, the model's clean-up (label\n"
     "joins, face-level smoothness, small-segment share, flat-border merge, crease split) is tuned on those\n"
     "segmentations against the labels training ended with, and the folds' networks join the model's\n"
-    "(1 + F times --nets in all, at most 32; 0, the default: off; a session's 'param tune-folds').\n",
+    "(1 + F times --nets in all, at most 32; 0, the default: off; a session's 'param tune-folds').\n"
+    "--tune-ref DIR: the tuning agrees with DIR/<name>.seg instead, for each training shape that has one (a\n"
+    "painted segmentation, one id per face, any ids: a COSEG gt/ folder works as it is).\n",
     run,
     NULL,
 };

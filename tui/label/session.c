@@ -630,7 +630,7 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
     if (rc == PS_OK && out->params.tune_folds) {
         /* the clean-up as new shapes need it, tuned against the labels training ended with */
         step_ctx sc = {progress, pctx, s->params.iters > 0 ? s->params.iters : 1};
-        if ((rc = ps_train_tune(out, sub_, &j, labels, progress ? step_progress : NULL, &sc, err)))
+        if ((rc = ps_train_tune(out, sub_, &j, labels, NULL, progress ? step_progress : NULL, &sc, err)))
             ps_model_free(out);
     }
 done:
