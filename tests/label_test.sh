@@ -65,6 +65,18 @@ cp -r "$S2" "$T/s2few"
 sed -i 's/^param tune-folds 2$/param tune-folds 4/' "$T/s2few/session.txt"
 "$P" -q train --session "$T/s2few" -o "$T/mfew.psm" >"$T/out" 2>&1
 expect tune-too-few-shapes "[ $? != 0 ] && grep -q 'tune-folds 4: 3 accepted shapes' '$T/out' && [ ! -e '$T/mfew.psm' ]"
+# --preset psb: the engine side of the configuration measured best on PSB, stored in a new session;
+# options after it override it; an unknown preset is refused
+label "$T/sp" 'q' "$T/dp" "$T/cat" --patches 120 --preset psb
+expect preset-psb "[ $? = 0 ] && grep -qx 'param nets 4' '$T/sp/session.txt' && grep -qx 'param tune-folds 3' '$T/sp/session.txt' &&
+    grep -qx 'param prior-weight 10' '$T/sp/session.txt' && grep -qx 'param face-gamma 2' '$T/sp/session.txt' &&
+    grep -qx 'param sdf-clip 0.01' '$T/sp/session.txt' && grep -qx 'param gc-scale 0.050000000000000003' '$T/sp/session.txt' &&
+    grep -q '^param split-crease 0.2094395' '$T/sp/session.txt' && grep -qx 'param patches 120' '$T/sp/session.txt'"
+label "$T/sp2" 'q' "$T/dp2" "$T/cat" --patches 120 --preset psb --nets 2
+expect preset-then-option "[ $? = 0 ] && grep -qx 'param nets 2' '$T/sp2/session.txt' && grep -qx 'param tune-folds 3' '$T/sp2/session.txt'"
+"$P" -q label "$T/cat" --session "$T/sp3" --headless 80x24 --preset best >"$T/out" 2>&1
+expect preset-unknown "[ $? = 2 ] && grep -q -- \"--preset: expected psb or default, got 'best'\" '$T/out' && [ ! -e '$T/sp3/session.txt' ]"
+
 # a session whose parameter is out of range is refused at its line, and nothing is written
 cp -r "$S" "$T/sbad"
 sed -i 's/^param prior-weight .*/param prior-weight -5/' "$T/sbad/session.txt"

@@ -141,6 +141,22 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
         if (!(v = cli_value(a, s)) || !cli_int(s, v, 1, PS_TRAIN_NETS, &n))
             return -1;
         p->nets = (int)n;
+    } else if (strcmp(s, "--preset") == 0) { /* named sets of the options below; later options override */
+        if (!(v = cli_value(a, s)))
+            return -1;
+        if (strcmp(v, "psb") == 0) {
+            /* the engine side of the best configuration measured on the 13 PSB categories (BENCHMARKS.md,
+             * nineteenth session: test 0.1017 with the benchmark's labelling, 0.1069 without the folds) */
+            p->nets = 4, p->prior_weight = 10, p->face_gamma = 2, p->split_crease = 12 * M_PI / 180;
+            p->feat.sdf_clip = 0.01, p->feat.gc_scale = 0.05, p->tune_folds = 3;
+        } else if (strcmp(v, "default") == 0) {
+            int threads = p->threads;
+            ps_seg_params_default(p);
+            p->threads = threads;
+        } else {
+            cli_error("--preset: expected psb or default, got '%s'", v);
+            return -1;
+        }
     } else if (strcmp(s, "--tune-folds") == 0) { /* after training: the clean-up tuned on F folds, adopted */
         if (!(v = cli_value(a, s)) || !cli_int(s, v, 0, PS_MAX_FOLDS, &n))
             return -1;

@@ -1350,6 +1350,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 wlist[nw + v][PS_DESC_TUBE] = PS_TUBE_WEIGHT;
         }
     nw *= tube_both ? 2 : 1;
+    /* the benchmark's tuning is its own (--tune-folds, against the intent): a --preset's is not read */
+    base.tune_folds = 0;
     if (o.tune_own && (!o.tune_post || o.pick_top)) { /* rivals would be compared against labels, not the intent */
         cli_error("--tune-ref labels or intent:N: needs a tuning (--tune-post, --tune-join, --tune-smooth or --tune-folds) and no --pick-top");
         return EXIT_USAGE;

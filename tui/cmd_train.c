@@ -342,7 +342,8 @@ const ps_command cmd_train = {
     "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
     "       --session DIR -o MODEL\n"
     "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--face-gamma 0.5] [--context] [--self-prior] [--prior-weight 1]\n"
-    "       [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0] [--segment-price 0] [--tune-folds 0 [--tune-ref DIR]]\n\n"
+    "       [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0] [--segment-price 0] [--tune-folds 0 [--tune-ref DIR]]\n"
+    "       [--preset psb|default]\n\n"
     "Over-segments every training shape into patches, computes their AGD/SDF/GC features, builds one density\n"
     "peaks decision graph over all of them, takes the centres the selection gives (box: rho >= RHO0 and\n"
     "delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap in rho * delta),\n"
@@ -359,7 +360,10 @@ const ps_command cmd_train = {
     "segmentations against the labels training ended with, and the folds' networks join the model's\n"
     "(1 + F times --nets in all, at most 32; 0, the default: off; a session's 'param tune-folds').\n"
     "--tune-ref DIR: the tuning agrees with DIR/<name>.seg instead, for each training shape that has one (a\n"
-    "painted segmentation, one id per face, any ids: a COSEG gt/ folder works as it is).\n",
+    "painted segmentation, one id per face, any ids: a COSEG gt/ folder works as it is). --preset psb: the\n"
+    "engine options measured best on the PSB categories, --nets 4 --prior-weight 10 --face-gamma 2\n"
+    "--split-crease 12 --sdf-clip 0.01 --gc-scale 0.05 --tune-folds 3 (options after it override it; also\n"
+    "for label's new sessions); --preset default: the defaults.\n",
     run,
     NULL,
 };
