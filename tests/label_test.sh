@@ -57,8 +57,9 @@ expect train-session-any-threads "cmp -s '$T/m2.psm' '$S/model.psm'"
 # train --session's, bit for bit, and not the untuned one; a session of fewer accepted shapes than folds
 # is refused before training
 S2=$T/s2
-label "$S2" '<S-Left><S-Down><S-Down><S-Down><Space><Left><Space><Space>mq' "$T/d1t" "$T/cat" $ENGINE --tune-folds 2
+label "$S2" '<S-Left><S-Down><S-Down><S-Down><Space><Left><Space><Space>m' "$T/d1t" "$T/cat" $ENGINE --tune-folds 2
 expect tune-exit "[ $? = 0 ] && grep -q '^param tune-folds 2$' '$S2/session.txt' && [ -s '$S2/model.psm' ]"
+expect tune-note "grep -q 'trained: [0-9]* labels, 3 networks, clean-up tuned on 2 folds' '$T/d1t'"
 "$P" -q train --session "$S2" -o "$T/m2t.psm"
 expect tune-train-session-bit-identical "cmp -s '$T/m2t.psm' '$S2/model.psm' && ! cmp -s '$S2/model.psm' '$S/model.psm'"
 cp -r "$S2" "$T/s2few"

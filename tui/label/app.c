@@ -1050,7 +1050,12 @@ static void finish_job(lb_app *a)
         lb_model_unref(a->doc.model);
         a->doc.model = m;
         commit(a, "train");
-        note(a, "trained: %u labels; s segments the remaining shapes", m->m.k);
+        if (m->m.params.tune_folds) /* the model holds the folds' networks too */
+            note(a, "trained: %u labels, %d networks, clean-up tuned on %d folds; s segments the remaining shapes",
+                 m->m.k, m->m.params.nets, m->m.params.tune_folds);
+        else
+            note(a, "trained: %u labels, %d network%s; s segments the remaining shapes", m->m.k, m->m.params.nets,
+                 m->m.params.nets == 1 ? "" : "s");
         return;
     }
     char dir[4200];
