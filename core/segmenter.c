@@ -2,6 +2,8 @@
  * length (both relative to their means), so the balance of lambda and gamma does not depend on how finely
  * a mesh is tessellated or over-segmented. */
 #include "segmenter.h"
+
+#include <stdatomic.h>
 #include "segment_penalty.h"
 #include "parallel.h"
 #include "alpha_expansion.h"
@@ -581,24 +583,34 @@ typedef struct fresh_job {
     ps_mlp_train_params wmp;
     int *rc;
     ps_error *err;
+    ps_progress_fn progress; /* polled after each network (iteration -1): non-zero stops the ones not begun */
+    void *pctx;
+    atomic_int stop;
 } fresh_job;
+
+/* Task t of a fresh_job: fresh network t, or the warm one after them (the shortest task goes last). */
+static int fresh_task(const fresh_job *J, size_t t)
+{
+    if (t >= J->nfresh)
+        return ps_mlp_train(J->warm, J->x[0], J->y[0], NULL, J->cw[0], J->n[0], &J->wmp, &J->err[t]);
+    size_t f = t / (size_t)J->count, i = (size_t)J->first + t % (size_t)J->count;
+    ps_mlp_train_params mp = J->mp;
+    mp.seed = J->seed + J->salt * (uint64_t)(f + 1) + 7919u * (uint64_t)i;
+    int rc = ps_mlp_init(&J->models[f].mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[t]);
+    if (!rc)
+        rc = ps_mlp_train(&J->models[f].mlp[i], J->x[f], J->y[f], NULL, J->cw[f], J->n[f], &mp, &J->err[t]);
+    return rc;
+}
 
 static void fresh_range(void *ctx, size_t b, size_t e, int w)
 {
     (void)w;
-    const fresh_job *J = ctx;
+    fresh_job *J = ctx;
     for (size_t t = b; t < e; t++) {
-        if (t >= J->nfresh) { /* the warm network, after the fresh ones: the shortest task goes last */
-            J->rc[t] = ps_mlp_train(J->warm, J->x[0], J->y[0], NULL, J->cw[0], J->n[0], &J->wmp, &J->err[t]);
-            continue;
-        }
-        size_t f = t / (size_t)J->count, i = (size_t)J->first + t % (size_t)J->count;
-        ps_mlp_train_params mp = J->mp;
-        mp.seed = J->seed + J->salt * (uint64_t)(f + 1) + 7919u * (uint64_t)i;
-        int rc = ps_mlp_init(&J->models[f].mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[t]);
-        if (!rc)
-            rc = ps_mlp_train(&J->models[f].mlp[i], J->x[f], J->y[f], NULL, J->cw[f], J->n[f], &mp, &J->err[t]);
-        J->rc[t] = rc;
+        /* a cancel stops the networks not begun; results never depend on it otherwise */
+        J->rc[t] = atomic_load(&J->stop) ? ps_fail(&J->err[t], PS_EFAIL, "cancelled") : fresh_task(J, t);
+        if (J->progress && J->progress(J->pctx, -1, 0))
+            atomic_store(&J->stop, 1);
     }
 }
 
@@ -606,7 +618,8 @@ static void fresh_range(void *ctx, size_t b, size_t e, int w)
  * with warm, that network also goes on training (wmp) on the rows of model 0, alongside */
 static int train_fresh(ps_model *models, size_t nmodels, const double *const *x, const uint32_t *const *y,
                        const double *const *cw, const size_t *n, size_t in, size_t k, int first, int count, uint64_t salt,
-                       const ps_seg_params *p, int epochs, ps_mlp *warm, const ps_mlp_train_params *wmp, ps_error *err)
+                       const ps_seg_params *p, int epochs, ps_mlp *warm, const ps_mlp_train_params *wmp,
+                       ps_progress_fn progress, void *pctx, ps_error *err)
 {
     size_t nf = nmodels * (size_t)count, nt = nf + (warm != NULL);
     int *rcs = calloc(nt + 1, sizeof *rcs);
@@ -615,7 +628,8 @@ static int train_fresh(ps_model *models, size_t nmodels, const double *const *x,
         free(rcs), free(errs);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
-    fresh_job J = {models, x, cw, y, n, in, k, first, count, p->mlp.seed, salt, p->mlp, nf, warm, p->mlp, rcs, errs};
+    fresh_job J = {models, x, cw, y, n, in, k, first, count, p->mlp.seed, salt, p->mlp, nf, warm, p->mlp, rcs, errs,
+                   progress, pctx, 0};
     if (warm)
         J.wmp = *wmp;
     J.mp.epochs = epochs > 0 ? epochs : 2 * p->mlp.epochs;
@@ -740,7 +754,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
          * trained as long as the alternating one was in all (twice the first round's epochs), while the
          * alternating one takes its last round on them */
         rc = train_fresh(out, 1, (const double *const *)&xm, (const uint32_t *const *)&labels, (const double *const *)&cw, &n, in, k, 1,
-                         p->nets - 1, 0, p, 0, &out->mlp[0], &mp, err);
+                         p->nets - 1, 0, p, 0, &out->mlp[0], &mp, progress, pctx, err);
     else
         rc = ps_mlp_train(&out->mlp[0], xm, labels, NULL, cw, n, &mp, err);
     free(cw), free(larea);
@@ -752,7 +766,7 @@ done:
 }
 
 int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
-                   int nets, int epochs, ps_model *folds, ps_error *err)
+                   int nets, int epochs, ps_progress_fn progress, void *pctx, ps_model *folds, ps_error *err)
 {
     if (nfolds < 2 || nfolds > j->ns || nets < 1 || nets > PS_TRAIN_NETS)
         return ps_fail(err, PS_EUSAGE, "folds: %zu folds of %zu shapes with %d networks each is not possible", nfolds,
@@ -791,7 +805,7 @@ int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, 
         rc = ps_fail(err, PS_EFAIL, "out of memory");
     else /* as the ensemble's members are trained, or for `epochs` */
         rc = train_fresh(folds, nfolds, (const double *const *)x, (const uint32_t *const *)y, (const double *const *)cw,
-                         n, in, k, 0, nets, 104729u, p, epochs, NULL, NULL, err);
+                         n, in, k, 0, nets, 104729u, p, epochs, NULL, NULL, progress, pctx, err);
     for (size_t f = 0; f < nfolds; f++) {
         if (rc == PS_OK) {
             folds[f].k = m->k, folds[f].feat_sigma = m->feat_sigma, folds[f].params = m->params;

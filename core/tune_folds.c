@@ -36,7 +36,7 @@ int ps_tune_folds(ps_model *m, const ps_prepared *sh, const ps_joint *j, const u
     if (rc == PS_OK && nfolds) {
         if (!(by = malloc(ns * sizeof *by)))
             rc = ps_fail(err, PS_EFAIL, "out of memory");
-        else if ((rc = ps_train_folds(m, sh, j, labels, nfolds, fold_nets, fold_epochs, folds, err)) == PS_OK) {
+        else if ((rc = ps_train_folds(m, sh, j, labels, nfolds, fold_nets, fold_epochs, progress, pctx, folds, err)) == PS_OK) {
             for (size_t s = 0; s < ns; s++)
                 by[s] = &folds[s % nfolds];
         } else

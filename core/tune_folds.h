@@ -12,9 +12,10 @@
  * ref[s] are the file-face labels shape s should get (any ids: segments are compared); a NULL ref, or a
  * NULL ref[s], stands for the shape's labels[] through m's face level as m stands on entry, the
  * segmentation training gave it. With `ensemble` the folds' networks then join m's (ps_model_adopt).
- * progress (may be NULL) is called with step 0 once the folds are trained (at once without folds), where
- * a non-zero return cancels (PS_EFAIL "cancelled"), and with step 1 once all is done (its return ignored:
- * m is final then); changed is 0. *score (may be NULL) gets the tuned mean 1 - RI. Deterministic for any
+ * progress (may be NULL) is polled with step -1 while the folds' networks train (from worker threads, as
+ * ps_train polls it), called with step 0 once they are trained (at once without folds), where a non-zero
+ * return cancels (PS_EFAIL "cancelled"), and with step 1 once all is done (its return ignored: m is final
+ * then); changed is 0. *score (may be NULL) gets the tuned mean 1 - RI. Deterministic for any
  * m->params.threads. Errors: PS_EUSAGE (nfolds 1 or more than the shapes or PS_MAX_FOLDS, fold_nets out of
  * range, an ensemble past PS_MAX_NETS), PS_EFAIL, those of ps_segment; m is unchanged on error. */
 int ps_tune_folds(ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,

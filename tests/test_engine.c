@@ -9,6 +9,7 @@
 #include "testlib.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -56,7 +57,8 @@ static void prepare_all(void)
     }
 }
 
-static int train_nets(int threads, int nets, ps_model *m, uint32_t **labels_out)
+/* train_nets with a progress function; *rc_out (when given) gets ps_train's result instead of a check */
+static int train_with(int threads, int nets, ps_progress_fn fn, void *ctx, int *rc_out, ps_model *m, uint32_t **labels_out)
 {
     ps_seg_params p;
     ps_seg_params_default(&p);
@@ -80,11 +82,33 @@ static int train_nets(int threads, int nets, ps_model *m, uint32_t **labels_out)
     size_t k;
     ps_selection sel = {PS_SELECT_AUTO, 0, 0, NULL, 0, 12};
     CHECK_OK(ps_joint_label(&j, &sel, lab, &P, &k, &e), &e);
-    CHECK_OK(ps_train(sh, &j, lab, P, k, &p, NULL, NULL, m, &e), &e);
+    int rc = ps_train(sh, &j, lab, P, k, &p, fn, ctx, m, &e);
+    if (rc_out)
+        *rc_out = rc;
+    else
+        CHECK_OK(rc, &e);
     free(P);
     ps_joint_free(&j);
     *labels_out = lab;
     return 0;
+}
+
+static int train_nets(int threads, int nets, ps_model *m, uint32_t **labels_out)
+{
+    return train_with(threads, nets, NULL, NULL, NULL, m, labels_out);
+}
+
+typedef struct calls {
+    atomic_int polls, iterations; /* polls come from worker threads */
+    int cancel_polls;             /* 1: the first poll cancels */
+} calls;
+
+static int count_calls(void *ctx, int iter, size_t changed)
+{
+    (void)changed;
+    calls *c = ctx;
+    atomic_fetch_add(iter < 0 ? &c->polls : &c->iterations, 1);
+    return iter < 0 && c->cancel_polls;
 }
 
 static int train(int threads, ps_model *m, uint32_t **labels_out) { return train_nets(threads, 1, m, labels_out); }
@@ -108,6 +132,24 @@ static void ensemble(void)
         CHECK(same_net(&a.mlp[i], &b.mlp[i]));
     CHECK(!same_net(&a.mlp[0], &a.mlp[1]) && !same_net(&a.mlp[1], &a.mlp[2]));
     CHECK(same_net(&a.mlp[0], &one.mlp[0])); /* the alternating network is the single model's own */
+    /* progress: one call per alternation (up to 2; training stops when no label changes), then one poll
+     * per network (two fresh, the warm one), the same networks; a poll that cancels stops training */
+    calls c = {0, 0, 0};
+    ps_model polled;
+    uint32_t *lp;
+    if (train_with(2, 3, count_calls, &c, NULL, &polled, &lp))
+        return;
+    printf("  progress: %d alternations, %d polls\n", atomic_load(&c.iterations), atomic_load(&c.polls));
+    CHECK(atomic_load(&c.iterations) >= 1 && atomic_load(&c.iterations) <= 2 && atomic_load(&c.polls) == 3);
+    for (int i = 0; i < 3; i++)
+        CHECK(same_net(&a.mlp[i], &polled.mlp[i]));
+    ps_model_free(&polled), free(lp);
+    calls stop = {0, 0, 1};
+    int rc = PS_OK;
+    if (train_with(1, 3, count_calls, &stop, &rc, &polled, &lp))
+        return;
+    CHECK(rc == PS_EFAIL && atomic_load(&stop.polls) >= 1);
+    free(lp);
     size_t nrow = 0; /* training's labels come before the other members exist */
     for (int i = 0; i < NTRAIN; i++)
         nrow += sh[i].pg.np;
@@ -411,8 +453,8 @@ static void folds(void)
     CHECK_OK(ps_joint_rows(sh, NTRAIN, &j, &e), &e);
     ps_model fa[2], fb[2], fc[2], m2 = m;
     m2.params.threads = 2;
-    CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, 0, fa, &e), &e);
-    CHECK_OK(ps_train_folds(&m2, sh, &j, lab, 2, 2, 0, fb, &e), &e);
+    CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, 0, NULL, NULL, fa, &e), &e);
+    CHECK_OK(ps_train_folds(&m2, sh, &j, lab, 2, 2, 0, NULL, NULL, fb, &e), &e);
     for (int f = 0; f < 2; f++) {
         CHECK(fa[f].k == m.k && fa[f].feat_sigma == m.feat_sigma && fa[f].params.nets == 2);
         CHECK(same_net(&fa[f].mlp[0], &fb[f].mlp[0]) && same_net(&fa[f].mlp[1], &fb[f].mlp[1]));
@@ -423,13 +465,13 @@ static void folds(void)
     for (size_t s = 0; s < NTRAIN; s += 2) /* the shapes of fold 0 */
         for (size_t i = j.offset[s]; i < j.offset[s + 1]; i++)
             poison[i] = (poison[i] + 1) % m.k;
-    CHECK_OK(ps_train_folds(&m, sh, &j, poison, 2, 2, 0, fc, &e), &e);
+    CHECK_OK(ps_train_folds(&m, sh, &j, poison, 2, 2, 0, NULL, NULL, fc, &e), &e);
     CHECK(same_net(&fa[0].mlp[0], &fc[0].mlp[0]) && same_net(&fa[0].mlp[1], &fc[0].mlp[1]));
     CHECK(!same_net(&fa[1].mlp[0], &fc[1].mlp[0]));
     ps_model bad[NTRAIN + 1];
-    CHECK(ps_train_folds(&m, sh, &j, lab, 1, 1, 0, bad, &e) == PS_EUSAGE);
-    CHECK(ps_train_folds(&m, sh, &j, lab, NTRAIN + 1, 1, 0, bad, &e) == PS_EUSAGE);
-    CHECK(ps_train_folds(&m, sh, &j, lab, 2, PS_TRAIN_NETS + 1, 0, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, 1, 1, 0, NULL, NULL, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, NTRAIN + 1, 1, 0, NULL, NULL, bad, &e) == PS_EUSAGE);
+    CHECK(ps_train_folds(&m, sh, &j, lab, 2, PS_TRAIN_NETS + 1, 0, NULL, NULL, bad, &e) == PS_EUSAGE);
 
     ps_model q = m; /* references as in tune_cleanup */
     q.params.min_segment = 0.02, q.params.merge_flat = 4 * M_PI / 180;
@@ -565,7 +607,7 @@ static void tune_folds(void)
         CHECK_OK(ps_segment_faces(&m, &sh[s], lab + j.offset[s], own[s], &e), &e);
     }
     ps_model fa[2];
-    CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, 0, fa, &e), &e);
+    CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, 0, NULL, NULL, fa, &e), &e);
     double st = -1, su = -2, untuned = fold_score(&m, fa, own);
     int what = PS_TUNE_JOINS | PS_TUNE_FACE_GAMMA;
     CHECK_OK(ps_tune_folds(&t, sh, &j, lt, 2, 2, 0, NULL, what, 1, NULL, NULL, &st, &e), &e);
@@ -594,9 +636,9 @@ static void tune_folds(void)
     CHECK(ps_tune_folds(&m, sh, &j, lab, NTRAIN + 1, 2, 0, NULL, what, 1, NULL, NULL, NULL, &e) == PS_EUSAGE);
     CHECK(ps_tune_folds(&m, sh, &j, lab, 4, 8, 0, NULL, what, 1, NULL, NULL, NULL, &e) == PS_EUSAGE &&
           strstr(e.msg, "at most 32"));
-    int step = -1;
+    int step = -2; /* the first call is a poll while the folds' networks train: the cancel stops them */
     CHECK(ps_tune_folds(&m, sh, &j, lab, 2, 1, 0, NULL, what, 1, cancel_at_once, &step, NULL, &e) == PS_EFAIL &&
-          strstr(e.msg, "cancelled") && step == 0);
+          strstr(e.msg, "cancelled") && step == -1);
     CHECK(m.params.nets == 1 && !m.join && m.params.min_segment == ms && m.params.face_gamma == fg);
     m.params.tune_folds = 0; /* ps_train_tune does nothing then */
     CHECK_OK(ps_train_tune(&m, sh, &j, lab, NULL, NULL, NULL, &e), &e);

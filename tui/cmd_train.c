@@ -29,7 +29,7 @@ static double now(void)
 static int progress(void *ctx, int iter, size_t changed)
 {
     const ps_globals *g = ctx;
-    if (!g->quiet)
+    if (iter >= 0 && !g->quiet) /* -1: a poll between networks, from a worker thread */
         fprintf(stderr, "train: iteration %d: %zu patches changed label\n", iter + 1, changed);
     return 0;
 }
@@ -38,7 +38,7 @@ static int tune_progress(void *ctx, int step, size_t changed)
 {
     (void)changed;
     const ps_globals *g = ctx;
-    if (!g->quiet)
+    if (step >= 0 && !g->quiet)
         fprintf(stderr, step == 0 ? "train: the folds' networks are trained\n" : "train: the clean-up is tuned\n");
     return 0;
 }

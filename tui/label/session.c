@@ -576,7 +576,7 @@ typedef struct step_ctx {
 static int step_progress(void *ctx, int step, size_t changed)
 {
     const step_ctx *c = ctx;
-    return c->fn(c->ctx, c->base + step, changed);
+    return c->fn(c->ctx, step < 0 ? step : c->base + step, changed); /* -1: a poll, passed as it is */
 }
 
 int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_doc *d, ps_progress_fn progress,
