@@ -62,6 +62,15 @@ expect tune-exit "[ $? = 0 ] && grep -q '^param tune-folds 2$' '$S2/session.txt'
 expect tune-note "grep -q 'trained: [0-9]* labels, 3 networks, clean-up tuned on 2 folds' '$T/d1t'"
 "$P" -q train --session "$S2" -o "$T/m2t.psm"
 expect tune-train-session-bit-identical "cmp -s '$T/m2t.psm' '$S2/model.psm' && ! cmp -s '$S2/model.psm' '$S/model.psm'"
+# painted references (reference/<name>.seg): the tuning agrees with them; a short one is refused at its line
+mkdir -p "$S2/reference"
+head -n 5 "$T/cat/data/seg/Benchmark/1/1_0.seg" >"$S2/reference/1.seg"
+"$P" -q train --session "$S2" -o "$T/mref.psm" >"$T/out" 2>&1
+expect tune-reference-short "[ $? = 3 ] && grep -q 'reference/1.seg:6: 5 labels for a mesh of' '$T/out' && [ ! -e '$T/mref.psm' ]"
+cp "$T/cat/data/seg/Benchmark/1/1_0.seg" "$S2/reference/1.seg"
+"$P" -q --threads 1 train --session "$S2" -o "$T/mref1.psm" && "$P" -q --threads 2 train --session "$S2" -o "$T/mref2.psm"
+expect tune-reference "[ $? = 0 ] && cmp -s '$T/mref1.psm' '$T/mref2.psm' && ! cmp -s '$T/mref1.psm' '$S2/model.psm'"
+rm -r "$S2/reference"
 cp -r "$S2" "$T/s2few"
 sed -i 's/^param tune-folds 2$/param tune-folds 4/' "$T/s2few/session.txt"
 "$P" -q train --session "$T/s2few" -o "$T/mfew.psm" >"$T/out" 2>&1

@@ -15,6 +15,7 @@
 #include "../../core/hash.h"
 #include "../../core/io/read_file.h"
 #include "../../core/model_io.h"
+#include "../../core/seg_io.h"
 #include "../../core/tune_folds.h"
 #include "../fsutil.h"
 #include "../mesh_list.h"
@@ -601,12 +602,23 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
     ps_prepared *sub_ = malloc(m * sizeof *sub_);
     uint32_t *labels = malloc((n + 1) * sizeof *labels);
     double *P = malloc((n * K + 1) * sizeof *P);
+    uint32_t **ref = calloc(m, sizeof *ref); /* reference/<stem>.seg: painted segmentations the tuning agrees with */
     ps_joint j;
     memset(&j, 0, sizeof j);
     int rc = PS_OK;
-    if (!sub_ || !labels || !P) {
+    if (!sub_ || !labels || !P || !ref) {
         rc = ps_fail(err, PS_EFAIL, "out of memory");
         goto done;
+    }
+    for (size_t i = 0, r = 0; s->params.tune_folds && i < d->ns; i++) { /* read before training, so errors come first */
+        if (!d->lab[i])
+            continue;
+        char path[4400];
+        size_t cnt;
+        snprintf(path, sizeof path, "%.4000s/reference/%s.seg", s->dir, s->stem[i]);
+        if (access(path, F_OK) == 0 && (rc = ps_seg_read(path, shapes[i].shape.mesh.nf, &ref[r], &cnt, err)))
+            goto done;
+        r++;
     }
     size_t at = 0, t = 0;
     for (size_t i = 0; i < d->ns; i++) {
@@ -628,13 +640,17 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
     if (!(rc = ps_joint_rows(sub_, m, &j, err)))
         rc = ps_train(sub_, &j, labels, P, K, &s->params, progress, pctx, out, err);
     if (rc == PS_OK && out->params.tune_folds) {
-        /* the clean-up as new shapes need it, tuned against the labels training ended with */
+        /* the clean-up as new shapes need it, tuned against the painted references where there are some and
+         * the labels training ended with elsewhere */
         step_ctx sc = {progress, pctx, s->params.iters > 0 ? s->params.iters : 1};
-        if ((rc = ps_train_tune(out, sub_, &j, labels, NULL, progress ? step_progress : NULL, &sc, err)))
+        if ((rc = ps_train_tune(out, sub_, &j, labels, (const uint32_t *const *)ref, progress ? step_progress : NULL,
+                                &sc, err)))
             ps_model_free(out);
     }
 done:
+    for (size_t r = 0; ref && r < m; r++)
+        free(ref[r]);
     ps_joint_free(&j);
-    free(sub_), free(labels), free(P);
+    free(sub_), free(labels), free(P), free(ref);
     return rc;
 }

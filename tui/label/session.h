@@ -81,7 +81,10 @@ int lb_session_log(lb_session *s, const char *line, ps_error *err);
 
 /* The model a session's accepted shapes give (the workstation's 'm' and `peakseg train --session` both
  * call this, so their models are identical): shapes[ns] prepared, d->lab[i] non-NULL for training shapes.
- * Errors: PS_EUSAGE with fewer than 2 accepted shapes or one label in all. */
+ * With the parameter tune-folds, an accepted shape's DIR/reference/<stem>.seg (a painted segmentation,
+ * one id per face of the file) is what the tuning agrees with instead of its trained labels.
+ * Errors: PS_EUSAGE with fewer than 2 accepted shapes or one label in all; PS_EINPUT naming a reference's
+ * file and line. */
 int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_doc *d, ps_progress_fn progress,
                      void *pctx, ps_model *out, ps_error *err);
 
