@@ -146,7 +146,7 @@ int cli_seg_option(cli_args *a, const char *s, ps_seg_params *p)
             return -1;
         if (strcmp(v, "psb") == 0) {
             /* the engine side of the best configuration measured on the 13 PSB categories (BENCHMARKS.md,
-             * nineteenth session: test 0.1017 with the benchmark's labelling, 0.1069 without the folds) */
+             * nineteenth session: test 0.1018 with the benchmark's labelling, 0.1071 without the folds) */
             p->nets = 4, p->prior_weight = 10, p->face_gamma = 2, p->split_crease = 12 * M_PI / 180;
             p->feat.sdf_clip = 0.01, p->feat.gc_scale = 0.05, p->tune_folds = 3;
         } else if (strcmp(v, "default") == 0) {
