@@ -2,8 +2,6 @@
  * length (both relative to their means), so the balance of lambda and gamma does not depend on how finely
  * a mesh is tessellated or over-segmented. */
 #include "segmenter.h"
-
-#include <stdatomic.h>
 #include "segment_penalty.h"
 #include "parallel.h"
 #include "alpha_expansion.h"
@@ -14,6 +12,7 @@
 #include "overseg.h"
 #include "vec3.h"
 
+#include <stdatomic.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>

@@ -26,9 +26,11 @@ int cli_double(const char *opt, const char *s, double lo, double hi, double *out
 /* Parses a --reader value (auto, native, openmesh); prints an error and returns 0 otherwise. */
 int cli_reader(const char *v, ps_reader *r);
 
-/* The engine's tuning options shared by train and bench: --patches N, --iters N, --epochs N, --lambda X,
- * --gamma X, --weights A,S,G[,T[,U]], --rep closest|mean, --min-segment X, --context, --self-prior. Returns 1 if opt was one of them (its value consumed from a),
- * 0 if not, -1 on a bad value (message printed). */
+/* The engine's options shared by train, label and bench: --patches N, --iters N, --epochs N, --nets N,
+ * --seed N, --lambda X, --gamma X, --face-gamma X, --weights A,S,G[,T[,U]], --rep closest|mean,
+ * --min-segment X, --split-crease DEG, --sdf-clip Q, --gc-scale R, --prior-weight X, --tune-folds F,
+ * --preset psb|default, --context, --self-prior and the rest cli.c names. Returns 1 if opt was one of them
+ * (its value consumed from a), 0 if not, -1 on a bad value (message printed). */
 struct ps_seg_params;
 struct cli_args;
 int cli_seg_option(struct cli_args *a, const char *opt, struct ps_seg_params *p);

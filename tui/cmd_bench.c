@@ -181,10 +181,9 @@ typedef struct bench_opts {
     int tune_join;    /* that tuning also joins labels */
     int tune_smooth;  /* and chooses the face-level smoothness */
     int tune_price;   /* and the price per patch-level segment */
-    int tune_own;     /* --tune-ref labels|intent:N: tuned against the labels training ended with, as `train
-                       * --tune-folds` is, except on the first tune_painted training shapes (their intent,
-                       * as `train --tune-ref` gets painted segmentations) */
-    int tune_painted;
+    int tune_painted; /* --tune-ref: the tuning agrees with the intent of the first tune_painted training shapes
+                       * (-1, the default: all of them) and with the labels training ended with on the rest, as
+                       * `train --tune-folds` (0) and `train --tune-ref` with painted segmentations do */
     int refine_means; /* the refinement also tries matching clusters to the category's label means */
     int preview_split; /* previews are scored after the crease split of --split-crease, as the workstation's */
     int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
@@ -834,7 +833,7 @@ static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int
         if (!ref)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
         for (int i = 0; rc == PS_OK && i < nt; i++) /* NULL: the trained labels */
-            ref[i] = !bo->tune_own || i < bo->tune_painted ? hum[i].intent : NULL;
+            ref[i] = bo->tune_painted < 0 || i < bo->tune_painted ? hum[i].intent : NULL;
         /* with folds, each training shape is segmented by networks that never saw it, as a new shape is:
          * the networks fit their own training shapes too well to show how much a new one needs cleaning;
          * with --fold-ensemble their networks then average with the model's (bagging: already trained) */
@@ -1153,7 +1152,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     const char *what = NULL, *root = NULL, *only = NULL, *outdir = NULL, *json = NULL, *s, *v;
     int is_opt, h;
     long x;
-    bench_opts o = {.oracle = 1, .grid = 14, .fold_nets = 1};
+    bench_opts o = {.oracle = 1, .grid = 14, .fold_nets = 1, .tune_painted = -1};
     double wlist[MAX_VARIANTS][PS_N_DESCRIPTORS];
     ps_patch_rep wrep[MAX_VARIANTS];
     size_t nw = 0;
@@ -1278,13 +1277,17 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--tune-ref") == 0) {
             if (!(v = cli_value(&a, s)))
                 return EXIT_USAGE;
-            char *end = NULL;
-            long np = strncmp(v, "intent:", 7) == 0 ? strtol(v + 7, &end, 10) : -1;
-            if (strcmp(v, "intent") && strcmp(v, "labels") && !(end && end > v + 7 && !*end && np >= 0 && np <= 15)) {
+            char *end;
+            long np = -1; /* intent */
+            if (strcmp(v, "labels") == 0)
+                np = 0;
+            else if (strncmp(v, "intent:", 7) == 0 && v[7] && (np = strtol(v + 7, &end, 10), !*end) && np >= 0 && np <= 15)
+                ;
+            else if (strcmp(v, "intent") != 0) {
                 cli_error("--tune-ref: expected intent, labels or intent:N (N in 0..15), got '%s'", v);
                 return EXIT_USAGE;
             }
-            o.tune_own = strcmp(v, "intent") != 0, o.tune_painted = np > 0 ? (int)np : 0;
+            o.tune_painted = (int)np;
         } else if (strcmp(s, "--tune-price") == 0) {
             o.tune_post = o.tune_price = 1;
         } else if (strcmp(s, "--try-rates") == 0) { /* percent, comma-separated */
@@ -1352,7 +1355,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     nw *= tube_both ? 2 : 1;
     /* the benchmark's tuning is its own (--tune-folds, against the intent): a --preset's is not read */
     base.tune_folds = 0;
-    if (o.tune_own && (!o.tune_post || o.pick_top)) { /* rivals would be compared against labels, not the intent */
+    if (o.tune_painted >= 0 && (!o.tune_post || o.pick_top)) { /* rivals would be compared against labels, not the intent */
         cli_error("--tune-ref labels or intent:N: needs a tuning (--tune-post, --tune-join, --tune-smooth or --tune-folds) and no --pick-top");
         return EXIT_USAGE;
     }
