@@ -185,6 +185,49 @@ label "$U" 'vvu' "$T/dv2"
 expect per-shape-means-undo "grep -q '^match vote' '$U/session.txt' && ! grep -q 'per-shape means' '$T/dv2'"
 label "$U" '' "$T/dv3"
 expect per-shape-means-resume "grep -q '^match vote' '$U/session.txt' && grep -q 'per-shape' '$T/dv3'"
+# [ ] , . N: a cluster of the own box labelled by hand, here with a label no other shape has (a part the
+# joint graph has no peak for); saved as the shape's relabel line, undoable, cleared when its box moves,
+# kept across a resume, and trained on
+maxlab() { sort -n "$1" | tail -1; }
+fresh; label "$U" 'g<Space>' "$T/dr0" "$T/cat" $ENGINE; m0=$(maxlab "$U/labels/1.labels")
+fresh; label "$U" 'g]N<Space>' "$T/dr1" "$T/cat" $ENGINE; m1=$(maxlab "$U/labels/1.labels")
+expect relabel-new "[ -n '$m0' ] && [ '$m1' -gt '$m0' ] && grep -qx 'relabel 0 0:$m1' '$U/session.txt' && grep -q ' relabel 1 cluster 1 label $m1$' '$U/history.log'"
+label "$U" '<Space>m' "$T/dr2"
+expect relabel-trains "grep -q \"trained: \$(($m1 + 1)) labels\" '$T/dr2'"
+"$P" -q train --session "$U" -o "$T/mr.psm" >"$T/out" 2>&1
+expect relabel-train-session "[ $? = 0 ] && cmp -s '$T/mr.psm' '$U/model.psm'"
+fresh; label "$U" 'g].,' "$T/dr3" "$T/cat" $ENGINE
+expect relabel-back "! grep -q '^relabel' '$U/session.txt' && [ \$(grep -c ' relabel 1 ' '$U/history.log') = 2 ] && grep -q 'as matched' '$T/dr3'"
+fresh; label "$U" 'g]Nu' "$T/dr4" "$T/cat" $ENGINE
+expect relabel-undo "! grep -q '^relabel' '$U/session.txt'"
+fresh; label "$U" 'g]N<S-Left>' "$T/dr5" "$T/cat" $ENGINE
+expect relabel-box-clears "! grep -q '^relabel' '$U/session.txt' && grep -q ' box 1 ' '$U/history.log'"
+fresh; label "$U" 'g]N' "$T/dr6" "$T/cat" $ENGINE
+cp "$U/session.txt" "$T/rel-before.txt"
+label "$U" '<Space>' "$T/dr7"
+expect relabel-resume "grep -q '^relabel 0 0:$m1' '$T/rel-before.txt' && [ \$(maxlab '$U/labels/1.labels') = '$m1' ]"
+fresh; label "$U" ']' "$T/dr8" "$T/cat" $ENGINE
+expect relabel-joint-refused "grep -q 'press g' '$T/dr8' && ! grep -q '^relabel' '$U/session.txt'"
+# the picked cluster is drawn in full colour and the rest faded, in the preview and in its PNG
+fresh; label "$U" 'g]w' "$T/dr9" "$T/cat" $ENGINE; pk=$(ls "$U"/png/*.png | head -1); cp "$pk" "$T/pick.png"
+fresh; label "$U" 'gw' "$T/dr10" "$T/cat" $ENGINE; pk=$(ls "$U"/png/*.png | head -1)
+expect relabel-highlight "[ -s '$T/pick.png' ] && ! cmp -s '$T/pick.png' '$pk'"
+# a script's first key waits until the finished preparation is folded in: on an uncached session, the own
+# graph's clusters take the joint labels every time (one run in four took its own ids before)
+same=1; first=
+for n in 1 2 3 4 5 6; do
+    rm -rf "$U"; label "$U" 'g<Space>' "$T/dr11" "$T/cat" $ENGINE
+    h=$(cksum <"$U/labels/1.labels"); [ -z "$first" ] && first=$h; [ "$h" = "$first" ] || same=0
+done
+expect script-first-key-settled "[ $same = 1 ] && [ '$(maxlab "$U/labels/1.labels")' = '$m0' ]"
+cp -r "$U" "$T/rbad"
+echo 'relabel 9 0:1' >>"$T/rbad/session.txt"
+rl=$(grep -n '^relabel' "$T/rbad/session.txt" | cut -d: -f1)
+"$P" -q label --session "$T/rbad" --headless 80x24 >"$T/out" 2>&1
+expect relabel-bad-shape "[ $? != 0 ] && grep -q \"session.txt:$rl: relabel of shape 9, but the session lists 6\" '$T/out'"
+sed -i 's/^relabel .*/relabel 0 0:1 0:2/' "$T/rbad/session.txt"
+"$P" -q label --session "$T/rbad" --headless 80x24 >"$T/out" 2>&1
+expect relabel-bad-twice "[ $? != 0 ] && grep -q \"session.txt:$rl: cannot read 'relabel 0 0:1 0:2'\" '$T/out'"
 label "$U" 'gw' "$T/dw"
 png=$(ls "$U"/png/*.png 2>/dev/null | head -1)
 expect png-export "[ -n '$png' ] && head -c 8 '$png' | od -An -c | grep -q 'P   N   G' && grep -q 'wrote ' '$T/dw'"

@@ -60,6 +60,7 @@ static void write_png(loop *L, int sheet)
     ps_render_opts o;
     ps_render_opts_default(&o);
     o.width = o.height = 1024, o.view = a->doc.view, o.sheet = sheet;
+    o.highlight = lb_app_highlight(a, face, tl); /* as the preview shows it */
     ps_image img = {0, 0, NULL};
     ps_error e;
     char path[4400];
@@ -112,6 +113,11 @@ static int handle(loop *L, lb_key k)
     case 'A': lb_app_accept(a, 1); break;
     case 'g': lb_app_toggle_mode(a); break;
     case 'v': lb_app_toggle_match(a); break;
+    case '[': lb_app_pick(a, -1); break;
+    case ']': lb_app_pick(a, 1); break;
+    case ',': lb_app_set_label(a, -1, 0); break;
+    case '.': lb_app_set_label(a, 1, 0); break;
+    case 'N': lb_app_set_label(a, 0, 1); break;
     case 'x': lb_app_toggle_axes(a); break;
     case 'u': lb_app_undo(a); break;
     case 18: lb_app_redo(a); break; /* C-r */
@@ -344,7 +350,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     loop L = {&a, &v, &t, 0, 0, 0, 0};
     size_t ki = 0, last_np = (size_t)-1, last_step = (size_t)-1, moves = 0;
-    int last_js = -2, last_job = -1, last_gs = -2, need = 1, background = 0;
+    int last_js = -2, last_job = -1, last_gs = -2, need = 1, background = 0, settle = 1;
     double t_drawn = 0;
     double t_first = -1, t_graph = -1, t_ready = -1, move_sum = 0, move_max = 0;
     while (!L.quit && !got_signal) {
@@ -378,6 +384,11 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (ki < keys.n || headless) {
             if (lb_app_busy(&a)) { /* scripts see the same state on any machine: keys wait for idle */
                 usleep(5000);
+                settle = 1;
+                continue;
+            }
+            if (settle) { /* idle since the loop's top polled: one more pass folds the finished work in first */
+                settle = 0;
                 continue;
             }
             if (ki >= keys.n) {

@@ -15,6 +15,7 @@
 #include "../../core/metrics.h"
 #include "../../core/parallel.h"
 #include "../../core/prep_cache.h"
+#include "../../render/palette.h"
 #include "../seg_output.h"
 
 static void note(lb_app *a, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -152,6 +153,7 @@ static void *worker(void *arg)
 int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg_params *p, int threads, ps_error *err)
 {
     memset(a, 0, sizeof *a);
+    a->pick = -1;
     int resumed;
     int rc = lb_session_open(&a->ses, &a->doc, dir, paths, n, p, &resumed, err);
     if (rc)
@@ -218,7 +220,7 @@ void lb_app_close(lb_app *a)
     clear_stack(a->redo, &a->nredo);
     free(a->undo), free(a->redo);
     free(a->prep), free(a->fail), free((void *)a->ready), free(a->joint_of), free(a->own), free(a->own_ok);
-    free(a->job_pred), free(a->key), free(a->jlabel), free(a->olabel), free(a->map), free(a->face);
+    free(a->job_pred), free(a->key), free(a->jlabel), free(a->olabel), free(a->map), free(a->map0), free(a->face);
     lb_doc_free(&a->doc);
     lb_session_close(&a->ses);
     memset(a, 0, sizeof *a);
@@ -466,9 +468,11 @@ void lb_app_relabel(lb_app *a)
     if (!patch)
         return;
     if (a->doc.per_shape) {
-        free(a->map);
+        free(a->map), free(a->map0);
         a->map = malloc((a->ncenters + 1) * sizeof *a->map);
-        if (!a->map) {
+        a->map0 = malloc((a->ncenters + 1) * sizeof *a->map0);
+        if (!a->map || !a->map0) {
+            free(a->map), free(a->map0), a->map = a->map0 = NULL;
             free(patch);
             return;
         }
@@ -476,6 +480,11 @@ void lb_app_relabel(lb_app *a)
             match_clusters(a, i, lab, a->ncenters, 1, a->map);
         else if (!vote_joint(a, i, lab, a->ncenters, a->map))
             match_clusters(a, i, lab, a->ncenters, 0, a->map);
+        memcpy(a->map0, a->map, a->ncenters * sizeof *a->map0);
+        const lb_relabel *r = &a->doc.rel[i];
+        for (uint32_t t = 0; t < r->n; t++) /* the clusters labelled by hand */
+            if (r->cluster[t] < a->ncenters)
+                a->map[r->cluster[t]] = r->label[t];
         for (size_t q = 0; q < s->pg.np; q++)
             patch[q] = a->map[lab[q]];
     } else {
@@ -606,8 +615,8 @@ int lb_app_move_box(lb_app *a, int dx, int dy, int big)
         return 0;
     if (begin(a))
         return -1;
-    if (a->doc.per_shape)
-        a->doc.own[a->doc.cur] = nb;
+    if (a->doc.per_shape) /* the clusters change with the box: the ones labelled by hand no longer exist */
+        a->doc.own[a->doc.cur] = nb, a->doc.rel[a->doc.cur].n = 0, a->pick = -1;
     else
         a->doc.joint = nb;
     a->box_dirty = 1;
@@ -624,7 +633,7 @@ int lb_app_set_shape(lb_app *a, long delta)
     if ((size_t)c == a->doc.cur || begin(a))
         return 0;
     a->doc.cur = (size_t)c;
-    a->box_dirty = 0;
+    a->box_dirty = 0, a->pick = -1;
     lb_app_relabel(a);
     char w[300];
     snprintf(w, sizeof w, "shape %s", a->ses.stem[c]);
@@ -718,12 +727,13 @@ int lb_app_accept(lb_app *a, int all)
         a->doc = a->undo[--a->nundo];
         return -1;
     }
-    a->box_dirty = 0;
+    a->box_dirty = 0, a->pick = -1;
+    size_t nlab = all ? a->ncenters : a->doc.lab[cur]->k; /* per-shape: the labels its clusters took */
     char w[300];
     if (all)
-        snprintf(w, sizeof w, "accept-all %zu shapes %zu labels", done, a->ncenters);
+        snprintf(w, sizeof w, "accept-all %zu shapes %zu labels", done, nlab);
     else
-        snprintf(w, sizeof w, "accept %s %zu labels", a->ses.stem[cur], a->ncenters);
+        snprintf(w, sizeof w, "accept %s %zu labels", a->ses.stem[cur], nlab);
     if (!all) { /* on to the next shape that still needs labels */
         for (size_t d = 1; d < a->ses.ns; d++) {
             size_t j = (cur + d) % a->ses.ns;
@@ -738,8 +748,8 @@ int lb_app_accept(lb_app *a, int all)
     size_t nl = 0;
     for (size_t i = 0; i < a->ses.ns; i++)
         nl += a->doc.lab[i] != NULL;
-    note(a, "accepted %s (%zu labels); %zu of %zu shapes labeled", all ? "all shapes" : a->ses.stem[cur], a->ncenters,
-         nl, a->ses.ns);
+    note(a, "accepted %s (%zu labels); %zu of %zu shapes labeled", all ? "all shapes" : a->ses.stem[cur], nlab, nl,
+         a->ses.ns);
     return 0;
 }
 
@@ -809,7 +819,7 @@ int lb_app_toggle_mode(lb_app *a)
     if (begin(a))
         return -1;
     a->doc.per_shape = !a->doc.per_shape;
-    a->box_dirty = 0;
+    a->box_dirty = 0, a->pick = -1;
     lb_app_relabel(a);
     commit(a, a->doc.per_shape ? "mode per-shape" : "mode joint");
     note(a, "%s decision graph", a->doc.per_shape ? "per-shape" : "joint");
@@ -824,6 +834,99 @@ int lb_app_toggle_match(lb_app *a)
     lb_app_relabel(a);
     commit(a, a->doc.match_means ? "match means" : "match vote");
     note(a, "per-shape clusters take %s", a->doc.match_means ? "the nearest category label (means)" : "the joint labels (vote)");
+    return 0;
+}
+
+int lb_app_pick(lb_app *a, int delta)
+{
+    if (!a->doc.per_shape) {
+        note(a, "clusters are labelled by hand on a shape's own graph; press g to switch");
+        return -1;
+    }
+    lb_app_relabel(a);
+    if (!a->preview_ok || a->ncenters < 1 || !a->map) {
+        note(a, "no clusters to pick: the shape's own graph or its box is not ready");
+        return -1;
+    }
+    long n = (long)a->ncenters;
+    a->pick = a->pick < 0 ? (delta > 0 ? 0 : n - 1) : ((a->pick + delta) % n + n) % n;
+    a->box_dirty = 1; /* the box's labels are what is shown and labelled */
+    uint32_t c = (uint32_t)a->pick;
+    note(a, "cluster %u of %zu: label %u%s (, . change it, N a new label)", c + 1, a->ncenters, a->map[c],
+         a->map[c] != a->map0[c] ? ", set by hand" : "");
+    return 0;
+}
+
+int64_t lb_app_highlight(const lb_app *a, const uint32_t *face, uint32_t *tl)
+{
+    if (face != a->face || !a->doc.per_shape || a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->olabel || !a->map)
+        return -1;
+    const ps_prepared *s = &a->prep[a->doc.cur];
+    for (size_t t = 0; t < s->shape.mesh.nt; t++)
+        if (a->olabel[s->pg.patch[t]] != (uint32_t)a->pick)
+            tl[t] += PS_PALETTE_SIZE * 64; /* past every label (< 256), in the same colour */
+    return a->map[a->pick];
+}
+
+/* The number of labels in use: accepted shapes', the box's, and those set by hand on this shape. The label
+ * after them is the new one the keys offer. */
+static uint32_t labels_in_use(const lb_app *a)
+{
+    uint32_t K = 0;
+    for (size_t i = 0; i < a->ses.ns; i++)
+        if (a->doc.lab[i] && a->doc.lab[i]->k > K)
+            K = (uint32_t)a->doc.lab[i]->k;
+    for (size_t c = 0; a->map && c < a->ncenters; c++) {
+        K = a->map[c] + 1 > K ? a->map[c] + 1 : K;
+        K = a->map0[c] + 1 > K ? a->map0[c] + 1 : K;
+    }
+    if (atomic_load(&a->graph_state) == 1 && a->doc.joint.rho0 >= 0) { /* the joint box's labels, all of them */
+        uint32_t c[256];
+        size_t k = ps_dpc_centers_box(&a->jdpc, a->doc.joint.rho0, a->doc.joint.delta0, c, 256);
+        K = k > K ? (uint32_t)k : K;
+    }
+    return K;
+}
+
+int lb_app_set_label(lb_app *a, int delta, int fresh)
+{
+    if (!a->doc.per_shape || a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->map) {
+        note(a, "pick a cluster first: g for the shape's own graph, then [ or ]");
+        return -1;
+    }
+    uint32_t c = (uint32_t)a->pick, K = labels_in_use(a), cur = a->map[c];
+    if (K >= 255) {
+        note(a, "255 labels in use: no room for another");
+        return -1;
+    }
+    uint32_t to = fresh ? K : (uint32_t)(((long)cur + delta + (long)K + 1) % ((long)K + 1));
+    if (to == cur)
+        return 0;
+    lb_relabel r = a->doc.rel[a->doc.cur];
+    uint32_t t = 0;
+    while (t < r.n && r.cluster[t] != c)
+        t++;
+    if (to == a->map0[c]) { /* back to what vote or means give: no longer set by hand */
+        if (t < r.n)
+            r.cluster[t] = r.cluster[r.n - 1], r.label[t] = r.label[r.n - 1], r.n--;
+    } else if (t < r.n) {
+        r.label[t] = to;
+    } else if (r.n == LB_MAX_RELABEL) {
+        note(a, "%d clusters of this box are labelled by hand already, the most one box holds", LB_MAX_RELABEL);
+        return -1;
+    } else {
+        r.cluster[r.n] = c, r.label[r.n++] = to;
+    }
+    if (begin(a))
+        return -1;
+    a->doc.rel[a->doc.cur] = r;
+    a->box_dirty = 1;
+    lb_app_relabel(a);
+    char w[300];
+    snprintf(w, sizeof w, "relabel %s cluster %u label %u", a->ses.stem[a->doc.cur], c + 1, to);
+    commit(a, w);
+    note(a, "cluster %u of %zu: label %u%s%s", c + 1, a->ncenters, to, to == K ? " (new)" : "",
+         to == a->map0[c] ? " (as matched)" : ", set by hand");
     return 0;
 }
 
@@ -880,6 +983,8 @@ static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t
     sync_files(a, &(*to)[*nto - 1]); /* the document just left, kept on the other stack */
     a->box_dirty = 0;
     lb_app_relabel(a);
+    if (!a->doc.per_shape || a->pick >= (long)a->ncenters)
+        a->pick = -1;
     commit(a, what);
     note(a, "%s (%zu more to %s)", what, *nfrom, what);
     return 0;

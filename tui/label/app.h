@@ -50,7 +50,9 @@ typedef struct lb_app {
     uint32_t *olabel;       /* the current shape's own graph */
     uint32_t centers[256];
     size_t ncenters;
-    uint32_t *map;          /* per-shape clusters -> category labels */
+    uint32_t *map;          /* per-shape clusters -> category labels, the hand-set ones (doc.rel) applied */
+    uint32_t *map0;         /* ... as vote or means give them */
+    long pick;              /* the own box's cluster the `,` `.` `N` keys label, or -1 (not undoable: the view) */
     uint32_t *face;         /* the current shape's face labels (preview) */
     size_t face_n, nclusters, nsegments;
     int preview_ok;         /* face[] holds a labelling of the current shape */
@@ -102,6 +104,16 @@ int lb_app_toggle_mode(lb_app *a);
 /* Per-shape mode: clusters take the joint labels by vote, or the category's labels by their mean features. */
 int lb_app_toggle_match(lb_app *a);
 int lb_app_toggle_axes(lb_app *a);
+/* Own graph: the next (delta 1) or previous (-1) cluster of the box to label by hand; it is drawn in full
+ * colour while the others fade. Not undoable (a view). */
+int lb_app_pick(lb_app *a, int delta);
+/* The picked cluster's label: the next (delta 1) or previous (-1) of the category's labels and one new label
+ * after them, or (fresh) a new one. Undoable; saved as the shape's `relabel` line; moving its box clears it. */
+int lb_app_set_label(lb_app *a, int delta, int fresh);
+/* Drawing the preview face[] (lb_app_preview's) as triangle labels tl[]: with a cluster picked, the label to
+ * draw in full colour (its faces keep their ids, the others' move past every label to ids of the same colour, so they fade, and the
+ * cluster's border is drawn); else -1. */
+int64_t lb_app_highlight(const lb_app *a, const uint32_t *face, uint32_t *tl);
 int lb_app_undo(lb_app *a);
 int lb_app_redo(lb_app *a);
 int lb_app_train(lb_app *a);   /* starts the job */

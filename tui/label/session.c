@@ -76,9 +76,10 @@ int lb_doc_init(lb_doc *d, size_t ns)
     memset(d, 0, sizeof *d);
     d->ns = ns;
     d->own = malloc((ns + 1) * sizeof *d->own);
+    d->rel = calloc(ns + 1, sizeof *d->rel);
     d->lab = calloc(ns + 1, sizeof *d->lab);
     d->pred = calloc(ns + 1, sizeof *d->pred);
-    if (!d->own || !d->lab || !d->pred) {
+    if (!d->own || !d->rel || !d->lab || !d->pred) {
         lb_doc_free(d);
         return -1;
     }
@@ -95,10 +96,12 @@ int lb_doc_copy(lb_doc *dst, const lb_doc *src)
     if (lb_doc_init(dst, src->ns))
         return -1;
     lb_box *own = dst->own;
+    lb_relabel *rel = dst->rel;
     lb_blob **lab = dst->lab, **pred = dst->pred;
     *dst = *src;
-    dst->own = own, dst->lab = lab, dst->pred = pred;
+    dst->own = own, dst->rel = rel, dst->lab = lab, dst->pred = pred;
     memcpy(own, src->own, src->ns * sizeof *own);
+    memcpy(rel, src->rel, src->ns * sizeof *rel);
     for (size_t i = 0; i < src->ns; i++) {
         lab[i] = lb_blob_ref(src->lab[i]);
         pred[i] = lb_blob_ref(src->pred[i]);
@@ -114,7 +117,7 @@ void lb_doc_free(lb_doc *d)
     for (size_t i = 0; d->pred && i < d->ns; i++)
         lb_blob_unref(d->pred[i]);
     lb_model_unref(d->model);
-    free(d->own), free(d->lab), free(d->pred);
+    free(d->own), free(d->rel), free(d->lab), free(d->pred);
     memset(d, 0, sizeof *d);
 }
 
@@ -322,6 +325,14 @@ int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
         serial_or_dash(f, d->pred[i]);
         fprintf(f, " %s %s\n", s->stem[i], s->path[i]);
     }
+    for (size_t i = 0; i < s->ns; i++) {
+        if (!d->rel[i].n)
+            continue;
+        fprintf(f, "relabel %zu", i);
+        for (uint32_t r = 0; r < d->rel[i].n; r++)
+            fprintf(f, " %u:%u", d->rel[i].cluster[r], d->rel[i].label[r]);
+        fprintf(f, "\n");
+    }
     return ps_afile_commit(&a, err);
 }
 
@@ -376,6 +387,9 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
     unsigned long long model_serial = 0;
     typedef struct row { double r, dl; long long lab, pred; } row;
     row *rows = NULL;
+    typedef struct relrow { size_t shape, line; lb_relabel r; } relrow;
+    relrow *rels = NULL;
+    size_t nrel = 0, caprel = 0;
     ps_seg_params_default(&s->params);
     for (char *ln = strtok_r(text, "\n", &save); ln; ln = strtok_r(NULL, "\n", &save)) {
         line++;
@@ -438,7 +452,7 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
                     if (ns_)
                         s->stem = ns_;
                     if (!nr || !np_ || !ns_) {
-                        free(nr ? nr : rows);
+                        free(nr ? nr : rows), free(rels);
                         return ps_fail(err, PS_EFAIL, "out of memory");
                     }
                     rows = nr;
@@ -448,26 +462,67 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
                 s->path[nshape] = strdup(rest + pos);
                 s->ns = ++nshape;
             }
+        } else if (strcmp(key, "relabel") == 0) {
+            /* relabel SHAPE CLUSTER:LABEL...: at most LB_MAX_RELABEL pairs, each cluster once */
+            relrow rr = {0, line, {0, {0}, {0}}};
+            int pos = 0;
+            ok = sscanf(rest, " %zu%n", &rr.shape, &pos) == 1;
+            for (const char *q = rest + pos; ok;) {
+                unsigned cl, lb;
+                int u = 0;
+                if (sscanf(q, " %u:%u%n", &cl, &lb, &u) != 2)
+                    break;
+                ok = rr.r.n < LB_MAX_RELABEL && cl < 256 && lb < 256;
+                for (uint32_t t = 0; ok && t < rr.r.n; t++)
+                    ok = rr.r.cluster[t] != cl;
+                if (ok)
+                    rr.r.cluster[rr.r.n] = cl, rr.r.label[rr.r.n++] = lb;
+                q += u;
+                if (!*q)
+                    break;
+            }
+            ok = ok && rr.r.n > 0;
+            if (ok && nrel == caprel) {
+                caprel = caprel ? 2 * caprel : 16;
+                relrow *nr = realloc(rels, caprel * sizeof *nr);
+                if (!nr) {
+                    free(rows), free(rels);
+                    return ps_fail(err, PS_EFAIL, "out of memory");
+                }
+                rels = nr;
+            }
+            if (ok)
+                rels[nrel++] = rr;
         } else {
             ok = 0;
         }
         if (!ok) {
-            free(rows);
+            free(rows), free(rels);
             return ps_fail(err, PS_EINPUT, "%s:%zu: cannot read '%.60s'", file, line, ln);
         }
     }
     if (nshape < 1) {
-        free(rows);
+        free(rows), free(rels);
         return ps_fail(err, PS_EINPUT, "%s: the session lists no shapes", file);
     }
+    for (size_t r = 0; r < nrel; r++)
+        if (rels[r].shape >= nshape) {
+            size_t l = rels[r].line, sh = rels[r].shape;
+            free(rows), free(rels);
+            return ps_fail(err, PS_EINPUT, "%s:%zu: relabel of shape %zu, but the session lists %zu", file, l, sh,
+                           nshape);
+        }
     lb_box joint = d->joint;
     int per = d->per_shape, logx = d->log_axes, means = d->match_means;
     size_t cur = d->cur;
     ps_view view = d->view;
     if (lb_doc_init(d, nshape)) {
-        free(rows);
+        free(rows), free(rels);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
+    for (size_t r = 0; r < nrel; r++) /* a later line for the same shape replaces an earlier one */
+        d->rel[rels[r].shape] = rels[r].r;
+    free(rels);
     d->joint = joint, d->per_shape = per, d->match_means = means, d->log_axes = logx, d->cur = cur < nshape ? cur : 0, d->view = view;
     int rc = PS_OK;
     for (size_t i = 0; i < nshape && !rc; i++) {

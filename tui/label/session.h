@@ -33,6 +33,16 @@ typedef struct lb_box {
     double rho0, delta0;
 } lb_box;
 
+/* Clusters of a shape's own box given a label by hand (the `[` `]` `,` `.` `N` keys): cluster i of the box's
+ * centres in decreasing rho * delta order takes label[i] instead of the one vote or means give it, so a part the
+ * joint graph has no peak for (one only a few shapes have) can still get a label of its own. Valid for the
+ * box they were made on: moving the shape's own box clears them. */
+enum { LB_MAX_RELABEL = 16 };
+typedef struct lb_relabel {
+    uint32_t n;
+    uint32_t cluster[LB_MAX_RELABEL], label[LB_MAX_RELABEL];
+} lb_relabel;
+
 typedef struct lb_doc {
     size_t ns;
     int per_shape; /* 0: the joint decision graph of all shapes; 1: the current shape's own */
@@ -42,6 +52,7 @@ typedef struct lb_doc {
     size_t cur;
     lb_box joint;
     lb_box *own;       /* ns; rho0 < 0 means not set yet */
+    lb_relabel *rel;   /* ns: clusters of the own box labelled by hand */
     lb_blob **lab;     /* ns accepted labellings or NULL */
     lb_blob **pred;    /* ns predictions or NULL */
     lb_modelref *model;

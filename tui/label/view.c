@@ -17,6 +17,8 @@ const char lb_view_keys_help[] =
     "  A                 accept them for every unlabeled shape (joint graph)\n"
     "  g                 joint graph of all shapes / this shape's own graph\n"
     "  v                 own graph: clusters take the joint labels (vote) / the nearest label means\n"
+    "  [  ]              own graph: pick the previous / next cluster to label by hand\n"
+    "  ,  .  N           its label: previous / next / a new one (a part the joint graph misses)\n"
     "  x                 linear / log axes\n"
     "  u  C-r            undo / redo (every action)\n"
     "  r R e E + - 0     rotate, tilt, zoom, reset the preview\n"
@@ -290,6 +292,7 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
     ps_render_opts o;
     ps_render_opts_default(&o);
     o.width = cw, o.height = 2 * ch, o.view = a->doc.view, o.ssaa = 2;
+    o.highlight = lb_app_highlight(a, face, tl);
     int rc = ps_renderer_draw(v->r, tl, &o, &v->img, &e);
     free(tl);
     if (rc)
@@ -335,6 +338,8 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
                           a->ses.ns, a->ses.stem[a->doc.cur], a->ncenters, a->nclusters, a->nsegments,
                           a->doc.per_shape ? (a->doc.match_means ? "per-shape means" : "per-shape") : "joint",
                           a->doc.model ? " | model" : "");
+    if (a->doc.per_shape && a->pick >= 0 && (size_t)a->pick < a->ncenters && a->map && n < sizeof s)
+        n += (size_t)snprintf(s + n, sizeof s - n, " | cluster %ld: label %u", a->pick + 1, a->map[a->pick]);
     if (atomic_load(&a->joint_state) == 0) /* accept and train wait for every shape */
         n += (size_t)snprintf(s + n, sizeof s - n, " | loading %zu/%zu", atomic_load(&a->nprepared), a->ses.ns);
     if (n >= sizeof s)
