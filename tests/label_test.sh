@@ -228,6 +228,9 @@ expect relabel-bad-shape "[ $? != 0 ] && grep -q \"session.txt:$rl: relabel of s
 sed -i 's/^relabel .*/relabel 0 0:1 0:2/' "$T/rbad/session.txt"
 "$P" -q label --session "$T/rbad" --headless 80x24 >"$T/out" 2>&1
 expect relabel-bad-twice "[ $? != 0 ] && grep -q \"session.txt:$rl: cannot read 'relabel 0 0:1 0:2'\" '$T/out'"
+sed -i 's/^relabel .*/relabel 0 0:1x/' "$T/rbad/session.txt"
+"$P" -q label --session "$T/rbad" --headless 80x24 >"$T/out" 2>&1
+expect relabel-bad-junk "[ $? != 0 ] && grep -q \"session.txt:$rl: cannot read 'relabel 0 0:1x'\" '$T/out'"
 label "$U" 'gw' "$T/dw"
 png=$(ls "$U"/png/*.png 2>/dev/null | head -1)
 expect png-export "[ -n '$png' ] && head -c 8 '$png' | od -An -c | grep -q 'P   N   G' && grep -q 'wrote ' '$T/dw'"

@@ -441,6 +441,8 @@ static int vote_joint(lb_app *a, size_t i, const uint32_t *local, size_t kl, uin
 void lb_app_relabel(lb_app *a)
 {
     lb_graph g;
+    free(a->map), free(a->map0); /* valid only for the box and shape relabelled last */
+    a->map = a->map0 = NULL;
     a->preview_ok = 0;
     a->ncenters = a->nclusters = a->nsegments = 0;
     if (!lb_app_graph(a, &g))
@@ -468,7 +470,6 @@ void lb_app_relabel(lb_app *a)
     if (!patch)
         return;
     if (a->doc.per_shape) {
-        free(a->map), free(a->map0);
         a->map = malloc((a->ncenters + 1) * sizeof *a->map);
         a->map0 = malloc((a->ncenters + 1) * sizeof *a->map0);
         if (!a->map || !a->map0) {
@@ -977,9 +978,12 @@ static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t
     if (push(to, nto, capto, &a->doc))
         return -1;
     ps_view v = a->doc.view;
+    size_t was = a->doc.cur;
     lb_doc_free(&a->doc);
     a->doc = (*from)[--*nfrom];
     a->doc.view = v;
+    if (a->doc.cur != was)
+        a->pick = -1;
     sync_files(a, &(*to)[*nto - 1]); /* the document just left, kept on the other stack */
     a->box_dirty = 0;
     lb_app_relabel(a);

@@ -468,18 +468,19 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
             int pos = 0;
             ok = sscanf(rest, " %zu%n", &rr.shape, &pos) == 1;
             for (const char *q = rest + pos; ok;) {
+                while (*q == ' ' || *q == '\t' || *q == '\r')
+                    q++;
+                if (!*q)
+                    break;
                 unsigned cl, lb;
                 int u = 0;
-                if (sscanf(q, " %u:%u%n", &cl, &lb, &u) != 2)
-                    break;
-                ok = rr.r.n < LB_MAX_RELABEL && cl < 256 && lb < 256;
+                ok = q[0] != '-' && sscanf(q, "%u:%u%n", &cl, &lb, &u) == 2 && (!q[u] || strchr(" \t\r", q[u])) &&
+                     rr.r.n < LB_MAX_RELABEL && cl < 256 && lb < 256;
                 for (uint32_t t = 0; ok && t < rr.r.n; t++)
                     ok = rr.r.cluster[t] != cl;
                 if (ok)
                     rr.r.cluster[rr.r.n] = cl, rr.r.label[rr.r.n++] = lb;
                 q += u;
-                if (!*q)
-                    break;
             }
             ok = ok && rr.r.n > 0;
             if (ok && nrel == caprel) {
