@@ -58,11 +58,12 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     buf b = {0};
     const ps_seg_params *p = &m->params;
     put_u32(&b, m->k);
-    for (uint32_t l = 0; l < m->k; l++) { /* label names: "label<l>" until the workstation names them */
-        char name[32];
-        int len = snprintf(name, sizeof name, "label%u", l);
+    for (uint32_t l = 0; l < m->k; l++) { /* label names: "label<l>" for a label nobody named */
+        char buf[PS_LABEL_NAME_MAX];
+        const char *name = ps_model_label_name(m, l, buf);
+        size_t len = strlen(name);
         put_u32(&b, (uint32_t)len);
-        put(&b, name, (size_t)len);
+        put(&b, name, len);
     }
     put_f64(&b, m->feat_sigma);
     put_u64(&b, p->patches), put_f64(&b, p->lambda), put_f64(&b, p->gamma), put_f64(&b, p->face_gamma);
@@ -152,12 +153,37 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     ps_seg_params_default(&m->params);
     ps_seg_params *p = &m->params;
     m->k = get_u32(&b);
-    for (uint32_t l = 0; l < m->k && !b.bad; l++) {
+    if (m->k < 2 || m->k > PS_MAX_LABELS) /* before any name is kept: k sizes them */
+        b.bad = 1;
+    int bad_name = 0;
+    for (uint32_t l = 0; l < m->k && !b.bad && !bad_name; l++) {
         uint32_t n = get_u32(&b);
-        if (n > b.n - b.at)
+        char name[PS_LABEL_NAME_MAX], dflt[PS_LABEL_NAME_MAX];
+        if (n > b.n - b.at) {
             b.bad = 1;
-        else
-            b.at += n;
+            break;
+        }
+        if (n >= PS_LABEL_NAME_MAX) {
+            bad_name = 1;
+            break;
+        }
+        get(&b, name, n);
+        name[n] = 0;
+        snprintf(dflt, sizeof dflt, "label%u", l);
+        if (!ps_label_name_ok(name))
+            bad_name = 1;
+        else if (strcmp(name, dflt) != 0) { /* only names someone gave are kept */
+            if (!m->names && !(m->names = calloc((size_t)m->k * PS_LABEL_NAME_MAX, 1))) {
+                free(raw);
+                return ps_fail(err, PS_EFAIL, "%s: out of memory", path);
+            }
+            memcpy(m->names + (size_t)l * PS_LABEL_NAME_MAX, name, n + 1);
+        }
+    }
+    if (bad_name) {
+        free(raw), free(m->names);
+        m->names = NULL;
+        return ps_fail(err, PS_EINPUT, "%s: corrupt model (a label name that is not a name)", path);
     }
     m->feat_sigma = get_f64(&b);
     p->patches = (size_t)get_u64(&b), p->lambda = get_f64(&b), p->gamma = get_f64(&b), p->face_gamma = get_f64(&b);
@@ -175,6 +201,7 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     ps_error pe;
     if (b.bad || ps_seg_params_check(p, &pe) || m->k < 2 || m->k > PS_MAX_LABELS) {
         free(raw);
+        ps_model_free(m);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (bad header fields)", path);
     }
     int finite = 1, joins_ok = 1;

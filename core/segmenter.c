@@ -15,6 +15,7 @@
 #include <stdatomic.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -433,8 +434,26 @@ void ps_model_free(ps_model *m)
         return;
     for (int i = 0; i < PS_MAX_NETS; i++)
         ps_mlp_free(&m->mlp[i]);
-    free(m->join);
+    free(m->join), free(m->names);
     memset(m, 0, sizeof *m);
+}
+
+const char *ps_model_label_name(const ps_model *m, uint32_t l, char buf[PS_LABEL_NAME_MAX])
+{
+    if (m->names && l < m->k && m->names[(size_t)l * PS_LABEL_NAME_MAX])
+        return m->names + (size_t)l * PS_LABEL_NAME_MAX;
+    snprintf(buf, PS_LABEL_NAME_MAX, "label%u", l);
+    return buf;
+}
+
+int ps_label_name_ok(const char *s)
+{
+    size_t n = 0;
+    for (; s[n]; n++)
+        if (!((s[n] >= 'A' && s[n] <= 'Z') || (s[n] >= 'a' && s[n] <= 'z') || (s[n] >= '0' && s[n] <= '9') ||
+              s[n] == '_' || s[n] == '.' || s[n] == '-'))
+            return 0;
+    return n >= 1 && n < PS_LABEL_NAME_MAX;
 }
 
 /* mean feature distance between neighbouring patches: the scale of eq. 8's Gaussian */

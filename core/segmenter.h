@@ -119,15 +119,24 @@ void ps_patch_to_faces(const ps_prepared *s, const uint32_t *patch_labels, uint3
 enum { PS_TRAIN_NETS = 8, PS_MAX_NETS = 32, PS_MAX_FOLDS = 16,
        PS_MAX_LABELS = 256 /* what a selection may give, and a model may hold */ };
 
+enum { PS_LABEL_NAME_MAX = 32 }; /* a label's name, its NUL included */
+
 typedef struct ps_model {
     ps_mlp mlp[PS_MAX_NETS]; /* params.nets of them: the first is the one training alternates with */
     uint32_t k;
     double feat_sigma; /* scale of the feature term */
     ps_seg_params params;
     uint32_t *join; /* k entries: each label's output label after the clean-up's joins; NULL: none */
+    char *names;    /* k * PS_LABEL_NAME_MAX: each label's name, NUL-terminated, "" for none; NULL: none named */
 } ps_model;
 
 void ps_model_free(ps_model *m);
+
+/* Label l's name: the one given, else "label<l>" (written into buf). */
+const char *ps_model_label_name(const ps_model *m, uint32_t l, char buf[PS_LABEL_NAME_MAX]);
+/* 1 when s can name a label: 1 to PS_LABEL_NAME_MAX - 1 characters of A-Z a-z 0-9 _ . - (so the session file,
+ * the model and a legend parse it back as one word). */
+int ps_label_name_ok(const char *s);
 
 /* The model's label probabilities prob[k] for one network input row: the mean of its networks'. */
 void ps_model_predict(const ps_model *m, const double *in, double *prob);

@@ -112,8 +112,15 @@ check train 0 "model written" -- "$P" --threads 2 train "$T/demo" --select auto 
 check segment 0 "segments" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --labels
 [ "$(wc -l <"$T/segd/1.seg")" = "$nf" ] && [ -s "$T/segd/1.labels" ] && echo "ok   segment-files" ||
     { echo "FAIL segment-files"; fails=$((fails + 1)); }
+# the legend of the .labels files (not written without --labels): unnamed labels as label<ID>; every id in
+# a .labels file is in it
+kl=$(sort -un "$T/segd/1.labels" | awk '{print $1}')
+legend_ok=1
+for l in $kl; do grep -q "^$l	label$l\$" "$T/segd/label-names.txt" || legend_ok=0; done
+[ -n "$kl" ] && [ $legend_ok = 1 ] && echo "ok   segment-legend" ||
+    { echo "FAIL segment-legend"; fails=$((fails + 1)); }
 check segment-shard 0 "" -- "$P" segment -m "$T/m.psm" "$T/demo" -o "$T/shard" --shard 2/2
-[ -e "$T/shard/2.seg" ] && [ ! -e "$T/shard/1.seg" ] && echo "ok   segment-shard-files" ||
+[ -e "$T/shard/2.seg" ] && [ ! -e "$T/shard/1.seg" ] && [ ! -e "$T/shard/label-names.txt" ] && echo "ok   segment-shard-files" ||
     { echo "FAIL segment-shard-files"; fails=$((fails + 1)); }
 # --tune-folds: the clean-up tuned on folds that never saw their shapes, the folds' networks kept; the same
 # model on one thread or two; fold counts that cannot work are refused before any training

@@ -206,7 +206,7 @@ fresh; label "$U" 'g]N' "$T/dr6" "$T/cat" $ENGINE
 cp "$U/session.txt" "$T/rel-before.txt"
 label "$U" '<Space>' "$T/dr7"
 expect relabel-resume "grep -q '^relabel 0 0:$m1' '$T/rel-before.txt' && [ \$(maxlab '$U/labels/1.labels') = '$m1' ]"
-fresh; label "$U" ']' "$T/dr8" "$T/cat" $ENGINE
+fresh; label "$U" ']N' "$T/dr8" "$T/cat" $ENGINE
 expect relabel-joint-refused "grep -q 'press g' '$T/dr8' && ! grep -q '^relabel' '$U/session.txt'"
 # the picked cluster is drawn in full colour and the rest faded, in the preview and in its PNG
 fresh; label "$U" 'g]w' "$T/dr9" "$T/cat" $ENGINE; pk=$(ls "$U"/png/*.png | head -1); cp "$pk" "$T/pick.png"
@@ -220,6 +220,28 @@ for n in 1 2 3 4 5 6; do
     h=$(cksum <"$U/labels/1.labels"); [ -z "$first" ] && first=$h; [ "$h" = "$first" ] || same=0
 done
 expect script-first-key-settled "[ $same = 1 ] && [ '$(maxlab "$U/labels/1.labels")' = '$m0' ]"
+# i: the picked label named by typing (on the joint graph a cluster is a label); saved as a name line and
+# labels/label-names.txt, undoable, refused twice for two labels, carried by the model trained afterwards
+# into segment's legend
+fresh; label "$U" ']ibody<Enter>' "$T/dn1" "$T/cat" $ENGINE
+expect name-label "grep -qx 'name 0 body' '$U/session.txt' && grep -qx '0	body' '$U/labels/label-names.txt' && grep -q ' name 0 body$' '$U/history.log' && grep -q 'label 0 body' '$T/dn1'"
+fresh; label "$U" ']ibody<Enter>u' "$T/dn2" "$T/cat" $ENGINE
+expect name-undo "! grep -q '^name' '$U/session.txt' && [ ! -e '$U/labels/label-names.txt' ]"
+fresh; label "$U" ']ibo dy!<Esc>]ia b!<Enter>' "$T/dn3" "$T/cat" $ENGINE
+expect name-typed-chars "grep -qx 'name 1 ab' '$U/session.txt' && [ \$(grep -c '^name' '$U/session.txt') = 1 ]"
+fresh; label "$U" ']ibody<Enter>]ibody<Enter>' "$T/dn4" "$T/cat" $ENGINE
+expect name-unique "[ \$(grep -c '^name' '$U/session.txt') = 1 ] && grep -q 'called body already' '$T/dn4'"
+fresh; label "$U" ']ibody<Enter>i<BS><BS><BS><BS><Enter>' "$T/dn5" "$T/cat" $ENGINE
+expect name-removed "! grep -q '^name' '$U/session.txt' && grep -q 'has no name' '$T/dn5'"
+fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>m' "$T/dn6" "$T/cat" $ENGINE
+"$P" -q segment -m "$U/model.psm" "$T/cat/data/off/5.off" -o "$T/segn" --labels >"$T/out" 2>&1
+"$P" -q train --session "$U" -o "$T/mn.psm" >"$T/out" 2>&1
+expect name-in-model "printf '0\tbody\n1\tlegs\n' | cmp -s - '$T/segn/label-names.txt' && cmp -s '$T/mn.psm' '$U/model.psm'"
+cp -r "$U" "$T/nbad"
+echo 'name 1 two words' >>"$T/nbad/session.txt"
+nl_=$(grep -n '^name 1' "$T/nbad/session.txt" | cut -d: -f1)
+"$P" -q label --session "$T/nbad" --headless 80x24 >"$T/out" 2>&1
+expect name-bad-line "[ $? != 0 ] && grep -q \"session.txt:$nl_: cannot read 'name 1 two words'\" '$T/out'"
 cp -r "$U" "$T/rbad"
 echo 'relabel 9 0:1' >>"$T/rbad/session.txt"
 rl=$(grep -n '^relabel' "$T/rbad/session.txt" | cut -d: -f1)

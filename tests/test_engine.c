@@ -302,6 +302,39 @@ static void end_to_end(void)
         }
         ps_model_free(&big);
     }
+    /* label names: a model nobody named is written as before ("label<l>") and reads back with no names;
+     * names given round-trip, the others stay "label<l>"; a name that is not one is refused as corrupt */
+    CHECK_OK(ps_model_write(&a, path, &e), &e);
+    unsigned char *plain = NULL;
+    size_t plain_len = 0;
+    {
+        FILE *g = fopen(path, "rb");
+        fseek(g, 0, SEEK_END);
+        plain_len = (size_t)ftell(g);
+        fseek(g, 0, SEEK_SET);
+        plain = malloc(plain_len);
+        CHECK(fread(plain, 1, plain_len, g) == plain_len);
+        fclose(g);
+    }
+    CHECK(plain_len == (size_t)len && memcmp(plain, raw, plain_len) == 0);
+    CHECK_OK(ps_model_read(path, &r, &e), &e);
+    char nb[PS_LABEL_NAME_MAX];
+    CHECK(r.names == NULL && strcmp(ps_model_label_name(&r, 1, nb), "label1") == 0);
+    ps_model_free(&r);
+    CHECK(ps_label_name_ok("palm") && ps_label_name_ok("left-leg_2.b") && !ps_label_name_ok("") &&
+          !ps_label_name_ok("two words") && !ps_label_name_ok("0123456789012345678901234567890123"));
+    a.names = calloc((size_t)a.k * PS_LABEL_NAME_MAX, 1);
+    strcpy(a.names, "palm"); /* label 0 named, the others not */
+    CHECK_OK(ps_model_write(&a, path, &e), &e);
+    CHECK_OK(ps_model_read(path, &r, &e), &e);
+    CHECK(r.names && strcmp(ps_model_label_name(&r, 0, nb), "palm") == 0 &&
+          strcmp(ps_model_label_name(&r, 1, nb), "label1") == 0);
+    ps_model_free(&r);
+    strcpy(a.names + PS_LABEL_NAME_MAX, "no good"); /* written as it is, refused when read */
+    CHECK_OK(ps_model_write(&a, path, &e), &e);
+    CHECK(ps_model_read(path, &r, &e) == PS_EINPUT && strstr(e.msg, "label name"));
+    free(a.names), a.names = NULL;
+    free(plain);
     unlink(path);
     free(raw), free(la), free(lb);
     ps_model_free(&a), ps_model_free(&b);

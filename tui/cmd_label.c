@@ -89,6 +89,25 @@ static int handle(loop *L, lb_key k)
         v->help = 0;
         return 0;
     }
+    if (v->naming) { /* a line editor for the name: the characters a name may hold, Backspace, Enter, Esc */
+        if (c == LB_K_ENTER) {
+            v->naming = 0;
+            uint32_t l;
+            if (lb_app_picked(a, &l) && l == v->name_label)
+                lb_app_name(a, v->name);
+        } else if (c == LB_K_ESC) {
+            v->naming = 0;
+            snprintf(a->message, sizeof a->message, "not named");
+        } else if (c == LB_K_BS || c == 8) {
+            if (v->name_len)
+                v->name[--v->name_len] = 0;
+        } else if (c > 32 && c < 127 && v->name_len + 1 < sizeof v->name) {
+            char ch[2] = {(char)c, 0};
+            if (ps_label_name_ok(ch))
+                v->name[v->name_len++] = (char)c, v->name[v->name_len] = 0;
+        }
+        return 0;
+    }
     if (v->confirm) {
         v->confirm = 0;
         if (c == 'y' || c == 'Y')
@@ -118,6 +137,18 @@ static int handle(loop *L, lb_key k)
     case ',': lb_app_set_label(a, -1, 0); break;
     case '.': lb_app_set_label(a, 1, 0); break;
     case 'N': lb_app_set_label(a, 0, 1); break;
+    case 'i': {
+        uint32_t l;
+        if (!lb_app_picked(a, &l)) {
+            snprintf(a->message, sizeof a->message, "pick a label to name first: [ or ]");
+            break;
+        }
+        const char *nm = lb_doc_name(&a->doc, l);
+        v->naming = 1, v->name_label = l;
+        snprintf(v->name, sizeof v->name, "%s", nm ? nm : "");
+        v->name_len = strlen(v->name);
+        break;
+    }
     case 'x': lb_app_toggle_axes(a); break;
     case 'u': lb_app_undo(a); break;
     case 18: lb_app_redo(a); break; /* C-r */

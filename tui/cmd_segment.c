@@ -61,6 +61,8 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     free(pos);
     int rc = fs_mkdirs(out) ? EXIT_FAIL : EXIT_OK;
+    if (rc == EXIT_OK && labels_too && seg_output_names(&m, out, &err)) /* the .labels files' legend */
+        rc = cli_report(&err);
     m.params.threads = g->threads;
     for (size_t i = (size_t)shard_k - 1; rc == EXIT_OK && i < ml.n; i += (size_t)shard_n) {
         ps_prepared sh;
@@ -96,7 +98,8 @@ const ps_command cmd_segment = {
     "segment", "segment new shapes of a category with a trained model",
     "-m MODEL MESH...|DIR -o DIR [--labels] [--shard K/N]\n\n"
     "Writes DIR/<name>.seg (segment ids 0..S-1: connected pieces of equal label, PSB format) for every mesh,\n"
-    "and with --labels DIR/<name>.labels (the semantic label of each face). --shard K/N takes every N-th\n"
+    "and with --labels DIR/<name>.labels (the semantic label of each face) and DIR/label-names.txt (each\n"
+    "label's id and name: the names given in the workstation, label<ID> for the others). --shard K/N takes every N-th\n"
     "mesh starting with the K-th, so a batch scheduler can split a dataset across machines.\n",
     run,
     NULL,

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "../core/atomic_file.h"
 #include "../core/metrics.h"
 #include "../core/seg_io.h"
 
@@ -26,4 +27,19 @@ int seg_output_write(const ps_shape *s, const uint32_t *labels, const char *dir,
         rc = ps_seg_write(path, labels, nf, err);
     }
     return rc;
+}
+
+int seg_output_names(const ps_model *m, const char *dir, ps_error *err)
+{
+    char path[4600];
+    snprintf(path, sizeof path, "%s/label-names.txt", dir);
+    ps_afile a;
+    if (ps_afile_open(&a, path, err))
+        return err->code;
+    for (uint32_t l = 0; l < m->k; l++) {
+        char buf[PS_LABEL_NAME_MAX];
+        if (!m->join || m->join[l] == l)
+            fprintf(a.f, "%u\t%s\n", l, ps_model_label_name(m, l, buf));
+    }
+    return ps_afile_commit(&a, err);
 }

@@ -617,9 +617,10 @@ int lb_app_move_box(lb_app *a, int dx, int dy, int big)
     if (begin(a))
         return -1;
     if (a->doc.per_shape) /* the clusters change with the box: the ones labelled by hand no longer exist */
-        a->doc.own[a->doc.cur] = nb, a->doc.rel[a->doc.cur].n = 0, a->pick = -1;
+        a->doc.own[a->doc.cur] = nb, a->doc.rel[a->doc.cur].n = 0;
     else
         a->doc.joint = nb;
+    a->pick = -1;
     a->box_dirty = 1;
     lb_app_relabel(a);
     char w[160];
@@ -838,29 +839,84 @@ int lb_app_toggle_match(lb_app *a)
     return 0;
 }
 
+/* The label of the picked cluster: on the joint graph a cluster is a label; on a shape's own graph, the
+ * label it maps to. 0 when nothing is picked. */
+static int picked_label(const lb_app *a, uint32_t *l)
+{
+    if (a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->preview_ok || (a->doc.per_shape && !a->map))
+        return 0;
+    *l = a->doc.per_shape ? a->map[a->pick] : (uint32_t)a->pick;
+    return 1;
+}
+
 int lb_app_pick(lb_app *a, int delta)
 {
-    if (!a->doc.per_shape) {
-        note(a, "clusters are labelled by hand on a shape's own graph; press g to switch");
-        return -1;
-    }
     lb_app_relabel(a);
-    if (!a->preview_ok || a->ncenters < 1 || !a->map) {
-        note(a, "no clusters to pick: the shape's own graph or its box is not ready");
+    if (!a->preview_ok || a->ncenters < 1 || (a->doc.per_shape && !a->map)) {
+        note(a, "no clusters to pick: the decision graph or its box is not ready");
         return -1;
     }
     long n = (long)a->ncenters;
     a->pick = a->pick < 0 ? (delta > 0 ? 0 : n - 1) : ((a->pick + delta) % n + n) % n;
     a->box_dirty = 1; /* the box's labels are what is shown and labelled */
-    uint32_t c = (uint32_t)a->pick;
-    note(a, "cluster %u of %zu: label %u%s (, . change it, N a new label)", c + 1, a->ncenters, a->map[c],
-         a->map[c] != a->map0[c] ? ", set by hand" : "");
+    uint32_t c = (uint32_t)a->pick, l = 0;
+    picked_label(a, &l);
+    const char *nm = lb_doc_name(&a->doc, l);
+    if (a->doc.per_shape)
+        note(a, "cluster %u of %zu: label %u%s%s%s (, . change it, N a new label, i names it)", c + 1, a->ncenters, l,
+             nm ? " " : "", nm ? nm : "", a->map[c] != a->map0[c] ? ", set by hand" : "");
+    else
+        note(a, "label %u of %zu%s%s (i names it)", l, a->ncenters, nm ? ": " : "", nm ? nm : "");
+    return 0;
+}
+
+int lb_app_picked(const lb_app *a, uint32_t *label) { return picked_label(a, label); }
+
+int lb_app_name(lb_app *a, const char *name)
+{
+    uint32_t l;
+    if (!picked_label(a, &l)) {
+        note(a, "pick a label first: [ or ]");
+        return -1;
+    }
+    if (name[0] && !ps_label_name_ok(name)) {
+        note(a, "'%.40s' cannot name a label: 1 to %d of A-Z a-z 0-9 _ . -", name, PS_LABEL_NAME_MAX - 1);
+        return -1;
+    }
+    for (uint32_t o = 0; name[0] && o < a->doc.nnames; o++)
+        if (o != l && strcmp(a->doc.names[o], name) == 0) {
+            note(a, "label %u is called %s already", o, name);
+            return -1;
+        }
+    const char *old = lb_doc_name(&a->doc, l);
+    if ((!old && !name[0]) || (old && strcmp(old, name) == 0))
+        return 0;
+    if (begin(a))
+        return -1;
+    if (lb_doc_set_name(&a->doc, l, name)) {
+        lb_doc_free(&a->doc);
+        a->doc = a->undo[--a->nundo];
+        note(a, "out of memory");
+        return -1;
+    }
+    char w[300];
+    snprintf(w, sizeof w, "name %u %s", l, name[0] ? name : "-");
+    commit(a, w);
+    if (name[0])
+        note(a, "label %u is %s (a model trained from now on carries the name)", l, name);
+    else
+        note(a, "label %u has no name", l);
     return 0;
 }
 
 int64_t lb_app_highlight(const lb_app *a, const uint32_t *face, uint32_t *tl)
 {
-    if (face != a->face || !a->doc.per_shape || a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->olabel || !a->map)
+    uint32_t l;
+    if (face != a->face || !picked_label(a, &l))
+        return -1;
+    if (!a->doc.per_shape) /* the joint graph's clusters are its labels */
+        return l;
+    if (!a->olabel)
         return -1;
     const ps_prepared *s = &a->prep[a->doc.cur];
     for (size_t t = 0; t < s->shape.mesh.nt; t++)
@@ -891,8 +947,12 @@ static uint32_t labels_in_use(const lb_app *a)
 
 int lb_app_set_label(lb_app *a, int delta, int fresh)
 {
-    if (!a->doc.per_shape || a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->map) {
-        note(a, "pick a cluster first: g for the shape's own graph, then [ or ]");
+    if (!a->doc.per_shape) {
+        note(a, "labels are set by hand on a shape's own graph: press g, then [ or ]");
+        return -1;
+    }
+    if (a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->map) {
+        note(a, "pick a cluster first: [ or ]");
         return -1;
     }
     uint32_t c = (uint32_t)a->pick, K = labels_in_use(a), cur = a->map[c];

@@ -52,7 +52,7 @@ typedef struct lb_app {
     size_t ncenters;
     uint32_t *map;          /* per-shape clusters -> category labels, the hand-set ones (doc.rel) applied */
     uint32_t *map0;         /* ... as vote or means give them */
-    long pick;              /* the own box's cluster the `,` `.` `N` keys label, or -1 (not undoable: the view) */
+    long pick;              /* the box's cluster the `,` `.` `N` `i` keys label or name, or -1 (a view: not undone) */
     uint32_t *face;         /* the current shape's face labels (preview) */
     size_t face_n, nclusters, nsegments;
     int preview_ok;         /* face[] holds a labelling of the current shape */
@@ -104,9 +104,14 @@ int lb_app_toggle_mode(lb_app *a);
 /* Per-shape mode: clusters take the joint labels by vote, or the category's labels by their mean features. */
 int lb_app_toggle_match(lb_app *a);
 int lb_app_toggle_axes(lb_app *a);
-/* Own graph: the next (delta 1) or previous (-1) cluster of the box to label by hand; it is drawn in full
- * colour while the others fade. Not undoable (a view). */
+/* The next (delta 1) or previous (-1) cluster of the box, to label or name by hand (on the joint graph a
+ * cluster is a label); it is drawn in full colour while the others fade. Not undoable (a view). */
 int lb_app_pick(lb_app *a, int delta);
+/* The picked cluster's label into *label; 0 when nothing is picked. */
+int lb_app_picked(const lb_app *a, uint32_t *label);
+/* Names the picked cluster's label (ps_label_name_ok, not another label's name; "" removes the name).
+ * Undoable; saved as a `name` line; a model trained afterwards carries the names. */
+int lb_app_name(lb_app *a, const char *name);
 /* The picked cluster's label: the next (delta 1) or previous (-1) of the category's labels and one new label
  * after them, or (fresh) a new one. Undoable; saved as the shape's `relabel` line; moving its box clears it. */
 int lb_app_set_label(lb_app *a, int delta, int fresh);

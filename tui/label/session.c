@@ -99,14 +99,46 @@ int lb_doc_copy(lb_doc *dst, const lb_doc *src)
     lb_relabel *rel = dst->rel;
     lb_blob **lab = dst->lab, **pred = dst->pred;
     *dst = *src;
-    dst->own = own, dst->rel = rel, dst->lab = lab, dst->pred = pred;
+    dst->own = own, dst->rel = rel, dst->lab = lab, dst->pred = pred, dst->names = NULL, dst->nnames = 0;
     memcpy(own, src->own, src->ns * sizeof *own);
     memcpy(rel, src->rel, src->ns * sizeof *rel);
+    if (src->nnames) {
+        if (!(dst->names = malloc(src->nnames * sizeof *dst->names))) {
+            lb_doc_free(dst);
+            return -1;
+        }
+        memcpy(dst->names, src->names, src->nnames * sizeof *dst->names);
+        dst->nnames = src->nnames;
+    }
     for (size_t i = 0; i < src->ns; i++) {
         lab[i] = lb_blob_ref(src->lab[i]);
         pred[i] = lb_blob_ref(src->pred[i]);
     }
     lb_model_ref(src->model);
+    return 0;
+}
+
+const char *lb_doc_name(const lb_doc *d, uint32_t l)
+{
+    return l < d->nnames && d->names[l][0] ? d->names[l] : NULL;
+}
+
+int lb_doc_set_name(lb_doc *d, uint32_t l, const char *name)
+{
+    if (l >= d->nnames) {
+        if (!name[0])
+            return 0;
+        char (*n)[PS_LABEL_NAME_MAX] = realloc(d->names, (l + 1) * sizeof *n);
+        if (!n)
+            return -1;
+        memset(n + d->nnames, 0, (l + 1 - d->nnames) * sizeof *n);
+        d->names = n, d->nnames = l + 1;
+    }
+    snprintf(d->names[l], PS_LABEL_NAME_MAX, "%s", name);
+    while (d->nnames && !d->names[d->nnames - 1][0]) /* trailing empty slots go: a doc without names has none */
+        d->nnames--;
+    if (!d->nnames)
+        free(d->names), d->names = NULL;
     return 0;
 }
 
@@ -117,7 +149,7 @@ void lb_doc_free(lb_doc *d)
     for (size_t i = 0; d->pred && i < d->ns; i++)
         lb_blob_unref(d->pred[i]);
     lb_model_unref(d->model);
-    free(d->own), free(d->rel), free(d->lab), free(d->pred);
+    free(d->own), free(d->rel), free(d->lab), free(d->pred), free(d->names);
     memset(d, 0, sizeof *d);
 }
 
@@ -333,6 +365,25 @@ int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
             fprintf(f, " %u:%u", d->rel[i].cluster[r], d->rel[i].label[r]);
         fprintf(f, "\n");
     }
+    for (uint32_t l = 0; l < d->nnames; l++)
+        if (d->names[l][0])
+            fprintf(f, "name %u %s\n", l, d->names[l]);
+    if (ps_afile_commit(&a, err))
+        return err->code;
+    /* the legend of labels/<name>.labels; gone again when no label has a name */
+    snprintf(path, sizeof path, "%s/labels/label-names.txt", s->dir);
+    if (!d->nnames) {
+        unlink(path);
+        return PS_OK;
+    }
+    char dir[4200];
+    snprintf(dir, sizeof dir, "%s/labels", s->dir);
+    mkdir(dir, 0777);
+    if (ps_afile_open(&a, path, err))
+        return err->code;
+    for (uint32_t l = 0; l < d->nnames; l++)
+        if (d->names[l][0])
+            fprintf(a.f, "%u\t%s\n", l, d->names[l]);
     return ps_afile_commit(&a, err);
 }
 
@@ -390,6 +441,10 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
     typedef struct relrow { size_t shape, line; lb_relabel r; } relrow;
     relrow *rels = NULL;
     size_t nrel = 0, caprel = 0;
+    char (*names)[PS_LABEL_NAME_MAX] = calloc(PS_MAX_LABELS, sizeof *names); /* name lines, each label once */
+    uint32_t nnames = 0;
+    if (!names)
+        return ps_fail(err, PS_EFAIL, "out of memory");
     ps_seg_params_default(&s->params);
     for (char *ln = strtok_r(text, "\n", &save); ln; ln = strtok_r(NULL, "\n", &save)) {
         line++;
@@ -397,7 +452,7 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
         int used = 0;
         if (line == 1) {
             if (strcmp(ln, SESSION_MAGIC) != 0) {
-                free(rows);
+                free(rows), free(names);
                 return ps_fail(err, PS_EINPUT, "%s:1: not a peakseg session (or a newer version)", file);
             }
             continue;
@@ -452,7 +507,7 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
                     if (ns_)
                         s->stem = ns_;
                     if (!nr || !np_ || !ns_) {
-                        free(nr ? nr : rows), free(rels);
+                        free(nr ? nr : rows), free(rels), free(names);
                         return ps_fail(err, PS_EFAIL, "out of memory");
                     }
                     rows = nr;
@@ -462,6 +517,13 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
                 s->path[nshape] = strdup(rest + pos);
                 s->ns = ++nshape;
             }
+        } else if (strcmp(key, "name") == 0) {
+            unsigned l;
+            int pos = 0;
+            ok = sscanf(rest, " %u %63s %n", &l, a, &pos) == 2 && !rest[pos] && l < PS_MAX_LABELS &&
+                 ps_label_name_ok(a) && !names[l][0];
+            if (ok)
+                memcpy(names[l], a, strlen(a) + 1), nnames = l + 1 > nnames ? l + 1 : nnames; /* checked: fits */
         } else if (strcmp(key, "relabel") == 0) {
             /* relabel SHAPE CLUSTER:LABEL...: at most LB_MAX_RELABEL pairs, each cluster once */
             relrow rr = {0, line, {0, {0}, {0}}};
@@ -487,7 +549,7 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
                 caprel = caprel ? 2 * caprel : 16;
                 relrow *nr = realloc(rels, caprel * sizeof *nr);
                 if (!nr) {
-                    free(rows), free(rels);
+                    free(rows), free(rels), free(names);
                     return ps_fail(err, PS_EFAIL, "out of memory");
                 }
                 rels = nr;
@@ -498,18 +560,18 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
             ok = 0;
         }
         if (!ok) {
-            free(rows), free(rels);
+            free(rows), free(rels), free(names);
             return ps_fail(err, PS_EINPUT, "%s:%zu: cannot read '%.60s'", file, line, ln);
         }
     }
     if (nshape < 1) {
-        free(rows), free(rels);
+        free(rows), free(rels), free(names);
         return ps_fail(err, PS_EINPUT, "%s: the session lists no shapes", file);
     }
     for (size_t r = 0; r < nrel; r++)
         if (rels[r].shape >= nshape) {
             size_t l = rels[r].line, sh = rels[r].shape;
-            free(rows), free(rels);
+            free(rows), free(rels), free(names);
             return ps_fail(err, PS_EINPUT, "%s:%zu: relabel of shape %zu, but the session lists %zu", file, l, sh,
                            nshape);
         }
@@ -518,12 +580,19 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
     size_t cur = d->cur;
     ps_view view = d->view;
     if (lb_doc_init(d, nshape)) {
-        free(rows), free(rels);
+        free(rows), free(rels), free(names);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
     for (size_t r = 0; r < nrel; r++) /* a later line for the same shape replaces an earlier one */
         d->rel[rels[r].shape] = rels[r].r;
     free(rels);
+    for (uint32_t l = 0; l < nnames; l++)
+        if (names[l][0] && lb_doc_set_name(d, l, names[l])) {
+            free(rows), free(names);
+            lb_doc_free(d);
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        }
+    free(names);
     d->joint = joint, d->per_shape = per, d->match_means = means, d->log_axes = logx, d->cur = cur < nshape ? cur : 0, d->view = view;
     int rc = PS_OK;
     for (size_t i = 0; i < nshape && !rc; i++) {
@@ -702,6 +771,14 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
         if ((rc = ps_train_tune(out, sub_, &j, labels, (const uint32_t *const *)ref, progress ? step_progress : NULL,
                                 &sc, err)))
             ps_model_free(out);
+    }
+    if (rc == PS_OK && d->nnames) { /* the names the user gave the category's labels */
+        if (!(out->names = calloc((size_t)out->k * PS_LABEL_NAME_MAX, 1))) {
+            ps_model_free(out);
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        }
+        for (uint32_t l = 0; rc == PS_OK && l < out->k && l < d->nnames; l++)
+            memcpy(out->names + (size_t)l * PS_LABEL_NAME_MAX, d->names[l], PS_LABEL_NAME_MAX);
     }
 done:
     for (size_t r = 0; ref && r < m; r++)

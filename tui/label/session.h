@@ -53,6 +53,8 @@ typedef struct lb_doc {
     lb_box joint;
     lb_box *own;       /* ns; rho0 < 0 means not set yet */
     lb_relabel *rel;   /* ns: clusters of the own box labelled by hand */
+    uint32_t nnames;   /* labels 0..nnames-1 have a slot in names */
+    char (*names)[PS_LABEL_NAME_MAX]; /* nnames: the category's label names ("" for none); NULL when nnames is 0 */
     lb_blob **lab;     /* ns accepted labellings or NULL */
     lb_blob **pred;    /* ns predictions or NULL */
     lb_modelref *model;
@@ -85,7 +87,13 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
                     int *resumed, ps_error *err);
 void lb_session_close(lb_session *s);
 
-/* Writes what is new in d (blobs, model), then session.txt atomically. */
+/* Label l's name in d, or NULL when it has none. */
+const char *lb_doc_name(const lb_doc *d, uint32_t l);
+/* Names label l (name "" removes its name; else ps_label_name_ok). Returns -1 when out of memory. */
+int lb_doc_set_name(lb_doc *d, uint32_t l, const char *name);
+
+/* Writes what is new in d (blobs, model), then session.txt atomically, then labels/label-names.txt (each
+ * named label's id and name) when there are names. */
 int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err);
 /* Appends one line to history.log and fsyncs it. */
 int lb_session_log(lb_session *s, const char *line, ps_error *err);
@@ -96,6 +104,7 @@ int lb_session_log(lb_session *s, const char *line, ps_error *err);
  * one id per face of the file) is what the tuning agrees with instead of its trained labels.
  * Errors: PS_EUSAGE with fewer than 2 accepted shapes or one label in all; PS_EINPUT naming a reference's
  * file and line. */
+/* The model carries the document's label names. */
 int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_doc *d, ps_progress_fn progress,
                      void *pctx, ps_model *out, ps_error *err);
 

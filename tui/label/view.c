@@ -17,8 +17,9 @@ const char lb_view_keys_help[] =
     "  A                 accept them for every unlabeled shape (joint graph)\n"
     "  g                 joint graph of all shapes / this shape's own graph\n"
     "  v                 own graph: clusters take the joint labels (vote) / the nearest label means\n"
-    "  [  ]              own graph: pick the previous / next cluster to label by hand\n"
-    "  ,  .  N           its label: previous / next / a new one (a part the joint graph misses)\n"
+    "  [  ]              pick the previous / next cluster of the box (joint graph: a label)\n"
+    "  ,  .  N           own graph: its label by hand, previous / next / a new one\n"
+    "  i                 name the picked cluster's label (typed, Enter; a model trained after keeps it)\n"
     "  x                 linear / log axes\n"
     "  u  C-r            undo / redo (every action)\n"
     "  r R e E + - 0     rotate, tilt, zoom, reset the preview\n"
@@ -338,8 +339,15 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
                           a->ses.ns, a->ses.stem[a->doc.cur], a->ncenters, a->nclusters, a->nsegments,
                           a->doc.per_shape ? (a->doc.match_means ? "per-shape means" : "per-shape") : "joint",
                           a->doc.model ? " | model" : "");
-    if (a->doc.per_shape && a->pick >= 0 && (size_t)a->pick < a->ncenters && a->map && n < sizeof s)
-        n += (size_t)snprintf(s + n, sizeof s - n, " | cluster %ld: label %u", a->pick + 1, a->map[a->pick]);
+    uint32_t pl;
+    if (lb_app_picked(a, &pl) && n < sizeof s) {
+        const char *nm = lb_doc_name(&a->doc, pl);
+        if (a->doc.per_shape)
+            n += (size_t)snprintf(s + n, sizeof s - n, " | cluster %ld: label %u%s%s", a->pick + 1, pl, nm ? " " : "",
+                                  nm ? nm : "");
+        else
+            n += (size_t)snprintf(s + n, sizeof s - n, " | label %u%s%s", pl, nm ? " " : "", nm ? nm : "");
+    }
     if (atomic_load(&a->joint_state) == 0) /* accept and train wait for every shape */
         n += (size_t)snprintf(s + n, sizeof s - n, " | loading %zu/%zu", atomic_load(&a->nprepared), a->ses.ns);
     if (n >= sizeof s)
@@ -410,7 +418,14 @@ void lb_view_draw(lb_view *v, lb_app *a)
     draw_graph(v, a, 0, 0, gh, lw);
     draw_list(v, a, gh, 0, body - gh, lw);
     draw_preview(v, a, 0, lw, body, W - lw);
-    mvaddnstr(H - 2, 0, a->message, W);
+    if (v->naming) {
+        char line[200];
+        snprintf(line, sizeof line, "name label %u: %s_   (Enter sets it, empty removes it, Esc cancels)", v->name_label,
+                 v->name);
+        mvaddnstr(H - 2, 0, line, W);
+    } else {
+        mvaddnstr(H - 2, 0, a->message, W);
+    }
     draw_status(v, a, H - 1, W);
     if (v->help)
         draw_overlay(v, " keys ", lb_view_keys_help);

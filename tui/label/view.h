@@ -13,6 +13,10 @@ typedef struct lb_view {
     int colours;     /* 0 (monochrome or NO_COLOR), 8, 16 or 256 */
     int help;        /* the help overlay is up */
     int confirm;     /* the quit question is up */
+    int naming;      /* the message line edits a name for label name_label: name[name_len] typed so far */
+    uint32_t name_label;
+    char name[PS_LABEL_NAME_MAX];
+    size_t name_len;
     ps_renderer *r;
     long rshape;     /* the shape the renderer holds, or -1 */
     ps_image img;
