@@ -233,10 +233,10 @@ fresh; label "$U" ']ibody<Enter>]ibody<Enter>' "$T/dn4" "$T/cat" $ENGINE
 expect name-unique "[ \$(grep -c '^name' '$U/session.txt') = 1 ] && grep -q 'called body already' '$T/dn4'"
 fresh; label "$U" ']ibody<Enter>i<BS><BS><BS><BS><Enter>' "$T/dn5" "$T/cat" $ENGINE
 expect name-removed "! grep -q '^name' '$U/session.txt' && grep -q 'has no name' '$T/dn5'"
-fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>m' "$T/dn6" "$T/cat" $ENGINE
+fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>ms' "$T/dn6" "$T/cat" $ENGINE
 "$P" -q segment -m "$U/model.psm" "$T/cat/data/off/5.off" -o "$T/segn" --labels >"$T/out" 2>&1
 "$P" -q train --session "$U" -o "$T/mn.psm" >"$T/out" 2>&1
-expect name-in-model "printf '0\tbody\n1\tlegs\n' | cmp -s - '$T/segn/label-names.txt' && cmp -s '$T/mn.psm' '$U/model.psm'"
+expect name-in-model "printf '0\tbody\n1\tlegs\n' | cmp -s - '$T/segn/label-names.txt' && cmp -s '$T/mn.psm' '$U/model.psm' && cmp -s '$T/segn/label-names.txt' '$U/predicted/label-names.txt'"
 cp -r "$U" "$T/nbad"
 echo 'name 1 two words' >>"$T/nbad/session.txt"
 nl_=$(grep -n '^name 1' "$T/nbad/session.txt" | cut -d: -f1)

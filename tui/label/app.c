@@ -1244,6 +1244,9 @@ static void finish_job(lb_app *a)
         a->doc.pred[i] = b;
         n++;
     }
+    ps_error e;
+    if (n && a->doc.model && seg_output_names(&a->doc.model->m, dir, &e)) /* the legend, as segment writes it */
+        note(a, "%s", e.msg);
     a->box_dirty = 0;
     commit(a, "segment");
     note(a, "segmented %zu shapes into %s; n / p to review them", n, dir);
