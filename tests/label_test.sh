@@ -196,6 +196,8 @@ label "$U" '<Space>m' "$T/dr2"
 expect relabel-trains "grep -q \"trained: \$(($m1 + 1)) labels\" '$T/dr2'"
 "$P" -q train --session "$U" -o "$T/mr.psm" >"$T/out" 2>&1
 expect relabel-train-session "[ $? = 0 ] && cmp -s '$T/mr.psm' '$U/model.psm'"
+fresh; label "$U" 'g]N];' "$T/dr2b" "$T/cat" $ENGINE
+expect relabel-repeat "grep -qx 'relabel 0 0:$m1 1:$m1' '$U/session.txt'"
 fresh; label "$U" 'g].,' "$T/dr3" "$T/cat" $ENGINE
 expect relabel-back "! grep -q '^relabel' '$U/session.txt' && [ \$(grep -c ' relabel 1 ' '$U/history.log') = 2 ] && grep -q 'as matched' '$T/dr3'"
 fresh; label "$U" 'g]Nu' "$T/dr4" "$T/cat" $ENGINE

@@ -137,6 +137,7 @@ static int handle(loop *L, lb_key k)
     case ',': lb_app_set_label(a, -1, 0); break;
     case '.': lb_app_set_label(a, 1, 0); break;
     case 'N': lb_app_set_label(a, 0, 1); break;
+    case ';': lb_app_repeat_label(a); break;
     case 'i': {
         uint32_t l;
         if (!lb_app_picked(a, &l)) {

@@ -153,7 +153,7 @@ static void *worker(void *arg)
 int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg_params *p, int threads, ps_error *err)
 {
     memset(a, 0, sizeof *a);
-    a->pick = -1;
+    a->pick = -1, a->last_label = -1;
     int resumed;
     int rc = lb_session_open(&a->ses, &a->doc, dir, paths, n, p, &resumed, err);
     if (rc)
@@ -482,7 +482,8 @@ void lb_app_relabel(lb_app *a)
         else if (!vote_joint(a, i, lab, a->ncenters, a->map))
             match_clusters(a, i, lab, a->ncenters, 0, a->map);
         memcpy(a->map0, a->map, a->ncenters * sizeof *a->map0);
-        const lb_relabel *r = &a->doc.rel[i];
+        static const lb_relabel none = {0, {0}, {0}};
+        const lb_relabel *r = a->doc.rel[i] ? a->doc.rel[i] : &none;
         for (uint32_t t = 0; t < r->n; t++) /* the clusters labelled by hand */
             if (r->cluster[t] < a->ncenters)
                 a->map[r->cluster[t]] = r->label[t];
@@ -617,7 +618,7 @@ int lb_app_move_box(lb_app *a, int dx, int dy, int big)
     if (begin(a))
         return -1;
     if (a->doc.per_shape) /* the clusters change with the box: the ones labelled by hand no longer exist */
-        a->doc.own[a->doc.cur] = nb, a->doc.rel[a->doc.cur].n = 0;
+        a->doc.own[a->doc.cur] = nb, free(a->doc.rel[a->doc.cur]), a->doc.rel[a->doc.cur] = NULL;
     else
         a->doc.joint = nb;
     a->pick = -1;
@@ -945,6 +946,8 @@ static uint32_t labels_in_use(const lb_app *a)
     return K;
 }
 
+static int set_label_to(lb_app *a, uint32_t to, uint32_t K);
+
 int lb_app_set_label(lb_app *a, int delta, int fresh)
 {
     if (!a->doc.per_shape) {
@@ -961,9 +964,33 @@ int lb_app_set_label(lb_app *a, int delta, int fresh)
         return -1;
     }
     uint32_t to = fresh ? K : (uint32_t)(((long)cur + delta + (long)K + 1) % ((long)K + 1));
+    return set_label_to(a, to, K);
+}
+
+int lb_app_repeat_label(lb_app *a)
+{
+    if (a->last_label < 0) {
+        note(a, "no label set by hand yet: , . or N set one");
+        return -1;
+    }
+    if (!a->doc.per_shape || a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->map) {
+        note(a, "pick a cluster on a shape's own graph first: g, then [ or ]");
+        return -1;
+    }
+    uint32_t K = labels_in_use(a);
+    return set_label_to(a, (uint32_t)a->last_label > K ? K : (uint32_t)a->last_label, K);
+}
+
+/* The picked cluster takes label to (at most K, the new one); K: labels_in_use. */
+static int set_label_to(lb_app *a, uint32_t to, uint32_t K)
+{
+    uint32_t c = (uint32_t)a->pick, cur = a->map[c];
+    a->last_label = to;
     if (to == cur)
         return 0;
-    lb_relabel r = a->doc.rel[a->doc.cur];
+    lb_relabel r = {0, {0}, {0}};
+    if (a->doc.rel[a->doc.cur])
+        r = *a->doc.rel[a->doc.cur];
     uint32_t t = 0;
     while (t < r.n && r.cluster[t] != c)
         t++;
@@ -980,7 +1007,12 @@ int lb_app_set_label(lb_app *a, int delta, int fresh)
     }
     if (begin(a))
         return -1;
-    a->doc.rel[a->doc.cur] = r;
+    if (lb_doc_set_relabel(&a->doc, a->doc.cur, &r)) {
+        lb_doc_free(&a->doc);
+        a->doc = a->undo[--a->nundo];
+        note(a, "out of memory");
+        return -1;
+    }
     a->box_dirty = 1;
     lb_app_relabel(a);
     char w[300];

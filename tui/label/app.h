@@ -52,6 +52,7 @@ typedef struct lb_app {
     size_t ncenters;
     uint32_t *map;          /* per-shape clusters -> category labels, the hand-set ones (doc.rel) applied */
     uint32_t *map0;         /* ... as vote or means give them */
+    long last_label;        /* the label the keys set by hand last, or -1 */
     long pick;              /* the box's cluster the `,` `.` `N` `i` keys label or name, or -1 (a view: not undone) */
     uint32_t *face;         /* the current shape's face labels (preview) */
     size_t face_n, nclusters, nsegments;
@@ -115,6 +116,8 @@ int lb_app_name(lb_app *a, const char *name);
 /* The picked cluster's label: the next (delta 1) or previous (-1) of the category's labels and one new label
  * after them, or (fresh) a new one. Undoable; saved as the shape's `relabel` line; moving its box clears it. */
 int lb_app_set_label(lb_app *a, int delta, int fresh);
+/* The picked cluster takes the label last set by hand (so a part can be gathered from several clusters). */
+int lb_app_repeat_label(lb_app *a);
 /* Drawing the preview face[] (lb_app_preview's) as triangle labels tl[]: with a cluster picked, the label to
  * draw in full colour (its faces keep their ids, the others' move past every label to ids of the same colour, so they fade, and the
  * cluster's border is drawn); else -1. */

@@ -96,12 +96,16 @@ int lb_doc_copy(lb_doc *dst, const lb_doc *src)
     if (lb_doc_init(dst, src->ns))
         return -1;
     lb_box *own = dst->own;
-    lb_relabel *rel = dst->rel;
+    lb_relabel **rel = dst->rel;
     lb_blob **lab = dst->lab, **pred = dst->pred;
     *dst = *src;
     dst->own = own, dst->rel = rel, dst->lab = lab, dst->pred = pred, dst->names = NULL, dst->nnames = 0;
     memcpy(own, src->own, src->ns * sizeof *own);
-    memcpy(rel, src->rel, src->ns * sizeof *rel);
+    for (size_t i = 0; i < src->ns; i++)
+        if (src->rel[i] && lb_doc_set_relabel(dst, i, src->rel[i])) {
+            lb_doc_free(dst);
+            return -1;
+        }
     if (src->nnames) {
         if (!(dst->names = malloc(src->nnames * sizeof *dst->names))) {
             lb_doc_free(dst);
@@ -115,6 +119,18 @@ int lb_doc_copy(lb_doc *dst, const lb_doc *src)
         pred[i] = lb_blob_ref(src->pred[i]);
     }
     lb_model_ref(src->model);
+    return 0;
+}
+
+int lb_doc_set_relabel(lb_doc *d, size_t i, const lb_relabel *r)
+{
+    if (!r->n) {
+        free(d->rel[i]), d->rel[i] = NULL;
+        return 0;
+    }
+    if (!d->rel[i] && !(d->rel[i] = malloc(sizeof *d->rel[i])))
+        return -1;
+    *d->rel[i] = *r;
     return 0;
 }
 
@@ -149,6 +165,8 @@ void lb_doc_free(lb_doc *d)
     for (size_t i = 0; d->pred && i < d->ns; i++)
         lb_blob_unref(d->pred[i]);
     lb_model_unref(d->model);
+    for (size_t i = 0; d->rel && i < d->ns; i++)
+        free(d->rel[i]);
     free(d->own), free(d->rel), free(d->lab), free(d->pred), free(d->names);
     memset(d, 0, sizeof *d);
 }
@@ -358,11 +376,11 @@ int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
         fprintf(f, " %s %s\n", s->stem[i], s->path[i]);
     }
     for (size_t i = 0; i < s->ns; i++) {
-        if (!d->rel[i].n)
+        if (!d->rel[i])
             continue;
         fprintf(f, "relabel %zu", i);
-        for (uint32_t r = 0; r < d->rel[i].n; r++)
-            fprintf(f, " %u:%u", d->rel[i].cluster[r], d->rel[i].label[r]);
+        for (uint32_t r = 0; r < d->rel[i]->n; r++)
+            fprintf(f, " %u:%u", d->rel[i]->cluster[r], d->rel[i]->label[r]);
         fprintf(f, "\n");
     }
     for (uint32_t l = 0; l < d->nnames; l++)
@@ -584,7 +602,11 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
     for (size_t r = 0; r < nrel; r++) /* a later line for the same shape replaces an earlier one */
-        d->rel[rels[r].shape] = rels[r].r;
+        if (lb_doc_set_relabel(d, rels[r].shape, &rels[r].r)) {
+            free(rows), free(rels), free(names);
+            lb_doc_free(d);
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        }
     free(rels);
     for (uint32_t l = 0; l < nnames; l++)
         if (names[l][0] && lb_doc_set_name(d, l, names[l])) {

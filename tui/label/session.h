@@ -37,7 +37,7 @@ typedef struct lb_box {
  * centres in decreasing rho * delta order takes label[i] instead of the one vote or means give it, so a part the
  * joint graph has no peak for (one only a few shapes have) can still get a label of its own. Valid for the
  * box they were made on: moving the shape's own box clears them. */
-enum { LB_MAX_RELABEL = 16 };
+enum { LB_MAX_RELABEL = 64 };
 typedef struct lb_relabel {
     uint32_t n;
     uint32_t cluster[LB_MAX_RELABEL], label[LB_MAX_RELABEL];
@@ -52,7 +52,7 @@ typedef struct lb_doc {
     size_t cur;
     lb_box joint;
     lb_box *own;       /* ns; rho0 < 0 means not set yet */
-    lb_relabel *rel;   /* ns: clusters of the own box labelled by hand */
+    lb_relabel **rel;  /* ns: clusters of the own box labelled by hand, NULL for none (each doc owns its own) */
     uint32_t nnames;   /* labels 0..nnames-1 have a slot in names */
     char (*names)[PS_LABEL_NAME_MAX]; /* nnames: the category's label names ("" for none); NULL when nnames is 0 */
     lb_blob **lab;     /* ns accepted labellings or NULL */
@@ -69,6 +69,9 @@ typedef struct lb_session {
     ps_seg_params params;
     uint64_t next_serial;
 } lb_session;
+
+/* Sets shape i's clusters labelled by hand to *r (copied; r->n == 0 clears). -1 when out of memory. */
+int lb_doc_set_relabel(lb_doc *d, size_t i, const lb_relabel *r);
 
 lb_blob *lb_blob_new(size_t np, size_t k, size_t nf, int accepted, uint64_t serial);
 lb_blob *lb_blob_ref(lb_blob *b);
