@@ -226,7 +226,7 @@ expect script-first-key-settled "[ $same = 1 ] && [ '$(maxlab "$U/labels/1.label
 # labels/label-names.txt, undoable, refused twice for two labels, carried by the model trained afterwards
 # into segment's legend
 fresh; label "$U" ']ibody<Enter>' "$T/dn1" "$T/cat" $ENGINE
-expect name-label "grep -qx 'name 0 body' '$U/session.txt' && grep -qx '0	body' '$U/labels/label-names.txt' && grep -q ' name 0 body$' '$U/history.log' && grep -q 'label 0 body' '$T/dn1'"
+expect name-label "grep -qx 'name 0 body' '$U/session.txt' && grep -qx '0	body' '$U/labels/label-names.txt' && grep -q ' name 0 body$' '$U/history.log' && grep -q 'label 0 body' '$T/dn1' && grep -q '█ 0 body  █ 1 ' '$T/dn1'"
 fresh; label "$U" ']ibody<Enter>u' "$T/dn2" "$T/cat" $ENGINE
 expect name-undo "! grep -q '^name' '$U/session.txt' && [ ! -e '$U/labels/label-names.txt' ]"
 fresh; label "$U" ']ibo dy!<Esc>]ia b!<Enter>' "$T/dn3" "$T/cat" $ENGINE

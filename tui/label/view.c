@@ -262,6 +262,43 @@ static int cell_pair(lb_view *v, int fg, int bg)
     return v->pair_of[key] = p;
 }
 
+/* One row under the preview: each label it shows, as a block of its colour, its id and its name, as many
+ * as fit (with no colours, ids and names only). */
+static void draw_legend(lb_view *v, const lb_app *a, const uint32_t *face, size_t nf, int y, int x, int w)
+{
+    unsigned char seen[256] = {0};
+    for (size_t f = 0; f < nf; f++)
+        if (face[f] < 256)
+            seen[face[f]] = 1;
+    int at = 0;
+    uint8_t bgc[3];
+    ps_palette_background(bgc);
+    for (uint32_t l = 0; l < 256; l++) {
+        if (!seen[l])
+            continue;
+        const char *nm = lb_doc_name(&a->doc, l);
+        char item[64];
+        int n = snprintf(item, sizeof item, " %u%s%s  ", l, nm ? " " : "", nm ? nm : "");
+        if (at + 1 + n > w) {
+            if (at + 3 <= w)
+                mvaddstr(y, x + at, v->utf8 ? " \xe2\x80\xa6" : " ...");
+            return;
+        }
+        if (v->colours) {
+            uint8_t rgb[3];
+            ps_palette_rgb(l, rgb);
+            int p = cell_pair(v, colour_index(v, rgb), colour_index(v, bgc));
+            attron(COLOR_PAIR(p));
+            mvaddstr(y, x + at, v->utf8 ? "\xe2\x96\x88" : "#");
+            attroff(COLOR_PAIR(p));
+        } else {
+            mvaddstr(y, x + at, v->utf8 ? "\xe2\x96\xa0" : "*");
+        }
+        mvaddstr(y, x + at + 1, item);
+        at += 1 + n;
+    }
+}
+
 static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
 {
     size_t i = a->doc.cur;
@@ -286,6 +323,10 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
         if (ps_renderer_set_mesh(v->r, &s->shape.mesh, &e))
             return;
         v->rshape = (long)i;
+    }
+    if (face && ch >= 8) { /* the legend takes the panel's last row */
+        ch--;
+        draw_legend(v, a, face, s->shape.mesh.nf, y + 1 + ch, x + 1, cw);
     }
     uint32_t *tl = ps_tri_labels(&s->shape.mesh, face);
     if (!tl)
