@@ -244,6 +244,9 @@ echo 'name 1 two words' >>"$T/nbad/session.txt"
 nl_=$(grep -n '^name 1' "$T/nbad/session.txt" | cut -d: -f1)
 "$P" -q label --session "$T/nbad" --headless 80x24 >"$T/out" 2>&1
 expect name-bad-line "[ $? != 0 ] && grep -q \"session.txt:$nl_: cannot read 'name 1 two words'\" '$T/out'"
+sed -i 's/^name 1 two words$/name 2 body/' "$T/nbad/session.txt"
+"$P" -q label --session "$T/nbad" --headless 80x24 >"$T/out" 2>&1
+expect name-bad-twice "[ $? != 0 ] && grep -q \"session.txt:$nl_: cannot read 'name 2 body'\" '$T/out'"
 cp -r "$U" "$T/rbad"
 echo 'relabel 9 0:1' >>"$T/rbad/session.txt"
 rl=$(grep -n '^relabel' "$T/rbad/session.txt" | cut -d: -f1)

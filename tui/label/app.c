@@ -958,12 +958,12 @@ int lb_app_set_label(lb_app *a, int delta, int fresh)
         note(a, "pick a cluster first: [ or ]");
         return -1;
     }
-    uint32_t c = (uint32_t)a->pick, K = labels_in_use(a), cur = a->map[c];
-    if (K >= 255) {
-        note(a, "255 labels in use: no room for another");
+    uint32_t K = labels_in_use(a), cur = a->map[a->pick];
+    uint32_t to = fresh ? K : (uint32_t)(((long)cur + delta + (long)K + 1) % ((long)K + 1));
+    if (to >= PS_MAX_LABELS) {
+        note(a, "%d labels in use: no room for another", PS_MAX_LABELS);
         return -1;
     }
-    uint32_t to = fresh ? K : (uint32_t)(((long)cur + delta + (long)K + 1) % ((long)K + 1));
     return set_label_to(a, to, K);
 }
 
@@ -1071,15 +1071,16 @@ static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t
         return -1;
     ps_view v = a->doc.view;
     size_t was = a->doc.cur;
+    int was_per_shape = a->doc.per_shape;
     lb_doc_free(&a->doc);
     a->doc = (*from)[--*nfrom];
     a->doc.view = v;
-    if (a->doc.cur != was)
+    if (a->doc.cur != was || a->doc.per_shape != was_per_shape) /* other clusters: the pick means nothing there */
         a->pick = -1;
     sync_files(a, &(*to)[*nto - 1]); /* the document just left, kept on the other stack */
     a->box_dirty = 0;
     lb_app_relabel(a);
-    if (!a->doc.per_shape || a->pick >= (long)a->ncenters)
+    if (a->pick >= (long)a->ncenters)
         a->pick = -1;
     commit(a, what);
     note(a, "%s (%zu more to %s)", what, *nfrom, what);

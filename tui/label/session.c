@@ -540,6 +540,8 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
             int pos = 0;
             ok = sscanf(rest, " %u %63s %n", &l, a, &pos) == 2 && !rest[pos] && l < PS_MAX_LABELS &&
                  ps_label_name_ok(a) && !names[l][0];
+            for (uint32_t o = 0; ok && o < nnames; o++) /* each label once, each name once */
+                ok = strcmp(names[o], a) != 0;
             if (ok)
                 memcpy(names[l], a, strlen(a) + 1), nnames = l + 1 > nnames ? l + 1 : nnames; /* checked: fits */
         } else if (strcmp(key, "relabel") == 0) {
@@ -555,7 +557,7 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
                 unsigned cl, lb;
                 int u = 0;
                 ok = q[0] != '-' && sscanf(q, "%u:%u%n", &cl, &lb, &u) == 2 && (!q[u] || strchr(" \t\r", q[u])) &&
-                     rr.r.n < LB_MAX_RELABEL && cl < 256 && lb < 256;
+                     rr.r.n < LB_MAX_RELABEL && cl < PS_MAX_LABELS && lb < PS_MAX_LABELS;
                 for (uint32_t t = 0; ok && t < rr.r.n; t++)
                     ok = rr.r.cluster[t] != cl;
                 if (ok)
