@@ -71,6 +71,14 @@ void lb_model_unref(lb_modelref *m)
     }
 }
 
+/* The document's defaults where the file says nothing: no joint box yet, the first view, log axes. */
+static void doc_defaults(lb_doc *d)
+{
+    d->joint.rho0 = d->joint.delta0 = -1;
+    d->view.azimuth = 30, d->view.elevation = 20, d->view.zoom = 1;
+    d->log_axes = 1; /* rho and delta are heavy-tailed: on linear axes nearly every point sits in one corner */
+}
+
 int lb_doc_init(lb_doc *d, size_t ns)
 {
     memset(d, 0, sizeof *d);
@@ -85,9 +93,7 @@ int lb_doc_init(lb_doc *d, size_t ns)
     }
     for (size_t i = 0; i < ns; i++)
         d->own[i].rho0 = d->own[i].delta0 = -1;
-    d->joint.rho0 = d->joint.delta0 = -1;
-    d->view.azimuth = 30, d->view.elevation = 20, d->view.zoom = 1;
-    d->log_axes = 1; /* rho and delta are heavy-tailed: on linear axes nearly every point sits in one corner */
+    doc_defaults(d);
     return 0;
 }
 
@@ -464,6 +470,7 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
     if (!names)
         return ps_fail(err, PS_EFAIL, "out of memory");
     ps_seg_params_default(&s->params);
+    doc_defaults(d); /* for lines a hand-edited file left out */
     for (char *ln = strtok_r(text, "\n", &save); ln; ln = strtok_r(NULL, "\n", &save)) {
         line++;
         char key[32], a[64], b[64], c[64];
@@ -495,9 +502,12 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
         } else if (strcmp(key, "current") == 0) {
             ok = sscanf(rest, "%zu", &d->cur) == 1;
         } else if (strcmp(key, "box") == 0) {
-            ok = sscanf(rest, "%lf %lf", &d->joint.rho0, &d->joint.delta0) == 2;
-        } else if (strcmp(key, "view") == 0) {
-            ok = sscanf(rest, "%lf %lf %lf", &d->view.azimuth, &d->view.elevation, &d->view.zoom) == 3;
+            ok = sscanf(rest, "%lf %lf", &d->joint.rho0, &d->joint.delta0) == 2 && isfinite(d->joint.rho0) &&
+                 isfinite(d->joint.delta0);
+        } else if (strcmp(key, "view") == 0) { /* within what the keys can reach, so the camera stays sane */
+            ok = sscanf(rest, "%lf %lf %lf", &d->view.azimuth, &d->view.elevation, &d->view.zoom) == 3 &&
+                 isfinite(d->view.azimuth) && fabs(d->view.elevation) <= 89 && d->view.zoom >= 0.25 &&
+                 d->view.zoom <= 8;
         } else if (strcmp(key, "model") == 0) {
             ok = sscanf(rest, "%63s", a) == 1;
             if (ok && strcmp(a, "-") != 0)
@@ -511,7 +521,7 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
             row r;
             int pos = 0;
             ok = sscanf(rest, " %zu %lf %lf %63s %63s %63s %n", &idx, &r.r, &r.dl, a, b, c, &pos) == 6 && pos > 0 &&
-                 idx == nshape && rest[pos];
+                 idx == nshape && rest[pos] && isfinite(r.r) && isfinite(r.dl);
             if (ok) {
                 r.lab = strcmp(a, "-") ? atoll(a) : -1;
                 r.pred = strcmp(b, "-") ? atoll(b) : -1;
