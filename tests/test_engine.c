@@ -283,6 +283,46 @@ static void end_to_end(void)
         CHECK(rc == PS_EINPUT && strstr(e.msg, cases[c].expect));
         free(bad);
     }
+    /* corrupt payloads under a valid checksum, so the reader's own checks are what stands between them and
+     * the networks: bytes and words set to odd values anywhere in the payload; each file reads or is refused
+     * as bad input naming it, never a crash (ASan in CI) */
+    {
+        uint64_t plen;
+        memcpy(&plen, raw + 12, 8);
+        CHECK(plen + 28 == (uint64_t)len);
+        unsigned char *bad = malloc((size_t)len);
+        uint64_t x = 0x9E3779B97F4A7C15ull;
+        int reads = 0, refused = 0, other = 0;
+        static const uint32_t words[] = {0, 1, 2, 3, 0xFFFFFFFFu, 0x7FFFFFFFu, 0x80000000u, 256, 257, 33, 1u << 20};
+        for (int it = 0; it < 3000; it++) {
+            memcpy(bad, raw, (size_t)len);
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            /* half of them in the first 800 bytes: label names, parameters, the first network's header */
+            size_t at = 20 + (size_t)((x >> 8) % ((x >> 20) & 1 && plen > 800 ? 800 : plen));
+            if (x & 1) {
+                bad[at] = (unsigned char)(x >> 40);
+            } else {
+                at = 20 + ((at - 20) & ~(size_t)3);
+                uint32_t w = words[(x >> 32) % (sizeof words / sizeof words[0])];
+                memcpy(bad + at, &w, at + 4 <= 20 + plen ? 4 : 20 + plen - at);
+            }
+            uint64_t sum = ps_fnv1a64(PS_FNV1A_INIT, bad + 20, (size_t)plen);
+            memcpy(bad + 20 + plen, &sum, 8);
+            f = fopen(path, "wb");
+            fwrite(bad, 1, (size_t)len, f);
+            fclose(f);
+            int rc = ps_model_read(path, &r, &e);
+            if (rc == PS_OK)
+                reads++, ps_model_free(&r);
+            else if (rc == PS_EINPUT && strstr(e.msg, path))
+                refused++;
+            else
+                other++, fprintf(stderr, "  corrupt payload at %zu: rc %d '%s'\n", at, rc, e.msg);
+        }
+        printf("  3000 corrupt payloads: %d read, %d refused\n", reads, refused);
+        CHECK(other == 0 && refused > 100);
+        free(bad);
+    }
     /* a well-formed model of more labels than PS_MAX_LABELS (which would overrun the prediction's
      * buffers) is refused as corrupt; one of exactly PS_MAX_LABELS reads */
     for (uint32_t k = PS_MAX_LABELS; k <= PS_MAX_LABELS + 1; k++) {
