@@ -120,6 +120,56 @@ static void keys_errors(void)
     CHECK(strstr(msg, "unknown key <Foo>") != NULL);
 }
 
+/* Scripts made of random fragments of the syntax: each parses, and then what --record would write parses
+ * back to the same keys, or is refused with "LINE:COL: " and no keys. */
+static void keys_random(void)
+{
+    static const char *const frag[] = {"<", ">", "S-", "C-", "Left", "Up", "Resize:", "60", "x", "20", "Enter",
+                                       "lt", "a", "Z", " ", "\n", "\r", "\t", "\xc3\xa9", "\xe2\x96", "0", "-",
+                                       "Tab", "F1", "PageDown", "<Esc>", "<C-r>", "q", "999999999999"};
+    uint64_t x = 0x2545F4914F6CDD1Dull;
+    int good = 0, bad = 0;
+    for (int it = 0; it < 5000; it++) {
+        char text[400];
+        size_t n = 0;
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+        int parts = 1 + (int)(x % 12);
+        for (int q = 0; q < parts; q++) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            const char *f = frag[(x >> 16) % (sizeof frag / sizeof frag[0])];
+            size_t m = strlen(f);
+            memcpy(text + n, f, m), n += m;
+        }
+        lb_keys k;
+        char msg[200];
+        msg[0] = 0;
+        if (lb_keys_parse(text, n, &k, msg, sizeof msg) == 0) {
+            good++;
+            char rec[8000] = "";
+            for (size_t i = 0; i < k.n; i++) {
+                char nm[32];
+                strcat(rec, lb_key_name(k.k[i], nm, sizeof nm));
+            }
+            lb_keys k2;
+            int rc = lb_keys_parse(rec, strlen(rec), &k2, msg, sizeof msg);
+            CHECK(rc == 0 && k2.n == k.n);
+            for (size_t i = 0; rc == 0 && i < k.n && i < k2.n; i++)
+                CHECK(k.k[i].code == k2.k[i].code && k.k[i].w == k2.k[i].w && k.k[i].h == k2.k[i].h);
+            if (rc == 0)
+                lb_keys_free(&k2);
+            lb_keys_free(&k);
+        } else {
+            bad++;
+            unsigned line, col;
+            int used = 0;
+            CHECK(sscanf(msg, "%u:%u: %n", &line, &col, &used) == 2 && used > 0 && line >= 1 && col >= 1);
+            CHECK(k.n == 0 && k.k == NULL);
+        }
+    }
+    printf("  5000 random scripts: %d parsed and round-tripped, %d refused at a line and column\n", good, bad);
+    CHECK(good > 500 && bad > 500);
+}
+
 static void prep_cache_equals_fresh(void)
 {
     char dir[] = "/tmp/peakseg-test-cacheXXXXXX";
@@ -206,6 +256,7 @@ int main(void)
     RUN(braille_colour);
     RUN(keys_parse);
     RUN(keys_errors);
+    RUN(keys_random);
     RUN(prep_cache_equals_fresh);
     RUN(soft_rows_equal_full);
     TEST_END();
