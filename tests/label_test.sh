@@ -239,6 +239,11 @@ fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>ms' "$T/dn6" "$T/cat"
 "$P" -q segment -m "$U/model.psm" "$T/cat/data/off/5.off" -o "$T/segn" --labels >"$T/out" 2>&1
 "$P" -q train --session "$U" -o "$T/mn.psm" >"$T/out" 2>&1
 expect name-in-model "printf '0\tbody\n1\tlegs\n' | cmp -s - '$T/segn/label-names.txt' && cmp -s '$T/mn.psm' '$U/model.psm' && cmp -s '$T/segn/label-names.txt' '$U/predicted/label-names.txt'"
+# named after training: the workstation's legend has the name at once, the model only once retrained
+fresh; label "$U" '<Space><Space>m]ibody<Enter>s' "$T/dn7" "$T/cat" $ENGINE
+"$P" -q segment -m "$U/model.psm" "$T/cat/data/off/5.off" -o "$T/segn2" --labels >"$T/out" 2>&1
+expect name-after-training "grep -qx '0	body' '$U/predicted/label-names.txt' && grep -qx '0	label0' '$T/segn2/label-names.txt'"
+fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>ms' "$T/dn6" "$T/cat" $ENGINE
 cp -r "$U" "$T/nbad"
 echo 'name 1 two words' >>"$T/nbad/session.txt"
 nl_=$(grep -n '^name 1' "$T/nbad/session.txt" | cut -d: -f1)

@@ -1226,6 +1226,26 @@ void lb_app_cancel(lb_app *a)
     }
 }
 
+/* dir/label-names.txt for the model's labels, named as the document names them now (names given after
+ * training included; the model's own where the document has none). */
+static int write_legend(const lb_app *a, const char *dir, ps_error *e)
+{
+    ps_model m = a->doc.model->m; /* a shallow copy: only its labels and joins are read */
+    char *names = calloc((size_t)m.k * PS_LABEL_NAME_MAX + 1, 1);
+    if (!names)
+        return ps_fail(e, PS_EFAIL, "out of memory");
+    for (uint32_t l = 0; l < m.k; l++) {
+        char buf[PS_LABEL_NAME_MAX];
+        const char *nm = lb_doc_name(&a->doc, l);
+        snprintf(names + (size_t)l * PS_LABEL_NAME_MAX, PS_LABEL_NAME_MAX, "%s",
+                 nm ? nm : ps_model_label_name(&a->doc.model->m, l, buf));
+    }
+    m.names = names;
+    int rc = seg_output_names(&m, dir, e);
+    free(names);
+    return rc;
+}
+
 static void finish_job(lb_app *a)
 {
     pthread_join(a->job_thread, NULL);
@@ -1278,7 +1298,7 @@ static void finish_job(lb_app *a)
         n++;
     }
     ps_error e;
-    if (n && a->doc.model && seg_output_names(&a->doc.model->m, dir, &e)) /* the legend, as segment writes it */
+    if (n && a->doc.model && write_legend(a, dir, &e)) /* the legend, as segment writes it */
         note(a, "%s", e.msg);
     a->box_dirty = 0;
     commit(a, "segment");
