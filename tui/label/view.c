@@ -324,10 +324,9 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
             return;
         v->rshape = (long)i;
     }
-    if (face && ch >= 8) { /* the legend takes the panel's last row */
+    int legend = face && ch >= 8; /* the legend takes the panel's last row */
+    if (legend)
         ch--;
-        draw_legend(v, a, face, s->shape.mesh.nf, y + 1 + ch, x + 1, cw);
-    }
     uint32_t *tl = ps_tri_labels(&s->shape.mesh, face);
     if (!tl)
         return;
@@ -368,6 +367,8 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
             attroff(COLOR_PAIR(p));
         }
     free(cells);
+    if (legend) /* after the image: its colour pairs may have been recycled for this frame */
+        draw_legend(v, a, face, s->shape.mesh.nf, y + 1 + ch, x + 1, cw);
 }
 
 static void draw_status(lb_view *v, lb_app *a, int y, int w)
