@@ -354,6 +354,9 @@ else
     waitfor 'joint graph' >/dev/null
     tm resize-window -t t -x 70 -y 22
     expect tmux-follows-resize "waitfor 'shapes' && [ \$(wc -L <'$T/pane') -le 70 ] && [ \$(wc -l <'$T/pane') -le 22 ] && waitfor 'centres'"
+    # a name typed in a real terminal, with its Backspace
+    tm send-keys -t t ']' i p a l x BSpace m Enter
+    expect tmux-name-typed "waitfor 'label 0 is palm' && grep -qx 'name 0 palm' '$R/session.txt'"
     tm send-keys -t t Left
     tm send-keys -t t q
     expect tmux-quit-asks "waitfor 'y quits'"
