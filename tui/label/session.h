@@ -1,6 +1,7 @@
 /* session.h — a labeling session as data and as a folder. The document (lb_doc) is everything undo restores:
- * graph mode, boxes, current shape, view, and per shape its accepted labelling and prediction (immutable,
- * reference-counted blobs, so a snapshot costs a few bytes a shape). The folder holds session.txt (the
+ * graph mode, boxes, current shape, view, label names, and per shape its accepted labelling and prediction
+ * (immutable, reference-counted blobs, so a snapshot costs a few bytes a shape) and its clusters labelled by
+ * hand (allocated only where there are some). The folder holds session.txt (the
  * document; written last, atomically, so it is the commit point), blobs, .seg/.labels, the model, history. */
 #ifndef LB_SESSION_H
 #define LB_SESSION_H
