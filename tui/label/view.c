@@ -271,8 +271,6 @@ static void draw_legend(lb_view *v, const lb_app *a, const uint32_t *face, size_
         if (face[f] < 256)
             seen[face[f]] = 1;
     int at = 0;
-    uint8_t bgc[3];
-    ps_palette_background(bgc);
     for (uint32_t l = 0; l < 256; l++) {
         if (!seen[l])
             continue;
@@ -284,10 +282,8 @@ static void draw_legend(lb_view *v, const lb_app *a, const uint32_t *face, size_
                 mvaddstr(y, x + at, v->utf8 ? " \xe2\x80\xa6" : " ...");
             return;
         }
-        if (v->colours) {
-            uint8_t rgb[3];
-            ps_palette_rgb(l, rgb);
-            int p = cell_pair(v, colour_index(v, rgb), colour_index(v, bgc));
+        if (v->colours) { /* the graph's fixed label pairs: never recycled, whatever the image needed */
+            int p = PAIR_LABEL + (int)(l % PS_PALETTE_SIZE);
             attron(COLOR_PAIR(p));
             mvaddstr(y, x + at, v->utf8 ? "\xe2\x96\x88" : "#");
             attroff(COLOR_PAIR(p));
@@ -367,7 +363,7 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
             attroff(COLOR_PAIR(p));
         }
     free(cells);
-    if (legend) /* after the image: its colour pairs may have been recycled for this frame */
+    if (legend)
         draw_legend(v, a, face, s->shape.mesh.nf, y + 1 + ch, x + 1, cw);
 }
 
