@@ -385,6 +385,8 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
                                   nm ? nm : "");
         else
             n += (size_t)snprintf(s + n, sizeof s - n, " | label %u%s%s", pl, nm ? " " : "", nm ? nm : "");
+        if (n >= sizeof s) /* the appends below write at s + n */
+            n = sizeof s - 1;
     }
     if (atomic_load(&a->joint_state) == 0) /* accept and train wait for every shape */
         n += (size_t)snprintf(s + n, sizeof s - n, " | loading %zu/%zu", atomic_load(&a->nprepared), a->ses.ns);
