@@ -99,8 +99,8 @@ const ps_command cmd_segment = {
     "-m MODEL MESH...|DIR -o DIR [--labels] [--shard K/N]\n\n"
     "Writes DIR/<name>.seg (segment ids 0..S-1: connected pieces of equal label, PSB format) for every mesh,\n"
     "and with --labels DIR/<name>.labels (the semantic label of each face) and DIR/label-names.txt (each\n"
-    "label's id and name: the names given in the workstation, label<ID> for the others). --shard K/N takes every N-th\n"
-    "mesh starting with the K-th, so a batch scheduler can split a dataset across machines.\n",
+    "label's id and name: the names given in the workstation, label<ID> for the others). --shard K/N takes\n"
+    "every N-th mesh starting with the K-th, so a batch scheduler can split a dataset across machines.\n",
     run,
     NULL,
 };
