@@ -244,25 +244,27 @@ fresh; label "$U" '<Space><Space>m]ibody<Enter>s' "$T/dn7" "$T/cat" $ENGINE
 "$P" -q segment -m "$U/model.psm" "$T/cat/data/off/5.off" -o "$T/segn2" --labels >"$T/out" 2>&1
 expect name-after-training "grep -qx '0	body' '$U/predicted/label-names.txt' && grep -qx '0	label0' '$T/segn2/label-names.txt'"
 fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>ms' "$T/dn6" "$T/cat" $ENGINE
+# refused_at NAME SESSION LINE [MESSAGE]: reopening SESSION fails at the line that reads LINE, with
+# MESSAGE (default: cannot read 'LINE'), and a non-zero exit
+refused_at() {
+    local l rc msg=${4:-"cannot read '$3'"}
+    l=$(grep -nxF -- "$3" "$2/session.txt" | head -1 | cut -d: -f1)
+    "$P" -q label --session "$2" --headless 80x24 >"$T/out" 2>&1
+    rc=$?
+    expect "$1" "[ $rc != 0 ] && [ -n '$l' ] && grep -qF \"session.txt:$l: $msg\" '$T/out'"
+}
 cp -r "$U" "$T/nbad"
 echo 'name 1 two words' >>"$T/nbad/session.txt"
-nl_=$(grep -n '^name 1' "$T/nbad/session.txt" | cut -d: -f1)
-"$P" -q label --session "$T/nbad" --headless 80x24 >"$T/out" 2>&1
-expect name-bad-line "[ $? != 0 ] && grep -q \"session.txt:$nl_: cannot read 'name 1 two words'\" '$T/out'"
+refused_at name-bad-line "$T/nbad" 'name 1 two words'
 sed -i 's/^name 1 two words$/name 2 body/' "$T/nbad/session.txt"
-"$P" -q label --session "$T/nbad" --headless 80x24 >"$T/out" 2>&1
-expect name-bad-twice "[ $? != 0 ] && grep -q \"session.txt:$nl_: cannot read 'name 2 body'\" '$T/out'"
+refused_at name-bad-twice "$T/nbad" 'name 2 body'
 cp -r "$U" "$T/rbad"
 echo 'relabel 9 0:1' >>"$T/rbad/session.txt"
-rl=$(grep -n '^relabel' "$T/rbad/session.txt" | cut -d: -f1)
-"$P" -q label --session "$T/rbad" --headless 80x24 >"$T/out" 2>&1
-expect relabel-bad-shape "[ $? != 0 ] && grep -q \"session.txt:$rl: relabel of shape 9, but the session lists 6\" '$T/out'"
+refused_at relabel-bad-shape "$T/rbad" 'relabel 9 0:1' 'relabel of shape 9, but the session lists 6'
 sed -i 's/^relabel .*/relabel 0 0:1 0:2/' "$T/rbad/session.txt"
-"$P" -q label --session "$T/rbad" --headless 80x24 >"$T/out" 2>&1
-expect relabel-bad-twice "[ $? != 0 ] && grep -q \"session.txt:$rl: cannot read 'relabel 0 0:1 0:2'\" '$T/out'"
+refused_at relabel-bad-twice "$T/rbad" 'relabel 0 0:1 0:2'
 sed -i 's/^relabel .*/relabel 0 0:1x/' "$T/rbad/session.txt"
-"$P" -q label --session "$T/rbad" --headless 80x24 >"$T/out" 2>&1
-expect relabel-bad-junk "[ $? != 0 ] && grep -q \"session.txt:$rl: cannot read 'relabel 0 0:1x'\" '$T/out'"
+refused_at relabel-bad-junk "$T/rbad" 'relabel 0 0:1x'
 label "$U" 'gw' "$T/dw"
 png=$(ls "$U"/png/*.png 2>/dev/null | head -1)
 expect png-export "[ -n '$png' ] && head -c 8 '$png' | od -An -c | grep -q 'P   N   G' && grep -q 'wrote ' '$T/dw'"

@@ -948,17 +948,26 @@ static uint32_t labels_in_use(const lb_app *a)
 
 static int set_label_to(lb_app *a, uint32_t to, uint32_t K);
 
-int lb_app_set_label(lb_app *a, int delta, int fresh)
+/* A label can be set by hand: on a shape's own graph, with a cluster picked (its label into *cur). */
+static int can_set_label(lb_app *a, uint32_t *cur)
 {
     if (!a->doc.per_shape) {
         note(a, "labels are set by hand on a shape's own graph: press g, then [ or ]");
-        return -1;
+        return 0;
     }
-    if (a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->map) {
+    if (!picked_label(a, cur)) {
         note(a, "pick a cluster first: [ or ]");
-        return -1;
+        return 0;
     }
-    uint32_t K = labels_in_use(a), cur = a->map[a->pick];
+    return 1;
+}
+
+int lb_app_set_label(lb_app *a, int delta, int fresh)
+{
+    uint32_t cur;
+    if (!can_set_label(a, &cur))
+        return -1;
+    uint32_t K = labels_in_use(a);
     uint32_t to = fresh ? K : (uint32_t)(((long)cur + delta + (long)K + 1) % ((long)K + 1));
     if (to >= PS_MAX_LABELS) {
         note(a, "%d labels in use: no room for another", PS_MAX_LABELS);
@@ -969,14 +978,13 @@ int lb_app_set_label(lb_app *a, int delta, int fresh)
 
 int lb_app_repeat_label(lb_app *a)
 {
+    uint32_t cur;
     if (a->last_label < 0) {
         note(a, "no label set by hand yet: , . or N set one");
         return -1;
     }
-    if (!a->doc.per_shape || a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->map) {
-        note(a, "pick a cluster on a shape's own graph first: g, then [ or ]");
+    if (!can_set_label(a, &cur))
         return -1;
-    }
     uint32_t K = labels_in_use(a);
     return set_label_to(a, (uint32_t)a->last_label > K ? K : (uint32_t)a->last_label, K);
 }

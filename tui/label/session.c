@@ -394,21 +394,26 @@ int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
             fprintf(f, "name %u %s\n", l, d->names[l]);
     if (ps_afile_commit(&a, err))
         return err->code;
-    /* the legend of labels/<name>.labels; gone again when no label has a name */
+    /* the legend of labels/<name>.labels, gone again when no label has a name; rewritten only when the
+     * names changed, not on every action */
+    uint64_t key = ps_fnv1a64(PS_FNV1A_INIT, &d->nnames, sizeof d->nnames);
+    key = ps_fnv1a64(key, d->names, d->nnames * sizeof *d->names) | 1;
+    if (key == s->legend_key)
+        return PS_OK;
     snprintf(path, sizeof path, "%s/labels/label-names.txt", s->dir);
     if (!d->nnames) {
         unlink(path);
-        return PS_OK;
+    } else {
+        if (ps_afile_open(&a, path, err))
+            return err->code;
+        for (uint32_t l = 0; l < d->nnames; l++)
+            if (d->names[l][0])
+                fprintf(a.f, "%u\t%s\n", l, d->names[l]);
+        if (ps_afile_commit(&a, err))
+            return err->code;
     }
-    char dir[4200];
-    snprintf(dir, sizeof dir, "%s/labels", s->dir);
-    mkdir(dir, 0777);
-    if (ps_afile_open(&a, path, err))
-        return err->code;
-    for (uint32_t l = 0; l < d->nnames; l++)
-        if (d->names[l][0])
-            fprintf(a.f, "%u\t%s\n", l, d->names[l]);
-    return ps_afile_commit(&a, err);
+    s->legend_key = key;
+    return PS_OK;
 }
 
 int lb_session_log(lb_session *s, const char *line, ps_error *err)
