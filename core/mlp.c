@@ -35,6 +35,23 @@ void ps_mlp_free(ps_mlp *m)
     memset(m, 0, sizeof *m);
 }
 
+int ps_mlp_copy(ps_mlp *dst, const ps_mlp *src, ps_error *err)
+{
+    memset(dst, 0, sizeof *dst);
+    if (!src->w)
+        return PS_OK;
+    *dst = *src;
+    dst->w = malloc(src->nw * sizeof *dst->w), dst->wt = malloc(src->nw * sizeof *dst->wt);
+    dst->mu = malloc((size_t)src->in * sizeof *dst->mu), dst->sd = malloc((size_t)src->in * sizeof *dst->sd);
+    if (!dst->w || !dst->wt || !dst->mu || !dst->sd) {
+        ps_mlp_free(dst);
+        return ps_fail(err, PS_EFAIL, "out of memory for a network");
+    }
+    memcpy(dst->w, src->w, src->nw * sizeof *dst->w), memcpy(dst->wt, src->wt, src->nw * sizeof *dst->wt);
+    memcpy(dst->mu, src->mu, (size_t)src->in * sizeof *dst->mu), memcpy(dst->sd, src->sd, (size_t)src->in * sizeof *dst->sd);
+    return PS_OK;
+}
+
 int ps_mlp_init(ps_mlp *m, int in, int hidden, int out, uint64_t seed, ps_error *err)
 {
     memset(m, 0, sizeof *m);

@@ -30,6 +30,8 @@ void ps_mlp_train_params_default(ps_mlp_train_params *p);
 /* A network with Glorot-uniform weights from seed. Errors: PS_EUSAGE, PS_EFAIL. */
 int ps_mlp_init(ps_mlp *m, int in, int hidden, int out, uint64_t seed, ps_error *err);
 void ps_mlp_free(ps_mlp *m);
+/* A deep copy of src into dst (dst's old contents are not freed). Errors: PS_EFAIL. */
+int ps_mlp_copy(ps_mlp *dst, const ps_mlp *src, ps_error *err);
 
 /* Rebuilds m->wt from m->w: needed after writing m->w directly (a model read from disk); init and
  * training keep it current themselves. */

@@ -438,6 +438,44 @@ void ps_model_free(ps_model *m)
     memset(m, 0, sizeof *m);
 }
 
+int ps_model_copy(ps_model *dst, const ps_model *src, ps_error *err)
+{
+    memset(dst, 0, sizeof *dst);
+    dst->k = src->k, dst->feat_sigma = src->feat_sigma, dst->params = src->params;
+    for (int i = 0; i < PS_MAX_NETS; i++)
+        if (ps_mlp_copy(&dst->mlp[i], &src->mlp[i], err)) {
+            ps_model_free(dst);
+            return PS_EFAIL;
+        }
+    if ((src->join && !(dst->join = malloc((size_t)src->k * sizeof *dst->join))) ||
+        (src->names && !(dst->names = malloc((size_t)src->k * PS_LABEL_NAME_MAX)))) {
+        ps_model_free(dst);
+        return ps_fail(err, PS_EFAIL, "out of memory for a model");
+    }
+    if (src->join)
+        memcpy(dst->join, src->join, (size_t)src->k * sizeof *dst->join);
+    if (src->names)
+        memcpy(dst->names, src->names, (size_t)src->k * PS_LABEL_NAME_MAX);
+    return PS_OK;
+}
+
+int ps_model_set_names(ps_model *m, const char (*names)[PS_LABEL_NAME_MAX], uint32_t n, ps_error *err)
+{
+    int any = 0;
+    for (uint32_t l = 0; l < n && l < m->k; l++)
+        any |= names[l][0] != 0;
+    char *nm = NULL;
+    if (any) { /* a model with no name keeps NULL, as one trained without names has */
+        if (!(nm = calloc((size_t)m->k, PS_LABEL_NAME_MAX)))
+            return ps_fail(err, PS_EFAIL, "out of memory for label names");
+        for (uint32_t l = 0; l < n && l < m->k; l++)
+            memcpy(nm + (size_t)l * PS_LABEL_NAME_MAX, names[l], PS_LABEL_NAME_MAX);
+    }
+    free(m->names);
+    m->names = nm;
+    return PS_OK;
+}
+
 const char *ps_model_label_name(const ps_model *m, uint32_t l, char buf[PS_LABEL_NAME_MAX])
 {
     if (m->names && l < m->k && m->names[(size_t)l * PS_LABEL_NAME_MAX])

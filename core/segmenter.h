@@ -131,6 +131,11 @@ typedef struct ps_model {
 } ps_model;
 
 void ps_model_free(ps_model *m);
+/* A deep copy of src into dst (dst's old contents are not freed). Errors: PS_EFAIL. */
+int ps_model_copy(ps_model *dst, const ps_model *src, ps_error *err);
+/* Replaces m's label names by names[0..n) ("" for none; labels from m->k on are ignored, those past n have
+ * none), each ps_label_name_ok or "". Errors: PS_EFAIL. */
+int ps_model_set_names(ps_model *m, const char (*names)[PS_LABEL_NAME_MAX], uint32_t n, ps_error *err);
 
 /* Label l's name: the one given, else "label<l>" (written into buf). */
 const char *ps_model_label_name(const ps_model *m, uint32_t l, char buf[PS_LABEL_NAME_MAX]);

@@ -239,10 +239,21 @@ fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>ms' "$T/dn6" "$T/cat"
 "$P" -q segment -m "$U/model.psm" "$T/cat/data/off/5.off" -o "$T/segn" --labels >"$T/out" 2>&1
 "$P" -q train --session "$U" -o "$T/mn.psm" >"$T/out" 2>&1
 expect name-in-model "printf '0\tbody\n1\tlegs\n' | cmp -s - '$T/segn/label-names.txt' && cmp -s '$T/mn.psm' '$U/model.psm' && cmp -s '$T/segn/label-names.txt' '$U/predicted/label-names.txt'"
-# named after training: the workstation's legend has the name at once, the model only once retrained
+# named after training: the model takes the name at once (a new model, the same networks), so segment's
+# legend has it and `train --session` still gives model.psm bit for bit; undo brings the unnamed model back
 fresh; label "$U" '<Space><Space>m]ibody<Enter>s' "$T/dn7" "$T/cat" $ENGINE
 "$P" -q segment -m "$U/model.psm" "$T/cat/data/off/5.off" -o "$T/segn2" --labels >"$T/out" 2>&1
-expect name-after-training "grep -qx '0	body' '$U/predicted/label-names.txt' && grep -qx '0	label0' '$T/segn2/label-names.txt'"
+"$P" -q train --session "$U" -o "$T/mn2.psm" >"$T/out" 2>&1
+cp "$U/model.psm" "$T/named.psm"
+expect name-after-training "grep -qx '0	body' '$U/predicted/label-names.txt' && grep -qx '0	body' '$T/segn2/label-names.txt' && cmp -s '$T/mn2.psm' '$U/model.psm' && [ \$(ls '$U/models' | wc -l) = 2 ]"
+fresh; label "$U" '<Space><Space>m]ibody<Enter>u' "$T/dn8" "$T/cat" $ENGINE
+"$P" -q segment -m "$U/model.psm" "$T/cat/data/off/5.off" -o "$T/segn3" --labels >"$T/out" 2>&1
+first=$(ls "$U"/models/*.psm | sort -V | head -1)
+expect name-after-training-undo "grep -qx '0	label0' '$T/segn3/label-names.txt' && ! grep -q '^name' '$U/session.txt' && cmp -s '$first' '$U/model.psm' && ! cmp -s '$T/named.psm' '$U/model.psm'"
+# a retraining undone: model.psm is the older model again (it was left as the newer one before)
+fresh; label "$U" '<Space><Space>m<Space>mu' "$T/dn9" "$T/cat" $ENGINE
+first=$(ls "$U"/models/*.psm | sort -V | head -1); last=$(ls "$U"/models/*.psm | sort -V | tail -1)
+expect retrain-undo "[ \$(ls '$U/models' | wc -l) = 2 ] && cmp -s '$first' '$U/model.psm' && ! cmp -s '$last' '$U/model.psm' && grep -qx 'model '\$(basename '$first' .psm) '$U/session.txt'"
 fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>ms' "$T/dn6" "$T/cat" $ENGINE
 # refused_at NAME SESSION LINE [MESSAGE]: reopening SESSION fails at the line that reads LINE, with
 # MESSAGE (default: cannot read 'LINE'), and a non-zero exit

@@ -374,6 +374,30 @@ static void end_to_end(void)
     CHECK_OK(ps_model_write(&a, path, &e), &e);
     CHECK(ps_model_read(path, &r, &e) == PS_EINPUT && strstr(e.msg, "label name"));
     free(a.names), a.names = NULL;
+    /* a copy under new names (the workstation's renaming of a trained model): the same networks, so the same
+     * file as the original given those names; names only past k leave it unnamed, byte for byte */
+    {
+        ps_model c;
+        char nm[3][PS_LABEL_NAME_MAX] = {"", "legs", "tail"};
+        CHECK_OK(ps_model_copy(&c, &a, &e), &e);
+        CHECK_OK(ps_model_set_names(&c, (const char(*)[PS_LABEL_NAME_MAX])nm, 3, &e), &e);
+        CHECK(c.names && c.names[0] == 0 && strcmp(c.names + PS_LABEL_NAME_MAX, "legs") == 0);
+        ps_model_free(&a); /* the copy owns its networks: the original's are gone */
+        CHECK_OK(ps_model_copy(&a, &c, &e), &e);
+        ps_model_free(&c);
+        CHECK_OK(ps_model_set_names(&a, NULL, 0, &e), &e);
+        CHECK(a.names == NULL);
+        CHECK_OK(ps_model_write(&a, path, &e), &e);
+        FILE *g = fopen(path, "rb");
+        unsigned char *back = malloc(plain_len + 1);
+        CHECK(fread(back, 1, plain_len + 1, g) == plain_len && memcmp(back, plain, plain_len) == 0);
+        fclose(g), free(back);
+        char (*past)[PS_LABEL_NAME_MAX] = calloc(a.k + 1, sizeof *past);
+        strcpy(past[a.k], "beyond"); /* a label the model does not have */
+        CHECK_OK(ps_model_set_names(&a, (const char(*)[PS_LABEL_NAME_MAX])past, a.k + 1, &e), &e);
+        CHECK(a.names == NULL);
+        free(past);
+    }
     free(plain);
     unlink(path);
     free(raw), free(la), free(lb);

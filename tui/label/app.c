@@ -873,6 +873,24 @@ int lb_app_pick(lb_app *a, int delta)
 
 int lb_app_picked(const lb_app *a, uint32_t *label) { return picked_label(a, label); }
 
+/* A new model reference: src's networks under the document's label names (models are immutable, so a
+ * renaming is a new model, and undo brings the old one back). NULL with a note when out of memory. */
+static lb_modelref *named_model(lb_app *a, const ps_model *src)
+{
+    ps_error e;
+    lb_modelref *m = calloc(1, sizeof *m);
+    if (!m || ps_model_copy(&m->m, src, &e) ||
+        ps_model_set_names(&m->m, (const char(*)[PS_LABEL_NAME_MAX])a->doc.names, a->doc.nnames, &e)) {
+        if (m)
+            ps_model_free(&m->m);
+        free(m);
+        note(a, "out of memory");
+        return NULL;
+    }
+    m->refs = 1, m->serial = a->ses.next_serial++;
+    return m;
+}
+
 int lb_app_name(lb_app *a, const char *name)
 {
     uint32_t l;
@@ -900,11 +918,19 @@ int lb_app_name(lb_app *a, const char *name)
         note(a, "out of memory");
         return -1;
     }
+    lb_modelref *m = NULL;
+    if (a->doc.model && l < a->doc.model->m.k && !(m = named_model(a, &a->doc.model->m))) {
+        lb_doc_free(&a->doc);
+        a->doc = a->undo[--a->nundo];
+        return -1;
+    }
+    if (m) /* the model file says what the document says, as `train --session` would give it */
+        lb_model_unref(a->doc.model), a->doc.model = m;
     char w[300];
     snprintf(w, sizeof w, "name %u %s", l, name[0] ? name : "-");
     commit(a, w);
     if (name[0])
-        note(a, "label %u is %s (a model trained from now on carries the name)", l, name);
+        note(a, "label %u is %s%s", l, name, m ? " (in the model too)" : "");
     else
         note(a, "label %u has no name", l);
     return 0;
@@ -1267,6 +1293,13 @@ static void finish_job(lb_app *a)
             lb_blob_unref(a->job_pred[i]), a->job_pred[i] = NULL;
         return;
     }
+    ps_error e; /* names given while it trained */
+    if (kind == LB_JOB_TRAIN &&
+        ps_model_set_names(&a->job_model, (const char(*)[PS_LABEL_NAME_MAX])a->doc.names, a->doc.nnames, &e)) {
+        note(a, "training: %s", e.msg);
+        ps_model_free(&a->job_model);
+        return;
+    }
     if (begin(a))
         return;
     if (kind == LB_JOB_TRAIN) {
@@ -1298,14 +1331,12 @@ static void finish_job(lb_app *a)
             continue;
         a->job_pred[i] = NULL;
         b->serial = a->ses.next_serial++;
-        ps_error e;
         if (seg_output_write(&a->prep[i].shape, b->face, dir, a->ses.stem[i], 1, NULL, &e))
             note(a, "%s", e.msg);
         lb_blob_unref(a->doc.pred[i]);
         a->doc.pred[i] = b;
         n++;
     }
-    ps_error e;
     if (n && a->doc.model && write_legend(a, dir, &e)) /* the legend, as segment writes it */
         note(a, "%s", e.msg);
     a->box_dirty = 0;

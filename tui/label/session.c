@@ -349,14 +349,15 @@ int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
         sub(s, path, sizeof path, "models/%llu.psm", (unsigned long long)d->model->serial);
         if (ps_model_write(&d->model->m, path, err))
             return err->code;
-        snprintf(path, sizeof path, "%s/model.psm", s->dir);
-        if (ps_model_write(&d->model->m, path, err))
-            return err->code;
         d->model->saved = 1;
     }
-    if (!d->model) { /* an undone training: model.psm must not outlive the document that had it */
+    /* model.psm is the document's model: after an undo that is an older one, already in models/ */
+    uint64_t serial = d->model ? d->model->serial : 0;
+    if (serial != s->model_file) {
         snprintf(path, sizeof path, "%s/model.psm", s->dir);
-        unlink(path);
+        if (d->model ? ps_model_write(&d->model->m, path, err) : (unlink(path) && errno != ENOENT))
+            return d->model ? err->code : ps_fail(err, PS_EFAIL, "cannot remove %s: %s", path, strerror(errno));
+        s->model_file = serial;
     }
     snprintf(path, sizeof path, "%s/session.txt", s->dir);
     ps_afile a;
@@ -661,6 +662,7 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
 {
     memset(s, 0, sizeof *s);
     memset(d, 0, sizeof *d);
+    s->model_file = UINT64_MAX; /* unknown: the first save writes (or removes) model.psm */
     *resumed = 0;
     if (strlen(dir) >= sizeof s->dir - 64)
         return ps_fail(err, PS_EUSAGE, "%s: session path too long", dir);
@@ -811,14 +813,8 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
                                 &sc, err)))
             ps_model_free(out);
     }
-    if (rc == PS_OK && d->nnames) { /* the names the user gave the category's labels */
-        if (!(out->names = calloc((size_t)out->k * PS_LABEL_NAME_MAX, 1))) {
-            ps_model_free(out);
-            rc = ps_fail(err, PS_EFAIL, "out of memory");
-        }
-        for (uint32_t l = 0; rc == PS_OK && l < out->k && l < d->nnames; l++)
-            memcpy(out->names + (size_t)l * PS_LABEL_NAME_MAX, d->names[l], PS_LABEL_NAME_MAX);
-    }
+    if (rc == PS_OK && (rc = ps_model_set_names(out, (const char(*)[PS_LABEL_NAME_MAX])d->names, d->nnames, err)))
+        ps_model_free(out); /* the names the user gave the category's labels */
 done:
     for (size_t r = 0; ref && r < m; r++)
         free(ref[r]);

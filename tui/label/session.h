@@ -70,6 +70,7 @@ typedef struct lb_session {
     ps_seg_params params;
     uint64_t next_serial;
     uint64_t legend_key; /* the names labels/label-names.txt was last written for (0: not yet this run) */
+    uint64_t model_file; /* the serial model.psm holds (0: none; UINT64_MAX: not known yet this run) */
 } lb_session;
 
 /* Sets shape i's clusters labelled by hand to *r (copied; r->n == 0 clears). -1 when out of memory. */

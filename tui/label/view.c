@@ -19,7 +19,7 @@ const char lb_view_keys_help[] =
     "  v                 own graph: clusters take the joint labels (vote) / the nearest label means\n"
     "  [  ]              pick the previous / next cluster of the box (joint graph: a label)\n"
     "  ,  .  N  ;        own graph: its label by hand, previous / next / a new one / the last set\n"
-    "  i                 name the picked cluster's label (typed, Enter; a model trained after keeps it)\n"
+    "  i                 name the picked cluster's label (typed, Enter; the model takes it too)\n"
     "  x                 linear / log axes\n"
     "  u  C-r            undo / redo (every action)\n"
     "  r R e E + - 0     rotate, tilt, zoom, reset the preview\n"
