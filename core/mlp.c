@@ -16,6 +16,7 @@ void ps_mlp_train_params_default(ps_mlp_train_params *p)
     p->lr = 3e-3;
     p->l2 = 1e-4;
     p->seed = 1;
+    p->cancel = NULL, p->cancel_ctx = NULL;
 }
 
 static uint64_t next(uint64_t *s)
@@ -294,6 +295,10 @@ int ps_mlp_train(ps_mlp *m, const double *x, const uint32_t *y, const double *ta
             b1t *= PS_ADAM_B1, b2t *= PS_ADAM_B2;
             gk.adam(m->w, g, mom, vel, nw, wsum > 0 ? wsum : 1, p->l2, p->lr, 1 - b1t, 1 - b2t);
             ps_mlp_sync(m);
+        }
+        if (p->cancel && p->cancel(p->cancel_ctx)) {
+            free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d2), free(d1), free(ord);
+            return ps_fail(err, PS_EFAIL, "cancelled");
         }
     }
     free(g), free(mom), free(vel), free(z), free(h1), free(h2), free(pr), free(d2), free(d1), free(ord);

@@ -23,6 +23,10 @@ typedef struct ps_mlp_train_params {
     double lr;       /* Adam step, default 3e-3 */
     double l2;       /* weight decay, default 1e-4 */
     uint64_t seed;   /* initialisation and shuffling */
+    /* polled after each epoch (NULL: never), possibly from a worker thread: non-zero stops the training
+     * with PS_EFAIL "cancelled" and leaves the network unusable. Never changes what a finished training gives. */
+    int (*cancel)(void *ctx);
+    void *cancel_ctx;
 } ps_mlp_train_params;
 
 void ps_mlp_train_params_default(ps_mlp_train_params *p);

@@ -644,13 +644,31 @@ typedef struct fresh_job {
     atomic_int stop;
 } fresh_job;
 
-/* Task t of a fresh_job: fresh network t, or the warm one after them (the shortest task goes last). */
-static int fresh_task(const fresh_job *J, size_t t)
+/* A fresh_job's poll within a network (after each epoch): once one worker's poll cancels, every network
+ * in progress stops at its next epoch */
+static int fresh_cancel(void *ctx)
 {
-    if (t >= J->nfresh)
-        return ps_mlp_train(J->warm, J->x[0], J->y[0], NULL, J->cw[0], J->n[0], &J->wmp, &J->err[t]);
+    fresh_job *J = ctx;
+    if (atomic_load(&J->stop))
+        return 1;
+    if (J->progress && J->progress(J->pctx, -1, 0)) {
+        atomic_store(&J->stop, 1);
+        return 1;
+    }
+    return 0;
+}
+
+/* Task t of a fresh_job: fresh network t, or the warm one after them (the shortest task goes last). */
+static int fresh_task(fresh_job *J, size_t t)
+{
+    if (t >= J->nfresh) {
+        ps_mlp_train_params wmp = J->wmp;
+        wmp.cancel = fresh_cancel, wmp.cancel_ctx = J;
+        return ps_mlp_train(J->warm, J->x[0], J->y[0], NULL, J->cw[0], J->n[0], &wmp, &J->err[t]);
+    }
     size_t f = t / (size_t)J->count, i = (size_t)J->first + t % (size_t)J->count;
     ps_mlp_train_params mp = J->mp;
+    mp.cancel = fresh_cancel, mp.cancel_ctx = J;
     mp.seed = J->seed + J->salt * (uint64_t)(f + 1) + 7919u * (uint64_t)i;
     int rc = ps_mlp_init(&J->models[f].mlp[i], (int)J->in, 64, (int)J->k, mp.seed, &J->err[t]);
     if (!rc)
@@ -665,7 +683,7 @@ static void fresh_range(void *ctx, size_t b, size_t e, int w)
     for (size_t t = b; t < e; t++) {
         /* a cancel stops the networks not begun; results never depend on it otherwise */
         J->rc[t] = atomic_load(&J->stop) ? ps_fail(&J->err[t], PS_EFAIL, "cancelled") : fresh_task(J, t);
-        if (J->progress && J->progress(J->pctx, -1, 0))
+        if (!atomic_load(&J->stop) && J->progress && J->progress(J->pctx, -1, 0))
             atomic_store(&J->stop, 1);
     }
 }
@@ -720,6 +738,17 @@ static void cut_range(void *ctx, size_t b, size_t e, int w)
     }
 }
 
+typedef struct poll_ctx {
+    ps_progress_fn progress;
+    void *pctx;
+} poll_ctx;
+
+static int poll_cancel(void *ctx)
+{
+    const poll_ctx *c = ctx;
+    return c->progress(c->pctx, -1, 0);
+}
+
 int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
              const ps_seg_params *p, ps_progress_fn progress, void *pctx, ps_model *out, ps_error *err)
 {
@@ -755,6 +784,9 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         for (size_t i = 0; i < sh[s].pg.np; i++)
             w[j->offset[s] + i] = sh[s].pg.area[i];
     ps_mlp_train_params mp = p->mlp;
+    poll_ctx pc = {progress, pctx};
+    if (progress) /* a cancel reaches the network in training within an epoch */
+        mp.cancel = poll_cancel, mp.cancel_ctx = &pc;
     double *cw = malloc((n + 1) * sizeof *cw), *larea = malloc((k + 1) * sizeof *larea);
     if (!cw || !larea) {
         free(cw), free(larea);

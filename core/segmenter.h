@@ -152,9 +152,10 @@ int ps_model_predict_rows(const ps_model *m, const double *in, size_t n, double 
 
 /* Trains on the shapes' patches from initial labels[j->n] and SDPC probabilities P[j->n * k]; labels are
  * updated in place to the final training segmentation. progress (may be NULL) is called after each
- * alternation with (iteration, changed patches), and with iteration -1 (changed 0) after each network of
- * the ensemble: those polls come from any worker thread, so the function must be thread-safe. A non-zero
- * return cancels (PS_EFAIL "cancelled"; after a poll, once the networks already begun are done). */
+ * alternation with (iteration, changed patches), and with iteration -1 (changed 0) after each epoch of
+ * every network and after each network of the ensemble: those polls come from any worker thread, so the
+ * function must be thread-safe. A non-zero return cancels (PS_EFAIL "cancelled"; after a poll, within an
+ * epoch of every network in progress). Polling never changes the result. */
 typedef int (*ps_progress_fn)(void *ctx, int iter, size_t changed);
 int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, const double *P, size_t k,
              const ps_seg_params *p, ps_progress_fn progress, void *pctx, ps_model *out, ps_error *err);
@@ -164,7 +165,7 @@ int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, con
  * the networks of folds[s % nfolds] never saw. Each fold keeps m's parameters (nets excepted), k and feature
  * scale: segmenting a training shape with its fold is how m would do on a new shape. folds[nfolds] are the
  * caller's (ps_model_free each). epochs > 0: each network trains that long instead (the members' twice the
- * first round's, epochs 0). progress (may be NULL) is polled as ps_train polls it, after each network.
+ * first round's, epochs 0). progress (may be NULL) is polled as ps_train polls it (iteration -1).
  * Errors: PS_EUSAGE for fewer than 2 folds, more than j->ns, or nets outside 1..PS_TRAIN_NETS; PS_EFAIL
  * (also "cancelled"). */
 int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,

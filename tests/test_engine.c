@@ -100,15 +100,19 @@ static int train_nets(int threads, int nets, ps_model *m, uint32_t **labels_out)
 
 typedef struct calls {
     atomic_int polls, iterations; /* polls come from worker threads */
-    int cancel_polls;             /* 1: the first poll cancels */
+    int cancel_at;                /* > 0: that poll and every later one cancel */
 } calls;
 
 static int count_calls(void *ctx, int iter, size_t changed)
 {
     (void)changed;
     calls *c = ctx;
-    atomic_fetch_add(iter < 0 ? &c->polls : &c->iterations, 1);
-    return iter < 0 && c->cancel_polls;
+    if (iter >= 0) {
+        atomic_fetch_add(&c->iterations, 1);
+        return 0;
+    }
+    int n = atomic_fetch_add(&c->polls, 1) + 1;
+    return c->cancel_at > 0 && n >= c->cancel_at;
 }
 
 static int train(int threads, ps_model *m, uint32_t **labels_out) { return train_nets(threads, 1, m, labels_out); }
@@ -132,15 +136,19 @@ static void ensemble(void)
         CHECK(same_net(&a.mlp[i], &b.mlp[i]));
     CHECK(!same_net(&a.mlp[0], &a.mlp[1]) && !same_net(&a.mlp[1], &a.mlp[2]));
     CHECK(same_net(&a.mlp[0], &one.mlp[0])); /* the alternating network is the single model's own */
-    /* progress: one call per alternation (up to 2; training stops when no label changes), then one poll
-     * per network (two fresh, the warm one), the same networks; a poll that cancels stops training */
+    /* progress: one call per alternation (up to 2; training stops when no label changes), and polls after
+     * every epoch of every network (15 in the first round) and after each network of the ensemble (two
+     * fresh, the warm one); the same networks as without polls. A poll that cancels stops training within
+     * an epoch: the first one, before the first alternation ends; a late one, in the ensemble's networks,
+     * each stopping at its next epoch */
     calls c = {0, 0, 0};
     ps_model polled;
     uint32_t *lp;
     if (train_with(2, 3, count_calls, &c, NULL, &polled, &lp))
         return;
-    printf("  progress: %d alternations, %d polls\n", atomic_load(&c.iterations), atomic_load(&c.polls));
-    CHECK(atomic_load(&c.iterations) >= 1 && atomic_load(&c.iterations) <= 2 && atomic_load(&c.polls) == 3);
+    int npoll = atomic_load(&c.polls);
+    printf("  progress: %d alternations, %d polls\n", atomic_load(&c.iterations), npoll);
+    CHECK(atomic_load(&c.iterations) >= 1 && atomic_load(&c.iterations) <= 2 && npoll >= 15 + 2 * 30 + 3);
     for (int i = 0; i < 3; i++)
         CHECK(same_net(&a.mlp[i], &polled.mlp[i]));
     ps_model_free(&polled), free(lp);
@@ -148,7 +156,13 @@ static void ensemble(void)
     int rc = PS_OK;
     if (train_with(1, 3, count_calls, &stop, &rc, &polled, &lp))
         return;
-    CHECK(rc == PS_EFAIL && atomic_load(&stop.polls) >= 1);
+    CHECK(rc == PS_EFAIL && atomic_load(&stop.polls) == 1 && atomic_load(&stop.iterations) == 0);
+    free(lp);
+    calls late = {0, 0, npoll - 20}; /* 20 polls before the end: the fresh networks are still training */
+    if (train_with(2, 3, count_calls, &late, &rc, &polled, &lp))
+        return;
+    printf("  cancelled at poll %d of %d: %d polls in all\n", late.cancel_at, npoll, atomic_load(&late.polls));
+    CHECK(rc == PS_EFAIL && atomic_load(&late.polls) <= late.cancel_at + 1); /* the other worker's poll at most */
     free(lp);
     size_t nrow = 0; /* training's labels come before the other members exist */
     for (int i = 0; i < NTRAIN; i++)

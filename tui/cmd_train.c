@@ -29,7 +29,7 @@ static double now(void)
 static int progress(void *ctx, int iter, size_t changed)
 {
     const ps_globals *g = ctx;
-    if (iter >= 0 && !g->quiet) /* -1: a poll between networks, from a worker thread */
+    if (iter >= 0 && !g->quiet) /* -1: a poll after an epoch or a network, from a worker thread */
         fprintf(stderr, "train: iteration %d: %zu patches changed label\n", iter + 1, changed);
     return 0;
 }

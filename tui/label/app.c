@@ -1147,7 +1147,7 @@ static int job_progress(void *ctx, int iter, size_t changed)
 {
     (void)changed;
     lb_app *a = ctx;
-    if (iter >= 0) /* -1: a poll between networks (from a worker thread), which only asks about cancelling */
+    if (iter >= 0) /* -1: a poll after an epoch or a network (from a worker thread), which only asks about cancelling */
         atomic_store(&a->job_step, (size_t)iter + 1);
     return atomic_load(&a->job_cancel);
 }
