@@ -156,7 +156,58 @@ check segment-truncated-model 3 "trunc.psm: truncated model" -- "$P" segment -m 
 check segment-foreign-model 3 "not a peakseg model" -- "$P" segment -m "$m" "$m" -o "$T/segd"
 check segment-bad-shard 2 "--shard: expected K/N" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --shard 3/2
 check bench-no-category 3 "no category found" -- "$P" bench psb "$T/demo"
-check bench-usage 2 "usage: peakseg bench" -- "$P" bench coseg "$T/demo"
+check bench-usage 2 "usage: peakseg bench" -- "$P" bench coco "$T/demo"
+check bench-coseg-none 3 "no category found (expected at least 4 meshes shapes/<id>.off)" -- "$P" bench coseg "$T/demo"
+# COSEG's layout: demo-data writes it (the same meshes, the part types from 1 as gt/); bench coseg runs each
+# set folder. A COSEG copy of a PSB category whose gt/ is the PSB segments + 1 scores exactly as the PSB
+# layout does (the same split, ids and 1-RI); on the semantic gt/, the JSON's accuracy is eval's label
+# accuracy of the written .labels (COSEG style) and its 1-RI is eval's of the written .seg
+"$P" -q demo-data "$T/cs/Creature" --count 6 --seed 11 --faces 6000 --layout coseg &&
+"$P" -q demo-data "$T/ps" --count 6 --seed 11 --faces 6000 || { echo "FAIL demo-data-coseg"; fails=$((fails + 1)); }
+mkdir -p "$T/cp/Copy/gt" && cp -r "$T/cs/Creature/shapes" "$T/cp/Copy/" && for cf in "$T"/ps/data/off/*.off; do
+    ci=$(basename "$cf" .off); awk '{ print $1 + 1 }' "$T/ps/data/seg/Benchmark/$ci/${ci}_0.seg" >"$T/cp/Copy/gt/$ci.seg"; done
+[ "$(sort -n "$T/cs/Creature/gt/1.seg" | head -1)" = 1 ] && cmp -s "$T/cs/Creature/shapes/2.off" "$T/ps/data/off/2.off" &&
+    [ ! -e "$T/cs/Creature/data" ] && grep -qx '3	leg' "$T/cs/Creature/gt/part_names.txt" &&
+    echo "ok   demo-data-coseg-layout" || { echo "FAIL demo-data-coseg-layout"; fails=$((fails + 1)); }
+CQ="--patches 150 --epochs 8 --iters 2 --grid 6"
+"$P" -q bench category "$T/ps" $CQ --json "$T/bp.json" >"$T/bp.txt" 2>&1
+"$P" -q bench coseg "$T/cp" $CQ --json "$T/bc.json" >"$T/bc.txt" 2>&1
+"$P" -q bench coseg "$T/cs" $CQ --json "$T/bs.json" --out "$T/bso" >"$T/bs.txt" 2>&1
+"$P" -q bench category "$T/cs/Creature" $CQ --json "$T/bs1.json" >"$T/bs1.txt" 2>&1
+python3 - "$T" <<'PY' && echo "ok   bench-coseg" || { echo "FAIL bench-coseg"; fails=$((fails + 1)); }
+import json, sys
+T = sys.argv[1]
+p, c, s, s1 = (json.load(open(f"{T}/{n}.json"))["categories"] for n in ("bp", "bc", "bs", "bs1"))
+assert len(p) == len(c) == len(s) == len(s1) == 1 and c[0]["name"] == "Copy" and s[0]["name"] == "Creature"
+p, c, s, s1 = p[0], c[0], s[0], s1[0]
+for k in ("train_ids", "test_ids"):
+    assert p[k] == c[k] == s[k], k
+for part in ("train", "test"):
+    for m in ("rand_index", "cut_discrepancy", "hamming", "gce", "accuracy"):
+        assert p[part][m] == c[part][m], (part, m)
+    assert s[part] == s1[part], part  # bench category on one COSEG set: the same run
+PY
+# the JSON's test scores, recomputed by eval from the files bench coseg wrote
+cok=1; cn=0; sri=0; sacc=0 # (own names: m, g and the like are the script's)
+for ci in $(python3 -c 'import json,sys; print(*json.load(open(sys.argv[1]))["categories"][0]["test_ids"])' "$T/bs.json"); do
+    cg="$T/cs/Creature/gt/$ci.seg"; cm="$T/cs/Creature/shapes/$ci.off"
+    ca=$("$P" -q eval "$T/bso/Creature/$ci.labels" "$cg" --mesh "$cm" --json) || cok=0
+    cr=$("$P" -q eval "$T/bso/Creature/$ci.seg" "$cg" --mesh "$cm" --json) || cok=0
+    sacc=$(python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"]["accuracy"])' "$sacc" "$ca")
+    sri=$(python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"]["rand_index"])' "$sri" "$cr")
+    cn=$((cn + 1))
+done
+python3 -c '
+import json, sys
+t = json.load(open(sys.argv[1]))["categories"][0]["test"]
+n, ri, acc = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+assert n >= 1 and abs(t["rand_index"] - ri / n) < 2e-6 and abs(t["accuracy"] - acc / n) < 2e-6, (t, ri / n, acc / n)
+' "$T/bs.json" "$cn" "$sri" "$sacc" && [ $cok = 1 ] && echo "ok   bench-coseg-eval" || { echo "FAIL bench-coseg-eval"; fails=$((fails + 1)); }
+cp -r "$T/cs" "$T/cbad" && head -5 "$T/cs/Creature/gt/2.seg" >"$T/cbad/Creature/gt/2.seg"
+check bench-coseg-bad-gt 3 "cbad/Creature/gt/2.seg:6: 5 labels for a mesh of" -- "$P" bench coseg "$T/cbad" $CQ
+rm "$T/cbad/Creature/gt/2.seg"
+check bench-coseg-no-gt 3 "mesh 2 has no human segmentation (gt/<id>.seg)" -- "$P" bench coseg "$T/cbad" $CQ
+check bench-coseg-no-root 3 "cannot open" -- "$P" bench coseg "$T/nowhere"
 # the simulated user's variant picking on a small generated category (4 train, 1 test)
 "$P" -q demo-data "$T/cat5" --count 5 --seed 11 || { echo "FAIL demo-data-5"; fails=$((fails + 1)); }
 check bench-pick-preview 0 "merge-flat" -- "$P" bench category "$T/cat5" --try-weights 0.3,1,0.15/1,1,1:closest \

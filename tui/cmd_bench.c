@@ -10,6 +10,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <errno.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -48,17 +50,35 @@ static int folds_done(void *ctx, int step, size_t changed)
 typedef struct human {
     uint32_t *seg[64];
     int n;
-    const uint32_t *intent; /* the simulated user's intended segmentation: one of seg */
+    const uint32_t *intent; /* the simulated user's intended segmentation: one of seg, or own */
+    uint32_t *own;          /* COSEG: its one labelling split into connected segments, as PSB's humans are */
 } human;
 
 static const uint32_t *typical(const human *h, size_t nf);
 
-static int load_humans(const char *root, int id, size_t nf, int intent_first, human *h, ps_error *err)
+/* Where a category's meshes and human segmentations are: PSB's data/off/<id>.off and
+ * data/seg/Benchmark/<id>/<id>_<k>.seg, or COSEG's shapes/<id>.off and gt/<id>.seg (one human each). */
+typedef struct layout {
+    const char *root;
+    int coseg;
+    int sets; /* bench coseg: root holds the sets, each category is root/<name> */
+} layout;
+
+static void mesh_path(const layout *L, int id, char *p, size_t n)
 {
-    h->n = 0;
-    for (int k = 0; k < 64; k++) {
+    snprintf(p, n, L->coseg ? "%s/shapes/%d.off" : "%s/data/off/%d.off", L->root, id);
+}
+
+static int load_humans(const layout *L, int id, const ps_shape *sh, int intent_first, human *h, ps_error *err)
+{
+    size_t nf = sh->mesh.nf;
+    h->n = 0, h->own = NULL;
+    for (int k = 0; k < (L->coseg ? 1 : 64); k++) {
         char p[4096];
-        snprintf(p, sizeof p, "%s/data/seg/Benchmark/%d/%d_%d.seg", root, id, id, k);
+        if (L->coseg)
+            snprintf(p, sizeof p, "%s/gt/%d.seg", L->root, id);
+        else
+            snprintf(p, sizeof p, "%s/data/seg/Benchmark/%d/%d_%d.seg", L->root, id, id, k);
         struct stat st;
         if (stat(p, &st) != 0)
             continue;
@@ -69,13 +89,19 @@ static int load_humans(const char *root, int id, size_t nf, int intent_first, hu
         h->n++;
     }
     if (!h->n)
-        return ps_fail(err, PS_EINPUT, "%s: mesh %d has no human segmentation", root, id);
+        return ps_fail(err, PS_EINPUT, "%s: mesh %d has no human segmentation (%s)", L->root, id,
+                       L->coseg ? "gt/<id>.seg" : "data/seg/Benchmark/<id>/<id>_<k>.seg");
     h->intent = intent_first ? h->seg[0] : typical(h, nf);
+    if (L->coseg) { /* labels (two legs alike): the user intends the segments they make, as on PSB */
+        if (!(h->own = malloc((nf + 1) * sizeof *h->own)) || !ps_segments_from_labels(sh, h->seg[0], h->own))
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        h->intent = h->own;
+    }
     return PS_OK;
 }
 
 typedef struct humans_job {
-    const char *root;
+    const layout *L;
     const int *ids;
     const ps_prepared *sh;
     int intent_first;
@@ -89,14 +115,15 @@ static void humans_range(void *ctx, size_t b, size_t e, int w)
     (void)w;
     humans_job *J = ctx;
     for (size_t i = b; i < e; i++)
-        J->rc[i] = load_humans(J->root, J->ids[i], J->sh[i].shape.mesh.nf, J->intent_first, &J->hum[i], &J->err[i]);
+        J->rc[i] = load_humans(J->L, J->ids[i], &J->sh[i].shape, J->intent_first, &J->hum[i], &J->err[i]);
 }
 
 static void free_humans(human *h)
 {
     for (int k = 0; k < h->n; k++)
         free(h->seg[k]);
-    h->n = 0;
+    free(h->own);
+    h->n = 0, h->own = NULL;
 }
 
 /* the most typical human segmentation: lowest mean 1 - RI to the others */
@@ -899,17 +926,51 @@ static int variant_preview(const ps_prepared *sh, ps_patch_rand *pr, int nt, con
     return rc;
 }
 
-static int bench_category(const char *root, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base,
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+/* A folder category's meshes: the (at most) 20 smallest ids among the folder's <id>.off files. */
+static void folder_ids(const layout *L, result *r)
+{
+    char p[4096];
+    snprintf(p, sizeof p, L->coseg ? "%s/shapes" : "%s/data/off", L->root);
+    DIR *dir = opendir(p);
+    if (!dir)
+        return;
+    int best[21];
+    size_t nb = 0;
+    for (struct dirent *de; (de = readdir(dir));) {
+        char *end, back[300];
+        errno = 0;
+        long id = strtol(de->d_name, &end, 10);
+        if (end == de->d_name || errno || id < 1 || id >= 1 << 30)
+            continue;
+        snprintf(back, sizeof back, "%ld.off", id);
+        if (strcmp(back, de->d_name) != 0) /* exactly <id>.off: mesh_path must name the same file */
+            continue;
+        best[nb++] = (int)id; /* keeps the 20 smallest: insert, sort, drop the largest */
+        qsort(best, nb, sizeof *best, cmp_int);
+        nb = nb > 20 ? 20 : nb;
+    }
+    closedir(dir);
+    for (size_t i = 0; i < nb; i++)
+        r->ids[r->nids++] = best[i];
+}
+
+static int bench_category(const layout *L, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base,
                           const double (*wlist)[PS_N_DESCRIPTORS],
                           const ps_patch_rep *wrep, size_t nw, const ps_globals *g, result *r, ps_error *err)
 {
     memset(r, 0, sizeof *r);
     r->c = c;
-    for (int id = c->first; c->first == 0 ? id < 1 << 20 && r->nids < 20 : id < c->first + 20; id++) {
-        if (c->first == 0 && id == 0)
-            continue; /* a folder category: the first 20 ids present */
+    if (c->first == 0)
+        folder_ids(L, r);
+    for (int id = c->first; c->first != 0 && id < c->first + 20; id++) {
         char p[4096];
-        snprintf(p, sizeof p, "%s/data/off/%d.off", root, id);
+        mesh_path(L, id, p, sizeof p);
         struct stat st;
         if (stat(p, &st) == 0)
             r->ids[r->nids++] = id;
@@ -940,7 +1001,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
     if (rc == PS_OK && (!paths || !pp))
         rc = ps_fail(err, PS_EFAIL, "out of memory");
     for (int i = 0; rc == PS_OK && i < n; i++) {
-        snprintf(paths[i], sizeof paths[i], "%s/data/off/%d.off", root, r->ids[i]);
+        mesh_path(L, r->ids[i], paths[i], sizeof paths[i]);
         pp[i] = paths[i];
     }
     if (rc == PS_OK && (rc = ps_prepare_all(pp, (size_t)n, &p, sh, err)) == PS_OK)
@@ -959,7 +1020,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
             rc = reweight(sh, (size_t)ready, unw, wlist[0], wrep[0], err);
     }
     if (rc == PS_OK) {
-        humans_job hj = {root, r->ids, sh, o->intent_first, hum, calloc((size_t)n, sizeof *hj.rc),
+        humans_job hj = {L, r->ids, sh, o->intent_first, hum, calloc((size_t)n, sizeof *hj.rc),
                          calloc((size_t)n, sizeof *hj.err)};
         if (!hj.rc || !hj.err)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
@@ -1113,7 +1174,7 @@ static int bench_category(const char *root, const psb_category *c, const bench_o
         for (int i = 0; rc == PS_OK && i < n; i++) {
             char stem[32];
             snprintf(stem, sizeof stem, "%d", r->ids[i]);
-            rc = seg_output_write(&sh[i].shape, best_fl[i], dir, stem, 0, NULL, err);
+            rc = seg_output_write(&sh[i].shape, best_fl[i], dir, stem, L->coseg, NULL, err); /* COSEG: labels too */
         }
     }
     for (int i = 0; i < n; i++)
@@ -1143,6 +1204,95 @@ static int number_list(const char *v, double lo, double hi, double scale, double
         q = *end ? end + 1 : end;
     }
     return *n > 0;
+}
+
+static int bench_list(const layout *L, const psb_category *list, size_t nlist, const char *only, const bench_opts *op,
+                      const char *outdir, const char *json, const ps_seg_params *basep,
+                      double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, const ps_globals *g,
+                      result *res);
+
+/* A COSEG set: DIR/shapes/<id>.off (and DIR/gt/<id>.seg), and no PSB data/off beside it. */
+static int is_coseg(const char *dir)
+{
+    char p[4500];
+    struct stat st;
+    snprintf(p, sizeof p, "%.4400s/data/off", dir);
+    if (stat(p, &st) == 0 && S_ISDIR(st.st_mode))
+        return 0;
+    snprintf(p, sizeof p, "%.4400s/shapes", dir);
+    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+static void free_sets(psb_category *sets, size_t n)
+{
+    for (size_t i = 0; sets && i < n; i++)
+        free((char *)sets[i].name);
+    free(sets);
+}
+
+static int cmp_name(const void *a, const void *b)
+{
+    return strcmp(((const psb_category *)a)->name, ((const psb_category *)b)->name);
+}
+
+/* bench coseg ROOT: each folder of ROOT that is a COSEG set, by name (ROOT itself when it is one), as a
+ * category without the paper's numbers. */
+static int coseg_sets(const char *root, psb_category **out, size_t *n, int *in_folders)
+{
+    *out = NULL, *n = 0, *in_folders = 1;
+    size_t cap = 0;
+    psb_category *v = NULL;
+    if (is_coseg(root)) {
+        const char *b = strrchr(root, '/');
+        char name[256];
+        snprintf(name, sizeof name, "%s", b && b[1] ? b + 1 : root);
+        for (size_t l = strlen(name); l > 1 && name[l - 1] == '/'; l--)
+            name[l - 1] = 0;
+        if (!(v = malloc(sizeof *v)) || !(v->name = strdup(name))) {
+            free(v);
+            cli_error("out of memory");
+            return EXIT_FAIL;
+        }
+        v->first = 0, v->paper_train = v->paper_test = NAN;
+        *out = v, *n = 1, *in_folders = 0;
+        return EXIT_OK;
+    }
+    DIR *dir = opendir(root);
+    if (!dir) {
+        cli_error("%s: cannot open: %s", root, strerror(errno));
+        return EXIT_INPUT;
+    }
+    for (struct dirent *de; (de = readdir(dir));) {
+        char p[4400];
+        if (de->d_name[0] == '.')
+            continue;
+        snprintf(p, sizeof p, "%.4000s/%s", root, de->d_name);
+        if (!is_coseg(p))
+            continue;
+        if (*n == cap) {
+            psb_category *w = realloc(v, (cap = cap ? 2 * cap : 16) * sizeof *w);
+            if (!w) {
+                free_sets(v, *n);
+                closedir(dir);
+                cli_error("out of memory");
+                return EXIT_FAIL;
+            }
+            v = w;
+        }
+        if (!(v[*n].name = strdup(de->d_name))) {
+            free_sets(v, *n);
+            closedir(dir);
+            cli_error("out of memory");
+            return EXIT_FAIL;
+        }
+        v[*n].first = 0, v[*n].paper_train = v[*n].paper_test = NAN;
+        (*n)++;
+    }
+    closedir(dir);
+    if (*n)
+        qsort(v, *n, sizeof *v, cmp_name); /* readdir's order is the file system's */
+    *out = v;
+    return EXIT_OK;
 }
 
 static int run(int argc, char **argv, const ps_globals *g)
@@ -1339,7 +1489,7 @@ static int run(int argc, char **argv, const ps_globals *g)
             return cli_usage(&cmd_bench, 0);
         }
     }
-    if (!what || (strcmp(what, "psb") != 0 && strcmp(what, "category") != 0) || !root)
+    if (!what || (strcmp(what, "psb") != 0 && strcmp(what, "category") != 0 && strcmp(what, "coseg") != 0) || !root)
         return cli_usage(&cmd_bench, 0);
     for (size_t v = 0; v < nw; v++) /* a variant without its own anisotropy or tube weight takes --weights' */
         for (int d = 3; d < PS_N_DESCRIPTORS; d++)
@@ -1373,11 +1523,40 @@ static int run(int argc, char **argv, const ps_globals *g)
     const psb_category folder = {"Category", 0, NAN, NAN};
     const psb_category *list = psb_categories;
     size_t nlist = PSB_NCATEGORIES;
-    if (strcmp(what, "category") == 0)
+    layout L = {root, 0, 0};
+    psb_category *sets = NULL; /* bench coseg: one category per set folder */
+    if (strcmp(what, "category") == 0) {
         list = &folder, nlist = 1, only = NULL;
+        L.coseg = is_coseg(root);
+    } else if (strcmp(what, "coseg") == 0) {
+        int rc = coseg_sets(root, &sets, &nlist, &L.sets);
+        if (rc != EXIT_OK)
+            return rc;
+        list = sets, L.coseg = 1;
+    }
+    result *res = calloc(nlist + 1, sizeof *res);
+    if (!res) {
+        free_sets(sets, nlist);
+        cli_error("out of memory");
+        return EXIT_FAIL;
+    }
+    int ret = bench_list(&L, list, nlist, only, &o, outdir, json, &base, wlist, wrep, nw, g, res);
+    free(res);
+    free_sets(sets, nlist);
+    return ret;
+}
+
+/* The categories' runs, their table and JSON. */
+static int bench_list(const layout *L, const psb_category *list, size_t nlist, const char *only, const bench_opts *op,
+                      const char *outdir, const char *json, const ps_seg_params *basep,
+                      double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, const ps_globals *g,
+                      result *res)
+{
+    const bench_opts o = *op;
+    const ps_seg_params base = *basep;
+    const char *root = L->root;
     ps_error err;
     ps_error_clear(&err);
-    result res[PSB_NCATEGORIES];
     size_t nres = 0;
     printf("%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
            "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");
@@ -1389,7 +1568,13 @@ static int run(int argc, char **argv, const ps_globals *g)
                 continue;
         }
         result *r = &res[nres];
-        int rc = bench_category(root, &list[c], &o, outdir, &base, (const double(*)[PS_N_DESCRIPTORS])wlist,
+        char set[4400];
+        layout Lc = *L; /* bench coseg: the set's own folder */
+        if (L->sets) {
+            snprintf(set, sizeof set, "%.4000s/%s", L->root, list[c].name);
+            Lc.root = set;
+        }
+        int rc = bench_category(&Lc, &list[c], &o, outdir, &base, (const double(*)[PS_N_DESCRIPTORS])wlist,
                                 wrep, nw, g, r, &err);
         if (rc)
             return cli_report(&err);
@@ -1427,7 +1612,7 @@ static int run(int argc, char **argv, const ps_globals *g)
         fflush(stdout);
     }
     if (!nres) {
-        cli_error("%s: no category found (expected at least 4 meshes data/off/<id>.off)", root);
+        cli_error("%s: no category found (expected at least 4 meshes %s/<id>.off)", root, L->coseg ? "shapes" : "data/off");
         return EXIT_INPUT;
     }
     double mtr = 0, mte = 0, ptr = 0, pte = 0;
@@ -1516,6 +1701,7 @@ const ps_command cmd_bench = {
     "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--models DIR] [--select oracle|auto]\n"
     "       [--intent typical|first]\n"
     "       category DIR [same options]\n"
+    "       coseg ROOT [same options]\n"
     "--models DIR: each category's final model as DIR/<category>.psm, for `peakseg segment -m`\n"
     "experiments: --graph joint|per-shape, --context, --self-prior, --iters N, --patches N, --lambda X, --gamma X,\n"
     "       --prior-weight X (of -log P_sdpc in training's unary, default 1), --nets N (networks averaged, 1..8,\n"
@@ -1571,7 +1757,11 @@ const ps_command cmd_bench = {
     "test shapes. Scores are means over each mesh's human segmentations, as PSB computes them.\n"
     "--out writes OUT/<Category>/<id>.seg; --json the same table with train_ids and test_ids.\n"
     "'bench category DIR' runs the same protocol on one category in the PSB layout whatever its ids (the\n"
-    "first 20 present), e.g. the generated demo category.\n",
+    "first 20 present), e.g. the generated demo category, or on one COSEG set (DIR/shapes/<id>.off,\n"
+    "DIR/gt/<id>.seg). 'bench coseg ROOT' runs every COSEG set folder of ROOT (or ROOT itself), by name.\n"
+    "COSEG's one labelling per shape is its human: the simulated user intends its connected segments, the\n"
+    "1-RI, CD, HD and GCE compare segments as on PSB, and accuracy compares the predicted labels with gt's\n"
+    "labels (COSEG style); --out also writes OUT/<set>/<id>.labels.\n",
     run,
     NULL,
 };

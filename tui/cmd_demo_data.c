@@ -19,6 +19,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     const char *dir = NULL, *s, *v;
     int is_opt;
     long count = 20, seed = 1, faces = 0;
+    int coseg = 0; /* --layout coseg: shapes/<id>.off and gt/<id>.seg, the part types from 1 */
     while ((s = cli_next(&a, &is_opt))) {
         if (!is_opt) {
             if (dir) {
@@ -32,6 +33,14 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--seed") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 0, 2147483647L, &seed))
                 return EXIT_USAGE;
+        } else if (strcmp(s, "--layout") == 0) {
+            if (!(v = cli_value(&a, s)))
+                return EXIT_USAGE;
+            if (strcmp(v, "psb") != 0 && strcmp(v, "coseg") != 0) {
+                cli_error("--layout: psb or coseg, not '%s'", v);
+                return EXIT_USAGE;
+            }
+            coseg = strcmp(v, "coseg") == 0;
         } else if (strcmp(s, "--faces") == 0) {
             if (!(v = cli_value(&a, s)) || !cli_int(s, v, 5000, 30000, &faces))
                 return EXIT_USAGE;
@@ -43,10 +52,10 @@ static int run(int argc, char **argv, const ps_globals *g)
     if (!dir)
         return cli_usage(&cmd_demo_data, 0);
     char path[4096];
-    snprintf(path, sizeof path, "%s/data/off", dir);
+    snprintf(path, sizeof path, coseg ? "%s/shapes" : "%s/data/off", dir);
     if (fs_mkdirs(path))
         return EXIT_FAIL;
-    snprintf(path, sizeof path, "%s/data/labels", dir);
+    snprintf(path, sizeof path, coseg ? "%s/gt" : "%s/data/labels", dir);
     if (fs_mkdirs(path))
         return EXIT_FAIL;
     ps_error err;
@@ -59,9 +68,14 @@ static int run(int argc, char **argv, const ps_globals *g)
         int rc = ps_creature_make((uint64_t)seed, (int)i, target, g->threads, &c, &err);
         if (rc)
             return cli_report(&err);
-        snprintf(path, sizeof path, "%s/data/off/%ld.off", dir, id);
+        snprintf(path, sizeof path, coseg ? "%s/shapes/%ld.off" : "%s/data/off/%ld.off", dir, id);
         rc = ps_mesh_write(&c.mesh, path, &err);
-        if (!rc) {
+        if (!rc && coseg) { /* COSEG's ground truth: a semantic label per face, from 1 */
+            for (size_t f = 0; f < c.mesh.nt; f++)
+                c.part[f]++;
+            snprintf(path, sizeof path, "%s/gt/%ld.seg", dir, id);
+            rc = ps_seg_write(path, c.part, c.mesh.nt, &err);
+        } else if (!rc) {
             snprintf(path, sizeof path, "%s/data/seg/Benchmark/%ld", dir, id);
             if (fs_mkdirs(path)) {
                 ps_creature_free(&c);
@@ -70,7 +84,7 @@ static int run(int argc, char **argv, const ps_globals *g)
             snprintf(path, sizeof path, "%s/data/seg/Benchmark/%ld/%ld_0.seg", dir, id, id);
             rc = ps_seg_write(path, c.segment, c.mesh.nt, &err);
         }
-        if (!rc) {
+        if (!rc && !coseg) {
             snprintf(path, sizeof path, "%s/data/labels/%ld.labels", dir, id);
             rc = ps_seg_write(path, c.part, c.mesh.nt, &err);
         }
@@ -84,12 +98,12 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     if (g->progress)
         fputc('\n', stderr);
-    snprintf(path, sizeof path, "%s/data/labels/part_names.txt", dir);
+    snprintf(path, sizeof path, coseg ? "%s/gt/part_names.txt" : "%s/data/labels/part_names.txt", dir);
     ps_afile af;
     int rc = ps_afile_open(&af, path, &err);
     if (!rc) {
         for (int k = 0; k < PS_PART_COUNT; k++)
-            fprintf(af.f, "%d\t%s\n", k, ps_part_names[k]);
+            fprintf(af.f, "%d\t%s\n", k + coseg, ps_part_names[k]);
         rc = ps_afile_commit(&af, &err);
     }
     return rc ? cli_report(&err) : EXIT_OK;
@@ -97,7 +111,7 @@ static int run(int argc, char **argv, const ps_globals *g)
 
 const ps_command cmd_demo_data = {
     "demo-data", "generate the demo category (procedural creatures) in the PSB layout",
-    "DIR [--count 20] [--seed S] [--faces N]\n\n"
+    "DIR [--count 20] [--seed S] [--faces N] [--layout psb|coseg]\n\n"
     "Writes DIR/data/off/<id>.off (ids 1..count), the ground truth DIR/data/seg/Benchmark/<id>/<id>_0.seg\n"
     "(one segment per part instance: body, head, each leg, tail, each ear) and DIR/data/labels/<id>.labels\n"
     "(part type per face; names in DIR/data/labels/part_names.txt). Creatures are smooth unions of\n"
@@ -105,7 +119,9 @@ const ps_command cmd_demo_data = {
     "The same seed always gives the same files.\n\n"
     "  --count N   creatures to write (default 20)\n"
     "  --seed S    random seed (default 1)\n"
-    "  --faces N   aim every mesh at N faces (5000..30000; default: varied 8K..22K)\n",
+    "  --faces N   aim every mesh at N faces (5000..30000; default: varied 8K..22K)\n"
+    "  --layout coseg  COSEG's layout instead: DIR/shapes/<id>.off and DIR/gt/<id>.seg, the part type of\n"
+    "              each face from 1 (body 1, head 2, leg 3, tail 4, ear 5; DIR/gt/part_names.txt)\n",
     run,
     NULL,
 };
