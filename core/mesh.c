@@ -1,6 +1,7 @@
 /* mesh.c — validation and triangulation of polygon soups; the only place a ps_mesh is born, so the
  * index-range and finiteness checks live here once for every reader. */
 #include "mesh.h"
+#include "hash.h"
 #include "triangulate.h"
 
 #include <math.h>
@@ -158,4 +159,12 @@ double ps_mesh_diag(const ps_mesh *m)
     ps_mesh_bbox(m, lo, hi);
     return sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                 (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+uint64_t ps_mesh_fingerprint(const ps_mesh *m)
+{
+    uint64_t n[2] = {m->nv, m->nf};
+    uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, n, sizeof n);
+    h = ps_fnv1a64(h, m->v, 3 * m->nv * sizeof *m->v);
+    return h ? h : 1;
 }

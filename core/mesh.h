@@ -45,6 +45,11 @@ int ps_mesh_from_polysoup(const ps_polysoup *s, const char *path, ps_mesh *out, 
 /* Deep copy. */
 int ps_mesh_copy(const ps_mesh *src, ps_mesh *dst, ps_error *err);
 
+/* A hash of what the file says: the vertex positions and the vertex and face counts (not the
+ * triangulation or the orientation repair, which a later version may do differently), so a labelling made
+ * on a mesh can tell whether it still belongs to the file. Never 0. */
+uint64_t ps_mesh_fingerprint(const ps_mesh *m);
+
 /* Axis-aligned bounding box: lo[3], hi[3]. Empty meshes give zeros. */
 void ps_mesh_bbox(const ps_mesh *m, double lo[3], double hi[3]);
 

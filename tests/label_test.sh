@@ -254,6 +254,17 @@ expect name-after-training-undo "grep -qx '0	label0' '$T/segn3/label-names.txt' 
 fresh; label "$U" '<Space><Space>m<Space>mu' "$T/dn9" "$T/cat" $ENGINE
 first=$(ls "$U"/models/*.psm | sort -V | head -1); last=$(ls "$U"/models/*.psm | sort -V | tail -1)
 expect retrain-undo "[ \$(ls '$U/models' | wc -l) = 2 ] && cmp -s '$first' '$U/model.psm' && ! cmp -s '$last' '$U/model.psm' && grep -qx 'model '\$(basename '$first' .psm) '$U/session.txt'"
+# a mesh file replaced after its shape was accepted (the same patch count, so only the fingerprint tells):
+# the shape shows as changed and its labels are set aside; training refuses, naming the file, in the
+# workstation and in `train --session`; accepting it again clears it
+rm -rf "$T/catc"; cp -r "$T/cat" "$T/catc"
+fresh; label "$U" '<Space><Space>' "$T/dc1" "$T/catc" $ENGINE
+cp "$T/catc/data/off/3.off" "$T/catc/data/off/1.off"
+label "$U" 'm' "$T/dc2"
+"$P" -q train --session "$U" -o "$T/mc.psm" >"$T/out" 2>&1; rc=$?
+expect mesh-changed "grep -q '1 .* changed' '$T/dc2' && grep -q 'catc/data/off/1.off: the mesh changed after it was accepted' '$T/dc2' && [ ! -e '$U/model.psm' ] && [ $rc = 3 ] && grep -q 'catc/data/off/1.off: the mesh changed' '$T/out' && [ ! -e '$T/mc.psm' ]"
+label "$U" '<Home><Space>m' "$T/dc3"
+expect mesh-changed-accepted "grep -q 'trained:' '$T/dc3' && ! grep -q ' changed ' '$T/dc3' && [ -s '$U/model.psm' ]"
 fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>ms' "$T/dn6" "$T/cat" $ENGINE
 # refused_at NAME SESSION LINE [MESSAGE]: reopening SESSION fails at the line that reads LINE, with
 # MESSAGE (default: cannot read 'LINE'), and a non-zero exit

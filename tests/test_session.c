@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "../core/hash.h"
 #include "../tui/label/session.h"
 #include "testlib.h"
 
@@ -131,6 +132,71 @@ static void test_round_trip(void)
     lb_session_close(&s2);
 }
 
+/* Labellings keep the fingerprint of the mesh they were made on, and a file of the first version (none)
+ * still reads, its mesh taken as the file's; lb_blob_fits tells a labelling of another mesh. */
+static void test_blobs(void)
+{
+    char dir[4300];
+    snprintf(dir, sizeof dir, "%s-blobs", sdir);
+    lb_session s;
+    lb_doc d;
+    int resumed;
+    ps_error e;
+    ps_seg_params p;
+    ps_seg_params_default(&p);
+    CHECK_OK(lb_session_open(&s, &d, dir, paths, NPATHS, &p, &resumed, &e), &e);
+    lb_blob *b = lb_blob_new(2, 2, 3, 1, s.next_serial++);
+    b->patch[0] = 0, b->patch[1] = 1, b->P[0] = b->P[3] = 0.75, b->P[1] = b->P[2] = 0.25;
+    b->face[0] = 0, b->face[1] = 1, b->face[2] = 1, b->mesh = 0x123456789abcdefull;
+    d.lab[0] = b;
+    CHECK_OK(lb_session_save(&s, &d, &e), &e);
+    char path[4500];
+    snprintf(path, sizeof path, "%s/blobs/%llu.lab", dir, (unsigned long long)b->serial);
+    lb_doc_free(&d);
+    lb_session_close(&s);
+    lb_doc d2;
+    CHECK_OK(lb_session_open(&s, &d2, dir, NULL, 0, NULL, &resumed, &e), &e);
+    CHECK(d2.lab[0] && d2.lab[0]->mesh == 0x123456789abcdefull && d2.lab[0]->face[2] == 1 && d2.lab[0]->P[3] == 0.75);
+    ps_prepared sh;
+    memset(&sh, 0, sizeof sh);
+    sh.shape.mesh.nf = 3, sh.pg.np = 2;
+    CHECK(lb_blob_fits(d2.lab[0], &sh, 0x123456789abcdefull) && !lb_blob_fits(d2.lab[0], &sh, 42));
+    sh.pg.np = 3;
+    CHECK(!lb_blob_fits(d2.lab[0], &sh, 0x123456789abcdefull)); /* other patches */
+    sh.pg.np = 2, sh.shape.mesh.nf = 4;
+    CHECK(!lb_blob_fits(d2.lab[0], &sh, 0x123456789abcdefull)); /* other faces */
+    lb_doc_free(&d2);
+    lb_session_close(&s);
+    /* the same labelling as version 1 wrote it: no fingerprint after the header */
+    size_t len;
+    char *t = slurp(path, &len);
+    size_t head = 8 + 4 + 24 + 4;
+    CHECK(t && len > head + 16);
+    if (t && len > head + 16) {
+        uint32_t one = 1;
+        memcpy(t + 8, &one, 4);
+        memmove(t + head, t + head + 8, len - head - 8);
+        len -= 8;
+        uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, t, len - 8);
+        memcpy(t + len - 8, &h, 8);
+        spit(path, t, len);
+        CHECK_OK(lb_session_open(&s, &d2, dir, NULL, 0, NULL, &resumed, &e), &e);
+        CHECK(d2.lab[0] && d2.lab[0]->mesh == 0 && d2.lab[0]->face[1] == 1 && d2.lab[0]->P[0] == 0.75);
+        CHECK(lb_blob_fits(d2.lab[0], &sh, 42) == 0 && (sh.shape.mesh.nf = 3, lb_blob_fits(d2.lab[0], &sh, 42)));
+        lb_doc_free(&d2);
+        lb_session_close(&s);
+    }
+    free(t);
+    /* ps_mesh_fingerprint: the positions and counts, not the triangles */
+    double v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    uint32_t tri[3] = {0, 1, 2}, tri2[3] = {0, 2, 1}, tf[1] = {0};
+    ps_mesh m = {3, v, 1, tri, tf, 1}, m2 = {3, v, 1, tri2, tf, 1};
+    uint64_t f1 = ps_mesh_fingerprint(&m);
+    CHECK(f1 != 0 && f1 == ps_mesh_fingerprint(&m2));
+    v[4] = 0.5;
+    CHECK(ps_mesh_fingerprint(&m) != f1);
+}
+
 static void test_mutations(void)
 {
     const char *dir = sdir;
@@ -236,6 +302,7 @@ int main(void)
     }
     snprintf(sdir, sizeof sdir, "%s/s", dir);
     RUN(test_round_trip);
+    RUN(test_blobs);
     RUN(test_mutations);
     char cmd[4300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

@@ -59,6 +59,7 @@ static void prep_range(void *ctx, size_t begin, size_t end, int w)
         } else {
             if (hit)
                 atomic_fetch_add(&a->ncached, 1);
+            a->fp[i] = ps_mesh_fingerprint(&a->prep[i].shape.mesh);
             atomic_store(&a->ready[i], 1);
         }
         atomic_fetch_add(&a->nprepared, 1);
@@ -168,9 +169,9 @@ int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg
     a->own = calloc(ns + 1, sizeof *a->own);
     a->own_ok = calloc(ns + 1, sizeof *a->own_ok);
     a->job_pred = calloc(ns + 1, sizeof *a->job_pred);
-    a->key = calloc(ns + 1, sizeof *a->key);
+    a->key = calloc(ns + 1, sizeof *a->key), a->fp = calloc(ns + 1, sizeof *a->fp);
     a->goff = calloc(ns + 2, sizeof *a->goff);
-    if (!a->goff || !a->key || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
+    if (!a->goff || !a->key || !a->fp || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
         lb_app_close(a);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
@@ -220,10 +221,16 @@ void lb_app_close(lb_app *a)
     clear_stack(a->redo, &a->nredo);
     free(a->undo), free(a->redo);
     free(a->prep), free(a->fail), free((void *)a->ready), free(a->joint_of), free(a->own), free(a->own_ok);
-    free(a->job_pred), free(a->key), free(a->jlabel), free(a->olabel), free(a->map), free(a->map0), free(a->face);
+    free(a->job_pred), free(a->key), free(a->fp), free(a->jlabel), free(a->olabel), free(a->map), free(a->map0), free(a->face);
     lb_doc_free(&a->doc);
     lb_session_close(&a->ses);
     memset(a, 0, sizeof *a);
+}
+
+/* Blob b still belongs to prepared shape i (ready): see lb_blob_fits; the fingerprint is cached. */
+static int fits(const lb_app *a, const lb_blob *b, size_t i)
+{
+    return lb_blob_fits(b, &a->prep[i], a->fp[i]);
 }
 
 int lb_app_busy(const lb_app *a)
@@ -236,6 +243,8 @@ lb_state lb_app_state(const lb_app *a, size_t i)
     int r = atomic_load(&a->ready[i]);
     if (r < 0)
         return LB_FAILED;
+    if (r == 1 && ((a->doc.lab[i] && !fits(a, a->doc.lab[i], i)) || (a->doc.pred[i] && !fits(a, a->doc.pred[i], i))))
+        return LB_CHANGED;
     if (a->doc.lab[i])
         return LB_LABELED;
     if (a->doc.pred[i])
@@ -355,7 +364,7 @@ static size_t category_means(const lb_app *a, size_t skip, double **mean)
     }
     for (size_t i = 0; i < a->ses.ns; i++) {
         const lb_blob *b = a->doc.lab[i];
-        if (i == skip || !b || a->ready[i] != 1 || b->np != a->prep[i].pg.np)
+        if (i == skip || !b || a->ready[i] != 1 || !fits(a, b, i))
             continue;
         for (size_t q = 0; q < b->np; q++) {
             uint32_t l = b->patch[q];
@@ -528,9 +537,9 @@ const uint32_t *lb_app_preview(lb_app *a)
     if (atomic_load(&a->ready[i]) != 1)
         return NULL;
     const uint32_t *f = NULL;
-    if (!a->box_dirty && a->doc.lab[i] && a->doc.lab[i]->nf == a->prep[i].shape.mesh.nf)
+    if (!a->box_dirty && a->doc.lab[i] && fits(a, a->doc.lab[i], i))
         f = a->doc.lab[i]->face;
-    else if (!a->box_dirty && a->doc.pred[i] && a->doc.pred[i]->nf == a->prep[i].shape.mesh.nf)
+    else if (!a->box_dirty && a->doc.pred[i] && fits(a, a->doc.pred[i], i))
         f = a->doc.pred[i]->face;
     else if (a->preview_ok)
         f = a->face;
@@ -685,6 +694,7 @@ static lb_blob *make_accepted(lb_app *a, size_t i, ps_error *e)
         lb_blob_unref(b);
         return NULL;
     }
+    b->mesh = a->fp[i];
     a->ses.next_serial++;
     return b;
 }
@@ -772,6 +782,8 @@ int lb_app_take(lb_app *a)
     size_t np = s->pg.np, k = m->k, nf = s->shape.mesh.nf;
     double *prob = malloc((np * k + 1) * sizeof *prob);
     lb_blob *b = lb_blob_new(np, k, nf, 1, a->ses.next_serial);
+    if (b)
+        b->mesh = a->fp[i];
     ps_error e;
     char dir[4200];
     snprintf(dir, sizeof dir, "%s/labels", a->ses.dir);
@@ -1079,7 +1091,7 @@ static void sync_files(lb_app *a, const lb_doc *old)
             char dir[4200], path[4400];
             snprintf(dir, sizeof dir, "%s/%s", a->ses.dir, sub[w]);
             ps_error e;
-            if (now && atomic_load(&a->ready[i]) == 1 && now->nf == a->prep[i].shape.mesh.nf) {
+            if (now && atomic_load(&a->ready[i]) == 1 && fits(a, now, i)) {
                 if (seg_output_write(&a->prep[i].shape, now->face, dir, a->ses.stem[i], 1, NULL, &e))
                     note(a, "%s", e.msg);
             } else if (!now) {
@@ -1172,6 +1184,8 @@ static void *job_main(void *arg)
             }
             const ps_prepared *s = &a->prep[i];
             lb_blob *b = lb_blob_new(s->pg.np, m->k, s->shape.mesh.nf, 0, 0);
+            if (b)
+                b->mesh = a->fp[i];
             if (!b)
                 rc = ps_fail(&e, PS_EFAIL, "out of memory");
             else if ((rc = ps_segment(m, s, NULL, NULL, b->face, &e)))
@@ -1350,6 +1364,18 @@ int lb_app_poll(lb_app *a)
     if (atomic_load(&a->job) != LB_JOB_NONE && atomic_load(&a->job_done)) {
         finish_job(a);
         changed = 1;
+    }
+    if (!a->changed_noted && atomic_load(&a->nprepared) == a->ses.ns) { /* once every shape is loaded */
+        a->changed_noted = 1;
+        size_t n = 0, first = 0;
+        for (size_t i = 0; i < a->ses.ns; i++)
+            if (lb_app_state(a, i) == LB_CHANGED && !n++)
+                first = i;
+        if (n) {
+            note(a, "%s%s changed after labelling: accept again or restore the file", a->ses.path[first],
+                 n > 1 ? " (and others)" : "");
+            changed = 1;
+        }
     }
     return changed;
 }

@@ -10,7 +10,8 @@
 
 #include "session.h"
 
-typedef enum lb_state { LB_PENDING = 0, LB_UNLABELED, LB_LABELED, LB_PREDICTED, LB_FAILED } lb_state;
+/* LB_CHANGED: its mesh file changed after it was labelled or predicted (lb_blob_fits): accept it again */
+typedef enum lb_state { LB_PENDING = 0, LB_UNLABELED, LB_LABELED, LB_PREDICTED, LB_FAILED, LB_CHANGED } lb_state;
 typedef enum lb_job { LB_JOB_NONE = 0, LB_JOB_TRAIN, LB_JOB_SEGMENT } lb_job;
 
 typedef struct lb_graph { /* what the decision graph panel shows: a view of a ps_dpc and its rows */
@@ -30,6 +31,8 @@ typedef struct lb_app {
     ps_prepared *prep;
     char **fail;            /* ns: why a shape could not be prepared */
     uint64_t *key;          /* ns: content keys (see prep_cache.h) */
+    uint64_t *fp;           /* ns: each prepared mesh's ps_mesh_fingerprint (set before ready is) */
+    int changed_noted;      /* the shapes whose mesh changed since they were labelled have been reported */
     atomic_int *ready;      /* ns: 0 pending, 1 ready, -1 failed */
     atomic_size_t nprepared, ncached;
     atomic_int graph_state; /* the joint decision graph can be drawn: 0 pending, 1 ready, -1 failed */

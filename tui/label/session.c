@@ -20,7 +20,7 @@
 #include "../fsutil.h"
 #include "../mesh_list.h"
 
-#define BLOB_VERSION 1u
+#define BLOB_VERSION 2u /* 2: the mesh fingerprint after the header; 1 is still read */
 #define SESSION_MAGIC "peakseg-session 1"
 
 lb_blob *lb_blob_new(size_t np, size_t k, size_t nf, int accepted, uint64_t serial)
@@ -39,6 +39,11 @@ lb_blob *lb_blob_new(size_t np, size_t k, size_t nf, int accepted, uint64_t seri
         return NULL;
     }
     return b;
+}
+
+int lb_blob_fits(const lb_blob *b, const ps_prepared *s, uint64_t fingerprint)
+{
+    return b->nf == s->shape.mesh.nf && (!b->patch || b->np == s->pg.np) && (!b->mesh || b->mesh == fingerprint);
 }
 
 lb_blob *lb_blob_ref(lb_blob *b)
@@ -197,8 +202,9 @@ static int blob_write(const lb_session *s, lb_blob *b, ps_error *err)
     uint64_t v[3] = {b->np, b->k, b->nf};
     uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, "PEAKSEGL", 8);
     h = ps_fnv1a64(h, &ver, 4), h = ps_fnv1a64(h, v, sizeof v), h = ps_fnv1a64(h, &acc, 4);
+    h = ps_fnv1a64(h, &b->mesh, 8);
     int ok = fwrite("PEAKSEGL", 8, 1, a.f) == 1 && fwrite(&ver, 4, 1, a.f) == 1 && fwrite(v, sizeof v, 1, a.f) == 1 &&
-             fwrite(&acc, 4, 1, a.f) == 1;
+             fwrite(&acc, 4, 1, a.f) == 1 && fwrite(&b->mesh, 8, 1, a.f) == 1;
     if (acc) {
         h = ps_fnv1a64(h, b->patch, b->np * 4), h = ps_fnv1a64(h, b->P, b->np * b->k * 8);
         ok = ok && fwrite(b->patch, 4, b->np, a.f) == b->np && fwrite(b->P, 8, b->np * b->k, a.f) == b->np * b->k;
@@ -224,15 +230,17 @@ static lb_blob *blob_read(const lb_session *s, uint64_t serial, ps_error *err)
     if (ps_read_file(path, &buf, &len, err))
         return NULL;
     lb_blob *b = NULL;
-    uint32_t ver, acc;
-    uint64_t v[3];
+    uint32_t ver = 0, acc;
+    uint64_t v[3], mesh = 0;
     size_t head = 8 + 4 + 24 + 4;
     if (len < head + 8 || memcmp(buf, "PEAKSEGL", 8) != 0) {
         ps_fail(err, PS_EINPUT, "%s: not a peakseg labelling", path);
         goto done;
     }
     memcpy(&ver, buf + 8, 4), memcpy(v, buf + 12, 24), memcpy(&acc, buf + 36, 4);
-    if (ver != BLOB_VERSION || acc > 1 || v[0] > (1u << 30) || v[1] > 256 || v[2] > (1u << 30)) {
+    if (ver == 2 && len >= head + 16) /* version 1 has no fingerprint: its mesh is taken as the file's */
+        memcpy(&mesh, buf + head, 8), head += 8;
+    if ((ver != 1 && ver != 2) || acc > 1 || v[0] > (1u << 30) || v[1] > 256 || v[2] > (1u << 30)) {
         ps_fail(err, PS_EINPUT, "%s: unknown version or impossible sizes", path);
         goto done;
     }
@@ -252,7 +260,7 @@ static lb_blob *blob_read(const lb_session *s, uint64_t serial, ps_error *err)
         memcpy(b->P, p, v[0] * v[1] * 8), p += v[0] * v[1] * 8;
     }
     memcpy(b->face, p, v[2] * 4);
-    b->saved = 1;
+    b->mesh = mesh, b->saved = 1;
 done:
     free(buf);
     return b;
@@ -755,6 +763,10 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
             if (d->lab[i]->np != shapes[i].pg.np)
                 return ps_fail(err, PS_EINPUT, "%s: its accepted labels are for %zu patches, it has %zu", s->path[i],
                                d->lab[i]->np, shapes[i].pg.np);
+            if (!lb_blob_fits(d->lab[i], &shapes[i], ps_mesh_fingerprint(&shapes[i].shape.mesh)))
+                /* the same counts, another mesh: its labels mean nothing there */
+                return ps_fail(err, PS_EINPUT, "%s: the mesh changed after it was accepted; accept it again or restore "
+                               "the file", s->path[i]);
             m++, n += d->lab[i]->np;
             K = d->lab[i]->k > K ? d->lab[i]->k : K;
         }

@@ -20,8 +20,13 @@ typedef struct lb_blob {
     uint32_t *patch; /* np, or NULL for a prediction */
     double *P;       /* np*k, or NULL */
     uint32_t *face;  /* nf */
+    uint64_t mesh;   /* ps_mesh_fingerprint of the mesh it was made on; 0: not known (a version-1 file) */
     int saved;
 } lb_blob;
+
+/* 1 when b still belongs to shape s: the same faces (and patches, for an accepted one) and, where known,
+ * the same mesh. A mesh file edited or replaced after its shape was labelled gives 0. */
+int lb_blob_fits(const lb_blob *b, const ps_prepared *s, uint64_t fingerprint); /* ps_mesh_fingerprint of s */
 
 typedef struct lb_modelref {
     int refs;
@@ -109,7 +114,7 @@ int lb_session_log(lb_session *s, const char *line, ps_error *err);
  * With the parameter tune-folds, an accepted shape's DIR/reference/<stem>.seg (a painted segmentation,
  * one id per face of the file) is what the tuning agrees with instead of its trained labels.
  * Errors: PS_EUSAGE with fewer than 2 accepted shapes or one label in all; PS_EINPUT naming a reference's
- * file and line. */
+ * file and line, or a mesh file that changed after its shape was accepted. */
 /* The model carries the document's label names. */
 int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_doc *d, ps_progress_fn progress,
                      void *pctx, ps_model *out, ps_error *err);

@@ -219,7 +219,7 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
 
 static const char *state_name(lb_state s)
 {
-    static const char *n[] = {"pending", "unlabeled", "labeled", "predicted", "failed"};
+    static const char *n[] = {"pending", "unlabeled", "labeled", "predicted", "failed", "changed"};
     return n[s];
 }
 
