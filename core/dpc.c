@@ -4,6 +4,8 @@
 #include "dpc.h"
 #include "dpc_cutoff.h"
 #include "dpc_density.h"
+#include "dist2.h"
+#include "kdtree.h"
 #include "parallel.h"
 
 #include <math.h>
@@ -41,13 +43,7 @@ typedef struct job {
     ps_dpc *d;
 } job;
 
-static double dist2(const double *a, const double *b, size_t dim)
-{
-    double s = 0;
-    for (size_t k = 0; k < dim; k++)
-        s += (a[k] - b[k]) * (a[k] - b[k]);
-    return s;
-}
+static double dist2(const double *a, const double *b, size_t dim) { return ps_dist2(a, b, dim); }
 
 /* i is denser than k: higher rho, ties to the lower index */
 static int denser(const ps_dpc *d, size_t k, size_t i) { return d->rho[k] > d->rho[i] || (d->rho[k] == d->rho[i] && k < i); }
@@ -365,6 +361,7 @@ typedef struct soft_job {
     size_t k, r0;
     double *P;
     atomic_int oom;
+    const struct ps_kdtree *tree; /* k trees, one per label's points; NULL: a full scan per row */
 } soft_job;
 
 static void soft_range(void *ctx, size_t b, size_t e, int w)
@@ -383,11 +380,15 @@ static void soft_range(void *ctx, size_t b, size_t e, int w)
     for (size_t i = S->r0 + b; i < S->r0 + e; i++) {
         for (size_t l = 0; l < k; l++)
             near[l] = INFINITY;
-        for (size_t j = 0; j < d->n; j++) { /* squared distances: the kernel needs no square root */
-            double dd = j == i ? 0 : dist2(x + i * d->dim, x + j * d->dim, d->dim);
-            if (dd < near[S->label[j]])
-                near[S->label[j]] = dd;
-        }
+        if (S->tree) /* the same minima as the scan below, bit for bit (kdtree.h) */
+            for (size_t l = 0; l < k; l++)
+                near[l] = ps_kdtree_nearest2(&S->tree[l], x + i * d->dim, INFINITY);
+        else
+            for (size_t j = 0; j < d->n; j++) { /* squared distances: the kernel needs no square root */
+                double dd = j == i ? 0 : dist2(x + i * d->dim, x + j * d->dim, d->dim);
+                if (dd < near[S->label[j]])
+                    near[S->label[j]] = dd;
+            }
         /* relative to the nearest cluster, so exp never underflows for all of them at once */
         double m = INFINITY, sum = 0;
         double *row = S->P + (i - S->r0) * k;
@@ -404,14 +405,62 @@ static void soft_range(void *ctx, size_t b, size_t e, int w)
     free(near);
 }
 
-int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, size_t r0, size_t r1,
-                     double *P, ps_error *err)
+int ps_dpc_soft_index_build(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, ps_dpc_soft_index *out,
+                            ps_error *err)
+{
+    out->k = k;
+    out->tree = calloc(k + 1, sizeof *out->tree);
+    uint32_t *idx = malloc((d->n + 1) * sizeof *idx);
+    size_t *start = calloc(k + 2, sizeof *start);
+    int ok = idx && start && out->tree;
+    for (size_t j = 0; ok && j < d->n; j++) /* the points of each label, in index order */
+        start[label[j] + 2]++;
+    for (size_t l = 0; ok && l < k; l++)
+        start[l + 2] += start[l + 1];
+    for (size_t j = 0; ok && j < d->n; j++)
+        idx[start[label[j] + 1]++] = (uint32_t)j;
+    for (size_t l = 0; ok && l < k; l++)
+        ok = ps_kdtree_build(&out->tree[l], x, d->dim, idx + start[l], start[l + 1] - start[l]) == 0;
+    free(idx), free(start);
+    if (!ok) {
+        ps_dpc_soft_index_free(out);
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    }
+    return PS_OK;
+}
+
+void ps_dpc_soft_index_free(ps_dpc_soft_index *ix)
+{
+    for (size_t l = 0; ix->tree && l < ix->k; l++)
+        ps_kdtree_free(&ix->tree[l]);
+    free(ix->tree);
+    ix->tree = NULL, ix->k = 0;
+}
+
+int ps_dpc_soft_rows_ix(const ps_dpc *d, const double *x, const uint32_t *label, size_t k,
+                        const ps_dpc_soft_index *ix, size_t r0, size_t r1, double *P, ps_error *err)
 {
     if (r0 > r1 || r1 > d->n)
         return ps_fail(err, PS_EUSAGE, "rows %zu..%zu outside 0..%zu", r0, r1, d->n);
-    soft_job S = {d, x, label, k, r0, P, 0};
+    if (ix && ix->k != k)
+        return ps_fail(err, PS_EUSAGE, "an index of %zu labels for %zu", ix->k, k);
+    soft_job S = {d, x, label, k, r0, P, 0, ix ? ix->tree : NULL};
+    ps_dpc_soft_index own = {NULL, 0};
+    /* a full scan per row costs rows x n; the trees, n log n once */
+    if (!ix && (double)(r1 - r0) * (double)d->n > 4e6) {
+        if (ps_dpc_soft_index_build(d, x, label, k, &own, err))
+            return err->code;
+        S.tree = own.tree;
+    }
     ps_parallel_for(d->threads, r1 - r0, 64, soft_range, &S);
+    ps_dpc_soft_index_free(&own);
     return atomic_load(&S.oom) ? ps_fail(err, PS_EFAIL, "out of memory") : PS_OK;
+}
+
+int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, size_t r0, size_t r1,
+                     double *P, ps_error *err)
+{
+    return ps_dpc_soft_rows_ix(d, x, label, k, NULL, r0, r1, P, err);
 }
 
 void ps_dpc_fold(const double *Pc, size_t n, size_t kc, const uint32_t *map, size_t k, double *P)

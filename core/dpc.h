@@ -60,6 +60,19 @@ int ps_dpc_soft(const ps_dpc *d, const double *x, const uint32_t *label, size_t 
 int ps_dpc_soft_rows(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, size_t r0, size_t r1,
                      double *P, ps_error *err);
 
+/* The nearest-point search ps_dpc_soft_rows builds for a labelling (one kd-tree per label, kdtree.h), kept
+ * for many calls on the same d, x, label and k: the same rows, without rebuilding it each call. */
+typedef struct ps_dpc_soft_index {
+    struct ps_kdtree *tree; /* k of them */
+    size_t k;
+} ps_dpc_soft_index;
+int ps_dpc_soft_index_build(const ps_dpc *d, const double *x, const uint32_t *label, size_t k, ps_dpc_soft_index *out,
+                            ps_error *err);
+void ps_dpc_soft_index_free(ps_dpc_soft_index *ix);
+/* ps_dpc_soft_rows through ix (NULL: as ps_dpc_soft_rows). */
+int ps_dpc_soft_rows_ix(const ps_dpc *d, const double *x, const uint32_t *label, size_t k,
+                        const ps_dpc_soft_index *ix, size_t r0, size_t r1, double *P, ps_error *err);
+
 /* Cluster rows Pc[n*kc] folded onto labels: cluster c counts for label map[c], each label takes the largest
  * weight among its clusters (the nearest of its points, as in ps_dpc_soft), rows renormalised into
  * P[n*k]. A point's own cluster weighs most in its row, so its own label stays its most probable however

@@ -9,7 +9,9 @@
 
 #include "../core/dpc.h"
 #include "../core/dpc_cutoff.h"
+#include "../core/dist2.h"
 #include "../core/dpc_density.h"
+#include "../core/kdtree.h"
 #include "../core/metrics.h"
 #include "../core/segmenter.h"
 
@@ -279,6 +281,75 @@ static void nearest_denser_exact(void)
     }
 }
 
+/* The soft rows from the per-label kd-trees (taken when rows x points exceed 4M) against a full scan
+ * written out here, bit for bit: clumped points with duplicates and a flat axis, in 1, 3 and 6
+ * dimensions, for 1 and 2 threads; and the tree alone against a scan for queries near and far. */
+static void soft_trees_exact(void)
+{
+    size_t dims[] = {1, 3, 6};
+    for (int c = 0; c < 3; c++) {
+        size_t n = 3000, dim = dims[c], k = 4 + (size_t)c;
+        double *x = malloc(n * dim * sizeof *x);
+        uint32_t *lab = malloc(n * sizeof *lab);
+        for (size_t i = 0; i < n; i++) {
+            for (size_t a = 0; a < dim; a++)
+                x[i * dim + a] = i % 5 == 4 ? x[(i - 1) * dim + a]
+                                 : a == 1 ? 0.25 /* flat */ : (double)(i % k) * 2 + 0.5 * gauss();
+            lab[i] = (uint32_t)((i % k + (i % 11 == 0)) % k); /* mostly by clump, some strays */
+        }
+        ps_dpc d;
+        memset(&d, 0, sizeof d);
+        d.n = n, d.dim = dim, d.dc = 0.7;
+        double *P = malloc(n * k * sizeof *P), *near = malloc(k * sizeof *near);
+        size_t bad = 0;
+        for (int threads = 1; threads <= 2; threads++) {
+            d.threads = threads;
+            ps_error e;
+            CHECK_OK(ps_dpc_soft(&d, x, lab, k, P, &e), &e);
+            for (size_t i = 0; i < n; i++) {
+                for (size_t l = 0; l < k; l++)
+                    near[l] = INFINITY;
+                for (size_t j = 0; j < n; j++) {
+                    double s2 = 0;
+                    for (size_t a = 0; a < dim; a++)
+                        s2 += (x[i * dim + a] - x[j * dim + a]) * (x[i * dim + a] - x[j * dim + a]);
+                    near[lab[j]] = fmin(near[lab[j]], s2);
+                }
+                double m = INFINITY, sum = 0, row[16];
+                for (size_t l = 0; l < k; l++)
+                    m = fmin(m, near[l]);
+                for (size_t l = 0; l < k; l++)
+                    sum += row[l] = exp(-(near[l] - m) / (2 * d.dc * d.dc));
+                for (size_t l = 0; l < k; l++)
+                    bad += P[i * k + l] != row[l] / sum;
+            }
+        }
+        CHECK(bad == 0);
+        /* the tree alone: all points, queries at the points, between them and far outside */
+        uint32_t *all = malloc(n * sizeof *all);
+        for (size_t i = 0; i < n; i++)
+            all[i] = (uint32_t)i;
+        ps_kdtree t;
+        CHECK(ps_kdtree_build(&t, x, dim, all, n) == 0);
+        size_t wrong = 0;
+        double q[6];
+        for (size_t r = 0; r < 600; r++) {
+            for (size_t a = 0; a < dim; a++)
+                q[a] = r < 200 ? x[(r * 13 % n) * dim + a] : (r < 400 ? 1 : 40) * gauss() + (double)(r % k);
+            double best = INFINITY;
+            for (size_t j = 0; j < n; j++)
+                best = fmin(best, ps_dist2(q, x + j * dim, dim));
+            wrong += ps_kdtree_nearest2(&t, q, INFINITY) != best || ps_kdtree_nearest2(&t, q, best / 2) != best / 2;
+        }
+        CHECK(wrong == 0);
+        ps_kdtree_free(&t);
+        ps_kdtree empty;
+        CHECK(ps_kdtree_build(&empty, x, dim, all, 0) == 0 && ps_kdtree_nearest2(&empty, q, INFINITY) == INFINITY);
+        ps_kdtree_free(&empty);
+        free(all), free(x), free(lab), free(P), free(near);
+    }
+}
+
 /* Cluster rows folded onto labels equal the soft rows of the labels themselves (each label's nearest
  * point), and keep every point's own label its most probable even where several clusters share the other
  * label. Five blobs cut into 12 clusters, 10 of them mapped onto label 0 and one each onto 1 and 2. */
@@ -428,6 +499,7 @@ int main(void)
 {
     RUN(blobs);
     RUN(nearest_denser_exact);
+    RUN(soft_trees_exact);
     RUN(per_shape_consistent);
     RUN(naive_graph);
     RUN(tiled_density);

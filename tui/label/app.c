@@ -654,7 +654,7 @@ int lb_app_set_shape(lb_app *a, long delta)
 }
 
 /* The accepted labelling of shape i from the current graph (joint: its rows; per-shape: its own graph). */
-static lb_blob *make_accepted(lb_app *a, size_t i, ps_error *e)
+static lb_blob *make_accepted(lb_app *a, size_t i, const ps_dpc_soft_index *ix, ps_error *e)
 {
     const ps_prepared *s = &a->prep[i];
     size_t np = s->pg.np, nf = s->shape.mesh.nf, k = a->ncenters;
@@ -667,7 +667,7 @@ static lb_blob *make_accepted(lb_app *a, size_t i, ps_error *e)
             return NULL;
         }
         memcpy(b->patch, a->jlabel + r0, np * sizeof *b->patch);
-        if (ps_dpc_soft_rows(&a->jdpc, a->joint.x, a->jlabel, k, r0, r0 + np, b->P, e)) {
+        if (ps_dpc_soft_rows_ix(&a->jdpc, a->joint.x, a->jlabel, k, ix, r0, r0 + np, b->P, e)) {
             lb_blob_unref(b);
             return NULL;
         }
@@ -722,10 +722,14 @@ int lb_app_accept(lb_app *a, int all)
     size_t done = 0;
     char labdir[4200];
     snprintf(labdir, sizeof labdir, "%s/labels", a->ses.dir);
+    /* every shape's soft rows search the same joint labelling: its trees are built once (10.6 s to 2 s
+     * for 200 shapes, BENCHMARKS.md) */
+    ps_dpc_soft_index ix = {NULL, 0};
+    int have_ix = all && ps_dpc_soft_index_build(&a->jdpc, a->joint.x, a->jlabel, a->ncenters, &ix, &e) == PS_OK;
     for (size_t i = all ? 0 : cur; i < (all ? a->ses.ns : cur + 1); i++) {
         if (atomic_load(&a->ready[i]) != 1 || (all && a->doc.lab[i]) || (!a->doc.per_shape && a->joint_of[i] < 0))
             continue;
-        lb_blob *b = make_accepted(a, i, &e);
+        lb_blob *b = make_accepted(a, i, have_ix ? &ix : NULL, &e);
         if (!b || seg_output_write(&a->prep[i].shape, b->face, labdir, a->ses.stem[i], 1, NULL, &e)) {
             lb_blob_unref(b);
             note(a, "accept %s: %s", a->ses.stem[i], e.msg);
@@ -735,6 +739,7 @@ int lb_app_accept(lb_app *a, int all)
         a->doc.lab[i] = b;
         done++;
     }
+    ps_dpc_soft_index_free(&ix);
     if (!done) {
         lb_doc_free(&a->doc);
         a->doc = a->undo[--a->nundo];
