@@ -522,11 +522,11 @@ static void count_preview(lb_app *a, const uint32_t *face)
     const ps_prepared *s = &a->prep[a->doc.cur];
     size_t nf = s->shape.mesh.nf;
     uint32_t *tmp = malloc((nf + 1) * sizeof *tmp);
-    unsigned char seen[256] = {0};
+    memset(a->shown, 0, sizeof a->shown);
     a->nclusters = 0;
     for (size_t f = 0; f < nf; f++)
-        if (face[f] < 256 && !seen[face[f]])
-            seen[face[f]] = 1, a->nclusters++;
+        if (face[f] < 256 && !a->shown[face[f]])
+            a->shown[face[f]] = 1, a->nclusters++;
     a->nsegments = tmp ? ps_segments_from_labels(&s->shape, face, tmp) : 0;
     free(tmp);
 }

@@ -59,6 +59,7 @@ typedef struct lb_app {
     long pick;              /* the box's cluster the `,` `.` `N` `i` keys label or name, or -1 (a view: not undone) */
     uint32_t *face;         /* the current shape's face labels (preview) */
     size_t face_n, nclusters, nsegments;
+    unsigned char shown[256]; /* the labels (below 256) of the last preview lb_app_preview returned */
     int preview_ok;         /* face[] holds a labelling of the current shape */
     /* undo / redo */
     lb_doc *undo, *redo;

@@ -264,15 +264,11 @@ static int cell_pair(lb_view *v, int fg, int bg)
 
 /* One row under the preview: each label it shows, as a block of its colour, its id and its name, as many
  * as fit (with no colours, ids and names only). */
-static void draw_legend(lb_view *v, const lb_app *a, const uint32_t *face, size_t nf, int y, int x, int w)
+static void draw_legend(lb_view *v, const lb_app *a, int y, int x, int w)
 {
-    unsigned char seen[256] = {0};
-    for (size_t f = 0; f < nf; f++)
-        if (face[f] < 256)
-            seen[face[f]] = 1;
     int at = 0;
     for (uint32_t l = 0; l < 256; l++) {
-        if (!seen[l])
+        if (!a->shown[l]) /* counted with the preview (lb_app_preview) */
             continue;
         const char *nm = lb_doc_name(&a->doc, l);
         char item[64];
@@ -364,7 +360,7 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
         }
     free(cells);
     if (legend)
-        draw_legend(v, a, face, s->shape.mesh.nf, y + 1 + ch, x + 1, cw);
+        draw_legend(v, a, y + 1 + ch, x + 1, cw);
 }
 
 static void draw_status(lb_view *v, lb_app *a, int y, int w)
