@@ -265,6 +265,14 @@ label "$U" 'm' "$T/dc2"
 expect mesh-changed "grep -q '1 .* changed' '$T/dc2' && grep -q 'catc/data/off/1.off: the mesh changed after it was accepted' '$T/dc2' && [ ! -e '$U/model.psm' ] && [ $rc = 3 ] && grep -q 'catc/data/off/1.off: the mesh changed' '$T/out' && [ ! -e '$T/mc.psm' ]"
 label "$U" '<Home><Space>m' "$T/dc3"
 expect mesh-changed-accepted "grep -q 'trained:' '$T/dc3' && ! grep -q ' changed ' '$T/dc3' && [ -s '$U/model.psm' ]"
+# a segmentation painted elsewhere in reference/: the status bar gives the preview's 1-RI against it (0 for
+# the accepted labelling itself, more once the box moves off it); one of the wrong length is named
+fresh; label "$U" '<Space>' "$T/dr1" "$T/cat" $ENGINE
+mkdir -p "$U/reference" && cp "$U/labels/1.seg" "$U/reference/1.seg" && head -3 "$U/labels/1.seg" >"$U/reference/2.seg"
+label "$U" '<Home>' "$T/dr2"
+label "$U" '<Home><S-Left><S-Left><S-Down><S-Down>' "$T/dr3"
+label "$U" '<Home>n' "$T/dr4"
+expect reference-score "grep -q 'ref 1-RI 0.000 ' '$T/dr2' && grep -q 'ref 1-RI 0\.[0-9]*[1-9]' '$T/dr3' && grep -q 'reference/2.seg:4: 3 labels for a mesh of' '$T/dr4' && ! grep -q 'ref 1-RI' '$T/dr4'"
 fresh; label "$U" ']ibody<Enter>]ilegs<Enter><Space><Space>ms' "$T/dn6" "$T/cat" $ENGINE
 # refused_at NAME SESSION LINE [MESSAGE]: reopening SESSION fails at the line that reads LINE, with
 # MESSAGE (default: cannot read 'LINE'), and a non-zero exit

@@ -13,6 +13,7 @@
 #include "../../core/hungarian.h"
 #include "../../core/label_vote.h"
 #include "../../core/metrics.h"
+#include "../../core/seg_io.h"
 #include "../../core/parallel.h"
 #include "../../core/prep_cache.h"
 #include "../../render/palette.h"
@@ -170,8 +171,9 @@ int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg
     a->own_ok = calloc(ns + 1, sizeof *a->own_ok);
     a->job_pred = calloc(ns + 1, sizeof *a->job_pred);
     a->key = calloc(ns + 1, sizeof *a->key), a->fp = calloc(ns + 1, sizeof *a->fp);
+    a->ref = calloc(ns + 1, sizeof *a->ref), a->ref_read = calloc(ns + 1, 1), a->ref_score = NAN;
     a->goff = calloc(ns + 2, sizeof *a->goff);
-    if (!a->goff || !a->key || !a->fp || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
+    if (!a->goff || !a->key || !a->fp || !a->ref || !a->ref_read || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
         lb_app_close(a);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
@@ -210,7 +212,7 @@ void lb_app_close(lb_app *a)
     for (size_t i = 0; a->prep && i < a->ses.ns; i++) {
         if (a->ready[i] == 1)
             ps_prepared_free(&a->prep[i]);
-        free(a->fail[i]);
+        free(a->fail[i]), free(a->ref ? a->ref[i] : NULL);
         if (a->own_ok && a->own_ok[i] == 1)
             ps_dpc_free(&a->own[i]);
     }
@@ -221,7 +223,7 @@ void lb_app_close(lb_app *a)
     clear_stack(a->redo, &a->nredo);
     free(a->undo), free(a->redo);
     free(a->prep), free(a->fail), free((void *)a->ready), free(a->joint_of), free(a->own), free(a->own_ok);
-    free(a->job_pred), free(a->key), free(a->fp), free(a->jlabel), free(a->olabel), free(a->map), free(a->map0), free(a->face);
+    free(a->job_pred), free(a->key), free(a->fp), free(a->ref), free(a->ref_read), free(a->jlabel), free(a->olabel), free(a->map), free(a->map0), free(a->face);
     lb_doc_free(&a->doc);
     lb_session_close(&a->ses);
     memset(a, 0, sizeof *a);
@@ -528,12 +530,26 @@ static void count_preview(lb_app *a, const uint32_t *face)
         if (face[f] < 256 && !a->shown[face[f]])
             a->shown[face[f]] = 1, a->nclusters++;
     a->nsegments = tmp ? ps_segments_from_labels(&s->shape, face, tmp) : 0;
+    size_t i = a->doc.cur;
+    if (!a->ref_read[i]) { /* a segmentation painted elsewhere, if the user put one in reference/ */
+        a->ref_read[i] = 1;
+        char path[4400];
+        snprintf(path, sizeof path, "%.4000s/reference/%s.seg", a->ses.dir, a->ses.stem[i]);
+        size_t n;
+        ps_error e;
+        if (access(path, F_OK) == 0 && ps_seg_read(path, nf, &a->ref[i], &n, &e)) {
+            a->ref[i] = NULL;
+            note(a, "%s", e.msg);
+        }
+    }
+    a->ref_score = tmp && a->nsegments && a->ref[i] ? ps_rand_index(nf, tmp, a->ref[i]) : NAN;
     free(tmp);
 }
 
 const uint32_t *lb_app_preview(lb_app *a)
 {
     size_t i = a->doc.cur;
+    a->ref_score = NAN; /* until a preview of this shape is counted */
     if (atomic_load(&a->ready[i]) != 1)
         return NULL;
     const uint32_t *f = NULL;

@@ -60,6 +60,9 @@ typedef struct lb_app {
     uint32_t *face;         /* the current shape's face labels (preview) */
     size_t face_n, nclusters, nsegments;
     unsigned char shown[256]; /* the labels (below 256) of the last preview lb_app_preview returned */
+    double ref_score;         /* that preview's 1 - RI against the shape's reference/<stem>.seg; NaN: none */
+    uint32_t **ref;           /* ns: each shape's reference, read when it is first previewed (NULL: none) */
+    unsigned char *ref_read;  /* ns: 1 once tried */
     int preview_ok;         /* face[] holds a labelling of the current shape */
     /* undo / redo */
     lb_doc *undo, *redo;

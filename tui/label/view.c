@@ -373,6 +373,8 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
                           a->ses.ns, a->ses.stem[a->doc.cur], a->ncenters, a->nclusters, a->nsegments,
                           a->doc.per_shape ? (a->doc.match_means ? "per-shape means" : "per-shape") : "joint",
                           a->doc.model ? " | model" : "");
+    if (isfinite(a->ref_score) && n < sizeof s) /* against the shape's reference/<name>.seg */
+        n += (size_t)snprintf(s + n, sizeof s - n, " | ref 1-RI %.3f", a->ref_score);
     uint32_t pl;
     if (lb_app_picked(a, &pl) && n < sizeof s) {
         const char *nm = lb_doc_name(&a->doc, pl);
