@@ -10,12 +10,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <dirent.h>
-#include <errno.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_data.h"
 #include "psb_categories.h"
 
 #include "../core/atomic_file.h"
@@ -47,106 +46,12 @@ static int folds_done(void *ctx, int step, size_t changed)
     return 0;
 }
 
-typedef struct human {
-    uint32_t *seg[64];
-    int n;
-    const uint32_t *intent; /* the simulated user's intended segmentation: one of seg, or own */
-    uint32_t *own;          /* COSEG: its one labelling split into connected segments, as PSB's humans are */
-} human;
-
-static const uint32_t *typical(const human *h, size_t nf);
-
-/* Where a category's meshes and human segmentations are: PSB's data/off/<id>.off and
- * data/seg/Benchmark/<id>/<id>_<k>.seg, or COSEG's shapes/<id>.off and gt/<id>.seg (one human each). */
-typedef struct layout {
-    const char *root;
-    int coseg;
-    int sets; /* bench coseg: root holds the sets, each category is root/<name> */
-} layout;
-
-static void mesh_path(const layout *L, int id, char *p, size_t n)
-{
-    snprintf(p, n, L->coseg ? "%s/shapes/%d.off" : "%s/data/off/%d.off", L->root, id);
-}
-
-static int load_humans(const layout *L, int id, const ps_shape *sh, int intent_first, human *h, ps_error *err)
-{
-    size_t nf = sh->mesh.nf;
-    h->n = 0, h->own = NULL;
-    for (int k = 0; k < (L->coseg ? 1 : 64); k++) {
-        char p[4096];
-        if (L->coseg)
-            snprintf(p, sizeof p, "%s/gt/%d.seg", L->root, id);
-        else
-            snprintf(p, sizeof p, "%s/data/seg/Benchmark/%d/%d_%d.seg", L->root, id, id, k);
-        struct stat st;
-        if (stat(p, &st) != 0)
-            continue;
-        size_t n;
-        int rc = ps_seg_read(p, nf, &h->seg[h->n], &n, err);
-        if (rc)
-            return rc;
-        h->n++;
-    }
-    if (!h->n)
-        return ps_fail(err, PS_EINPUT, "%s: mesh %d has no human segmentation (%s)", L->root, id,
-                       L->coseg ? "gt/<id>.seg" : "data/seg/Benchmark/<id>/<id>_<k>.seg");
-    h->intent = intent_first ? h->seg[0] : typical(h, nf);
-    if (L->coseg) { /* labels (two legs alike): the user intends the segments they make, as on PSB */
-        if (!(h->own = malloc((nf + 1) * sizeof *h->own)) || !ps_segments_from_labels(sh, h->seg[0], h->own))
-            return ps_fail(err, PS_EFAIL, "out of memory");
-        h->intent = h->own;
-    }
-    return PS_OK;
-}
-
-typedef struct humans_job {
-    const layout *L;
-    const int *ids;
-    const ps_prepared *sh;
-    int intent_first;
-    human *hum;
-    int *rc;
-    ps_error *err;
-} humans_job;
-
-static void humans_range(void *ctx, size_t b, size_t e, int w)
-{
-    (void)w;
-    humans_job *J = ctx;
-    for (size_t i = b; i < e; i++)
-        J->rc[i] = load_humans(J->L, J->ids[i], &J->sh[i].shape, J->intent_first, &J->hum[i], &J->err[i]);
-}
-
-static void free_humans(human *h)
-{
-    for (int k = 0; k < h->n; k++)
-        free(h->seg[k]);
-    free(h->own);
-    h->n = 0, h->own = NULL;
-}
-
-/* the most typical human segmentation: lowest mean 1 - RI to the others */
-static const uint32_t *typical(const human *h, size_t nf)
-{
-    int best = 0;
-    double bs = INFINITY;
-    for (int i = 0; i < h->n; i++) {
-        double s = 0;
-        for (int j = 0; j < h->n; j++)
-            s += i == j ? 0 : ps_rand_index(nf, h->seg[i], h->seg[j]);
-        if (s < bs)
-            bs = s, best = i;
-    }
-    return h->seg[best];
-}
-
 typedef struct tally {
     double ri, cd, hd, gce, acc, segs;
     int n, ncd;
 } tally;
 
-static int score(const ps_shape *s, const uint32_t *labels, const human *h, tally *t, ps_error *err)
+static int score(const ps_shape *s, const uint32_t *labels, const bench_human *h, tally *t, ps_error *err)
 {
     size_t nf = s->mesh.nf;
     ps_scores sum = {0}, sc;
@@ -556,7 +461,7 @@ static void refine_range(void *ctx, size_t b, size_t e, int w)
  * final patch labels through the face level, test shapes by the model; each scored into its own tally. */
 typedef struct final_job {
     const ps_prepared *sh;
-    const human *hum;
+    const bench_human *hum;
     const ps_model *m, *mt; /* the model; the model with training's clean-up, for training shapes */
     const uint32_t *lab, *acc; /* final patch labels; the labels the user accepted (NULL: not weighed) */
     ps_seg_params accp;        /* the clean-up of an accepted labelling: as the user's previews were scored */
@@ -669,7 +574,7 @@ static void variant_state_free(variant_state *v)
 
 /* The final stage of a variant: every shape segmented and scored into r, face labels into fl_out, and the
  * training shapes' mean 1 - RI to the intent added to *intent. */
-static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt, size_t maxf, const bench_opts *bo,
+static int finish_variant(const ps_prepared *sh, const bench_human *hum, int n, int nt, size_t maxf, const bench_opts *bo,
                           const ps_globals *g, const variant_state *vs, result *r, uint32_t **fl_out, double *intent,
                           ps_error *err)
 {
@@ -727,7 +632,7 @@ static int finish_variant(const ps_prepared *sh, const human *hum, int n, int nt
 /* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
  * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. With defer, it
  * stops before the final stage, leaves the model and labels in *defer and its folds' score in *intent. */
-static int run_variant(ps_prepared *sh, const human *hum, ps_patch_rand *pr, int n, int nt, size_t maxf,
+static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *pr, int n, int nt, size_t maxf,
                        const bench_opts *bo, const ps_seg_params *pp, const ps_globals *g, result *r, uint32_t **fl_out,
                        double *intent, variant_state *defer, ps_model *keep, ps_error *err)
 {
@@ -926,51 +831,17 @@ static int variant_preview(const ps_prepared *sh, ps_patch_rand *pr, int nt, con
     return rc;
 }
 
-static int cmp_int(const void *a, const void *b)
-{
-    int x = *(const int *)a, y = *(const int *)b;
-    return (x > y) - (x < y);
-}
-
-/* A folder category's meshes: the (at most) 20 smallest ids among the folder's <id>.off files. */
-static void folder_ids(const layout *L, result *r)
-{
-    char p[4096];
-    snprintf(p, sizeof p, L->coseg ? "%s/shapes" : "%s/data/off", L->root);
-    DIR *dir = opendir(p);
-    if (!dir)
-        return;
-    int best[21];
-    size_t nb = 0;
-    for (struct dirent *de; (de = readdir(dir));) {
-        char *end, back[300];
-        errno = 0;
-        long id = strtol(de->d_name, &end, 10);
-        if (end == de->d_name || errno || id < 1 || id >= 1 << 30)
-            continue;
-        snprintf(back, sizeof back, "%ld.off", id);
-        if (strcmp(back, de->d_name) != 0) /* exactly <id>.off: mesh_path must name the same file */
-            continue;
-        best[nb++] = (int)id; /* keeps the 20 smallest: insert, sort, drop the largest */
-        qsort(best, nb, sizeof *best, cmp_int);
-        nb = nb > 20 ? 20 : nb;
-    }
-    closedir(dir);
-    for (size_t i = 0; i < nb; i++)
-        r->ids[r->nids++] = best[i];
-}
-
-static int bench_category(const layout *L, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base,
+static int bench_category(const bench_layout *L, const psb_category *c, const bench_opts *o, const char *outdir, const ps_seg_params *base,
                           const double (*wlist)[PS_N_DESCRIPTORS],
                           const ps_patch_rep *wrep, size_t nw, const ps_globals *g, result *r, ps_error *err)
 {
     memset(r, 0, sizeof *r);
     r->c = c;
     if (c->first == 0)
-        folder_ids(L, r);
+        bench_folder_ids(L, r->ids, &r->nids);
     for (int id = c->first; c->first != 0 && id < c->first + 20; id++) {
         char p[4096];
-        mesh_path(L, id, p, sizeof p);
+        bench_mesh_path(L, id, p, sizeof p);
         struct stat st;
         if (stat(p, &st) == 0)
             r->ids[r->nids++] = id;
@@ -990,7 +861,7 @@ static int bench_category(const layout *L, const psb_category *c, const bench_op
     p.threads = g->threads;
     ps_prepared *sh = calloc((size_t)n, sizeof *sh);
     double **unw = nw ? calloc((size_t)n, sizeof *unw) : NULL; /* with variants: the face features unweighted */
-    human *hum = calloc((size_t)n, sizeof *hum);
+    bench_human *hum = calloc((size_t)n, sizeof *hum);
     int rc = sh && hum && (unw || !nw) ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
     for (int d = 0; nw && d < PS_N_DESCRIPTORS; d++) /* prepared unweighted, each variant weighted from those */
         p.weight[d] = 1;
@@ -1001,7 +872,7 @@ static int bench_category(const layout *L, const psb_category *c, const bench_op
     if (rc == PS_OK && (!paths || !pp))
         rc = ps_fail(err, PS_EFAIL, "out of memory");
     for (int i = 0; rc == PS_OK && i < n; i++) {
-        mesh_path(L, r->ids[i], paths[i], sizeof paths[i]);
+        bench_mesh_path(L, r->ids[i], paths[i], sizeof paths[i]);
         pp[i] = paths[i];
     }
     if (rc == PS_OK && (rc = ps_prepare_all(pp, (size_t)n, &p, sh, err)) == PS_OK)
@@ -1020,15 +891,7 @@ static int bench_category(const layout *L, const psb_category *c, const bench_op
             rc = reweight(sh, (size_t)ready, unw, wlist[0], wrep[0], err);
     }
     if (rc == PS_OK) {
-        humans_job hj = {L, r->ids, sh, o->intent_first, hum, calloc((size_t)n, sizeof *hj.rc),
-                         calloc((size_t)n, sizeof *hj.err)};
-        if (!hj.rc || !hj.err)
-            rc = ps_fail(err, PS_EFAIL, "out of memory");
-        else {
-            ps_parallel_for(g->threads, (size_t)n, 1, humans_range, &hj);
-            rc = ps_first_error(hj.rc, hj.err, (unsigned long)n, err); /* as one shape at a time would fail */
-        }
-        free(hj.rc), free(hj.err);
+        rc = bench_load_humans(L, r->ids, sh, (size_t)n, o->intent_first, g->threads, hum, err);
     }
     r->t_prep = now() - t0;
     size_t maxf = 0;
@@ -1184,7 +1047,7 @@ static int bench_category(const layout *L, const psb_category *c, const bench_op
         ps_patch_rand_free(&pr[i]);
     free(pr);
     for (int i = 0; i < ready; i++)
-        ps_prepared_free(&sh[i]), free_humans(&hum[i]);
+        ps_prepared_free(&sh[i]), bench_free_humans(&hum[i]);
     for (int i = 0; unw && i < n; i++)
         free(unw[i]);
     free(sh), free(hum), free(unw);
@@ -1206,94 +1069,10 @@ static int number_list(const char *v, double lo, double hi, double scale, double
     return *n > 0;
 }
 
-static int bench_list(const layout *L, const psb_category *list, size_t nlist, const char *only, const bench_opts *op,
+static int bench_list(const bench_layout *L, const psb_category *list, size_t nlist, const char *only, const bench_opts *op,
                       const char *outdir, const char *json, const ps_seg_params *basep,
                       double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, const ps_globals *g,
                       result *res);
-
-/* A COSEG set: DIR/shapes/<id>.off (and DIR/gt/<id>.seg), and no PSB data/off beside it. */
-static int is_coseg(const char *dir)
-{
-    char p[4500];
-    struct stat st;
-    snprintf(p, sizeof p, "%.4400s/data/off", dir);
-    if (stat(p, &st) == 0 && S_ISDIR(st.st_mode))
-        return 0;
-    snprintf(p, sizeof p, "%.4400s/shapes", dir);
-    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
-}
-
-static void free_sets(psb_category *sets, size_t n)
-{
-    for (size_t i = 0; sets && i < n; i++)
-        free((char *)sets[i].name);
-    free(sets);
-}
-
-static int cmp_name(const void *a, const void *b)
-{
-    return strcmp(((const psb_category *)a)->name, ((const psb_category *)b)->name);
-}
-
-/* bench coseg ROOT: each folder of ROOT that is a COSEG set, by name (ROOT itself when it is one), as a
- * category without the paper's numbers. */
-static int coseg_sets(const char *root, psb_category **out, size_t *n, int *in_folders)
-{
-    *out = NULL, *n = 0, *in_folders = 1;
-    size_t cap = 0;
-    psb_category *v = NULL;
-    if (is_coseg(root)) {
-        const char *b = strrchr(root, '/');
-        char name[256];
-        snprintf(name, sizeof name, "%s", b && b[1] ? b + 1 : root);
-        for (size_t l = strlen(name); l > 1 && name[l - 1] == '/'; l--)
-            name[l - 1] = 0;
-        if (!(v = malloc(sizeof *v)) || !(v->name = strdup(name))) {
-            free(v);
-            cli_error("out of memory");
-            return EXIT_FAIL;
-        }
-        v->first = 0, v->paper_train = v->paper_test = NAN;
-        *out = v, *n = 1, *in_folders = 0;
-        return EXIT_OK;
-    }
-    DIR *dir = opendir(root);
-    if (!dir) {
-        cli_error("%s: cannot open: %s", root, strerror(errno));
-        return EXIT_INPUT;
-    }
-    for (struct dirent *de; (de = readdir(dir));) {
-        char p[4400];
-        if (de->d_name[0] == '.')
-            continue;
-        snprintf(p, sizeof p, "%.4000s/%s", root, de->d_name);
-        if (!is_coseg(p))
-            continue;
-        if (*n == cap) {
-            psb_category *w = realloc(v, (cap = cap ? 2 * cap : 16) * sizeof *w);
-            if (!w) {
-                free_sets(v, *n);
-                closedir(dir);
-                cli_error("out of memory");
-                return EXIT_FAIL;
-            }
-            v = w;
-        }
-        if (!(v[*n].name = strdup(de->d_name))) {
-            free_sets(v, *n);
-            closedir(dir);
-            cli_error("out of memory");
-            return EXIT_FAIL;
-        }
-        v[*n].first = 0, v[*n].paper_train = v[*n].paper_test = NAN;
-        (*n)++;
-    }
-    closedir(dir);
-    if (*n)
-        qsort(v, *n, sizeof *v, cmp_name); /* readdir's order is the file system's */
-    *out = v;
-    return EXIT_OK;
-}
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
@@ -1523,31 +1302,31 @@ static int run(int argc, char **argv, const ps_globals *g)
     const psb_category folder = {"Category", 0, NAN, NAN};
     const psb_category *list = psb_categories;
     size_t nlist = PSB_NCATEGORIES;
-    layout L = {root, 0, 0};
+    bench_layout L = {root, 0, 0};
     psb_category *sets = NULL; /* bench coseg: one category per set folder */
     if (strcmp(what, "category") == 0) {
         list = &folder, nlist = 1, only = NULL;
-        L.coseg = is_coseg(root);
+        L.coseg = bench_is_coseg(root);
     } else if (strcmp(what, "coseg") == 0) {
-        int rc = coseg_sets(root, &sets, &nlist, &L.sets);
+        int rc = bench_coseg_sets(root, &sets, &nlist, &L.sets);
         if (rc != EXIT_OK)
             return rc;
         list = sets, L.coseg = 1;
     }
     result *res = calloc(nlist + 1, sizeof *res);
     if (!res) {
-        free_sets(sets, nlist);
+        bench_free_sets(sets, nlist);
         cli_error("out of memory");
         return EXIT_FAIL;
     }
     int ret = bench_list(&L, list, nlist, only, &o, outdir, json, &base, wlist, wrep, nw, g, res);
     free(res);
-    free_sets(sets, nlist);
+    bench_free_sets(sets, nlist);
     return ret;
 }
 
 /* The categories' runs, their table and JSON. */
-static int bench_list(const layout *L, const psb_category *list, size_t nlist, const char *only, const bench_opts *op,
+static int bench_list(const bench_layout *L, const psb_category *list, size_t nlist, const char *only, const bench_opts *op,
                       const char *outdir, const char *json, const ps_seg_params *basep,
                       double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, const ps_globals *g,
                       result *res)
@@ -1569,7 +1348,7 @@ static int bench_list(const layout *L, const psb_category *list, size_t nlist, c
         }
         result *r = &res[nres];
         char set[4400];
-        layout Lc = *L; /* bench coseg: the set's own folder */
+        bench_layout Lc = *L; /* bench coseg: the set's own folder */
         if (L->sets) {
             snprintf(set, sizeof set, "%.4000s/%s", L->root, list[c].name);
             Lc.root = set;
