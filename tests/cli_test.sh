@@ -203,6 +203,7 @@ t = json.load(open(sys.argv[1]))["categories"][0]["test"]
 n, ri, acc = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 assert n >= 1 and abs(t["rand_index"] - ri / n) < 2e-6 and abs(t["accuracy"] - acc / n) < 2e-6, (t, ri / n, acc / n)
 ' "$T/bs.json" "$cn" "$sri" "$sacc" && [ $cok = 1 ] && echo "ok   bench-coseg-eval" || { echo "FAIL bench-coseg-eval"; fails=$((fails + 1)); }
+check bench-coseg-one-set 0 "Creature " -- "$P" bench coseg "$T/cs/Creature/" $CQ
 cp -r "$T/cs" "$T/cbad" && head -5 "$T/cs/Creature/gt/2.seg" >"$T/cbad/Creature/gt/2.seg"
 check bench-coseg-bad-gt 3 "cbad/Creature/gt/2.seg:6: 5 labels for a mesh of" -- "$P" bench coseg "$T/cbad" $CQ
 rm "$T/cbad/Creature/gt/2.seg"

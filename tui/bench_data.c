@@ -159,11 +159,12 @@ int bench_coseg_sets(const char *root, psb_category **out, size_t *n, int *in_fo
     size_t cap = 0;
     psb_category *v = NULL;
     if (bench_is_coseg(root)) {
-        const char *b = strrchr(root, '/');
-        char name[256];
-        snprintf(name, sizeof name, "%s", b && b[1] ? b + 1 : root);
-        for (size_t l = strlen(name); l > 1 && name[l - 1] == '/'; l--)
-            name[l - 1] = 0;
+        char path[4096], name[256]; /* the folder's own name: "sets/Vases/" is Vases */
+        snprintf(path, sizeof path, "%s", root);
+        for (size_t l = strlen(path); l > 1 && path[l - 1] == '/'; l--)
+            path[l - 1] = 0;
+        const char *b = strrchr(path, '/');
+        snprintf(name, sizeof name, "%s", b && b[1] ? b + 1 : path);
         if (!(v = malloc(sizeof *v)) || !(v->name = strdup(name))) {
             free(v);
             cli_error("out of memory");
