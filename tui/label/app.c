@@ -738,8 +738,8 @@ int lb_app_accept(lb_app *a, int all)
     size_t done = 0;
     char labdir[4200];
     snprintf(labdir, sizeof labdir, "%s/labels", a->ses.dir);
-    /* every shape's soft rows search the same joint labelling: its trees are built once (10.6 s to 2 s
-     * for 200 shapes, BENCHMARKS.md) */
+    /* every shape's soft rows search the same joint labelling: its trees are built once (accept-all of 200
+     * shapes: 10.6 s with them rebuilt per shape, 2.4 s; BENCHMARKS.md) */
     ps_dpc_soft_index ix = {NULL, 0};
     int have_ix = all && ps_dpc_soft_index_build(&a->jdpc, a->joint.x, a->jlabel, a->ncenters, &ix, &e) == PS_OK;
     for (size_t i = all ? 0 : cur; i < (all ? a->ses.ns : cur + 1); i++) {
