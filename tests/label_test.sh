@@ -262,9 +262,12 @@ fresh; label "$U" '<Space><Space>' "$T/dc1" "$T/catc" $ENGINE
 cp "$T/catc/data/off/3.off" "$T/catc/data/off/1.off"
 label "$U" 'm' "$T/dc2"
 "$P" -q train --session "$U" -o "$T/mc.psm" >"$T/out" 2>&1; rc=$?
-expect mesh-changed "grep -q '1 .* changed' '$T/dc2' && grep -q 'catc/data/off/1.off: the mesh changed after it was accepted' '$T/dc2' && [ ! -e '$U/model.psm' ] && [ $rc = 3 ] && grep -q 'catc/data/off/1.off: the mesh changed' '$T/out' && [ ! -e '$T/mc.psm' ]"
+expect mesh-changed "grep -q '1 .* changed' '$T/dc2' && grep -q 'shapes 1/6 labeled' '$T/dc2' && grep -q 'catc/data/off/1.off: the mesh changed after it was accepted' '$T/dc2' && [ ! -e '$U/model.psm' ] && [ $rc = 3 ] && grep -q 'catc/data/off/1.off: the mesh changed' '$T/out' && [ ! -e '$T/mc.psm' ]"
+cp -r "$U" "$T/uc"
 label "$U" '<Home><Space>m' "$T/dc3"
 expect mesh-changed-accepted "grep -q 'trained:' '$T/dc3' && ! grep -q ' changed ' '$T/dc3' && [ -s '$U/model.psm' ]"
+label "$T/uc" 'Am' "$T/dc4" # A takes the changed shape as one without labels
+expect mesh-changed-accept-all "grep -q 'trained:' '$T/dc4' && grep -q 'shapes 6/6 labeled' '$T/dc4' && ! grep -q ' changed ' '$T/dc4'"
 # a segmentation painted elsewhere in reference/: the status bar gives the preview's 1-RI against it (0 for
 # the accepted labelling itself, more once the box moves off it); one of the wrong length is named
 fresh; label "$U" '<Space>' "$T/dr1" "$T/cat" $ENGINE

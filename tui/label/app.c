@@ -235,6 +235,11 @@ static int fits(const lb_app *a, const lb_blob *b, size_t i)
     return lb_blob_fits(b, &a->prep[i], a->fp[i]);
 }
 
+int lb_app_labeled(const lb_app *a, size_t i)
+{
+    return a->doc.lab[i] && (atomic_load(&a->ready[i]) != 1 || fits(a, a->doc.lab[i], i));
+}
+
 int lb_app_busy(const lb_app *a)
 {
     return atomic_load(&a->joint_state) == 0 || atomic_load(&a->job) != LB_JOB_NONE;
@@ -743,7 +748,7 @@ int lb_app_accept(lb_app *a, int all)
     ps_dpc_soft_index ix = {NULL, 0};
     int have_ix = all && ps_dpc_soft_index_build(&a->jdpc, a->joint.x, a->jlabel, a->ncenters, &ix, &e) == PS_OK;
     for (size_t i = all ? 0 : cur; i < (all ? a->ses.ns : cur + 1); i++) {
-        if (atomic_load(&a->ready[i]) != 1 || (all && a->doc.lab[i]) || (!a->doc.per_shape && a->joint_of[i] < 0))
+        if (atomic_load(&a->ready[i]) != 1 || (all && lb_app_labeled(a, i)) || (!a->doc.per_shape && a->joint_of[i] < 0))
             continue;
         lb_blob *b = make_accepted(a, i, have_ix ? &ix : NULL, &e);
         if (!b || seg_output_write(&a->prep[i].shape, b->face, labdir, a->ses.stem[i], 1, NULL, &e)) {
@@ -771,7 +776,7 @@ int lb_app_accept(lb_app *a, int all)
     if (!all) { /* on to the next shape that still needs labels */
         for (size_t d = 1; d < a->ses.ns; d++) {
             size_t j = (cur + d) % a->ses.ns;
-            if (!a->doc.lab[j]) {
+            if (!lb_app_labeled(a, j)) { /* a changed shape needs them again */
                 a->doc.cur = j;
                 break;
             }
@@ -781,7 +786,7 @@ int lb_app_accept(lb_app *a, int all)
     commit(a, w);
     size_t nl = 0;
     for (size_t i = 0; i < a->ses.ns; i++)
-        nl += a->doc.lab[i] != NULL;
+        nl += (size_t)lb_app_labeled(a, i);
     note(a, "accepted %s (%zu labels); %zu of %zu shapes labeled", all ? "all shapes" : a->ses.stem[cur], nlab, nl,
          a->ses.ns);
     return 0;

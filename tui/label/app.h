@@ -94,6 +94,9 @@ int lb_app_poll(lb_app *a);
 int lb_app_busy(const lb_app *a);
 
 lb_state lb_app_state(const lb_app *a, size_t i);
+/* 1 when shape i has an accepted labelling that still belongs to its mesh (one whose mesh changed does not
+ * count: A and Space label it again). */
+int lb_app_labeled(const lb_app *a, size_t i);
 /* The graph to draw for the current mode and shape, or 0 when it is not ready. */
 int lb_app_graph(lb_app *a, lb_graph *g);
 /* Recomputes the labelling of the box (cheap: centres + one pass along the density order). */

@@ -228,7 +228,7 @@ static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w)
     char title[64];
     size_t nl = 0;
     for (size_t i = 0; i < a->ses.ns; i++)
-        nl += a->doc.lab[i] != NULL;
+        nl += (size_t)lb_app_labeled(a, i);
     snprintf(title, sizeof title, " shapes %zu/%zu labeled ", nl, a->ses.ns);
     frame(v, y, x, h, w, title);
     int rows = h - 2;
@@ -397,7 +397,7 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
         /* the next useful keys for where the user is */
         size_t nl = 0, np = 0;
         for (size_t i = 0; i < a->ses.ns; i++)
-            nl += a->doc.lab[i] != NULL, np += a->doc.pred[i] != NULL;
+            nl += (size_t)lb_app_labeled(a, i), np += a->doc.pred[i] != NULL;
         const char *hint = a->ncenters < 2 ? "arrows move the box" :
                            nl < 2 ? "Space accept  A accept all" :
                            !a->doc.model ? "Space accept  m train" :
