@@ -43,14 +43,12 @@ typedef struct job {
     ps_dpc *d;
 } job;
 
-static double dist2(const double *a, const double *b, size_t dim) { return ps_dist2(a, b, dim); }
-
 /* i is denser than k: higher rho, ties to the lower index */
 static int denser(const ps_dpc *d, size_t k, size_t i) { return d->rho[k] > d->rho[i] || (d->rho[k] == d->rho[i] && k < i); }
 
 /* A uniform grid over the first (up to) three coordinates, for the nearest-denser search: cells are
  * visited ring by ring outward from a point's own, and the search stops once the best distance found is
- * below what any point of the next ring can reach. The distances are brute force's own dist2 and ties go to
+ * below what any point of the next ring can reach. The distances are brute force's own ps_dist2 and ties go to
  * the lower index as there, so the result is identical; only the points looked at change. */
 typedef struct grid {
     int g[3];        /* cells per axis (1 on axes the points do not have) */
@@ -154,7 +152,7 @@ static void nearest_denser(void *ctx, size_t b, size_t e, int w)
                             uint32_t k = g->pts[q];
                             if (k == i || !denser(d, k, i))
                                 continue;
-                            double dd2 = dist2(j->x + i * j->dim, j->x + (size_t)k * j->dim, j->dim);
+                            double dd2 = ps_dist2(j->x + i * j->dim, j->x + (size_t)k * j->dim, j->dim);
                             if (dd2 < best || (dd2 == best && k < arg))
                                 best = dd2, arg = k;
                         }
@@ -385,7 +383,7 @@ static void soft_range(void *ctx, size_t b, size_t e, int w)
                 near[l] = ps_kdtree_nearest2(&S->tree[l], x + i * d->dim, INFINITY);
         else
             for (size_t j = 0; j < d->n; j++) { /* squared distances: the kernel needs no square root */
-                double dd = j == i ? 0 : dist2(x + i * d->dim, x + j * d->dim, d->dim);
+                double dd = j == i ? 0 : ps_dist2(x + i * d->dim, x + j * d->dim, d->dim);
                 if (dd < near[S->label[j]])
                     near[S->label[j]] = dd;
             }
