@@ -276,6 +276,48 @@ done:
     return result;
 }
 
+/* area-weighted share of faces whose label matches after the best one-to-one matching of a's labels to b's */
+static int accuracy(size_t nf, const uint32_t *a, const uint32_t *b, const double *area, double *out, ps_error *err)
+{
+    table t;
+    if (table_build(nf, a, b, area, &t) != 0)
+        return ps_fail(err, PS_EFAIL, "out of memory scoring %zu faces", nf);
+    int rc = PS_OK;
+    if ((double)t.na * (double)t.nb <= 4e6) {
+        double *w = calloc(t.na * t.nb, sizeof *w);
+        long *match = malloc(t.na * sizeof *match);
+        if (w && match) {
+            for (size_t c = 0; c < t.ncell; c++)
+                w[(size_t)t.ca[c] * t.nb + t.cb[c]] = t.carea[c];
+            double tot = 0;
+            for (size_t i = 0; i < t.na; i++)
+                tot += t.aa[i];
+            *out = ps_hungarian_max(w, t.na, t.nb, match) / tot;
+        } else {
+            rc = ps_fail(err, PS_EFAIL, "out of memory matching labels");
+        }
+        free(w), free(match);
+    } else {
+        *out = NAN; /* thousands of labels on both sides: not a labelling */
+    }
+    table_free(&t);
+    return rc;
+}
+
+int ps_accuracy(const ps_shape *s, size_t nf, const uint32_t *a, const uint32_t *b, double *out, ps_error *err)
+{
+    double *area = NULL;
+    if (s) {
+        if (!(area = calloc(nf + 1, sizeof *area)))
+            return ps_fail(err, PS_EFAIL, "out of memory scoring %zu faces", nf);
+        for (size_t t = 0; t < s->mesh.nt; t++)
+            area[s->mesh.tri_face[t]] += s->geom.area[t];
+    }
+    int rc = accuracy(nf, a, b, area, out, err);
+    free(area);
+    return rc;
+}
+
 int ps_scores_compute(const ps_shape *s, size_t nf, const uint32_t *a, const uint32_t *b, ps_scores *out, ps_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -327,29 +369,7 @@ int ps_scores_compute(const ps_shape *s, size_t nf, const uint32_t *a, const uin
     table_free(&t);
     out->cut_discrepancy = s ? cut_discrepancy(s, sa, sb) : NAN;
     /* accuracy: on the labels as given (semantic), best one-to-one matching by area */
-    int rc = PS_OK;
-    if (table_build(nf, a, b, area, &t) == 0) {
-        if ((double)t.na * (double)t.nb <= 4e6) {
-            double *w = calloc(t.na * t.nb, sizeof *w);
-            long *match = malloc(t.na * sizeof *match);
-            if (w && match) {
-                for (size_t c = 0; c < t.ncell; c++)
-                    w[(size_t)t.ca[c] * t.nb + t.cb[c]] = t.carea[c];
-                double tot = 0;
-                for (size_t i = 0; i < t.na; i++)
-                    tot += t.aa[i];
-                out->accuracy = ps_hungarian_max(w, t.na, t.nb, match) / tot;
-            } else {
-                rc = ps_fail(err, PS_EFAIL, "out of memory matching labels");
-            }
-            free(w), free(match);
-        } else {
-            out->accuracy = NAN; /* thousands of labels on both sides: not a labelling */
-        }
-        table_free(&t);
-    } else {
-        rc = ps_fail(err, PS_EFAIL, "out of memory scoring %zu faces", nf);
-    }
+    int rc = accuracy(nf, a, b, area, &out->accuracy, err);
     free(area), free(sa), free(sb);
     return rc;
 }

@@ -22,6 +22,10 @@ size_t ps_segments_from_labels(const ps_shape *s, const uint32_t *labels, uint32
  * and cut discrepancy is NaN. Errors: PS_EFAIL when out of memory. */
 int ps_scores_compute(const ps_shape *s, size_t nf, const uint32_t *a, const uint32_t *b, ps_scores *out, ps_error *err);
 
+/* The accuracy part alone, on labellings a and b as given (ps_scores' accuracy; NaN for thousands of labels
+ * on both sides). s may be NULL: faces weigh alike. Errors: PS_EFAIL when out of memory. */
+int ps_accuracy(const ps_shape *s, size_t nf, const uint32_t *a, const uint32_t *b, double *out, ps_error *err);
+
 /* The Rand index part alone (1 - RI), faces counted; for tests and fast loops. NaN if nf < 2. */
 double ps_rand_index(size_t nf, const uint32_t *a, const uint32_t *b);
 

@@ -299,13 +299,31 @@ int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels,
     return rc;
 }
 
-int ps_finish_labels(const ps_shape *s, uint32_t *labels, const ps_seg_params *p, ps_error *err)
+int ps_finish_labels(const ps_shape *s, uint32_t *labels, const ps_seg_params *p, uint32_t *semantic, ps_error *err)
 {
-    int rc = p->split_crease > 0 ? ps_split_creases(s, labels, p->split_crease, NULL, err) : PS_OK;
+    size_t nf = s->mesh.nf, added = 0;
+    uint32_t top = 0, *origin = NULL; /* origin[x - top - 1]: the label piece x was split from */
+    if (semantic) {
+        memcpy(semantic, labels, nf * sizeof *labels);
+        for (size_t f = 0; f < nf; f++)
+            top = labels[f] > top ? labels[f] : top;
+    }
+    int rc = p->split_crease > 0 ? ps_split_creases(s, labels, p->split_crease, &added, err) : PS_OK;
+    if (rc == PS_OK && semantic && added) {
+        if (!(origin = malloc(added * sizeof *origin)))
+            rc = ps_fail(err, PS_EFAIL, "out of memory");
+        for (size_t f = 0; origin && f < nf; f++)
+            if (labels[f] > top)
+                origin[labels[f] - top - 1] = semantic[f];
+    }
     if (rc == PS_OK && p->merge_flat > 0)
         rc = ps_merge_flat_borders(s, labels, p->merge_flat, err);
     if (rc == PS_OK && p->min_segment > 0)
         rc = ps_merge_small_segments(s, labels, p->min_segment, err);
+    /* the merges only hand a segment an id some other segment has, so every id is still a label or a piece */
+    for (size_t f = 0; rc == PS_OK && semantic && f < nf; f++)
+        semantic[f] = labels[f] > top && origin ? origin[labels[f] - top - 1] : labels[f];
+    free(origin);
     return rc;
 }
 
@@ -1011,27 +1029,28 @@ done:
 }
 
 int ps_segment(const ps_model *m, const ps_prepared *s, const double *prior, const uint32_t *init, uint32_t *face_labels,
-               ps_error *err)
+               uint32_t *semantic, ps_error *err)
 {
     uint32_t *pl = malloc((s->pg.np + 1) * sizeof *pl);
     if (!pl)
         return ps_fail(err, PS_EFAIL, "out of memory segmenting");
     int rc = ps_segment_patches(m, s, prior, init, pl, err);
     if (rc == PS_OK)
-        rc = ps_segment_faces(m, s, pl, face_labels, err);
+        rc = ps_segment_faces(m, s, pl, face_labels, semantic, err);
     free(pl);
     return rc;
 }
 
 enum { FACE_REACH = 2 }; /* rings of patches about a patch border whose faces the face level may move */
 
-int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels, ps_error *err)
+int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels, uint32_t *semantic,
+                     ps_error *err)
 {
-    return ps_segment_faces_cached(m, s, pl, NULL, NULL, face_labels, err);
+    return ps_segment_faces_cached(m, s, pl, NULL, NULL, face_labels, semantic, err);
 }
 
 int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint32_t *pl, double *pred, unsigned char *have,
-                            uint32_t *face_labels, ps_error *err)
+                            uint32_t *face_labels, uint32_t *semantic, ps_error *err)
 {
     const ps_patch_graph *g = &s->pg;
     const ps_topology *t = &s->shape.topo;
@@ -1153,7 +1172,7 @@ int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint3
         uint32_t l = node[f] == none ? pl[g->patch[f]] : lab[tl[node[f]]];
         face_labels[s->shape.mesh.tri_face[f]] = m->join ? m->join[l] : l;
     }
-    rc = ps_finish_labels(&s->shape, face_labels, p, err);
+    rc = ps_finish_labels(&s->shape, face_labels, p, semantic, err);
 done:
     free(own), free(fu), free(fw), free(tl), free(fe), free(cid), free(lab), free(node), free(face), free(active);
     return rc;

@@ -98,9 +98,12 @@ typedef struct ps_selection {
  * Errors: PS_EUSAGE when the selection gives fewer than 2 centres. */
 int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels, double **P, size_t *k, ps_error *err);
 
-/* What every labelling written or shown goes through: the flat-border merge (p->merge_flat), then the
- * small-segment merge (p->min_segment). labels: file faces. */
-int ps_finish_labels(const ps_shape *s, uint32_t *labels, const ps_seg_params *p, ps_error *err);
+/* What every labelling written or shown goes through: the crease split (p->split_crease), the flat-border
+ * merge (p->merge_flat), then the small-segment merge (p->min_segment). labels[nf] (file faces) end as the
+ * segments' ids: a piece split off at a crease has an id of its own above the input's labels, so that it
+ * stays a segment. semantic (NULL, or nf) gets each face's label among the input's: a split piece's is the
+ * label it was split from, what .labels files, label accuracy and legends show. */
+int ps_finish_labels(const ps_shape *s, uint32_t *labels, const ps_seg_params *p, uint32_t *semantic, ps_error *err);
 
 /* Per-shape labelling: shape i's patches on their own decision graph (dpc[i], built by the caller from the
  * rows of j) with their own selection sel[i]; clusters are matched to the category's labels, the clusters
@@ -171,10 +174,11 @@ int ps_train(const ps_prepared *shapes, const ps_joint *j, uint32_t *labels, con
 int ps_train_folds(const ps_model *m, const ps_prepared *sh, const ps_joint *j, const uint32_t *labels, size_t nfolds,
                    int nets, int epochs, ps_progress_fn progress, void *pctx, ps_model *folds, ps_error *err);
 
-/* Segments a prepared shape with the model: labels per file face (face_labels[nf]). With patch_prior
- * (P_sdpc rows of this shape's patches, or NULL) the prior joins the unary as in training. */
+/* Segments a prepared shape with the model: labels per file face (face_labels[nf]), and in semantic[nf]
+ * (or NULL) each face's label among the model's (ps_finish_labels). With patch_prior (P_sdpc rows of this
+ * shape's patches, or NULL) the prior joins the unary as in training. */
 int ps_segment(const ps_model *m, const ps_prepared *s, const double *patch_prior, const uint32_t *patch_init,
-               uint32_t *face_labels, ps_error *err);
+               uint32_t *face_labels, uint32_t *semantic, ps_error *err);
 
 /* The network's label probabilities prob[np * k] for each patch of a prepared shape: the rows
  * segmentation's patch level starts from. Errors: PS_EFAIL (memory). */
@@ -190,11 +194,11 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pa
  * reach, then the model's clean-up (m->join, then m->params'). What ps_segment ends with, and what a training shape's final patch
  * labels go through to become its face labels. */
 int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels,
-                     ps_error *err);
+                     uint32_t *semantic, ps_error *err);
 /* The same, keeping the network's prediction of each face it looks at in pred[nt * k], marked in have[nt]
  * (both the caller's; have zeroed before the first call), and reusing them in later calls on the same
  * shape with the same network: the clean-up tuning's face levels at several smoothness values. */
 int ps_segment_faces_cached(const ps_model *m, const ps_prepared *s, const uint32_t *pl, double *pred, unsigned char *have,
-                            uint32_t *face_labels, ps_error *err);
+                            uint32_t *face_labels, uint32_t *semantic, ps_error *err);
 
 #endif

@@ -56,7 +56,7 @@ static int segment_one(const job *j, size_t i)
         if (g == 0 || j->price[g] != j->price[g - 1]) /* the patch level, once a price */
             rc = ps_segment_patches(&q, s, NULL, NULL, pl, &j->err[i]);
         if (rc == PS_OK)
-            rc = ps_segment_faces_cached(&q, s, pl, pred, have, j->raw[g * j->ns + i], &j->err[i]);
+            rc = ps_segment_faces_cached(&q, s, pl, pred, have, j->raw[g * j->ns + i], NULL, &j->err[i]);
     }
     free(pl), free(pred), free(have);
     return rc;

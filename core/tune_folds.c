@@ -30,7 +30,7 @@ int ps_tune_folds(ps_model *m, const ps_prepared *sh, const ps_joint *j, const u
         if (!(own[s] = malloc((sh[s].shape.mesh.nf + 1) * sizeof **own)))
             rc = ps_fail(err, PS_EFAIL, "out of memory");
         else
-            rc = ps_segment_faces(m, &sh[s], labels + j->offset[s], own[s], err);
+            rc = ps_segment_faces(m, &sh[s], labels + j->offset[s], own[s], NULL, err);
         use[s] = own[s];
     }
     if (rc == PS_OK && nfolds) {

@@ -29,6 +29,7 @@ void ps_render_opts_default(ps_render_opts *o)
     o->smooth = 1;
     o->borders = 1;
     o->highlight = -1;
+    o->region = NULL;
     o->sheet = 0;
 }
 
@@ -164,7 +165,7 @@ static int edge_at(const view_ctx *v, const ps_fb *fb, int x, int y)
         uint32_t u = fb->id[q];
         if (u == PS_NO_TRI || fabsf(fb->depth[q] - fb->depth[p]) > 0.02f)
             return 2;
-        if (label_of(v, u) != lab)
+        if (label_of(v, u) != lab || (v->o->region && v->o->region[u] != v->o->region[fb->id[p]]))
             edge = 1;
     }
     return edge;

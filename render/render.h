@@ -20,6 +20,8 @@ typedef struct ps_render_opts {
     int borders;       /* 1: dark lines on label borders and silhouettes */
     int64_t highlight; /* label drawn in full colour while the others fade, or -1 */
     int sheet;         /* 1: front, side, top and three-quarter views in a 2x2 sheet */
+    const uint32_t *region; /* per triangle, or NULL: borders also where it changes (labels colour, segments
+                             * draw the lines: two pieces of one label) */
 } ps_render_opts;
 
 void ps_render_opts_default(ps_render_opts *o);

@@ -119,6 +119,20 @@ legend_ok=1
 for l in $kl; do grep -q "^$l	label$l\$" "$T/segd/label-names.txt" || legend_ok=0; done
 [ -n "$kl" ] && [ $legend_ok = 1 ] && echo "ok   segment-legend" ||
     { echo "FAIL segment-legend"; fails=$((fails + 1)); }
+# with the crease split, a label cut at a crease loop is two segments in .seg but one label in .labels: the
+# .labels ids stay the model's (all in the legend) and the two files' partitions differ
+"$P" -q --threads 2 train "$T/demo" --select auto -o "$T/msc.psm" --patches 200 --epochs 5 --iters 1 --split-crease 12 &&
+    "$P" -q segment -m "$T/msc.psm" "$m" -o "$T/segsc" --labels || { echo "FAIL segment-split-run"; fails=$((fails + 1)); }
+kl=$(sort -un "$T/segsc/1.labels" | awk '{print $1}'); legend_ok=1
+for l in $kl; do grep -q "^$l	" "$T/segsc/label-names.txt" || legend_ok=0; done
+sc_ri=$("$P" -q eval "$T/segsc/1.labels" "$T/segsc/1.seg" --mesh "$m" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["mean"]["rand_index"])')
+[ -n "$kl" ] && [ $legend_ok = 1 ] && python3 -c "import sys; sys.exit(not float('$sc_ri') > 0)" &&
+    echo "ok   segment-split-labels" || { echo "FAIL segment-split-labels"; fails=$((fails + 1)); }
+# render with both: coloured by label, lines between segments too: not the labels' picture alone
+"$P" -q render "$m" --labels "$T/segsc/1.labels" --seg "$T/segsc/1.seg" -o "$T/both.png" &&
+    "$P" -q render "$m" --labels "$T/segsc/1.labels" -o "$T/labonly.png" && ! cmp -s "$T/both.png" "$T/labonly.png" &&
+    echo "ok   render-labels-and-seg" || { echo "FAIL render-labels-and-seg"; fails=$((fails + 1)); }
+check render-seg-twice 2 "--seg given twice" -- "$P" render "$m" --seg "$T/segsc/1.seg" --seg "$T/segsc/1.seg" -o "$T/x.png"
 check segment-shard 0 "" -- "$P" segment -m "$T/m.psm" "$T/demo" -o "$T/shard" --shard 2/2
 [ -e "$T/shard/2.seg" ] && [ ! -e "$T/shard/1.seg" ] && [ ! -e "$T/shard/label-names.txt" ] && echo "ok   segment-shard-files" ||
     { echo "FAIL segment-shard-files"; fails=$((fails + 1)); }
@@ -170,7 +184,7 @@ mkdir -p "$T/cp/Copy/gt" && cp -r "$T/cs/Creature/shapes" "$T/cp/Copy/" && for c
     [ ! -e "$T/cs/Creature/data" ] && grep -qx '3	leg' "$T/cs/Creature/gt/part_names.txt" &&
     echo "ok   demo-data-coseg-layout" || { echo "FAIL demo-data-coseg-layout"; fails=$((fails + 1)); }
 CQ="--patches 150 --epochs 8 --iters 2 --grid 6"
-"$P" -q bench category "$T/ps" $CQ --json "$T/bp.json" >"$T/bp.txt" 2>&1
+"$P" -q bench category "$T/ps" $CQ --json "$T/bp.json" --out "$T/bpo" >"$T/bp.txt" 2>&1
 "$P" -q bench coseg "$T/cp" $CQ --json "$T/bc.json" >"$T/bc.txt" 2>&1
 "$P" -q bench coseg "$T/cs" $CQ --json "$T/bs.json" --out "$T/bso" >"$T/bs.txt" 2>&1
 "$P" -q bench category "$T/cs/Creature" $CQ --json "$T/bs1.json" >"$T/bs1.txt" 2>&1
@@ -182,8 +196,8 @@ assert len(p) == len(c) == len(s) == len(s1) == 1 and c[0]["name"] == "Copy" and
 p, c, s, s1 = p[0], c[0], s[0], s1[0]
 for k in ("train_ids", "test_ids"):
     assert p[k] == c[k] == s[k], k
-for part in ("train", "test"):
-    for m in ("rand_index", "cut_discrepancy", "hamming", "gce", "accuracy"):
+for part in ("train", "test"):  # accuracy differs: COSEG's compares labels, PSB's segments
+    for m in ("rand_index", "cut_discrepancy", "hamming", "gce"):
         assert p[part][m] == c[part][m], (part, m)
     assert s[part] == s1[part], part  # bench category on one COSEG set: the same run
 PY
@@ -203,6 +217,21 @@ t = json.load(open(sys.argv[1]))["categories"][0]["test"]
 n, ri, acc = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 assert n >= 1 and abs(t["rand_index"] - ri / n) < 2e-6 and abs(t["accuracy"] - acc / n) < 2e-6, (t, ri / n, acc / n)
 ' "$T/bs.json" "$cn" "$sri" "$sacc" && [ $cok = 1 ] && echo "ok   bench-coseg-eval" || { echo "FAIL bench-coseg-eval"; fails=$((fails + 1)); }
+# PSB layout: the JSON's test 1-RI and accuracy are eval's of the written .seg files against the humans
+pok=1; pn=0; pri=0; pacc=0
+pname=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["categories"][0]["name"])' "$T/bp.json")
+for ci in $(python3 -c 'import json,sys; print(*json.load(open(sys.argv[1]))["categories"][0]["test_ids"])' "$T/bp.json"); do
+    pe=$("$P" -q eval "$T/bpo/$pname/$ci.seg" "$T"/ps/data/seg/Benchmark/"$ci"/*.seg --mesh "$T/ps/data/off/$ci.off" --json) || pok=0
+    pri=$(python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"]["rand_index"])' "$pri" "$pe")
+    pacc=$(python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"]["accuracy"])' "$pacc" "$pe")
+    pn=$((pn + 1))
+done
+python3 -c '
+import json, sys
+t = json.load(open(sys.argv[1]))["categories"][0]["test"]
+n, ri, acc = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+assert n >= 1 and abs(t["rand_index"] - ri / n) < 2e-6 and abs(t["accuracy"] - acc / n) < 2e-6, (t, ri / n, acc / n)
+' "$T/bp.json" "$pn" "$pri" "$pacc" && [ $pok = 1 ] && echo "ok   bench-psb-eval" || { echo "FAIL bench-psb-eval"; fails=$((fails + 1)); }
 check bench-coseg-one-set 0 "Creature " -- "$P" bench coseg "$T/cs/Creature/" $CQ
 cp -r "$T/cs" "$T/cbad" && head -5 "$T/cs/Creature/gt/2.seg" >"$T/cbad/Creature/gt/2.seg"
 check bench-coseg-bad-gt 3 "cbad/Creature/gt/2.seg:6: 5 labels for a mesh of" -- "$P" bench coseg "$T/cbad" $CQ

@@ -82,6 +82,16 @@ expect preset-psb "[ $? = 0 ] && grep -qx 'param nets 4' '$T/sp/session.txt' && 
     grep -qx 'param prior-weight 10' '$T/sp/session.txt' && grep -qx 'param face-gamma 2' '$T/sp/session.txt' &&
     grep -qx 'param sdf-clip 0.01' '$T/sp/session.txt' && grep -qx 'param gc-scale 0.050000000000000003' '$T/sp/session.txt' &&
     grep -q '^param split-crease 0.2094395' '$T/sp/session.txt' && grep -qx 'param patches 120' '$T/sp/session.txt'"
+# the crease split makes segments, not labels: accepted with it, every shape's .labels is the one accepted
+# without it (no merges either way) while its .seg has more pieces; the legend shows only the 2 labels
+NM="--min-segment 0 --merge-flat 0"
+label "$T/sc0" 'Aq' "$T/dsc0" "$T/cat" $ENGINE $NM && label "$T/sc1" 'Aq' "$T/dsc1" "$T/cat" $ENGINE $NM --split-crease 12
+same_lab=1; diff_seg=0
+for i in 1 2 3 4 5 6; do
+    cmp -s "$T/sc0/labels/$i.labels" "$T/sc1/labels/$i.labels" || same_lab=0
+    cmp -s "$T/sc0/labels/$i.seg" "$T/sc1/labels/$i.seg" || diff_seg=$((diff_seg + 1))
+done
+expect split-keeps-labels "[ $same_lab = 1 ] && [ $diff_seg -ge 1 ] && grep -q 'accepted all shapes (2 labels)' '$T/dsc1' && grep -q '█ 1 ' '$T/dsc1' && ! grep -q '█ 2 ' '$T/dsc1'"
 label "$T/sp2" 'q' "$T/dp2" "$T/cat" --patches 120 --preset psb --nets 2
 expect preset-then-option "[ $? = 0 ] && grep -qx 'param nets 2' '$T/sp2/session.txt' && grep -qx 'param tune-folds 3' '$T/sp2/session.txt'"
 "$P" -q label "$T/cat" --session "$T/sp3" --headless 80x24 --preset best >"$T/out" 2>&1

@@ -246,8 +246,8 @@ static void end_to_end(void)
         size_t nf = sh[i].shape.mesh.nf;
         uint32_t *fl = malloc(nf * sizeof *fl), *f2 = malloc(nf * sizeof *f2), *sg = malloc(nf * sizeof *sg);
         uint32_t *one = calloc(nf, sizeof *one);
-        CHECK_OK(ps_segment(&a, &sh[i], NULL, NULL, fl, &e), &e);
-        CHECK_OK(ps_segment(&b, &sh[i], NULL, NULL, f2, &e), &e);
+        CHECK_OK(ps_segment(&a, &sh[i], NULL, NULL, fl, NULL, &e), &e);
+        CHECK_OK(ps_segment(&b, &sh[i], NULL, NULL, f2, NULL, &e), &e);
         CHECK(memcmp(fl, f2, nf * sizeof *fl) == 0);
         for (size_t f = 0; f < nf; f++)
             CHECK(fl[f] < a.k);
@@ -464,10 +464,10 @@ static void training_faces(void)
         ps_patch_to_faces(s, lab + off, pf);
         double g = m.params.face_gamma;
         m.params.face_gamma = 0;
-        CHECK_OK(ps_segment_faces(&m, s, lab + off, fl, &e), &e);
+        CHECK_OK(ps_segment_faces(&m, s, lab + off, fl, NULL, &e), &e);
         CHECK(memcmp(fl, pf, nf * sizeof *fl) == 0);
         m.params.face_gamma = g;
-        CHECK_OK(ps_segment_faces(&m, s, lab + off, fl, &e), &e);
+        CHECK_OK(ps_segment_faces(&m, s, lab + off, fl, NULL, &e), &e);
         double e0 = face_energy(&m, s, lab + off, pf), e1 = face_energy(&m, s, lab + off, fl);
         CHECK(e1 <= e0 * (1 + 1e-12));
         for (size_t f = 0; f < nf; f++)
@@ -489,7 +489,7 @@ static double model_score(const ps_model *m, uint32_t *const *ref)
     for (int i = 0; i < NTRAIN + NTEST; i++) {
         size_t nf = sh[i].shape.mesh.nf;
         uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
-        CHECK_OK(ps_segment(m, &sh[i], NULL, NULL, fl, &e), &e);
+        CHECK_OK(ps_segment(m, &sh[i], NULL, NULL, fl, NULL, &e), &e);
         ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
         sum += ps_rand_index(nf, a, b) / (NTRAIN + NTEST);
         free(fl), free(a), free(b);
@@ -503,7 +503,7 @@ static void make_refs(const ps_model *q, uint32_t **ref)
     ps_error e;
     for (int i = 0; i < NTRAIN + NTEST; i++) {
         ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
-        CHECK_OK(ps_segment(q, &sh[i], NULL, NULL, ref[i], &e), &e);
+        CHECK_OK(ps_segment(q, &sh[i], NULL, NULL, ref[i], NULL, &e), &e);
     }
 }
 
@@ -537,7 +537,7 @@ static void tune_cleanup(void)
     for (int i = 0; i < NTRAIN + NTEST; i++) { /* and what it keeps reproduces them */
         size_t nf = sh[i].shape.mesh.nf;
         uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
-        CHECK_OK(ps_segment(&m, &sh[i], NULL, NULL, fl, &e), &e);
+        CHECK_OK(ps_segment(&m, &sh[i], NULL, NULL, fl, NULL, &e), &e);
         ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
         CHECK(ps_rand_index(nf, a, b) < 1e-12);
         free(fl), free(a), free(b), free(ref[i]);
@@ -605,7 +605,7 @@ static void folds(void)
         if (by[i])
             memcpy(r.mlp, by[i]->mlp, sizeof r.mlp), r.params.nets = by[i]->params.nets;
         uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
-        CHECK_OK(ps_segment(&r, &sh[i], NULL, NULL, fl, &e), &e);
+        CHECK_OK(ps_segment(&r, &sh[i], NULL, NULL, fl, NULL, &e), &e);
         ps_segments_from_labels(&sh[i].shape, fl, a), ps_segments_from_labels(&sh[i].shape, ref[i], b);
         again += ps_rand_index(nf, a, b) / (NTRAIN + NTEST);
         free(fl), free(a), free(b);
@@ -683,7 +683,7 @@ static double fold_score(const ps_model *m, const ps_model *folds, uint32_t *con
         ps_model r = *m;
         memcpy(r.mlp, folds[s % 2].mlp, sizeof r.mlp), r.params.nets = folds[s % 2].params.nets;
         uint32_t *fl = malloc(nf * sizeof *fl), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
-        CHECK_OK(ps_segment(&r, &sh[s], NULL, NULL, fl, &e), &e);
+        CHECK_OK(ps_segment(&r, &sh[s], NULL, NULL, fl, NULL, &e), &e);
         ps_segments_from_labels(&sh[s].shape, fl, a), ps_segments_from_labels(&sh[s].shape, ref[s], b);
         sum += ps_rand_index(nf, a, b) / NTRAIN;
         free(fl), free(a), free(b);
@@ -715,7 +715,7 @@ static void tune_folds(void)
     uint32_t *own[NTRAIN];
     for (int s = 0; s < NTRAIN; s++) {
         own[s] = malloc(sh[s].shape.mesh.nf * sizeof **own);
-        CHECK_OK(ps_segment_faces(&m, &sh[s], lab + j.offset[s], own[s], &e), &e);
+        CHECK_OK(ps_segment_faces(&m, &sh[s], lab + j.offset[s], own[s], NULL, &e), &e);
     }
     ps_model fa[2];
     CHECK_OK(ps_train_folds(&m, sh, &j, lab, 2, 2, 0, NULL, NULL, fa, &e), &e);
@@ -776,7 +776,7 @@ static void tune_joins(void)
     ps_error e;
     size_t nf0 = sh[0].shape.mesh.nf;
     uint32_t *fl = malloc(nf0 * sizeof *fl), a = 0, b = 0;
-    CHECK_OK(ps_segment(&m, &sh[0], NULL, NULL, fl, &e), &e);
+    CHECK_OK(ps_segment(&m, &sh[0], NULL, NULL, fl, NULL, &e), &e);
     const ps_topology *t = &sh[0].shape.topo;
     for (size_t x = 0; x < t->nt && a == b; x++) /* the first two labels that touch on shape 0 */
         for (uint32_t j = t->adj_start[x]; j < t->adj_start[x + 1] && a == b; j++) {

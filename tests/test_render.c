@@ -174,6 +174,43 @@ static void colours_on_faces(void)
     ps_mesh_free(&m);
 }
 
+
+/* o.region: labels colour, regions add lines. One label over the cube with its front face's two triangles in
+ * two regions: the front face gets a dark line along its diagonal and nothing else changes; regions equal
+ * to the labels change no pixel. */
+static void region_borders(void)
+{
+    ps_mesh m;
+    shape_cube(&m, 0, 0, 0);
+    uint32_t lab[12], reg[12];
+    for (int t = 0; t < 12; t++)
+        lab[t] = 0, reg[t] = t == 5;
+    ps_render_opts o;
+    ps_render_opts_default(&o);
+    o.width = o.height = 101, o.view = (ps_view){0, 0, 1}, o.smooth = 0, o.ssaa = 2;
+    ps_image plain, lined, same;
+    ps_error e;
+    ps_error_clear(&e);
+    CHECK_OK(ps_render(&m, lab, &o, &plain, &e), &e);
+    o.region = lab;
+    CHECK_OK(ps_render(&m, lab, &o, &same, &e), &e);
+    CHECK(memcmp(plain.rgb, same.rgb, 3 * 101 * 101) == 0);
+    o.region = reg;
+    CHECK_OK(ps_render(&m, lab, &o, &lined, &e), &e);
+    size_t darker = 0, lighter = 0;
+    for (size_t p = 0; p < 101 * 101; p++) {
+        int a = plain.rgb[3 * p] + plain.rgb[3 * p + 1] + plain.rgb[3 * p + 2];
+        int b = lined.rgb[3 * p] + lined.rgb[3 * p + 1] + lined.rgb[3 * p + 2];
+        darker += b < a, lighter += b > a;
+    }
+    /* the front face fills the middle: its diagonal is about 2 * 40 * sqrt(2) pixels long at most */
+    CHECK(darker >= 30 && darker <= 300 && lighter == 0);
+    const uint8_t *mid = lined.rgb + 3 * (50 * 101 + 50), *mid0 = plain.rgb + 3 * (50 * 101 + 50);
+    CHECK(mid[0] < mid0[0]); /* the centre lies on the diagonal */
+    ps_image_free(&plain), ps_image_free(&lined), ps_image_free(&same);
+    ps_mesh_free(&m);
+}
+
 static void png_round_trip_and_golden(void)
 {
     ps_creature c;
@@ -300,6 +337,7 @@ int main(void)
     RUN(no_cracks);
     RUN(depth_order);
     RUN(colours_on_faces);
+    RUN(region_borders);
     RUN(png_round_trip_and_golden);
     RUN(terminal_cells);
     TEST_END();

@@ -147,7 +147,9 @@ static void test_blobs(void)
     CHECK_OK(lb_session_open(&s, &d, dir, paths, NPATHS, &p, &resumed, &e), &e);
     lb_blob *b = lb_blob_new(2, 2, 3, 1, s.next_serial++);
     b->patch[0] = 0, b->patch[1] = 1, b->P[0] = b->P[3] = 0.75, b->P[1] = b->P[2] = 0.25;
-    b->face[0] = 0, b->face[1] = 1, b->face[2] = 1, b->mesh = 0x123456789abcdefull;
+    /* face 2 a piece of label 1 split off at a crease: a segment id of its own */
+    b->face[0] = 0, b->face[1] = 1, b->face[2] = 2, b->mesh = 0x123456789abcdefull;
+    b->label[0] = 0, b->label[1] = 1, b->label[2] = 1;
     d.lab[0] = b;
     CHECK_OK(lb_session_save(&s, &d, &e), &e);
     char path[4500];
@@ -156,7 +158,8 @@ static void test_blobs(void)
     lb_session_close(&s);
     lb_doc d2;
     CHECK_OK(lb_session_open(&s, &d2, dir, NULL, 0, NULL, &resumed, &e), &e);
-    CHECK(d2.lab[0] && d2.lab[0]->mesh == 0x123456789abcdefull && d2.lab[0]->face[2] == 1 && d2.lab[0]->P[3] == 0.75);
+    CHECK(d2.lab[0] && d2.lab[0]->mesh == 0x123456789abcdefull && d2.lab[0]->face[2] == 2 && d2.lab[0]->label[2] == 1 &&
+          d2.lab[0]->label[0] == 0 && d2.lab[0]->P[3] == 0.75);
     ps_prepared sh;
     memset(&sh, 0, sizeof sh);
     sh.shape.mesh.nf = 3, sh.pg.np = 2;
@@ -167,21 +170,34 @@ static void test_blobs(void)
     CHECK(!lb_blob_fits(d2.lab[0], &sh, 0x123456789abcdefull)); /* other faces */
     lb_doc_free(&d2);
     lb_session_close(&s);
-    /* the same labelling as version 1 wrote it: no fingerprint after the header */
+    /* the same labelling as version 2 wrote it: no labels after the faces, so the segment ids show */
     size_t len;
     char *t = slurp(path, &len);
     size_t head = 8 + 4 + 24 + 4;
-    CHECK(t && len > head + 16);
-    if (t && len > head + 16) {
-        uint32_t one = 1;
-        memcpy(t + 8, &one, 4);
-        memmove(t + head, t + head + 8, len - head - 8);
-        len -= 8;
+    CHECK(t && len > head + 16 + 12 + 8);
+    if (t && len > head + 16 + 12 + 8) {
+        uint32_t ver = 2;
+        memcpy(t + 8, &ver, 4);
+        len -= 12; /* the three labels before the checksum */
         uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, t, len - 8);
         memcpy(t + len - 8, &h, 8);
         spit(path, t, len);
         CHECK_OK(lb_session_open(&s, &d2, dir, NULL, 0, NULL, &resumed, &e), &e);
-        CHECK(d2.lab[0] && d2.lab[0]->mesh == 0 && d2.lab[0]->face[1] == 1 && d2.lab[0]->P[0] == 0.75);
+        CHECK(d2.lab[0] && d2.lab[0]->mesh == 0x123456789abcdefull && d2.lab[0]->face[2] == 2 &&
+              d2.lab[0]->label[2] == 2 && d2.lab[0]->P[0] == 0.75);
+        lb_doc_free(&d2);
+        lb_session_close(&s);
+        /* and as version 1 wrote it: no fingerprint after the header either */
+        ver = 1;
+        memcpy(t + 8, &ver, 4);
+        memmove(t + head, t + head + 8, len - head - 8);
+        len -= 8;
+        h = ps_fnv1a64(PS_FNV1A_INIT, t, len - 8);
+        memcpy(t + len - 8, &h, 8);
+        spit(path, t, len);
+        CHECK_OK(lb_session_open(&s, &d2, dir, NULL, 0, NULL, &resumed, &e), &e);
+        CHECK(d2.lab[0] && d2.lab[0]->mesh == 0 && d2.lab[0]->face[1] == 1 && d2.lab[0]->label[1] == 1 &&
+              d2.lab[0]->P[0] == 0.75);
         CHECK(lb_blob_fits(d2.lab[0], &sh, 42) == 0 && (sh.shape.mesh.nf = 3, lb_blob_fits(d2.lab[0], &sh, 42)));
         lb_doc_free(&d2);
         lb_session_close(&s);

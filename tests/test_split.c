@@ -2,13 +2,15 @@
  * triangles) meets it along a closed 90-degree concave loop: it must come off as one new label at any
  * threshold below 90 degrees and stay at any above; an L-shaped prism's concave edge is not closed and must
  * cut nothing. On a bumpy sphere with random regions the pieces must equal a breadth-first oracle's, and
- * the partition must not depend on how the labels are numbered. */
+ * the partition must not depend on how the labels are numbered. The finished labelling's labels
+ * (ps_finish_labels' semantic) must be the input's: a split piece keeps the label it came from. */
 #include "testlib.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "../core/metrics.h"
+#include "../core/segmenter.h"
 #include "../core/shape.h"
 #include "../core/split_creases.h"
 #include "shapes.h"
@@ -217,11 +219,73 @@ static void bumpy_sphere_matches_oracle(void)
     }
 }
 
+
+/* The clean-up's two outputs: the segment ids are the same whether or not the labels are asked for; with the
+ * split alone the labels are exactly the input's; after the merges too, each segment has one label, from the
+ * input's set, and a segment that kept its faces' input label shows it. */
+static void finish_keeps_labels(void)
+{
+    for (int round = 0; round < 4; round++) {
+        ps_mesh m;
+        shape_icosphere(&m, 1.0, 3);
+        for (size_t i = 0; i < m.nv; i++) {
+            double r = 1 + 0.04 * (double)rnd(1000) / 1000;
+            for (int k = 0; k < 3; k++)
+                m.v[3 * i + (size_t)k] *= r;
+        }
+        ps_shape s;
+        ps_error e;
+        CHECK_OK(ps_shape_from_mesh(&m, &s, &e), &e);
+        size_t nf = s.mesh.nf;
+        uint32_t *in = malloc(nf * sizeof *in), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
+        uint32_t *sem = malloc(nf * sizeof *sem), *seg = malloc(nf * sizeof *seg);
+        for (size_t f = 0; f < nf; f++) { /* octants under two numberings, one with gaps */
+            const double *c = s.geom.centroid + 3 * f;
+            uint32_t o = (c[0] > 0) + 2 * (c[1] > 0) + 4 * (c[2] > 0);
+            in[f] = round % 2 ? (o * 5 + 3) % 8 * 3 : o;
+        }
+        ps_seg_params p;
+        ps_seg_params_default(&p);
+        p.split_crease = 2.0 * M_PI / 180, p.merge_flat = round < 2 ? 0 : 1.0 * M_PI / 180;
+        p.min_segment = round < 2 ? 0 : 0.01;
+        memcpy(a, in, nf * sizeof *a), memcpy(b, in, nf * sizeof *b);
+        CHECK_OK(ps_finish_labels(&s, a, &p, NULL, &e), &e);
+        CHECK_OK(ps_finish_labels(&s, b, &p, sem, &e), &e);
+        CHECK(memcmp(a, b, nf * sizeof *a) == 0);
+        uint32_t top = 0, split = 0;
+        for (size_t f = 0; f < nf; f++)
+            top = in[f] > top ? in[f] : top;
+        for (size_t f = 0; f < nf; f++)
+            split += b[f] > top;
+        CHECK(split > 0); /* the test does split something */
+        size_t ns = ps_segments_from_labels(&s, b, seg);
+        uint32_t *of = malloc(ns * sizeof *of);
+        for (size_t k = 0; k < ns; k++)
+            of[k] = UINT32_MAX;
+        int same = 1, one = 1, known = 1, kept = 1;
+        for (size_t f = 0; f < nf; f++) {
+            same &= sem[f] == in[f];
+            one &= of[seg[f]] == UINT32_MAX || of[seg[f]] == sem[f];
+            of[seg[f]] = sem[f];
+            int in_set = 0;
+            for (size_t q = 0; q < nf && !in_set; q++)
+                in_set = in[q] == sem[f];
+            known &= in_set;
+            kept &= b[f] > top || b[f] != in[f] || sem[f] == in[f];
+        }
+        CHECK(one && known && kept);
+        CHECK(round >= 2 || same);
+        free(of), free(in), free(a), free(b), free(sem), free(seg);
+        ps_shape_free(&s);
+    }
+}
+
 int main(void)
 {
     RUN(stepped_cube_splits_at_its_loop);
     RUN(open_crease_cuts_nothing);
     RUN(no_room_for_new_ids);
     RUN(bumpy_sphere_matches_oracle);
+    RUN(finish_keeps_labels);
     TEST_END();
 }

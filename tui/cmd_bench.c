@@ -51,7 +51,10 @@ typedef struct tally {
     int n, ncd;
 } tally;
 
-static int score(const ps_shape *s, const uint32_t *labels, const bench_human *h, tally *t, ps_error *err)
+/* labels: the segments' ids as ps_finish_labels leaves them; semantic: each face's label. PSB's humans drew
+ * segments, so its accuracy is the segments', as `eval` scores the .seg written; COSEG's gt is labels. */
+static int score(const ps_shape *s, const uint32_t *labels, const uint32_t *semantic, const bench_human *h, tally *t,
+                 ps_error *err)
 {
     size_t nf = s->mesh.nf;
     ps_scores sum = {0}, sc;
@@ -61,7 +64,9 @@ static int score(const ps_shape *s, const uint32_t *labels, const bench_human *h
         return ps_fail(err, PS_EFAIL, "out of memory");
     size_t nseg = ps_segments_from_labels(s, labels, seg);
     for (int k = 0; k < h->n; k++) {
-        int rc = ps_scores_compute(s, nf, labels, h->seg[k], &sc, err);
+        int rc = ps_scores_compute(s, nf, h->own ? labels : seg, h->seg[k], &sc, err);
+        if (rc == PS_OK && h->own)
+            rc = ps_accuracy(s, nf, semantic, h->seg[k], &sc.accuracy, err);
         if (rc) {
             free(seg);
             return rc;
@@ -475,12 +480,12 @@ typedef struct final_job {
     ps_error *err;
 } final_job;
 
-/* Training shape i as the user accepted it, into faces[nf]: its kept box's patch labels, finished as the
- * workstation's accept finishes them. */
+/* Training shape i as the user accepted it, into faces[2 nf] (segment ids, then labels): its kept box's patch
+ * labels, finished as the workstation's accept finishes them. */
 static int accepted_faces(const final_job *f, size_t i, uint32_t *faces)
 {
     ps_patch_to_faces(&f->sh[i], f->acc + f->offset[i], faces);
-    return ps_finish_labels(&f->sh[i].shape, faces, &f->accp, &f->err[i]);
+    return ps_finish_labels(&f->sh[i].shape, faces, &f->accp, faces + f->sh[i].shape.mesh.nf, &f->err[i]);
 }
 
 /* The review: training shape i's trained labelling, the model's segmentation of it and (with acc) the
@@ -493,7 +498,7 @@ static int review_shape(const final_job *f, size_t i, double *pred, unsigned cha
 {
     const ps_shape *sh = &f->sh[i].shape;
     size_t nf = sh->mesh.nf;
-    uint32_t *mine = malloc((nf + 1) * sizeof *mine), *sg = malloc((nf + 1) * sizeof *sg);
+    uint32_t *mine = malloc((2 * nf + 1) * sizeof *mine), *sg = malloc((nf + 1) * sizeof *sg);
     uint32_t *pl = malloc((f->sh[i].pg.np + 1) * sizeof *pl);
     int rc = mine && sg && pl ? PS_OK : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
     double best = INFINITY;
@@ -504,11 +509,11 @@ static int review_shape(const final_job *f, size_t i, double *pred, unsigned cha
     for (int c = 1; rc == PS_OK && c <= 3; c++) { /* 1: the model's; 2: the accepted; 3: trained, model's clean-up */
         if (c == 1) { /* ps_segment, through the shared predictions */
             if ((rc = ps_segment_patches(f->m, &f->sh[i], NULL, NULL, pl, &f->err[i])) == PS_OK)
-                rc = ps_segment_faces_cached(f->m, &f->sh[i], pl, pred, have, mine, &f->err[i]);
+                rc = ps_segment_faces_cached(f->m, &f->sh[i], pl, pred, have, mine, mine + nf, &f->err[i]);
         } else if (c == 2 && f->acc)
             rc = accepted_faces(f, i, mine);
         else if (c == 3 && f->mode == TRAIN_FINAL_BEST)
-            rc = ps_segment_faces_cached(f->m, &f->sh[i], f->lab + f->offset[i], pred, have, mine, &f->err[i]);
+            rc = ps_segment_faces_cached(f->m, &f->sh[i], f->lab + f->offset[i], pred, have, mine, mine + nf, &f->err[i]);
         else
             continue;
         if (rc)
@@ -517,7 +522,7 @@ static int review_shape(const final_job *f, size_t i, double *pred, unsigned cha
         double sc = ps_rand_index(nf, sg, f->hum[i].intent);
         if (sc < best) {
             best = sc;
-            memcpy(f->fl[i], mine, nf * sizeof *mine);
+            memcpy(f->fl[i], mine, 2 * nf * sizeof *mine);
             f->took[i] = (unsigned char)c;
         }
     }
@@ -531,15 +536,16 @@ static void final_range(void *ctx, size_t b, size_t e, int w)
     const final_job *f = ctx;
     for (size_t i = b; i < e; i++) {
         int train = (int)i < f->nt, rc;
+        size_t nf = f->sh[i].shape.mesh.nf;
         if (!train || f->mode == TRAIN_FINAL_MODEL) {
-            rc = ps_segment(f->m, &f->sh[i], NULL, NULL, f->fl[i], &f->err[i]);
+            rc = ps_segment(f->m, &f->sh[i], NULL, NULL, f->fl[i], f->fl[i] + nf, &f->err[i]);
             if (train)
                 f->took[i] = 1;
         } else if (f->mode == TRAIN_FINAL_ACCEPTED) {
             rc = accepted_faces(f, i, f->fl[i]);
             f->took[i] = 2;
         } else {
-            rc = ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], &f->err[i]);
+            rc = ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], f->fl[i] + nf, &f->err[i]);
             if (rc == PS_OK && (f->mode == TRAIN_FINAL_REVIEW || f->mode == TRAIN_FINAL_BEST)) {
                 /* the review's model-made candidates share their faces' predictions (mt, the trained
                  * labelling's, averages only the networks training trained: not shared) */
@@ -551,7 +557,7 @@ static void final_range(void *ctx, size_t b, size_t e, int w)
             }
         }
         if (rc == PS_OK)
-            rc = score(&f->sh[i].shape, f->fl[i], &f->hum[i], &f->t[i], &f->err[i]);
+            rc = score(&f->sh[i].shape, f->fl[i], f->fl[i] + nf, &f->hum[i], &f->t[i], &f->err[i]);
         f->rc[i] = rc;
     }
 }
@@ -572,7 +578,8 @@ static void variant_state_free(variant_state *v)
     memset(v, 0, sizeof *v);
 }
 
-/* The final stage of a variant: every shape segmented and scored into r, face labels into fl_out, and the
+/* The final stage of a variant: every shape segmented and scored into r, face labels into fl_out (per shape
+ * 2 nf: the segments' ids, then each face's label), and the
  * training shapes' mean 1 - RI to the intent added to *intent. */
 static int finish_variant(const ps_prepared *sh, const bench_human *hum, int n, int nt, size_t maxf, const bench_opts *bo,
                           const ps_globals *g, const variant_state *vs, result *r, uint32_t **fl_out, double *intent,
@@ -747,7 +754,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
         mq.params = q, mq.join = NULL;
         for (int i = 0; rc == PS_OK && i < nt; i++) {
             size_t nf = sh[i].shape.mesh.nf;
-            if ((rc = ps_segment_faces(&mq, &sh[i], lab + j.offset[i], fl, err)))
+            if ((rc = ps_segment_faces(&mq, &sh[i], lab + j.offset[i], fl, NULL, err)))
                 break;
             ps_segments_from_labels(&sh[i].shape, fl, sg);
             sc += ps_rand_index(nf, sg, hum[i].intent) / nt;
@@ -900,9 +907,9 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
     /* one run per descriptor weighting; the simulated user keeps the one whose trained segmentation of its
      * training shapes agrees best with its intent (it never sees the test shapes) */
     uint32_t **fl = calloc((size_t)n, sizeof *fl), **best_fl = calloc((size_t)n, sizeof *best_fl);
-    for (int i = 0; rc == PS_OK && i < n; i++)
-        if (!(fl[i] = malloc((sh[i].shape.mesh.nf + 1) * sizeof **fl)) ||
-            !(best_fl[i] = malloc((sh[i].shape.mesh.nf + 1) * sizeof **best_fl)))
+    for (int i = 0; rc == PS_OK && i < n; i++) /* each shape's segment ids, then its faces' labels */
+        if (!(fl[i] = malloc((2 * sh[i].shape.mesh.nf + 1) * sizeof **fl)) ||
+            !(best_fl[i] = malloc((2 * sh[i].shape.mesh.nf + 1) * sizeof **best_fl)))
             rc = ps_fail(err, PS_EFAIL, "out of memory");
     /* each training shape's intent, scored on its patches: patches do not change between variants */
     ps_patch_rand *pr = calloc((size_t)nt, sizeof *pr);
@@ -999,7 +1006,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
             r->variant = (int)v;
             best_intent = intent, best_v = v;
             for (int i = 0; !defer && i < n; i++)
-                memcpy(best_fl[i], fl[i], sh[i].shape.mesh.nf * sizeof **fl);
+                memcpy(best_fl[i], fl[i], 2 * sh[i].shape.mesh.nf * sizeof **fl);
             ps_model_free(&best_m);
             best_m = mv, memset(&mv, 0, sizeof mv);
         }
@@ -1037,7 +1044,8 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
         for (int i = 0; rc == PS_OK && i < n; i++) {
             char stem[32];
             snprintf(stem, sizeof stem, "%d", r->ids[i]);
-            rc = seg_output_write(&sh[i].shape, best_fl[i], dir, stem, L->coseg, NULL, err); /* COSEG: labels too */
+            rc = seg_output_write(&sh[i].shape, best_fl[i], best_fl[i] + sh[i].shape.mesh.nf, dir, stem, L->coseg, NULL,
+                                  err); /* COSEG: labels too */
         }
     }
     for (int i = 0; i < n; i++)

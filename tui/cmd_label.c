@@ -53,13 +53,15 @@ static void write_png(loop *L, int sheet)
         return;
     }
     const ps_prepared *s = &a->prep[i];
-    const uint32_t *face = lb_app_preview(a);
-    uint32_t *tl = ps_tri_labels(&s->shape.mesh, face);
-    if (!tl)
+    const uint32_t *label, *face = lb_app_preview(a, &label);
+    uint32_t *tl = ps_tri_labels(&s->shape.mesh, label), *ts = ps_tri_labels(&s->shape.mesh, face);
+    if (!tl || !ts) {
+        free(tl), free(ts);
         return;
+    }
     ps_render_opts o;
     ps_render_opts_default(&o);
-    o.width = o.height = 1024, o.view = a->doc.view, o.sheet = sheet;
+    o.width = o.height = 1024, o.view = a->doc.view, o.sheet = sheet, o.region = ts;
     o.highlight = lb_app_highlight(a, face, tl); /* as the preview shows it */
     ps_image img = {0, 0, NULL};
     ps_error e;
@@ -72,7 +74,7 @@ static void write_png(loop *L, int sheet)
     else
         snprintf(a->message, sizeof a->message, "wrote %.400s", path);
     ps_image_free(&img);
-    free(tl);
+    free(tl), free(ts);
 }
 
 /* Returns 1 for keys that move the box (timed for the benchmark). */

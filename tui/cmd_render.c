@@ -37,7 +37,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     (void)g;
     cli_args a;
     cli_args_init(&a, argc, argv);
-    const char *path = NULL, *out = NULL, *seg = NULL, *s, *v;
+    const char *path = NULL, *out = NULL, *seg = NULL, *lab = NULL, *s, *v;
     int is_opt, term = 0;
     long cols = 0, rows = 0, n;
     int mode = PS_TERM_AUTO;
@@ -55,11 +55,12 @@ static int run(int argc, char **argv, const ps_globals *g)
             if (!(out = cli_value(&a, s)))
                 return EXIT_USAGE;
         } else if (strcmp(s, "--seg") == 0 || strcmp(s, "--labels") == 0) {
-            if (seg) {
-                cli_error("render: give one of --seg and --labels");
+            const char **dst = s[2] == 's' ? &seg : &lab;
+            if (*dst) {
+                cli_error("render: %s given twice", s);
                 return EXIT_USAGE;
             }
-            if (!(seg = cli_value(&a, s)))
+            if (!(*dst = cli_value(&a, s)))
                 return EXIT_USAGE;
         } else if (strcmp(s, "--view") == 0) {
             if (!(v = cli_value(&a, s)) || !parse_pair(s, v, ',', &x, &y))
@@ -141,20 +142,26 @@ static int run(int argc, char **argv, const ps_globals *g)
     int rc = ps_shape_load(path, PS_READER_AUTO, &sh, &err);
     if (rc)
         return cli_report(&err);
-    uint32_t *tl = NULL, *fl = NULL;
-    if (seg) {
+    /* the colours come from --labels where given (else --seg); with both, --seg's borders are drawn too */
+    uint32_t *tl = NULL, *ts = NULL;
+    const char *file[2] = {lab ? lab : seg, lab ? seg : NULL};
+    uint32_t **tri[2] = {&tl, &ts};
+    for (int w = 0; w < 2 && file[w]; w++) {
+        uint32_t *fl = NULL;
         size_t nl;
-        rc = ps_seg_read(seg, sh.mesh.nf, &fl, &nl, &err);
-        if (rc) {
-            ps_shape_free(&sh);
+        if ((rc = ps_seg_read(file[w], sh.mesh.nf, &fl, &nl, &err))) {
+            free(tl), ps_shape_free(&sh);
             return cli_report(&err);
         }
-        if (!(tl = ps_tri_labels(&sh.mesh, fl))) {
-            free(fl), ps_shape_free(&sh);
+        *tri[w] = ps_tri_labels(&sh.mesh, fl);
+        free(fl);
+        if (!*tri[w]) {
+            free(tl), ps_shape_free(&sh);
             cli_error("out of memory");
             return EXIT_FAIL;
         }
     }
+    o.region = ts;
     if (term) {
         if (!cols || !rows) {
             struct winsize ws;
@@ -172,7 +179,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     ps_image img;
     rc = ps_render(&sh.mesh, tl, &o, &img, &err);
-    free(tl), free(fl);
+    free(tl), free(ts);
     ps_shape_free(&sh);
     if (rc)
         return cli_report(&err);
@@ -211,14 +218,15 @@ static int run(int argc, char **argv, const ps_globals *g)
 
 const ps_command cmd_render = {
     "render", "a shaded preview coloured by segments or labels, to PNG or the terminal",
-    "MESH [--seg FILE | --labels FILE] [--view AZ,EL] [--zoom Z] [--sheet] [--size WxH]\n"
+    "MESH [--seg FILE] [--labels FILE] [--view AZ,EL] [--zoom Z] [--sheet] [--size WxH]\n"
     "       [--highlight ID] [--flat] [--no-borders] [--ssaa N] (-o OUT.png | --term [--cols C] [--rows R]\n"
     "       [--term-mode M])\n\n"
     "Renders MESH on the CPU (perspective camera fitted to its bounding sphere, z-buffer, Lambert shading\n"
     "with ambient and a soft headlight, back faces shaded). Faces are coloured by the ids of a PSB .seg file\n"
     "or a label file (one id per face of the file), from a 23-colour palette that stays distinguishable for\n"
     "colour-blind viewers, with thin dark lines on borders between ids and on silhouettes.\n\n"
-    "  --seg FILE, --labels FILE  per-face ids (segments or semantic labels)\n"
+    "  --seg FILE, --labels FILE  per-face ids (segments or semantic labels); with both, faces are\n"
+    "                 coloured by label and lines drawn between segments too (a label in two pieces)\n"
     "  --view AZ,EL   azimuth and elevation in degrees (default 30,20; 0,0 looks along +y, z is up)\n"
     "  --zoom Z       1 fits the bounding sphere (default 1)\n"
     "  --sheet        front, side, top and three-quarter views in a 2x2 sheet\n"

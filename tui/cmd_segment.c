@@ -71,14 +71,14 @@ static int run(int argc, char **argv, const ps_globals *g)
             break;
         }
         size_t nf = sh.shape.mesh.nf, nseg = 0;
-        uint32_t *fl = malloc(nf * sizeof *fl);
+        uint32_t *fl = malloc(2 * nf * sizeof *fl); /* the segments' ids, then each face's label */
         char stem[256];
         mesh_list_stem(ml.path[i], stem, sizeof stem);
         if (!fl) {
             cli_error("out of memory");
             rc = EXIT_FAIL;
-        } else if (ps_segment(&m, &sh, NULL, NULL, fl, &err) ||
-                   seg_output_write(&sh.shape, fl, out, stem, labels_too, &nseg, &err)) {
+        } else if (ps_segment(&m, &sh, NULL, NULL, fl, fl + nf, &err) ||
+                   seg_output_write(&sh.shape, fl, fl + nf, out, stem, labels_too, &nseg, &err)) {
             rc = cli_report(&err);
         } else if (!g->quiet) {
             fprintf(stderr, "segment: %s: %zu faces, %zu segments\n", ml.path[i], nf, nseg);

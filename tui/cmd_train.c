@@ -307,15 +307,16 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (fs_mkdirs(seg_out))
             rc = EXIT_FAIL;
         for (size_t i = 0; rc == EXIT_OK && i < ml.n; i++) {
-            uint32_t *fl = malloc(sh[i].shape.mesh.nf * sizeof *fl);
+            size_t nf = sh[i].shape.mesh.nf;
+            uint32_t *fl = malloc(2 * nf * sizeof *fl); /* the segments' ids, then each face's label */
             char stem[256];
             mesh_list_stem(ml.path[i], stem, sizeof stem);
             if (!fl) {
                 cli_error("out of memory");
                 rc = EXIT_FAIL;
             } else {
-                if (ps_segment_faces(&m, &sh[i], labels + j.offset[i], fl, &err) ||
-                    seg_output_write(&sh[i].shape, fl, seg_out, stem, 1, NULL, &err))
+                if (ps_segment_faces(&m, &sh[i], labels + j.offset[i], fl, fl + nf, &err) ||
+                    seg_output_write(&sh[i].shape, fl, fl + nf, seg_out, stem, 1, NULL, &err))
                     rc = cli_report(&err);
             }
             free(fl);

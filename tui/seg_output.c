@@ -8,8 +8,8 @@
 #include "../core/metrics.h"
 #include "../core/seg_io.h"
 
-int seg_output_write(const ps_shape *s, const uint32_t *labels, const char *dir, const char *stem, int with_labels,
-                     size_t *nseg, ps_error *err)
+int seg_output_write(const ps_shape *s, const uint32_t *labels, const uint32_t *semantic, const char *dir,
+                     const char *stem, int with_labels, size_t *nseg, ps_error *err)
 {
     size_t nf = s->mesh.nf;
     uint32_t *sg = malloc((nf + 1) * sizeof *sg);
@@ -24,7 +24,7 @@ int seg_output_write(const ps_shape *s, const uint32_t *labels, const char *dir,
     free(sg);
     if (!rc && with_labels) {
         snprintf(path, sizeof path, "%s/%s.labels", dir, stem);
-        rc = ps_seg_write(path, labels, nf, err);
+        rc = ps_seg_write(path, semantic ? semantic : labels, nf, err);
     }
     return rc;
 }

@@ -511,7 +511,7 @@ void lb_app_relabel(lb_app *a)
     if (a->face_n != s->shape.mesh.nf) {
         free(a->face);
         a->face_n = 0;
-        if (!(a->face = malloc((s->shape.mesh.nf + 1) * sizeof *a->face))) {
+        if (!(a->face = malloc((2 * s->shape.mesh.nf + 1) * sizeof *a->face))) { /* segment ids, then labels */
             free(patch);
             return;
         }
@@ -520,11 +520,11 @@ void lb_app_relabel(lb_app *a)
     ps_patch_to_faces(s, patch, a->face);
     free(patch);
     /* as accept will write it: the same merges, so the preview is the result */
-    ps_finish_labels(&s->shape, a->face, &a->ses.params, &e);
+    ps_finish_labels(&s->shape, a->face, &a->ses.params, a->face + a->face_n, &e);
     a->preview_ok = 1;
 }
 
-static void count_preview(lb_app *a, const uint32_t *face)
+static void count_preview(lb_app *a, const uint32_t *face, const uint32_t *label)
 {
     const ps_prepared *s = &a->prep[a->doc.cur];
     size_t nf = s->shape.mesh.nf;
@@ -532,8 +532,8 @@ static void count_preview(lb_app *a, const uint32_t *face)
     memset(a->shown, 0, sizeof a->shown);
     a->nclusters = 0;
     for (size_t f = 0; f < nf; f++)
-        if (face[f] < 256 && !a->shown[face[f]])
-            a->shown[face[f]] = 1, a->nclusters++;
+        if (label[f] < 256 && !a->shown[label[f]])
+            a->shown[label[f]] = 1, a->nclusters++;
     a->nsegments = tmp ? ps_segments_from_labels(&s->shape, face, tmp) : 0;
     size_t i = a->doc.cur;
     if (!a->ref_read[i]) { /* a segmentation painted elsewhere, if the user put one in reference/ */
@@ -551,21 +551,22 @@ static void count_preview(lb_app *a, const uint32_t *face)
     free(tmp);
 }
 
-const uint32_t *lb_app_preview(lb_app *a)
+const uint32_t *lb_app_preview(lb_app *a, const uint32_t **label)
 {
     size_t i = a->doc.cur;
     a->ref_score = NAN; /* until a preview of this shape is counted */
+    *label = NULL;
     if (atomic_load(&a->ready[i]) != 1)
         return NULL;
     const uint32_t *f = NULL;
     if (!a->box_dirty && a->doc.lab[i] && fits(a, a->doc.lab[i], i))
-        f = a->doc.lab[i]->face;
+        f = a->doc.lab[i]->face, *label = a->doc.lab[i]->label;
     else if (!a->box_dirty && a->doc.pred[i] && fits(a, a->doc.pred[i], i))
-        f = a->doc.pred[i]->face;
+        f = a->doc.pred[i]->face, *label = a->doc.pred[i]->label;
     else if (a->preview_ok)
-        f = a->face;
+        f = a->face, *label = a->face + a->face_n;
     if (f)
-        count_preview(a, f);
+        count_preview(a, f, *label);
     return f;
 }
 
@@ -711,7 +712,7 @@ static lb_blob *make_accepted(lb_app *a, size_t i, const ps_dpc_soft_index *ix, 
         free(P);
     }
     ps_patch_to_faces(s, b->patch, b->face);
-    if (ps_finish_labels(&s->shape, b->face, &a->ses.params, e)) {
+    if (ps_finish_labels(&s->shape, b->face, &a->ses.params, b->label, e)) {
         lb_blob_unref(b);
         return NULL;
     }
@@ -751,7 +752,7 @@ int lb_app_accept(lb_app *a, int all)
         if (atomic_load(&a->ready[i]) != 1 || (all && lb_app_labeled(a, i)) || (!a->doc.per_shape && a->joint_of[i] < 0))
             continue;
         lb_blob *b = make_accepted(a, i, have_ix ? &ix : NULL, &e);
-        if (!b || seg_output_write(&a->prep[i].shape, b->face, labdir, a->ses.stem[i], 1, NULL, &e)) {
+        if (!b || seg_output_write(&a->prep[i].shape, b->face, b->label, labdir, a->ses.stem[i], 1, NULL, &e)) {
             lb_blob_unref(b);
             note(a, "accept %s: %s", a->ses.stem[i], e.msg);
             break;
@@ -819,7 +820,7 @@ int lb_app_take(lb_app *a)
      * model's label joins, so that retraining learns what the user saw */
     if (rc == PS_OK && !(rc = ps_model_patch_probs(m, s, prob, &e)) &&
         !(rc = ps_segment_patches(m, s, NULL, NULL, b->patch, &e)) &&
-        !(rc = ps_segment_faces(m, s, b->patch, b->face, &e))) {
+        !(rc = ps_segment_faces(m, s, b->patch, b->face, b->label, &e))) {
         for (size_t q = 0; q < np * k; q++)
             b->P[q] = 0;
         for (size_t q = 0; q < np; q++) {
@@ -836,7 +837,7 @@ int lb_app_take(lb_app *a)
         lb_blob_unref(b);
         return -1;
     }
-    if (seg_output_write(&s->shape, b->face, dir, a->ses.stem[i], 1, NULL, &e)) {
+    if (seg_output_write(&s->shape, b->face, b->label, dir, a->ses.stem[i], 1, NULL, &e)) {
         note(a, "take %s: %s", a->ses.stem[i], e.msg);
         lb_blob_unref(b);
         lb_doc_free(&a->doc);
@@ -1118,7 +1119,7 @@ static void sync_files(lb_app *a, const lb_doc *old)
             snprintf(dir, sizeof dir, "%s/%s", a->ses.dir, sub[w]);
             ps_error e;
             if (now && atomic_load(&a->ready[i]) == 1 && fits(a, now, i)) {
-                if (seg_output_write(&a->prep[i].shape, now->face, dir, a->ses.stem[i], 1, NULL, &e))
+                if (seg_output_write(&a->prep[i].shape, now->face, now->label, dir, a->ses.stem[i], 1, NULL, &e))
                     note(a, "%s", e.msg);
             } else if (!now) {
                 snprintf(path, sizeof path, "%s/%s.seg", dir, a->ses.stem[i]);
@@ -1214,7 +1215,7 @@ static void *job_main(void *arg)
                 b->mesh = a->fp[i];
             if (!b)
                 rc = ps_fail(&e, PS_EFAIL, "out of memory");
-            else if ((rc = ps_segment(m, s, NULL, NULL, b->face, &e)))
+            else if ((rc = ps_segment(m, s, NULL, NULL, b->face, b->label, &e)))
                 lb_blob_unref(b);
             else
                 a->job_pred[i] = b;
@@ -1371,7 +1372,7 @@ static void finish_job(lb_app *a)
             continue;
         a->job_pred[i] = NULL;
         b->serial = a->ses.next_serial++;
-        if (seg_output_write(&a->prep[i].shape, b->face, dir, a->ses.stem[i], 1, NULL, &e))
+        if (seg_output_write(&a->prep[i].shape, b->face, b->label, dir, a->ses.stem[i], 1, NULL, &e))
             note(a, "%s", e.msg);
         lb_blob_unref(a->doc.pred[i]);
         a->doc.pred[i] = b;

@@ -57,7 +57,7 @@ typedef struct lb_app {
     uint32_t *map0;         /* ... as vote or means give them */
     long last_label;        /* the label the keys set by hand last, or -1 */
     long pick;              /* the box's cluster the `,` `.` `N` `i` keys label or name, or -1 (a view: not undone) */
-    uint32_t *face;         /* the current shape's face labels (preview) */
+    uint32_t *face;         /* the current shape's preview: face_n segment ids, then face_n labels */
     size_t face_n, nclusters, nsegments;
     unsigned char shown[256]; /* the labels (below 256) of the last preview lb_app_preview returned */
     double ref_score;         /* that preview's 1 - RI against the shape's reference/<stem>.seg; NaN: none */
@@ -101,8 +101,9 @@ int lb_app_labeled(const lb_app *a, size_t i);
 int lb_app_graph(lb_app *a, lb_graph *g);
 /* Recomputes the labelling of the box (cheap: centres + one pass along the density order). */
 void lb_app_relabel(lb_app *a);
-/* The face labels to preview for the current shape (accepted, predicted or the box's), or NULL. */
-const uint32_t *lb_app_preview(lb_app *a);
+/* The labelling to preview for the current shape (accepted, predicted or the box's): its segments' ids
+ * (ps_finish_labels), with each face's label in *label; NULL (both) when there is none. */
+const uint32_t *lb_app_preview(lb_app *a, const uint32_t **label);
 
 /* Actions (each undoable, saved and logged; they return 0 or set a->message and return -1). */
 int lb_app_move_box(lb_app *a, int dx, int dy, int big);

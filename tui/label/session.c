@@ -20,7 +20,8 @@
 #include "../fsutil.h"
 #include "../mesh_list.h"
 
-#define BLOB_VERSION 2u /* 2: the mesh fingerprint after the header; 1 is still read */
+#define BLOB_VERSION 3u /* 2: the mesh fingerprint after the header; 3: each face's label after the faces'
+                         * segment ids; 1 and 2 are still read */
 #define SESSION_MAGIC "peakseg-session 1"
 
 lb_blob *lb_blob_new(size_t np, size_t k, size_t nf, int accepted, uint64_t serial)
@@ -29,12 +30,12 @@ lb_blob *lb_blob_new(size_t np, size_t k, size_t nf, int accepted, uint64_t seri
     if (!b)
         return NULL;
     b->refs = 1, b->serial = serial, b->np = np, b->k = k, b->nf = nf;
-    b->face = malloc((nf + 1) * sizeof *b->face);
+    b->face = malloc((nf + 1) * sizeof *b->face), b->label = malloc((nf + 1) * sizeof *b->label);
     if (accepted) {
         b->patch = malloc((np + 1) * sizeof *b->patch);
         b->P = malloc((np * k + 1) * sizeof *b->P);
     }
-    if (!b->face || (accepted && (!b->patch || !b->P))) {
+    if (!b->face || !b->label || (accepted && (!b->patch || !b->P))) {
         lb_blob_unref(b);
         return NULL;
     }
@@ -56,7 +57,7 @@ lb_blob *lb_blob_ref(lb_blob *b)
 void lb_blob_unref(lb_blob *b)
 {
     if (b && --b->refs <= 0) {
-        free(b->patch), free(b->P), free(b->face);
+        free(b->patch), free(b->P), free(b->face), free(b->label);
         free(b);
     }
 }
@@ -209,8 +210,9 @@ static int blob_write(const lb_session *s, lb_blob *b, ps_error *err)
         h = ps_fnv1a64(h, b->patch, b->np * 4), h = ps_fnv1a64(h, b->P, b->np * b->k * 8);
         ok = ok && fwrite(b->patch, 4, b->np, a.f) == b->np && fwrite(b->P, 8, b->np * b->k, a.f) == b->np * b->k;
     }
-    h = ps_fnv1a64(h, b->face, b->nf * 4);
-    ok = ok && fwrite(b->face, 4, b->nf, a.f) == b->nf && fwrite(&h, 8, 1, a.f) == 1;
+    h = ps_fnv1a64(h, b->face, b->nf * 4), h = ps_fnv1a64(h, b->label, b->nf * 4);
+    ok = ok && fwrite(b->face, 4, b->nf, a.f) == b->nf && fwrite(b->label, 4, b->nf, a.f) == b->nf &&
+         fwrite(&h, 8, 1, a.f) == 1;
     if (!ok) {
         ps_afile_abort(&a);
         return ps_fail(err, PS_EFAIL, "%s: write failed", path);
@@ -238,13 +240,13 @@ static lb_blob *blob_read(const lb_session *s, uint64_t serial, ps_error *err)
         goto done;
     }
     memcpy(&ver, buf + 8, 4), memcpy(v, buf + 12, 24), memcpy(&acc, buf + 36, 4);
-    if (ver == 2 && len >= head + 16) /* version 1 has no fingerprint: its mesh is taken as the file's */
+    if (ver >= 2 && len >= head + 16) /* version 1 has no fingerprint: its mesh is taken as the file's */
         memcpy(&mesh, buf + head, 8), head += 8;
-    if ((ver != 1 && ver != 2) || acc > 1 || v[0] > (1u << 30) || v[1] > 256 || v[2] > (1u << 30)) {
+    if (ver < 1 || ver > 3 || acc > 1 || v[0] > (1u << 30) || v[1] > 256 || v[2] > (1u << 30)) {
         ps_fail(err, PS_EINPUT, "%s: unknown version or impossible sizes", path);
         goto done;
     }
-    size_t body = (acc ? v[0] * 4 + v[0] * v[1] * 8 : 0) + v[2] * 4;
+    size_t body = (acc ? v[0] * 4 + v[0] * v[1] * 8 : 0) + v[2] * 4 * (ver >= 3 ? 2 : 1);
     uint64_t sum;
     if (len != head + body + 8 || (memcpy(&sum, buf + head + body, 8), sum != ps_fnv1a64(PS_FNV1A_INIT, buf, head + body))) {
         ps_fail(err, PS_EINPUT, "%s: truncated or corrupt (checksum mismatch)", path);
@@ -260,6 +262,9 @@ static lb_blob *blob_read(const lb_session *s, uint64_t serial, ps_error *err)
         memcpy(b->P, p, v[0] * v[1] * 8), p += v[0] * v[1] * 8;
     }
     memcpy(b->face, p, v[2] * 4);
+    /* versions 1 and 2 kept only the segments' ids: a crease-split piece shows as a label of its own, as
+     * it did then, until the shape is accepted again */
+    memcpy(b->label, p + (ver >= 3 ? v[2] * 4 : 0), v[2] * 4);
     b->mesh = mesh, b->saved = 1;
 done:
     free(buf);

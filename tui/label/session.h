@@ -19,7 +19,8 @@ typedef struct lb_blob {
     size_t np, k, nf;
     uint32_t *patch; /* np, or NULL for a prediction */
     double *P;       /* np*k, or NULL */
-    uint32_t *face;  /* nf */
+    uint32_t *face;  /* nf: the segments' ids (ps_finish_labels: a crease-split piece has one of its own) */
+    uint32_t *label; /* nf: each face's label, what .labels and the legend show */
     uint64_t mesh;   /* ps_mesh_fingerprint of the mesh it was made on; 0: not known (a version-1 file) */
     int saved;
 } lb_blob;

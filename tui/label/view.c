@@ -294,7 +294,7 @@ static void draw_legend(lb_view *v, const lb_app *a, int y, int x, int w)
 static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
 {
     size_t i = a->doc.cur;
-    const uint32_t *face = lb_app_preview(a);
+    const uint32_t *label, *face = lb_app_preview(a, &label);
     char title[200];
     const char *what = !face ? "surface" : (face == a->face ? "box labels" : a->doc.lab[i] && !a->box_dirty ? "accepted" : "predicted");
     snprintf(title, sizeof title, " %s: %s ", a->ses.stem[i], what);
@@ -319,15 +319,18 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
     int legend = face && ch >= 8; /* the legend takes the panel's last row */
     if (legend)
         ch--;
-    uint32_t *tl = ps_tri_labels(&s->shape.mesh, face);
-    if (!tl)
+    /* coloured by label; the lines also fence off a piece of a label split at a crease: its own segment */
+    uint32_t *tl = ps_tri_labels(&s->shape.mesh, label), *ts = ps_tri_labels(&s->shape.mesh, face);
+    if (!tl || !ts) {
+        free(tl), free(ts);
         return;
+    }
     ps_render_opts o;
     ps_render_opts_default(&o);
-    o.width = cw, o.height = 2 * ch, o.view = a->doc.view, o.ssaa = 2;
+    o.width = cw, o.height = 2 * ch, o.view = a->doc.view, o.ssaa = 2, o.region = ts;
     o.highlight = lb_app_highlight(a, face, tl);
     int rc = ps_renderer_draw(v->r, tl, &o, &v->img, &e);
-    free(tl);
+    free(tl), free(ts);
     if (rc)
         return;
     ps_cell *cells = malloc((size_t)cw * (size_t)ch * sizeof *cells);
