@@ -182,6 +182,13 @@ static void bad_files(void)
     CHECK(ps_mesh_load(ncp, PS_READER_NATIVE, NULL, &m, &e) == PS_OK);
     ps_mesh_free(&m);
     CHECK(ps_mesh_load(ncp, PS_READER_OPENMESH, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "use the native reader"));
+    /* no edge count: OpenMesh would take it from the next line and read every vertex shifted (one face of
+     * two lost here, silently; 24 GB for the fuzzer's file) */
+    const char *n2 = "OFF\n4 2\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n";
+    const char *n2p = put("twocounts.off", n2, strlen(n2));
+    CHECK(ps_mesh_load(n2p, PS_READER_NATIVE, NULL, &m, &e) == PS_OK && m.nf == 2);
+    ps_mesh_free(&m);
+    CHECK(ps_mesh_load(n2p, PS_READER_OPENMESH, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "three counts"));
     CHECK(ps_mesh_load("/nonexistent/x.off", PS_READER_AUTO, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "cannot open"));
     char sub[128];
     snprintf(sub, sizeof sub, "%s/adir.off", dir);

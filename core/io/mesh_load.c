@@ -36,7 +36,9 @@ const char *ps_format_name(ps_format f)
     return names[f];
 }
 
-/* The layout OpenMesh reads the same way peakseg does: "[ST][C][N][4]OFF" alone on line 1, no comments. */
+/* The layout OpenMesh reads the same way peakseg does: "[ST][C][N][4]OFF" alone on line 1, the three counts
+ * alone on line 2 (OpenMesh takes a missing edge count from the next line and reads every vertex shifted:
+ * found by the fuzzer, a face of 66 million corners and 24 GB), no comments. */
 static int off_canonical(const char *buf, size_t len)
 {
     size_t i = 0;
@@ -46,6 +48,20 @@ static int off_canonical(const char *buf, size_t len)
         return 0;
     i += 3;
     if (i < len && buf[i] == '\r')
+        i++;
+    if (i >= len || buf[i] != '\n')
+        return 0;
+    i++;
+    for (int k = 0; k < 3; k++) {
+        while (i < len && (buf[i] == ' ' || buf[i] == '\t'))
+            i++;
+        size_t d = i;
+        while (i < len && buf[i] >= '0' && buf[i] <= '9')
+            i++;
+        if (i == d)
+            return 0;
+    }
+    while (i < len && (buf[i] == ' ' || buf[i] == '\t' || buf[i] == '\r'))
         i++;
     if (i >= len || buf[i] != '\n')
         return 0;
@@ -112,8 +128,9 @@ int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *o
         rc = parse_off(buf, len, path, &soup, err);
         if (rc == PS_OK && reader == PS_READER_OPENMESH && !off_canonical(buf, len)) {
             ps_polysoup_free(&soup);
-            rc = ps_fail(err, PS_EINPUT, "%s: OpenMesh's OFF reader needs the keyword alone on the first line and no "
-                                         "'#' comments (it misreads other layouts); use the native reader", path);
+            rc = ps_fail(err, PS_EINPUT, "%s: OpenMesh's OFF reader needs the keyword alone on the first line, the three "
+                                         "counts alone on the second and no '#' comments (it misreads other layouts); "
+                                         "use the native reader", path);
         }
         if (rc == PS_OK && reader == PS_READER_OPENMESH) {
             /* validate completely (ranges, finiteness) with line numbers before OpenMesh sees it */
