@@ -5,7 +5,7 @@ core_src = files(
   'io/prescan_stl.c', 'io/mesh_load.c', 'io/openmesh_shim.cpp', 'io/mesh_write.c',
   'features/features.c', 'features/gc.c', 'features/sdf.c', 'features/agd.c', 'features/tube.c',
   'demo/implicit.c', 'demo/marching_tets.c', 'demo/creature.c',
-  'atomic_file.c', 'seg_io.c', 'hungarian.c', 'metrics.c', 'maxflow.c', 'alpha_expansion.c', 'dpc.c', 'kdtree.c', 'dpc_cutoff.c', 'dpc_density.c', 'mlp.c', 'mlp_gemm.c', 'overseg.c', 'patch_graph.c', 'segmenter.c', 'segment_penalty.c', 'patch_rand.c', 'merge_flat.c', 'merge_small.c', 'split_creases.c', 'disc_average.c', 'label_vote.c', 'label_join.c', 'tune_cleanup.c', 'tune_folds.c', 'ensemble.c', 'model_io.c', 'prep_cache.c',
+  'atomic_file.c', 'seg_io.c', 'hungarian.c', 'metrics.c', 'maxflow.c', 'alpha_expansion.c', 'dpc.c', 'kdtree.c', 'dpc_cutoff.c', 'dpc_density.c', 'mlp.c', 'mlp_gemm.c', 'overseg.c', 'patch_graph.c', 'segmenter.c', 'prepare.c', 'joint.c', 'finish_labels.c', 'model.c', 'train.c', 'segment.c', 'segment_penalty.c', 'patch_rand.c', 'merge_flat.c', 'merge_small.c', 'split_creases.c', 'disc_average.c', 'label_vote.c', 'label_join.c', 'tune_cleanup.c', 'tune_folds.c', 'ensemble.c', 'model_io.c', 'prep_cache.c',
 )
 # OpenMesh headers trip -Wextra's unused-parameter checks; silence them for the shim only.
 # errno from sqrt and friends is never read; without it the compiler may vectorise loops that call them.
