@@ -1,5 +1,6 @@
 /* app.c — see app.h. */
 #include "app.h"
+#include "app_int.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -19,8 +20,7 @@
 #include "../../render/palette.h"
 #include "../seg_output.h"
 
-static void note(lb_app *a, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void note(lb_app *a, const char *fmt, ...)
+void lb_note(lb_app *a, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -184,7 +184,7 @@ int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg
         return ps_fail(err, PS_EFAIL, "cannot start the feature worker");
     }
     a->worker_started = 1;
-    note(a, resumed ? "resumed the session in %s" : "new session in %s", dir);
+    lb_note(a, resumed ? "resumed the session in %s" : "new session in %s", dir);
     return PS_OK;
 }
 
@@ -303,7 +303,7 @@ static int own_graph(lb_app *a, size_t i)
     const ps_patch_graph *pg = &a->prep[i].pg;
     if (ps_dpc_compute(pg->feat, pg->np, pg->dim, &dp, &a->own[i], &e)) {
         a->own_ok[i] = -1;
-        note(a, "%s: own decision graph: %s", a->ses.stem[i], e.msg);
+        lb_note(a, "%s: own decision graph: %s", a->ses.stem[i], e.msg);
         return 0;
     }
     a->own_ok[i] = 1;
@@ -544,7 +544,7 @@ static void count_preview(lb_app *a, const uint32_t *face, const uint32_t *label
         ps_error e;
         if (access(path, F_OK) == 0 && ps_seg_read(path, nf, &a->ref[i], &n, &e)) {
             a->ref[i] = NULL;
-            note(a, "%s", e.msg);
+            lb_note(a, "%s", e.msg);
         }
     }
     a->ref_score = tmp && a->nsegments && a->ref[i] ? ps_rand_index(nf, tmp, a->ref[i]) : NAN;
@@ -587,19 +587,17 @@ static int push(lb_doc **st, size_t *n, size_t *cap, const lb_doc *d)
     return 0;
 }
 
-static int begin(lb_app *a)
+int lb_begin(lb_app *a)
 {
     if (push(&a->undo, &a->nundo, &a->capundo, &a->doc)) {
-        note(a, "out of memory");
+        lb_note(a, "out of memory");
         return -1;
     }
     clear_stack(a->redo, &a->nredo);
     return 0;
 }
 
-/* Records the action; lb_app_flush writes it (after the frame is drawn, so a slow fsync never delays the
- * screen; before the next key is read, so a kill loses at most this action). */
-static void commit(lb_app *a, const char *what)
+void lb_commit(lb_app *a, const char *what)
 {
     char line[700];
     time_t t = time(NULL);
@@ -622,7 +620,7 @@ int lb_app_flush(lb_app *a)
         return 0;
     ps_error e;
     if (lb_session_save(&a->ses, &a->doc, &e) || (a->pending[0] && lb_session_log(&a->ses, a->pending, &e))) {
-        note(a, "NOT SAVED: %s", e.msg);
+        lb_note(a, "NOT SAVED: %s", e.msg);
         return -1;
     }
     a->pending[0] = 0;
@@ -634,7 +632,7 @@ int lb_app_move_box(lb_app *a, int dx, int dy, int big)
 {
     lb_graph g;
     if (!lb_app_graph(a, &g)) {
-        note(a, "the decision graph is not ready yet");
+        lb_note(a, "the decision graph is not ready yet");
         return -1;
     }
     double rlo, rhi, dlo, dhi, step = big ? 0.1 : 0.02;
@@ -646,7 +644,7 @@ int lb_app_move_box(lb_app *a, int dx, int dy, int big)
     lb_box nb = {dx ? lb_axis_inv(a, u, rlo, rhi) : g.box.rho0, dy ? lb_axis_inv(a, v, dlo, dhi) : g.box.delta0};
     if (nb.rho0 == g.box.rho0 && nb.delta0 == g.box.delta0)
         return 0;
-    if (begin(a))
+    if (lb_begin(a))
         return -1;
     if (a->doc.per_shape) /* the clusters change with the box: the ones labelled by hand no longer exist */
         a->doc.own[a->doc.cur] = nb, free(a->doc.rel[a->doc.cur]), a->doc.rel[a->doc.cur] = NULL;
@@ -657,21 +655,21 @@ int lb_app_move_box(lb_app *a, int dx, int dy, int big)
     lb_app_relabel(a);
     char w[160];
     snprintf(w, sizeof w, "box %s %.6g %.6g", a->doc.per_shape ? a->ses.stem[a->doc.cur] : "joint", nb.rho0, nb.delta0);
-    commit(a, w);
+    lb_commit(a, w);
     return 0;
 }
 
 int lb_app_set_shape(lb_app *a, long delta)
 {
     long ns = (long)a->ses.ns, c = ((long)a->doc.cur + delta % ns + ns) % ns;
-    if ((size_t)c == a->doc.cur || begin(a))
+    if ((size_t)c == a->doc.cur || lb_begin(a))
         return 0;
     a->doc.cur = (size_t)c;
     a->box_dirty = 0, a->pick = -1;
     lb_app_relabel(a);
     char w[300];
     snprintf(w, sizeof w, "shape %s", a->ses.stem[c]);
-    commit(a, w);
+    lb_commit(a, w);
     return 0;
 }
 
@@ -725,20 +723,20 @@ int lb_app_accept(lb_app *a, int all)
 {
     size_t cur = a->doc.cur;
     if (atomic_load(&a->ready[cur]) != 1 || (!a->doc.per_shape && atomic_load(&a->joint_state) != 1)) {
-        note(a, "not ready: features are still being computed");
+        lb_note(a, "not ready: features are still being computed");
         return -1;
     }
     if (all && a->doc.per_shape) {
-        note(a, "accept-all ('A') works on the joint graph; press g to switch");
+        lb_note(a, "accept-all ('A') works on the joint graph; press g to switch");
         return -1;
     }
     lb_app_relabel(a);
     if (a->ncenters < 2) {
-        note(a, "the box selects %zu centre%s; at least 2 are needed (move it left or down)", a->ncenters,
+        lb_note(a, "the box selects %zu centre%s; at least 2 are needed (move it left or down)", a->ncenters,
              a->ncenters == 1 ? "" : "s");
         return -1;
     }
-    if (begin(a))
+    if (lb_begin(a))
         return -1;
     ps_error e;
     size_t done = 0;
@@ -754,7 +752,7 @@ int lb_app_accept(lb_app *a, int all)
         lb_blob *b = make_accepted(a, i, have_ix ? &ix : NULL, &e);
         if (!b || seg_output_write(&a->prep[i].shape, b->face, b->label, labdir, a->ses.stem[i], 1, NULL, &e)) {
             lb_blob_unref(b);
-            note(a, "accept %s: %s", a->ses.stem[i], e.msg);
+            lb_note(a, "accept %s: %s", a->ses.stem[i], e.msg);
             break;
         }
         lb_blob_unref(a->doc.lab[i]);
@@ -784,11 +782,11 @@ int lb_app_accept(lb_app *a, int all)
         }
     }
     lb_app_relabel(a);
-    commit(a, w);
+    lb_commit(a, w);
     size_t nl = 0;
     for (size_t i = 0; i < a->ses.ns; i++)
         nl += (size_t)lb_app_labeled(a, i);
-    note(a, "accepted %s (%zu labels); %zu of %zu shapes labeled", all ? "all shapes" : a->ses.stem[cur], nlab, nl,
+    lb_note(a, "accepted %s (%zu labels); %zu of %zu shapes labeled", all ? "all shapes" : a->ses.stem[cur], nlab, nl,
          a->ses.ns);
     return 0;
 }
@@ -797,11 +795,11 @@ int lb_app_take(lb_app *a)
 {
     size_t i = a->doc.cur;
     if (!a->doc.model) {
-        note(a, "no model yet: accept shapes and train (m) first");
+        lb_note(a, "no model yet: accept shapes and train (m) first");
         return -1;
     }
     if (atomic_load(&a->ready[i]) != 1) {
-        note(a, "not ready: features are still being computed");
+        lb_note(a, "not ready: features are still being computed");
         return -1;
     }
     const ps_model *m = &a->doc.model->m;
@@ -832,13 +830,13 @@ int lb_app_take(lb_app *a)
     }
     free(prob);
     if (rc)
-        note(a, "take %s: %s", a->ses.stem[i], e.msg);
-    if (rc || begin(a)) {
+        lb_note(a, "take %s: %s", a->ses.stem[i], e.msg);
+    if (rc || lb_begin(a)) {
         lb_blob_unref(b);
         return -1;
     }
     if (seg_output_write(&s->shape, b->face, b->label, dir, a->ses.stem[i], 1, NULL, &e)) {
-        note(a, "take %s: %s", a->ses.stem[i], e.msg);
+        lb_note(a, "take %s: %s", a->ses.stem[i], e.msg);
         lb_blob_unref(b);
         lb_doc_free(&a->doc);
         a->doc = a->undo[--a->nundo];
@@ -851,31 +849,31 @@ int lb_app_take(lb_app *a)
     lb_app_relabel(a);
     char w[300];
     snprintf(w, sizeof w, "take %s %zu labels", a->ses.stem[i], k);
-    commit(a, w);
-    note(a, "%s labeled as the model segments it (u undoes)", a->ses.stem[i]);
+    lb_commit(a, w);
+    lb_note(a, "%s labeled as the model segments it (u undoes)", a->ses.stem[i]);
     return 0;
 }
 
 int lb_app_toggle_mode(lb_app *a)
 {
-    if (begin(a))
+    if (lb_begin(a))
         return -1;
     a->doc.per_shape = !a->doc.per_shape;
     a->box_dirty = 0, a->pick = -1;
     lb_app_relabel(a);
-    commit(a, a->doc.per_shape ? "mode per-shape" : "mode joint");
-    note(a, "%s decision graph", a->doc.per_shape ? "per-shape" : "joint");
+    lb_commit(a, a->doc.per_shape ? "mode per-shape" : "mode joint");
+    lb_note(a, "%s decision graph", a->doc.per_shape ? "per-shape" : "joint");
     return 0;
 }
 
 int lb_app_toggle_match(lb_app *a)
 {
-    if (begin(a))
+    if (lb_begin(a))
         return -1;
     a->doc.match_means = !a->doc.match_means;
     lb_app_relabel(a);
-    commit(a, a->doc.match_means ? "match means" : "match vote");
-    note(a, "per-shape clusters take %s", a->doc.match_means ? "the nearest category label (means)" : "the joint labels (vote)");
+    lb_commit(a, a->doc.match_means ? "match means" : "match vote");
+    lb_note(a, "per-shape clusters take %s", a->doc.match_means ? "the nearest category label (means)" : "the joint labels (vote)");
     return 0;
 }
 
@@ -893,7 +891,7 @@ int lb_app_pick(lb_app *a, int delta)
 {
     lb_app_relabel(a);
     if (!a->preview_ok || a->ncenters < 1 || (a->doc.per_shape && !a->map)) {
-        note(a, "no clusters to pick: the decision graph or its box is not ready");
+        lb_note(a, "no clusters to pick: the decision graph or its box is not ready");
         return -1;
     }
     long n = (long)a->ncenters;
@@ -903,10 +901,10 @@ int lb_app_pick(lb_app *a, int delta)
     picked_label(a, &l);
     const char *nm = lb_doc_name(&a->doc, l);
     if (a->doc.per_shape)
-        note(a, "cluster %u of %zu: label %u%s%s%s (, . change it, N a new label, i names it)", c + 1, a->ncenters, l,
+        lb_note(a, "cluster %u of %zu: label %u%s%s%s (, . change it, N a new label, i names it)", c + 1, a->ncenters, l,
              nm ? " " : "", nm ? nm : "", a->map[c] != a->map0[c] ? ", set by hand" : "");
     else
-        note(a, "label %u of %zu%s%s (i names it)", l, a->ncenters, nm ? ": " : "", nm ? nm : "");
+        lb_note(a, "label %u of %zu%s%s (i names it)", l, a->ncenters, nm ? ": " : "", nm ? nm : "");
     return 0;
 }
 
@@ -923,7 +921,7 @@ static lb_modelref *named_model(lb_app *a, const ps_model *src)
         if (m)
             ps_model_free(&m->m);
         free(m);
-        note(a, "out of memory");
+        lb_note(a, "out of memory");
         return NULL;
     }
     m->refs = 1, m->serial = a->ses.next_serial++;
@@ -934,27 +932,27 @@ int lb_app_name(lb_app *a, const char *name)
 {
     uint32_t l;
     if (!picked_label(a, &l)) {
-        note(a, "pick a label first: [ or ]");
+        lb_note(a, "pick a label first: [ or ]");
         return -1;
     }
     if (name[0] && !ps_label_name_ok(name)) {
-        note(a, "'%.40s' cannot name a label: 1 to %d of A-Z a-z 0-9 _ . -", name, PS_LABEL_NAME_MAX - 1);
+        lb_note(a, "'%.40s' cannot name a label: 1 to %d of A-Z a-z 0-9 _ . -", name, PS_LABEL_NAME_MAX - 1);
         return -1;
     }
     for (uint32_t o = 0; name[0] && o < a->doc.nnames; o++)
         if (o != l && strcmp(a->doc.names[o], name) == 0) {
-            note(a, "label %u is called %s already", o, name);
+            lb_note(a, "label %u is called %s already", o, name);
             return -1;
         }
     const char *old = lb_doc_name(&a->doc, l);
     if ((!old && !name[0]) || (old && strcmp(old, name) == 0))
         return 0;
-    if (begin(a))
+    if (lb_begin(a))
         return -1;
     if (lb_doc_set_name(&a->doc, l, name)) {
         lb_doc_free(&a->doc);
         a->doc = a->undo[--a->nundo];
-        note(a, "out of memory");
+        lb_note(a, "out of memory");
         return -1;
     }
     lb_modelref *m = NULL;
@@ -967,11 +965,11 @@ int lb_app_name(lb_app *a, const char *name)
         lb_model_unref(a->doc.model), a->doc.model = m;
     char w[300];
     snprintf(w, sizeof w, "name %u %s", l, name[0] ? name : "-");
-    commit(a, w);
+    lb_commit(a, w);
     if (name[0])
-        note(a, "label %u is %s%s", l, name, m ? " (in the model too)" : "");
+        lb_note(a, "label %u is %s%s", l, name, m ? " (in the model too)" : "");
     else
-        note(a, "label %u has no name", l);
+        lb_note(a, "label %u has no name", l);
     return 0;
 }
 
@@ -1017,11 +1015,11 @@ static int set_label_to(lb_app *a, uint32_t to, uint32_t K);
 static int can_set_label(lb_app *a, uint32_t *cur)
 {
     if (!a->doc.per_shape) {
-        note(a, "labels are set by hand on a shape's own graph: press g, then [ or ]");
+        lb_note(a, "labels are set by hand on a shape's own graph: press g, then [ or ]");
         return 0;
     }
     if (!picked_label(a, cur)) {
-        note(a, "pick a cluster first: [ or ]");
+        lb_note(a, "pick a cluster first: [ or ]");
         return 0;
     }
     return 1;
@@ -1035,7 +1033,7 @@ int lb_app_set_label(lb_app *a, int delta, int fresh)
     uint32_t K = labels_in_use(a);
     uint32_t to = fresh ? K : (uint32_t)(((long)cur + delta + (long)K + 1) % ((long)K + 1));
     if (to >= PS_MAX_LABELS) {
-        note(a, "%d labels in use: no room for another", PS_MAX_LABELS);
+        lb_note(a, "%d labels in use: no room for another", PS_MAX_LABELS);
         return -1;
     }
     return set_label_to(a, to, K);
@@ -1045,7 +1043,7 @@ int lb_app_repeat_label(lb_app *a)
 {
     uint32_t cur;
     if (a->last_label < 0) {
-        note(a, "no label set by hand yet: , . or N set one");
+        lb_note(a, "no label set by hand yet: , . or N set one");
         return -1;
     }
     if (!can_set_label(a, &cur))
@@ -1073,35 +1071,35 @@ static int set_label_to(lb_app *a, uint32_t to, uint32_t K)
     } else if (t < r.n) {
         r.label[t] = to;
     } else if (r.n == LB_MAX_RELABEL) {
-        note(a, "%d clusters of this box are labelled by hand already, the most one box holds", LB_MAX_RELABEL);
+        lb_note(a, "%d clusters of this box are labelled by hand already, the most one box holds", LB_MAX_RELABEL);
         return -1;
     } else {
         r.cluster[r.n] = c, r.label[r.n++] = to;
     }
-    if (begin(a))
+    if (lb_begin(a))
         return -1;
     if (lb_doc_set_relabel(&a->doc, a->doc.cur, &r)) {
         lb_doc_free(&a->doc);
         a->doc = a->undo[--a->nundo];
-        note(a, "out of memory");
+        lb_note(a, "out of memory");
         return -1;
     }
     a->box_dirty = 1;
     lb_app_relabel(a);
     char w[300];
     snprintf(w, sizeof w, "relabel %s cluster %u label %u", a->ses.stem[a->doc.cur], c + 1, to);
-    commit(a, w);
-    note(a, "cluster %u of %zu: label %u%s%s", c + 1, a->ncenters, to, to == K ? " (new)" : "",
+    lb_commit(a, w);
+    lb_note(a, "cluster %u of %zu: label %u%s%s", c + 1, a->ncenters, to, to == K ? " (new)" : "",
          to == a->map0[c] ? " (as matched)" : ", set by hand");
     return 0;
 }
 
 int lb_app_toggle_axes(lb_app *a)
 {
-    if (begin(a))
+    if (lb_begin(a))
         return -1;
     a->doc.log_axes = !a->doc.log_axes;
-    commit(a, a->doc.log_axes ? "axes log" : "axes linear");
+    lb_commit(a, a->doc.log_axes ? "axes log" : "axes linear");
     return 0;
 }
 
@@ -1120,7 +1118,7 @@ static void sync_files(lb_app *a, const lb_doc *old)
             ps_error e;
             if (now && atomic_load(&a->ready[i]) == 1 && fits(a, now, i)) {
                 if (seg_output_write(&a->prep[i].shape, now->face, now->label, dir, a->ses.stem[i], 1, NULL, &e))
-                    note(a, "%s", e.msg);
+                    lb_note(a, "%s", e.msg);
             } else if (!now) {
                 snprintf(path, sizeof path, "%s/%s.seg", dir, a->ses.stem[i]);
                 unlink(path);
@@ -1133,11 +1131,11 @@ static void sync_files(lb_app *a, const lb_doc *old)
 static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t *nto, size_t *capto, const char *what)
 {
     if (atomic_load(&a->job) != LB_JOB_NONE) {
-        note(a, "wait for the running job (or cancel it with c) before %s", what);
+        lb_note(a, "wait for the running job (or cancel it with c) before %s", what);
         return -1;
     }
     if (!*nfrom) {
-        note(a, "nothing to %s", what);
+        lb_note(a, "nothing to %s", what);
         return -1;
     }
     if (push(to, nto, capto, &a->doc))
@@ -1155,8 +1153,8 @@ static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t
     lb_app_relabel(a);
     if (a->pick >= (long)a->ncenters)
         a->pick = -1;
-    commit(a, what);
-    note(a, "%s (%zu more to %s)", what, *nfrom, what);
+    lb_commit(a, what);
+    lb_note(a, "%s (%zu more to %s)", what, *nfrom, what);
     return 0;
 }
 
@@ -1173,236 +1171,4 @@ void lb_app_view(lb_app *a, double daz, double del, double zoom, int reset)
         v->elevation = fmin(fmax(v->elevation + del, -89), 89);
         v->zoom = fmin(fmax(v->zoom * zoom, 0.25), 8);
     }
-}
-
-/* --- jobs ------------------------------------------------------------------------------------------- */
-
-typedef struct job_ctx {
-    lb_app *a;
-    lb_doc snap; /* the document the job works from; the user may go on labelling meanwhile */
-} job_ctx;
-
-static int job_progress(void *ctx, int iter, size_t changed)
-{
-    (void)changed;
-    lb_app *a = ctx;
-    if (iter >= 0) /* -1: a poll after an epoch or a network (from a worker thread), which only asks about cancelling */
-        atomic_store(&a->job_step, (size_t)iter + 1);
-    return atomic_load(&a->job_cancel);
-}
-
-static void *job_main(void *arg)
-{
-    job_ctx *c = arg;
-    lb_app *a = c->a;
-    ps_error e;
-    ps_error_clear(&e);
-    int rc = PS_OK;
-    if (atomic_load(&a->job) == LB_JOB_TRAIN) {
-        rc = lb_session_train(&a->ses, a->prep, &c->snap, job_progress, a, &a->job_model, &e);
-    } else {
-        const ps_model *m = &c->snap.model->m;
-        for (size_t i = 0; i < a->ses.ns && rc == PS_OK; i++) {
-            if (c->snap.lab[i] || atomic_load(&a->ready[i]) != 1)
-                continue;
-            if (atomic_load(&a->job_cancel)) {
-                rc = ps_fail(&e, PS_EFAIL, "cancelled");
-                break;
-            }
-            const ps_prepared *s = &a->prep[i];
-            lb_blob *b = lb_blob_new(s->pg.np, m->k, s->shape.mesh.nf, 0, 0);
-            if (b)
-                b->mesh = a->fp[i];
-            if (!b)
-                rc = ps_fail(&e, PS_EFAIL, "out of memory");
-            else if ((rc = ps_segment(m, s, NULL, NULL, b->face, b->label, &e)))
-                lb_blob_unref(b);
-            else
-                a->job_pred[i] = b;
-            atomic_fetch_add(&a->job_step, 1);
-        }
-    }
-    snprintf(a->job_msg, sizeof a->job_msg, "%s", e.msg);
-    atomic_store(&a->job_rc, rc);
-    lb_doc_free(&c->snap);
-    free(c);
-    atomic_store(&a->job_done, 1);
-    return NULL;
-}
-
-static int start_job(lb_app *a, lb_job kind, size_t steps)
-{
-    job_ctx *c = calloc(1, sizeof *c);
-    if (!c || lb_doc_copy(&c->snap, &a->doc)) {
-        free(c);
-        note(a, "out of memory");
-        return -1;
-    }
-    c->a = a;
-    atomic_store(&a->job_done, 0), atomic_store(&a->job_cancel, 0), atomic_store(&a->job_step, 0);
-    atomic_store(&a->job_steps, steps);
-    atomic_store(&a->job, kind);
-    memset(&a->job_model, 0, sizeof a->job_model);
-    if (pthread_create(&a->job_thread, NULL, job_main, c)) {
-        atomic_store(&a->job, LB_JOB_NONE);
-        lb_doc_free(&c->snap);
-        free(c);
-        note(a, "cannot start a thread");
-        return -1;
-    }
-    return 0;
-}
-
-int lb_app_train(lb_app *a)
-{
-    size_t n = 0;
-    for (size_t i = 0; i < a->ses.ns; i++)
-        n += a->doc.lab[i] != NULL;
-    if (atomic_load(&a->job) != LB_JOB_NONE || atomic_load(&a->joint_state) == 0) {
-        note(a, "busy: wait for the features and the running job");
-        return -1;
-    }
-    if (n < 2) {
-        note(a, "%zu shape%s accepted; accept at least 2 (Space) before training", n, n == 1 ? "" : "s");
-        return -1;
-    }
-    note(a, "training on %zu shapes (c cancels)", n);
-    /* training's iterations, then the tuning's two steps (the folds trained, the clean-up tuned) */
-    size_t steps = (size_t)(a->ses.params.iters > 0 ? a->ses.params.iters : 1) + (a->ses.params.tune_folds ? 2 : 0);
-    return start_job(a, LB_JOB_TRAIN, steps);
-}
-
-int lb_app_segment(lb_app *a)
-{
-    if (atomic_load(&a->job) != LB_JOB_NONE || atomic_load(&a->joint_state) == 0) {
-        note(a, "busy: wait for the features and the running job");
-        return -1;
-    }
-    if (!a->doc.model) {
-        note(a, "no model yet: accept shapes and train (m) first");
-        return -1;
-    }
-    size_t n = 0;
-    for (size_t i = 0; i < a->ses.ns; i++)
-        n += !a->doc.lab[i] && a->ready[i] == 1;
-    if (!n) {
-        note(a, "every shape is labeled; nothing to segment");
-        return -1;
-    }
-    note(a, "segmenting %zu shapes (c cancels)", n);
-    return start_job(a, LB_JOB_SEGMENT, n);
-}
-
-void lb_app_cancel(lb_app *a)
-{
-    if (atomic_load(&a->job) != LB_JOB_NONE) {
-        atomic_store(&a->job_cancel, 1);
-        note(a, "cancelling...");
-    }
-}
-
-/* dir/label-names.txt for the model's labels, named as the document names them now (names given after
- * training included; the model's own where the document has none). */
-static int write_legend(const lb_app *a, const char *dir, ps_error *e)
-{
-    ps_model m = a->doc.model->m; /* a shallow copy: only its labels and joins are read */
-    char *names = calloc((size_t)m.k * PS_LABEL_NAME_MAX + 1, 1);
-    if (!names)
-        return ps_fail(e, PS_EFAIL, "out of memory");
-    for (uint32_t l = 0; l < m.k; l++) {
-        char buf[PS_LABEL_NAME_MAX];
-        const char *nm = lb_doc_name(&a->doc, l);
-        snprintf(names + (size_t)l * PS_LABEL_NAME_MAX, PS_LABEL_NAME_MAX, "%s",
-                 nm ? nm : ps_model_label_name(&a->doc.model->m, l, buf));
-    }
-    m.names = names;
-    int rc = seg_output_names(&m, dir, e);
-    free(names);
-    return rc;
-}
-
-static void finish_job(lb_app *a)
-{
-    pthread_join(a->job_thread, NULL);
-    lb_job kind = (lb_job)atomic_load(&a->job);
-    int rc = atomic_load(&a->job_rc);
-    atomic_store(&a->job, LB_JOB_NONE);
-    if (rc) {
-        note(a, "%s: %s", kind == LB_JOB_TRAIN ? "training" : "segmentation", a->job_msg);
-        ps_model_free(&a->job_model);
-        for (size_t i = 0; i < a->ses.ns; i++)
-            lb_blob_unref(a->job_pred[i]), a->job_pred[i] = NULL;
-        return;
-    }
-    ps_error e; /* names given while it trained */
-    if (kind == LB_JOB_TRAIN &&
-        ps_model_set_names(&a->job_model, (const char(*)[PS_LABEL_NAME_MAX])a->doc.names, a->doc.nnames, &e)) {
-        note(a, "training: %s", e.msg);
-        ps_model_free(&a->job_model);
-        return;
-    }
-    if (begin(a))
-        return;
-    if (kind == LB_JOB_TRAIN) {
-        lb_modelref *m = calloc(1, sizeof *m);
-        if (!m) {
-            ps_model_free(&a->job_model);
-            note(a, "out of memory");
-            return;
-        }
-        m->refs = 1, m->serial = a->ses.next_serial++, m->m = a->job_model;
-        memset(&a->job_model, 0, sizeof a->job_model);
-        lb_model_unref(a->doc.model);
-        a->doc.model = m;
-        commit(a, "train");
-        if (m->m.params.tune_folds) /* the model holds the folds' networks too */
-            note(a, "trained: %u labels, %d networks, clean-up tuned on %d folds; s segments the remaining shapes",
-                 m->m.k, m->m.params.nets, m->m.params.tune_folds);
-        else
-            note(a, "trained: %u labels, %d network%s; s segments the remaining shapes", m->m.k, m->m.params.nets,
-                 m->m.params.nets == 1 ? "" : "s");
-        return;
-    }
-    char dir[4200];
-    snprintf(dir, sizeof dir, "%s/predicted", a->ses.dir);
-    size_t n = 0;
-    for (size_t i = 0; i < a->ses.ns; i++) {
-        lb_blob *b = a->job_pred[i];
-        if (!b)
-            continue;
-        a->job_pred[i] = NULL;
-        b->serial = a->ses.next_serial++;
-        if (seg_output_write(&a->prep[i].shape, b->face, b->label, dir, a->ses.stem[i], 1, NULL, &e))
-            note(a, "%s", e.msg);
-        lb_blob_unref(a->doc.pred[i]);
-        a->doc.pred[i] = b;
-        n++;
-    }
-    if (n && a->doc.model && write_legend(a, dir, &e)) /* the legend, as segment writes it */
-        note(a, "%s", e.msg);
-    a->box_dirty = 0;
-    commit(a, "segment");
-    note(a, "segmented %zu shapes into %s; n / p to review them", n, dir);
-}
-
-int lb_app_poll(lb_app *a)
-{
-    int changed = 0;
-    if (atomic_load(&a->job) != LB_JOB_NONE && atomic_load(&a->job_done)) {
-        finish_job(a);
-        changed = 1;
-    }
-    if (!a->changed_noted && atomic_load(&a->nprepared) == a->ses.ns) { /* once every shape is loaded */
-        a->changed_noted = 1;
-        size_t n = 0, first = 0;
-        for (size_t i = 0; i < a->ses.ns; i++)
-            if (lb_app_state(a, i) == LB_CHANGED && !n++)
-                first = i;
-        if (n) {
-            note(a, "%s%s changed after labelling: accept again or restore the file", a->ses.path[first],
-                 n > 1 ? " (and others)" : "");
-            changed = 1;
-        }
-    }
-    return changed;
 }
