@@ -14,6 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench.h"
 #include "bench_data.h"
 #include "bench_user.h"
 #include "psb_categories.h"
@@ -45,11 +46,6 @@ static int folds_done(void *ctx, int step, size_t changed)
         *(double *)ctx = now();
     return 0;
 }
-
-typedef struct tally {
-    double ri, cd, hd, gce, acc, segs;
-    int n, ncd;
-} tally;
 
 /* labels: the segments' ids as ps_finish_labels leaves them; semantic: each face's label. PSB's humans drew
  * segments, so its accuracy is the segments', as `eval` scores the .seg written; COSEG's gt is labels. */
@@ -83,78 +79,6 @@ static int score(const ps_shape *s, const uint32_t *labels, const uint32_t *sema
     t->n++;
     return PS_OK;
 }
-
-/* JSON has no NaN or infinity */
-static void json_num(FILE *f, double x)
-{
-    if (isfinite(x))
-        fprintf(f, "%.6g", x);
-    else
-        fputs("null", f);
-}
-
-/* --train-final: a training shape ends as its trained labelling through the face level, as the model
- * segments a new shape, whichever of the two the user's review keeps, as the user accepted it (the
- * workstation's labels/<name>.seg), or whichever the review keeps of those three and the trained
- * labelling finished with the model's (tuned) clean-up. */
-enum { MAX_VARIANTS = 32 }; /* --try-weights */
-
-enum { TRAIN_FINAL_LABELS, TRAIN_FINAL_MODEL, TRAIN_FINAL_REVIEW, TRAIN_FINAL_ACCEPTED, TRAIN_FINAL_BEST };
-static const char *const train_final_name[] = {"labels", "model", "review", "accepted", "best"};
-
-/* How the simulated user works: with the oracle or automatic centres, which intent, the joint or per-shape
- * graph, and the grid of box corners it tries. */
-typedef struct bench_opts {
-    int oracle, intent_first, per_shape, grid;
-    int pick_preview; /* --try-weights: keep the variant with the best preview instead of training each */
-    int refine;       /* after the joint box, each shape's own graph redraws its borders (labels stay joint) */
-    int tune_post;    /* the clean-up is tuned on the model's segmentations of the training shapes (intent) */
-    int tune_join;    /* that tuning also joins labels */
-    int tune_smooth;  /* and chooses the face-level smoothness */
-    int tune_price;   /* and the price per patch-level segment */
-    int tune_painted; /* --tune-ref: the tuning agrees with the intent of the first tune_painted training shapes
-                       * (-1, the default: all of them) and with the labels training ended with on the rest, as
-                       * `train --tune-folds` (0) and `train --tune-ref` with painted segmentations do */
-    int refine_means; /* the refinement also tries matching clusters to the category's label means */
-    int preview_split; /* previews are scored after the crease split of --split-crease, as the workstation's */
-    int train_final;   /* a training shape's final segmentation: TRAIN_FINAL_* */
-    int tune_folds;    /* >= 2: the clean-up is tuned on each training shape as segmented by a fold's networks */
-    int fold_nets;     /* networks per fold */
-    int fold_ensemble; /* the folds' networks join the tuned model's ensemble */
-    int fold_epochs;   /* their epochs (0: as the model's fresh members) */
-    int pick_top;      /* --pick-variant preview: the best pick_top previews of each tube weight are trained */
-    int rivals;        /* set per category: previews chose more than one variant, which compete on their folds */
-    double rate;      /* d_c's neighbour rate for the decision graphs (0: the default) */
-    double rates[4];  /* --try-rates candidates, compared by their previews, nrates of them */
-    size_t nrates;
-    double flat[8]; /* --try-merge-flat candidates (radians), nflat of them */
-    size_t nflat;
-    const char *models; /* --models DIR: each category's final model written to DIR/<category>.psm */
-} bench_opts;
-
-typedef struct result {
-    const psb_category *c;
-    int ids[20], nids, ntrain;
-    tally tr, te;
-    int moves;
-    size_t labels;
-    double preview, t_prep, t_user, t_train, t_seg;
-    int variant; /* the descriptor weighting kept (--try-weights) */
-    int trained; /* the weightings trained (all, or those --pick-variant preview chose) */
-    double rate; /* the neighbour rate kept (--try-rates) */
-    double merge_flat; /* the flat-border threshold kept (--try-merge-flat, --tune-post) */
-    double min_segment; /* the small-segment share kept (--tune-post) */
-    int tuned;
-    size_t joined; /* labels the tuned clean-up joins into others (--tune-join) */
-    double face_gamma; /* the model's face-level smoothness (--tune-smooth) */
-    double seg_price;  /* the model's price per segment (--tune-price) */
-    double split_crease; /* the crease-split threshold kept (--tune-post) */
-    int reviewed; /* training shapes whose final segmentation is the model's (--train-final model|review|best) */
-    int accepted; /* training shapes that end as the user accepted them (--train-final accepted|best) */
-    int cleaned;  /* training shapes that end as trained, with the model's clean-up (--train-final best) */
-    double cv;    /* --tune-folds: the folds' segmentations of the training shapes, tuned, against the intent */
-    int nets;     /* networks in the kept model's ensemble */
-} result;
 
 static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err);
 
@@ -1048,8 +972,7 @@ static int bench_list(const bench_layout *L, const psb_category *list, size_t nl
     ps_error err;
     ps_error_clear(&err);
     size_t nres = 0;
-    printf("%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
-           "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");
+    bench_report_header();
     for (size_t c = 0; c < nlist; c++) {
         if (only) {
             const char *q = strstr(only, list[c].name);
@@ -1071,118 +994,14 @@ static int bench_list(const bench_layout *L, const psb_category *list, size_t nl
         if (r->nids < 4)
             continue;
         nres++;
-        double tt = r->t_prep + r->t_user + r->t_train + r->t_seg;
-        printf("%-10s %6.3f %6.3f %8.3f %8.3f %8.3f %8.3f %6.3f %6.3f %6.1f %6zu %6d %6.3f %7.1f\n", r->c->name,
-               r->tr.ri / r->tr.n, r->te.ri / r->te.n, r->c->paper_train, r->c->paper_test,
-               r->te.ncd ? r->te.cd / r->te.ncd : NAN, r->te.hd / r->te.n, r->te.gce / r->te.n, r->te.acc / r->te.n,
-               r->te.segs / r->te.n, r->labels, r->moves, r->preview, tt);
-        if (nw > 1)
-            printf("%-10s weights %g,%g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
-                   wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
-                   wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
-        if (o.nflat)
-            printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
-        if (r->tuned)
-            printf("%-10s clean-up: min-segment %g, merge-flat %g degrees, crease split %g degrees%s kept\n", "",
-                   r->min_segment, r->merge_flat * 180 / M_PI, r->split_crease * 180 / M_PI,
-                   o.tune_join ? (r->joined ? ", joins" : ", no join") : "");
-        if (r->tuned && o.tune_smooth)
-            printf("%-10s           face-level smoothness %g kept\n", "", r->face_gamma);
-        if (r->tuned && o.tune_price)
-            printf("%-10s           segment price %g kept\n", "", r->seg_price);
-        if (r->tuned && o.tune_join && r->joined)
-            printf("%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
-        if (o.nrates)
-            printf("%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
-        if (o.train_final != TRAIN_FINAL_LABELS)
-            printf("%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them%s", "",
-                   r->reviewed, r->ntrain, r->accepted, o.train_final == TRAIN_FINAL_BEST ? "," : "\n");
-        if (o.train_final == TRAIN_FINAL_BEST)
-            printf(" %d as trained with the model's clean-up\n", r->cleaned);
-        fflush(stdout);
+        bench_report_row(r, &o, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw);
     }
     if (!nres) {
         cli_error("%s: no category found (expected at least 4 meshes %s/<id>.off)", root, L->coseg ? "shapes" : "data/off");
         return EXIT_INPUT;
     }
-    double mtr = 0, mte = 0, ptr = 0, pte = 0;
-    for (size_t i = 0; i < nres; i++) {
-        mtr += res[i].tr.ri / res[i].tr.n / nres, mte += res[i].te.ri / res[i].te.n / nres;
-        ptr += res[i].c->paper_train / nres, pte += res[i].c->paper_test / nres;
-    }
-    printf("%-10s %6.3f %6.3f %8.3f %8.3f   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", "mean",
-           mtr, mte, ptr, pte, nres);
-    if (json) {
-        ps_afile af;
-        if (ps_afile_open(&af, json, &err))
-            return cli_report(&err);
-        fprintf(af.f,
-                "{\"select\": \"%s\", \"intent\": \"%s\", \"nets\": %d, \"seed\": %llu, \"sdf_clip\": %g, \"gc_scale\": %g, "
-                "\"categories\": [",
-                o.oracle ? "oracle" : "auto", o.intent_first ? "first" : "typical", base.nets,
-                (unsigned long long)base.mlp.seed, base.feat.sdf_clip, base.feat.gc_scale);
-        for (size_t i = 0; i < nres; i++) {
-            result *r = &res[i];
-            fprintf(af.f, "%s{\"name\": \"%s\", \"train_ids\": [", i ? ", " : "", r->c->name);
-            for (int k = 0; k < r->ntrain; k++)
-                fprintf(af.f, "%s%d", k ? ", " : "", r->ids[k]);
-            fprintf(af.f, "], \"test_ids\": [");
-            for (int k = r->ntrain; k < r->nids; k++)
-                fprintf(af.f, "%s%d", k > r->ntrain ? ", " : "", r->ids[k]);
-            fprintf(af.f, "], \"train\": {\"rand_index\": %.6f, \"cut_discrepancy\": %.6f, \"hamming\": %.6f, \"gce\": %.6f, "
-                          "\"accuracy\": %.6f, \"segments\": %.2f}",
-                    r->tr.ri / r->tr.n, r->tr.ncd ? r->tr.cd / r->tr.ncd : 0, r->tr.hd / r->tr.n, r->tr.gce / r->tr.n,
-                    r->tr.acc / r->tr.n, r->tr.segs / r->tr.n);
-            fprintf(af.f, ", \"test\": {\"rand_index\": %.6f, \"cut_discrepancy\": %.6f, \"hamming\": %.6f, \"gce\": %.6f, "
-                          "\"accuracy\": %.6f, \"segments\": %.2f}",
-                    r->te.ri / r->te.n, r->te.ncd ? r->te.cd / r->te.ncd : 0, r->te.hd / r->te.n, r->te.gce / r->te.n,
-                    r->te.acc / r->te.n, r->te.segs / r->te.n);
-            if (o.nflat || r->tuned)
-                fprintf(af.f, ", \"merge_flat_degrees\": %g", r->merge_flat * 180 / M_PI);
-            if (r->tuned)
-                fprintf(af.f, ", \"min_segment\": %g, \"split_crease_degrees\": %g", r->min_segment,
-                        r->split_crease * 180 / M_PI);
-            if (r->tuned && o.tune_join)
-                fprintf(af.f, ", \"labels_joined\": %zu", r->joined);
-            if (r->tuned && o.tune_smooth)
-                fprintf(af.f, ", \"face_gamma\": %g", r->face_gamma);
-            if (r->tuned && o.tune_price)
-                fprintf(af.f, ", \"seg_price\": %g", r->seg_price);
-            if (o.nrates)
-                fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
-            if (o.tune_folds) { /* null where nothing was tuned (--select auto) */
-                fprintf(af.f, ", \"folds\": %d, \"fold_rand_index\": ", o.tune_folds);
-                json_num(af.f, r->cv);
-            }
-            fprintf(af.f, ", \"model_nets\": %d", r->nets);
-            if (o.train_final != TRAIN_FINAL_LABELS)
-                fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d, \"train_from_accepted\": %d, "
-                              "\"train_from_cleaned\": %d",
-                        train_final_name[o.train_final], r->reviewed, r->accepted, r->cleaned);
-            if (nw)
-                fprintf(af.f, ", \"weights\": [%g, %g, %g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0],
-                        wlist[r->variant][1], wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
-                        wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
-            if (nw > 1)
-                fprintf(af.f, ", \"variants_trained\": %d", r->trained);
-            fputs(", \"paper\": {\"train\": ", af.f);
-            json_num(af.f, r->c->paper_train); /* null for a category of our own */
-            fputs(", \"test\": ", af.f);
-            json_num(af.f, r->c->paper_test);
-            fprintf(af.f, "}, \"labels\": %zu, \"box_moves\": %d, \"preview_rand_index\": ", r->labels, r->moves);
-            json_num(af.f, r->preview);
-            fprintf(af.f, ", \"seconds\": {\"features\": %.2f, \"labeling\": %.2f, \"training\": %.2f, "
-                          "\"segmentation\": %.2f}}",
-                    r->t_prep, r->t_user, r->t_train, r->t_seg);
-        }
-        fprintf(af.f, "], \"mean\": {\"train\": %.6f, \"test\": %.6f, \"paper_train\": ", mtr, mte);
-        json_num(af.f, ptr);
-        fputs(", \"paper_test\": ", af.f);
-        json_num(af.f, pte);
-        fputs("}}\n", af.f);
-        if (ps_afile_commit(&af, &err))
-            return cli_report(&err);
-    }
+    if (bench_report_mean(res, nres, json, &o, &base, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw, &err))
+        return cli_report(&err);
     return EXIT_OK;
 }
 

@@ -1,0 +1,143 @@
+/* bench_report.c — the benchmark's table beside the paper's Table 2, row by row as categories finish, then
+ * the mean and the same in JSON (each category's ids, scores, kept choices and seconds). */
+#include "bench.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "../core/atomic_file.h"
+
+const char *const train_final_name[] = {"labels", "model", "review", "accepted", "best"};
+
+/* JSON has no NaN or infinity */
+static void json_num(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.6g", x);
+    else
+        fputs("null", f);
+}
+
+void bench_report_header(void)
+{
+    printf("%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
+           "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");
+}
+
+void bench_report_row(const result *r, const bench_opts *o, const double (*wlist)[PS_N_DESCRIPTORS],
+                      const ps_patch_rep *wrep, size_t nw)
+{
+    double tt = r->t_prep + r->t_user + r->t_train + r->t_seg;
+    printf("%-10s %6.3f %6.3f %8.3f %8.3f %8.3f %8.3f %6.3f %6.3f %6.1f %6zu %6d %6.3f %7.1f\n", r->c->name,
+           r->tr.ri / r->tr.n, r->te.ri / r->te.n, r->c->paper_train, r->c->paper_test,
+           r->te.ncd ? r->te.cd / r->te.ncd : NAN, r->te.hd / r->te.n, r->te.gce / r->te.n, r->te.acc / r->te.n,
+           r->te.segs / r->te.n, r->labels, r->moves, r->preview, tt);
+    if (nw > 1)
+        printf("%-10s weights %g,%g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
+               wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
+               wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
+    if (o->nflat)
+        printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
+    if (r->tuned)
+        printf("%-10s clean-up: min-segment %g, merge-flat %g degrees, crease split %g degrees%s kept\n", "",
+               r->min_segment, r->merge_flat * 180 / M_PI, r->split_crease * 180 / M_PI,
+               o->tune_join ? (r->joined ? ", joins" : ", no join") : "");
+    if (r->tuned && o->tune_smooth)
+        printf("%-10s           face-level smoothness %g kept\n", "", r->face_gamma);
+    if (r->tuned && o->tune_price)
+        printf("%-10s           segment price %g kept\n", "", r->seg_price);
+    if (r->tuned && o->tune_join && r->joined)
+        printf("%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
+    if (o->nrates)
+        printf("%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
+    if (o->train_final != TRAIN_FINAL_LABELS)
+        printf("%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them%s", "",
+               r->reviewed, r->ntrain, r->accepted, o->train_final == TRAIN_FINAL_BEST ? "," : "\n");
+    if (o->train_final == TRAIN_FINAL_BEST)
+        printf(" %d as trained with the model's clean-up\n", r->cleaned);
+    fflush(stdout);
+}
+
+int bench_report_mean(const result *res, size_t nres, const char *json, const bench_opts *o, const ps_seg_params *base,
+                      const double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, ps_error *err)
+{
+    double mtr = 0, mte = 0, ptr = 0, pte = 0;
+    for (size_t i = 0; i < nres; i++) {
+        mtr += res[i].tr.ri / res[i].tr.n / nres, mte += res[i].te.ri / res[i].te.n / nres;
+        ptr += res[i].c->paper_train / nres, pte += res[i].c->paper_test / nres;
+    }
+    printf("%-10s %6.3f %6.3f %8.3f %8.3f   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", "mean",
+           mtr, mte, ptr, pte, nres);
+    if (json) {
+        ps_afile af;
+        if (ps_afile_open(&af, json, err))
+            return err->code;
+        fprintf(af.f,
+                "{\"select\": \"%s\", \"intent\": \"%s\", \"nets\": %d, \"seed\": %llu, \"sdf_clip\": %g, \"gc_scale\": %g, "
+                "\"categories\": [",
+                o->oracle ? "oracle" : "auto", o->intent_first ? "first" : "typical", base->nets,
+                (unsigned long long)base->mlp.seed, base->feat.sdf_clip, base->feat.gc_scale);
+        for (size_t i = 0; i < nres; i++) {
+            const result *r = &res[i];
+            fprintf(af.f, "%s{\"name\": \"%s\", \"train_ids\": [", i ? ", " : "", r->c->name);
+            for (int k = 0; k < r->ntrain; k++)
+                fprintf(af.f, "%s%d", k ? ", " : "", r->ids[k]);
+            fprintf(af.f, "], \"test_ids\": [");
+            for (int k = r->ntrain; k < r->nids; k++)
+                fprintf(af.f, "%s%d", k > r->ntrain ? ", " : "", r->ids[k]);
+            fprintf(af.f, "], \"train\": {\"rand_index\": %.6f, \"cut_discrepancy\": %.6f, \"hamming\": %.6f, \"gce\": %.6f, "
+                          "\"accuracy\": %.6f, \"segments\": %.2f}",
+                    r->tr.ri / r->tr.n, r->tr.ncd ? r->tr.cd / r->tr.ncd : 0, r->tr.hd / r->tr.n, r->tr.gce / r->tr.n,
+                    r->tr.acc / r->tr.n, r->tr.segs / r->tr.n);
+            fprintf(af.f, ", \"test\": {\"rand_index\": %.6f, \"cut_discrepancy\": %.6f, \"hamming\": %.6f, \"gce\": %.6f, "
+                          "\"accuracy\": %.6f, \"segments\": %.2f}",
+                    r->te.ri / r->te.n, r->te.ncd ? r->te.cd / r->te.ncd : 0, r->te.hd / r->te.n, r->te.gce / r->te.n,
+                    r->te.acc / r->te.n, r->te.segs / r->te.n);
+            if (o->nflat || r->tuned)
+                fprintf(af.f, ", \"merge_flat_degrees\": %g", r->merge_flat * 180 / M_PI);
+            if (r->tuned)
+                fprintf(af.f, ", \"min_segment\": %g, \"split_crease_degrees\": %g", r->min_segment,
+                        r->split_crease * 180 / M_PI);
+            if (r->tuned && o->tune_join)
+                fprintf(af.f, ", \"labels_joined\": %zu", r->joined);
+            if (r->tuned && o->tune_smooth)
+                fprintf(af.f, ", \"face_gamma\": %g", r->face_gamma);
+            if (r->tuned && o->tune_price)
+                fprintf(af.f, ", \"seg_price\": %g", r->seg_price);
+            if (o->nrates)
+                fprintf(af.f, ", \"neighbour_rate\": %g", r->rate);
+            if (o->tune_folds) { /* null where nothing was tuned (--select auto) */
+                fprintf(af.f, ", \"folds\": %d, \"fold_rand_index\": ", o->tune_folds);
+                json_num(af.f, r->cv);
+            }
+            fprintf(af.f, ", \"model_nets\": %d", r->nets);
+            if (o->train_final != TRAIN_FINAL_LABELS)
+                fprintf(af.f, ", \"train_final\": \"%s\", \"train_from_model\": %d, \"train_from_accepted\": %d, "
+                              "\"train_from_cleaned\": %d",
+                        train_final_name[o->train_final], r->reviewed, r->accepted, r->cleaned);
+            if (nw)
+                fprintf(af.f, ", \"weights\": [%g, %g, %g, %g, %g], \"rep\": \"%s\"", wlist[r->variant][0],
+                        wlist[r->variant][1], wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
+                        wrep[r->variant] == PS_REP_AREA_MEAN ? "mean" : "closest");
+            if (nw > 1)
+                fprintf(af.f, ", \"variants_trained\": %d", r->trained);
+            fputs(", \"paper\": {\"train\": ", af.f);
+            json_num(af.f, r->c->paper_train); /* null for a category of our own */
+            fputs(", \"test\": ", af.f);
+            json_num(af.f, r->c->paper_test);
+            fprintf(af.f, "}, \"labels\": %zu, \"box_moves\": %d, \"preview_rand_index\": ", r->labels, r->moves);
+            json_num(af.f, r->preview);
+            fprintf(af.f, ", \"seconds\": {\"features\": %.2f, \"labeling\": %.2f, \"training\": %.2f, "
+                          "\"segmentation\": %.2f}}",
+                    r->t_prep, r->t_user, r->t_train, r->t_seg);
+        }
+        fprintf(af.f, "], \"mean\": {\"train\": %.6f, \"test\": %.6f, \"paper_train\": ", mtr, mte);
+        json_num(af.f, ptr);
+        fputs(", \"paper_test\": ", af.f);
+        json_num(af.f, pte);
+        fputs("}}\n", af.f);
+        if (ps_afile_commit(&af, err))
+            return err->code;
+    }
+    return PS_OK;
+}
