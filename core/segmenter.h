@@ -191,8 +191,9 @@ int ps_segment_patches(const ps_model *m, const ps_prepared *s, const double *pa
 
 /* Segmentation's face level alone: patch labels pl[np] of a prepared shape, loosened by the network's
  * prediction for each face, cut again on the faces so borders move onto concave creases inside a patch's
- * reach, then the model's clean-up (m->join, then m->params'). What ps_segment ends with, and what a training shape's final patch
- * labels go through to become its face labels. */
+ * reach, then the model's clean-up (m->join, then m->params'; face_labels and semantic as ps_segment's).
+ * What ps_segment ends with, and what a training shape's final patch labels go through to become its face
+ * labels. */
 int ps_segment_faces(const ps_model *m, const ps_prepared *s, const uint32_t *pl, uint32_t *face_labels,
                      uint32_t *semantic, ps_error *err);
 /* The same, keeping the network's prediction of each face it looks at in pred[nt * k], marked in have[nt]
