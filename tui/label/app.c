@@ -1,4 +1,7 @@
-/* app.c — see app.h. */
+/* app.c — the workstation's state (see app.h): shapes prepared in the background, and every action on the
+ * document (box moves, accepts, takes, names, labels by hand, undo and redo), each one lb_begin, the change
+ * and lb_commit, so the session file always holds a whole action. The graph and its box's labelling are in
+ * app_box.c, the training and segmentation jobs in app_jobs.c. */
 #include "app.h"
 #include "app_int.h"
 
