@@ -1,10 +1,13 @@
-/* bench.h — what the benchmark command's files share (cmd_bench.c runs it, bench_report.c prints it): the
- * simulated user's options and one category's result. Scores are sums over shapes until reported. */
+/* bench.h — what the benchmark command's files share (cmd_bench.c runs it, bench_final.c segments and
+ * scores each shape as it ends, bench_report.c prints it): the simulated user's options, a trained variant
+ * and one category's result. Scores are sums over shapes until reported. */
 #ifndef PS_BENCH_H
 #define PS_BENCH_H
 
 #include <stddef.h>
 
+#include "bench_data.h"
+#include "cli.h"
 #include "psb_categories.h"
 
 #include "../core/features/features.h"
@@ -79,6 +82,26 @@ typedef struct result {
     double cv;    /* --tune-folds: the folds' segmentations of the training shapes, tuned, against the intent */
     int nets;     /* networks in the kept model's ensemble */
 } result;
+
+/* A variant trained and tuned, before its final stage: the model, the parameters its training shapes'
+ * face level uses, the final patch labels and their offsets per shape. */
+typedef struct variant_state {
+    ps_model m;
+    ps_seg_params p;
+    uint32_t *lab, *acc; /* final patch labels; the patch labels the user accepted */
+    size_t *offset;
+} variant_state;
+void variant_state_free(variant_state *v);
+
+/* Seconds on the monotonic clock. */
+double bench_now(void);
+
+/* The final stage of a variant: every shape segmented (training shapes first, nt of n) and scored into r,
+ * each shape's face labels into fl_out[i] (2 nf: the segments' ids, then each face's label), and the
+ * training shapes' mean 1 - RI to the intent added to *intent. maxf: the largest face count. */
+int bench_finish_variant(const ps_prepared *sh, const bench_human *hum, int n, int nt, size_t maxf, const bench_opts *bo,
+                         const ps_globals *g, const variant_state *vs, result *r, uint32_t **fl_out, double *intent,
+                         ps_error *err);
 
 /* The table's header line, one category's row (and its notes on what the user kept), on stdout. */
 void bench_report_header(void);

@@ -31,7 +31,7 @@
 
 
 
-static double now(void)
+double bench_now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -43,41 +43,8 @@ static int folds_done(void *ctx, int step, size_t changed)
 {
     (void)changed;
     if (step == 0)
-        *(double *)ctx = now();
+        *(double *)ctx = bench_now();
     return 0;
-}
-
-/* labels: the segments' ids as ps_finish_labels leaves them; semantic: each face's label. PSB's humans drew
- * segments, so its accuracy is the segments', as `eval` scores the .seg written; COSEG's gt is labels. */
-static int score(const ps_shape *s, const uint32_t *labels, const uint32_t *semantic, const bench_human *h, tally *t,
-                 ps_error *err)
-{
-    size_t nf = s->mesh.nf;
-    ps_scores sum = {0}, sc;
-    int ncd = 0;
-    uint32_t *seg = malloc(nf * sizeof *seg);
-    if (!seg)
-        return ps_fail(err, PS_EFAIL, "out of memory");
-    size_t nseg = ps_segments_from_labels(s, labels, seg);
-    for (int k = 0; k < h->n; k++) {
-        int rc = ps_scores_compute(s, nf, h->own ? labels : seg, h->seg[k], &sc, err);
-        if (rc == PS_OK && h->own)
-            rc = ps_accuracy(s, nf, semantic, h->seg[k], &sc.accuracy, err);
-        if (rc) {
-            free(seg);
-            return rc;
-        }
-        sum.rand_index += sc.rand_index, sum.hamming += sc.hamming, sum.gce += sc.gce, sum.accuracy += sc.accuracy;
-        if (isfinite(sc.cut_discrepancy))
-            sum.cut_discrepancy += sc.cut_discrepancy, ncd++;
-    }
-    free(seg);
-    t->ri += sum.rand_index / h->n, t->hd += sum.hamming / h->n, t->gce += sum.gce / h->n, t->acc += sum.accuracy / h->n;
-    if (ncd)
-        t->cd += sum.cut_discrepancy / ncd, t->ncd++;
-    t->segs += (double)nseg;
-    t->n++;
-    return PS_OK;
 }
 
 static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err);
@@ -116,180 +83,6 @@ static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error
     return PS_OK;
 }
 
-/* The final segmentation of every shape of a variant, one shape per task: training shapes from their
- * final patch labels through the face level, test shapes by the model; each scored into its own tally. */
-typedef struct final_job {
-    const ps_prepared *sh;
-    const bench_human *hum;
-    const ps_model *m, *mt; /* the model; the model with training's clean-up, for training shapes */
-    const uint32_t *lab, *acc; /* final patch labels; the labels the user accepted (NULL: not weighed) */
-    ps_seg_params accp;        /* the clean-up of an accepted labelling: as the user's previews were scored */
-    const size_t *offset;
-    int nt, mode; /* mode: TRAIN_FINAL_* */
-    uint32_t **fl;
-    tally *t;
-    int *rc;
-    unsigned char *took; /* per training shape: its final segmentation is the trained (0), model's (1), accepted (2),
-                          * trained with the model's clean-up (3) */
-    ps_error *err;
-} final_job;
-
-/* Training shape i as the user accepted it, into faces[2 nf] (segment ids, then labels): its kept box's patch
- * labels, finished as the workstation's accept finishes them. */
-static int accepted_faces(const final_job *f, size_t i, uint32_t *faces)
-{
-    ps_patch_to_faces(&f->sh[i], f->acc + f->offset[i], faces);
-    return ps_finish_labels(&f->sh[i].shape, faces, &f->accp, faces + f->sh[i].shape.mesh.nf, &f->err[i]);
-}
-
-/* The review: training shape i's trained labelling, the model's segmentation of it and (with acc) the
- * labelling the user accepted, as the workstation writes it, and (--train-final best) the trained labelling
- * finished as the model finishes a segmentation (its joins and tuned clean-up, which the training's own face
- * level predates), each by its segments' 1 - RI to the user's intent; the earlier stays on a tie. fl holds
- * the trained labelling's and ends as the kept one. pred, have: the model's predictions of faces so far
- * (ps_segment_faces_cached), shared by the candidates the model makes. */
-static int review_shape(const final_job *f, size_t i, double *pred, unsigned char *have)
-{
-    const ps_shape *sh = &f->sh[i].shape;
-    size_t nf = sh->mesh.nf;
-    uint32_t *mine = malloc((2 * nf + 1) * sizeof *mine), *sg = malloc((nf + 1) * sizeof *sg);
-    uint32_t *pl = malloc((f->sh[i].pg.np + 1) * sizeof *pl);
-    int rc = mine && sg && pl ? PS_OK : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
-    double best = INFINITY;
-    if (rc == PS_OK) {
-        ps_segments_from_labels(sh, f->fl[i], sg);
-        best = ps_rand_index(nf, sg, f->hum[i].intent);
-    }
-    for (int c = 1; rc == PS_OK && c <= 3; c++) { /* 1: the model's; 2: the accepted; 3: trained, model's clean-up */
-        if (c == 1) { /* ps_segment, through the shared predictions */
-            if ((rc = ps_segment_patches(f->m, &f->sh[i], NULL, NULL, pl, &f->err[i])) == PS_OK)
-                rc = ps_segment_faces_cached(f->m, &f->sh[i], pl, pred, have, mine, mine + nf, &f->err[i]);
-        } else if (c == 2 && f->acc)
-            rc = accepted_faces(f, i, mine);
-        else if (c == 3 && f->mode == TRAIN_FINAL_BEST)
-            rc = ps_segment_faces_cached(f->m, &f->sh[i], f->lab + f->offset[i], pred, have, mine, mine + nf, &f->err[i]);
-        else
-            continue;
-        if (rc)
-            break;
-        ps_segments_from_labels(sh, mine, sg);
-        double sc = ps_rand_index(nf, sg, f->hum[i].intent);
-        if (sc < best) {
-            best = sc;
-            memcpy(f->fl[i], mine, 2 * nf * sizeof *mine);
-            f->took[i] = (unsigned char)c;
-        }
-    }
-    free(mine), free(sg), free(pl);
-    return rc;
-}
-
-static void final_range(void *ctx, size_t b, size_t e, int w)
-{
-    (void)w;
-    const final_job *f = ctx;
-    for (size_t i = b; i < e; i++) {
-        int train = (int)i < f->nt, rc;
-        size_t nf = f->sh[i].shape.mesh.nf;
-        if (!train || f->mode == TRAIN_FINAL_MODEL) {
-            rc = ps_segment(f->m, &f->sh[i], NULL, NULL, f->fl[i], f->fl[i] + nf, &f->err[i]);
-            if (train)
-                f->took[i] = 1;
-        } else if (f->mode == TRAIN_FINAL_ACCEPTED) {
-            rc = accepted_faces(f, i, f->fl[i]);
-            f->took[i] = 2;
-        } else {
-            rc = ps_segment_faces(f->mt, &f->sh[i], f->lab + f->offset[i], f->fl[i], f->fl[i] + nf, &f->err[i]);
-            if (rc == PS_OK && (f->mode == TRAIN_FINAL_REVIEW || f->mode == TRAIN_FINAL_BEST)) {
-                /* the review's model-made candidates share their faces' predictions (mt, the trained
-                 * labelling's, averages only the networks training trained: not shared) */
-                size_t nt = f->sh[i].shape.mesh.nt, k = f->m->k;
-                double *pred = malloc((nt * k + 1) * sizeof *pred);
-                unsigned char *have = calloc(nt + 1, 1);
-                rc = pred && have ? review_shape(f, i, pred, have) : ps_fail(&f->err[i], PS_EFAIL, "out of memory");
-                free(pred), free(have);
-            }
-        }
-        if (rc == PS_OK)
-            rc = score(&f->sh[i].shape, f->fl[i], f->fl[i] + nf, &f->hum[i], &f->t[i], &f->err[i]);
-        f->rc[i] = rc;
-    }
-}
-
-/* A variant trained and tuned, before its final stage: the model, the parameters its training shapes'
- * face level uses, the final patch labels and their offsets per shape. */
-typedef struct variant_state {
-    ps_model m;
-    ps_seg_params p;
-    uint32_t *lab, *acc; /* final patch labels; the patch labels the user accepted */
-    size_t *offset;
-} variant_state;
-
-static void variant_state_free(variant_state *v)
-{
-    ps_model_free(&v->m);
-    free(v->lab), free(v->acc), free(v->offset);
-    memset(v, 0, sizeof *v);
-}
-
-/* The final stage of a variant: every shape segmented and scored into r, face labels into fl_out (per shape
- * 2 nf: the segments' ids, then each face's label), and the
- * training shapes' mean 1 - RI to the intent added to *intent. */
-static int finish_variant(const ps_prepared *sh, const bench_human *hum, int n, int nt, size_t maxf, const bench_opts *bo,
-                          const ps_globals *g, const variant_state *vs, result *r, uint32_t **fl_out, double *intent,
-                          ps_error *err)
-{
-    double t3 = now();
-    uint32_t *sg = malloc((maxf + 1) * sizeof *sg);
-    int rc = sg ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
-    if (rc == PS_OK) {
-        /* the tuned clean-up is the model's: a training shape's final patch labels go through the face
-         * level with the parameters it was trained with */
-        ps_model mt = vs->m; /* a shallow copy: the network is only read */
-        mt.params = vs->p, mt.join = NULL;
-        /* without an intent (--select auto) there is nothing to review against */
-        int mode = bo->train_final;
-        if (!bo->oracle && (mode == TRAIN_FINAL_REVIEW || mode == TRAIN_FINAL_BEST))
-            mode = TRAIN_FINAL_LABELS;
-        int weigh_acc = mode == TRAIN_FINAL_BEST || mode == TRAIN_FINAL_ACCEPTED;
-        final_job fj = {sh, hum, &vs->m, &mt, vs->lab, weigh_acc ? vs->acc : NULL, vs->p, vs->offset, nt, mode, fl_out,
-                        NULL, NULL, NULL, NULL};
-        if (!bo->preview_split) /* the user's previews were scored without the crease split */
-            fj.accp.split_crease = 0;
-        fj.t = calloc((size_t)n, sizeof *fj.t), fj.rc = calloc((size_t)n, sizeof *fj.rc);
-        fj.err = calloc((size_t)n, sizeof *fj.err), fj.took = calloc((size_t)n, 1);
-        size_t *order = malloc(((size_t)n + 1) * sizeof *order);
-        double *size = malloc(((size_t)n + 1) * sizeof *size);
-        for (int i = 0; size && i < n; i++)
-            size[i] = (double)sh[i].shape.mesh.nt;
-        if (!fj.t || !fj.rc || !fj.err || !fj.took || !order || !size || ps_heaviest_first(size, (size_t)n, order))
-            rc = ps_fail(err, PS_EFAIL, "out of memory");
-        else /* the largest shapes first, so none is left to one worker at the end */
-            ps_parallel_for_order(g->threads, (size_t)n, order, final_range, &fj);
-        free(order), free(size);
-        for (int i = 0; rc == PS_OK && i < n; i++) { /* summed in shape order: the same for any thread count */
-            if (fj.rc[i]) {
-                rc = fj.rc[i], *err = fj.err[i];
-                break;
-            }
-            tally *t = i < nt ? &r->tr : &r->te;
-            r->reviewed += i < nt && fj.took[i] == 1, r->accepted += i < nt && fj.took[i] == 2;
-            r->cleaned += i < nt && fj.took[i] == 3;
-            t->ri += fj.t[i].ri, t->cd += fj.t[i].cd, t->hd += fj.t[i].hd, t->gce += fj.t[i].gce;
-            t->acc += fj.t[i].acc, t->segs += fj.t[i].segs, t->n += fj.t[i].n, t->ncd += fj.t[i].ncd;
-            if (i < nt) {
-                size_t nf = sh[i].shape.mesh.nf;
-                ps_segments_from_labels(&sh[i].shape, fl_out[i], sg);
-                *intent += ps_rand_index(nf, sg, hum[i].intent) / nt;
-            }
-        }
-        free(fj.t), free(fj.rc), free(fj.err), free(fj.took);
-    }
-    free(sg);
-    r->t_seg = now() - t3;
-    return rc;
-}
-
 /* One labelling, training and segmentation of the prepared category: scores into r, every shape's face
  * labels into fl, and the training shapes' mean 1 - RI to the user's intent into *intent. With defer, it
  * stops before the final stage, leaves the model and labels in *defer and its folds' score in *intent. */
@@ -312,7 +105,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
     dp.threads = g->threads;
     if (bo->rate > 0)
         dp.neighbour_rate = bo->rate;
-    double t1 = now(); /* labelling includes building the decision graph */
+    double t1 = bench_now(); /* labelling includes building the decision graph */
     if (rc == PS_OK)
         rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
     if (rc == PS_OK) {
@@ -358,8 +151,8 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
         }
     }
     r->labels = k;
-    r->t_user = now() - t1;
-    double t2 = now();
+    r->t_user = bench_now() - t1;
+    double t2 = bench_now();
     int want_acc = bo->train_final == TRAIN_FINAL_ACCEPTED || bo->train_final == TRAIN_FINAL_BEST;
     if (rc == PS_OK && want_acc) { /* training rewrites lab: the accepted labelling is kept as it was */
         if (!(acc = malloc((j.n + 1) * sizeof *acc)))
@@ -369,7 +162,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
     }
     if (rc == PS_OK)
         rc = ps_train(sh, &j, lab, P, k, &p, NULL, NULL, &m, err);
-    r->t_train = now() - t2;
+    r->t_train = bench_now() - t2;
     /* the flat-border merge: the user tries each threshold on the trained result of its training shapes and
      * keeps the one that agrees best with its intent, as with a slider over the training preview */
     double best_flat = INFINITY, cv = INFINITY; /* cv: the folds' tuned agreement with the intent */
@@ -394,7 +187,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
     if (rc == PS_OK && oracle && bo->tune_post) {
         /* the user tunes the clean-up on the model's segmentations of its training shapes against its
          * intent, as with a slider over the model's predictions; test shapes are never seen */
-        double t4 = now(), t_folds = 0;
+        double t4 = bench_now(), t_folds = 0;
         const uint32_t **ref = malloc((size_t)nt * sizeof *ref);
         if (!ref)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
@@ -419,7 +212,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
         for (uint32_t l = 0; rc == PS_OK && m.join && l < m.k; l++)
             r->joined += m.join[l] != l;
         free(ref);
-        r->t_user += now() - t4 - t_folds; /* the user's time, as the labelling is */
+        r->t_user += bench_now() - t4 - t_folds; /* the user's time, as the labelling is */
     }
     r->cv = cv;
     r->nets = m.params.nets;
@@ -429,7 +222,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
         *intent = cv;
     } else if (rc == PS_OK) {
         variant_state vs = {m, p, lab, acc, j.offset};
-        rc = finish_variant(sh, hum, n, nt, maxf, bo, g, &vs, r, fl_out, intent, err);
+        rc = bench_finish_variant(sh, hum, n, nt, maxf, bo, g, &vs, r, fl_out, intent, err);
     }
     if (rc == PS_OK && bo->rivals && isfinite(cv))
         *intent = cv; /* the top variants compete on shapes their networks never saw */
@@ -499,7 +292,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
     int rc = sh && hum && (unw || !nw) ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
     for (int d = 0; nw && d < PS_N_DESCRIPTORS; d++) /* prepared unweighted, each variant weighted from those */
         p.weight[d] = 1;
-    double t0 = now();
+    double t0 = bench_now();
     int ready = 0;
     char(*paths)[4096] = rc == PS_OK ? malloc((size_t)n * sizeof *paths) : NULL;
     const char **pp = rc == PS_OK ? malloc((size_t)n * sizeof *pp) : NULL;
@@ -527,7 +320,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
     if (rc == PS_OK) {
         rc = bench_load_humans(L, r->ids, sh, (size_t)n, o->intent_first, g->threads, hum, err);
     }
-    r->t_prep = now() - t0;
+    r->t_prep = bench_now() - t0;
     size_t maxf = 0;
     for (int i = 0; i < ready; i++)
         maxf = sh[i].shape.mesh.nf > maxf ? sh[i].shape.mesh.nf : maxf;
@@ -554,7 +347,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
         /* the user compares the variants' decision graphs by their best previews, and trains the best
          * (with --pick-top N the best N of each tube weight tried, keeping the one its cross-validation folds
          * find best: previews cannot tell whether the tube descriptor helps, the folds can, BENCHMARKS.md) */
-        double t1 = now(), prev[MAX_VARIANTS];
+        double t1 = bench_now(), prev[MAX_VARIANTS];
         for (size_t v = 0; v < nw; v++)
             prev[v] = INFINITY;
         for (size_t v = 0; rc == PS_OK && v < nw; v++) {
@@ -576,7 +369,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
                 cur_v = v;
             }
         }
-        r->t_user += now() - t1;
+        r->t_user += bench_now() - t1;
     }
     keep.trained = 0;
     for (size_t v = 0; v < (nw ? nw : 1); v++)
@@ -587,7 +380,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
     if (rc == PS_OK && o->nrates && o->oracle) {
         /* the user also redraws the kept variant's decision graph at other neighbour rates, and keeps the
          * rate whose best preview is best */
-        double t1 = now(), bestp = INFINITY;
+        double t1 = bench_now(), bestp = INFINITY;
         for (size_t q = 0; rc == PS_OK && q < o->nrates; q++) {
             bench_opts t = *o;
             t.rate = o->rates[q];
@@ -596,7 +389,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
             if (rc == PS_OK && sc < bestp)
                 bestp = sc, oo.rate = t.rate;
         }
-        r->t_user += now() - t1;
+        r->t_user += bench_now() - t1;
     }
     o = &oo;
     r->rate = oo.rate;
@@ -646,7 +439,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
             rc = reweight(sh, (size_t)ready, unw, wlist[best_v], wrep[best_v], err);
         double sink = 0, tsg = r->t_seg;
         if (rc == PS_OK)
-            rc = finish_variant(sh, hum, n, nt, maxf, o, g, &vs[best_v], r, best_fl, &sink, err);
+            rc = bench_finish_variant(sh, hum, n, nt, maxf, o, g, &vs[best_v], r, best_fl, &sink, err);
         r->t_seg += tsg;
         if (rc == PS_OK)
             ps_model_free(&best_m), best_m = vs[best_v].m, memset(&vs[best_v].m, 0, sizeof vs[best_v].m);
