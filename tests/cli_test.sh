@@ -201,37 +201,37 @@ for part in ("train", "test"):  # accuracy differs: COSEG's compares labels, PSB
         assert p[part][m] == c[part][m], (part, m)
     assert s[part] == s1[part], part  # bench category on one COSEG set: the same run
 PY
+# SUM + eval's --json mean KEY; and whether a bench JSON's test 1-RI and accuracy are N shapes' sums' means
+add_mean() { python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"][sys.argv[3]])' "$1" "$2" "$3"; }
+test_scores_are() {
+    python3 -c '
+import json, sys
+t = json.load(open(sys.argv[1]))["categories"][0]["test"]
+n, ri, acc = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+assert n >= 1 and abs(t["rand_index"] - ri / n) < 2e-6 and abs(t["accuracy"] - acc / n) < 2e-6, (t, ri / n, acc / n)
+' "$@"
+}
 # the JSON's test scores, recomputed by eval from the files bench coseg wrote
 cok=1; cn=0; sri=0; sacc=0 # (own names: m, g and the like are the script's)
 for ci in $(python3 -c 'import json,sys; print(*json.load(open(sys.argv[1]))["categories"][0]["test_ids"])' "$T/bs.json"); do
     cg="$T/cs/Creature/gt/$ci.seg"; cm="$T/cs/Creature/shapes/$ci.off"
     ca=$("$P" -q eval "$T/bso/Creature/$ci.labels" "$cg" --mesh "$cm" --json) || cok=0
     cr=$("$P" -q eval "$T/bso/Creature/$ci.seg" "$cg" --mesh "$cm" --json) || cok=0
-    sacc=$(python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"]["accuracy"])' "$sacc" "$ca")
-    sri=$(python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"]["rand_index"])' "$sri" "$cr")
+    sacc=$(add_mean "$sacc" "$ca" accuracy)
+    sri=$(add_mean "$sri" "$cr" rand_index)
     cn=$((cn + 1))
 done
-python3 -c '
-import json, sys
-t = json.load(open(sys.argv[1]))["categories"][0]["test"]
-n, ri, acc = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
-assert n >= 1 and abs(t["rand_index"] - ri / n) < 2e-6 and abs(t["accuracy"] - acc / n) < 2e-6, (t, ri / n, acc / n)
-' "$T/bs.json" "$cn" "$sri" "$sacc" && [ $cok = 1 ] && echo "ok   bench-coseg-eval" || { echo "FAIL bench-coseg-eval"; fails=$((fails + 1)); }
+test_scores_are "$T/bs.json" "$cn" "$sri" "$sacc" && [ $cok = 1 ] && echo "ok   bench-coseg-eval" || { echo "FAIL bench-coseg-eval"; fails=$((fails + 1)); }
 # PSB layout: the JSON's test 1-RI and accuracy are eval's of the written .seg files against the humans
 pok=1; pn=0; pri=0; pacc=0
 pname=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["categories"][0]["name"])' "$T/bp.json")
 for ci in $(python3 -c 'import json,sys; print(*json.load(open(sys.argv[1]))["categories"][0]["test_ids"])' "$T/bp.json"); do
     pe=$("$P" -q eval "$T/bpo/$pname/$ci.seg" "$T"/ps/data/seg/Benchmark/"$ci"/*.seg --mesh "$T/ps/data/off/$ci.off" --json) || pok=0
-    pri=$(python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"]["rand_index"])' "$pri" "$pe")
-    pacc=$(python3 -c 'import json,sys; print(float(sys.argv[1]) + json.loads(sys.argv[2])["mean"]["accuracy"])' "$pacc" "$pe")
+    pri=$(add_mean "$pri" "$pe" rand_index)
+    pacc=$(add_mean "$pacc" "$pe" accuracy)
     pn=$((pn + 1))
 done
-python3 -c '
-import json, sys
-t = json.load(open(sys.argv[1]))["categories"][0]["test"]
-n, ri, acc = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
-assert n >= 1 and abs(t["rand_index"] - ri / n) < 2e-6 and abs(t["accuracy"] - acc / n) < 2e-6, (t, ri / n, acc / n)
-' "$T/bp.json" "$pn" "$pri" "$pacc" && [ $pok = 1 ] && echo "ok   bench-psb-eval" || { echo "FAIL bench-psb-eval"; fails=$((fails + 1)); }
+test_scores_are "$T/bp.json" "$pn" "$pri" "$pacc" && [ $pok = 1 ] && echo "ok   bench-psb-eval" || { echo "FAIL bench-psb-eval"; fails=$((fails + 1)); }
 check bench-coseg-one-set 0 "Creature " -- "$P" bench coseg "$T/cs/Creature/" $CQ
 cp -r "$T/cs" "$T/cbad" && head -5 "$T/cs/Creature/gt/2.seg" >"$T/cbad/Creature/gt/2.seg"
 check bench-coseg-bad-gt 3 "cbad/Creature/gt/2.seg:6: 5 labels for a mesh of" -- "$P" bench coseg "$T/cbad" $CQ

@@ -179,19 +179,26 @@ static size_t oracle(const ps_shape *s, const uint32_t *labels, double thr, uint
     return np;
 }
 
+/* an icosphere with radial bumps: concave edges everywhere, some loops of them closed */
+static void bumpy_sphere(ps_shape *s)
+{
+    ps_mesh m;
+    shape_icosphere(&m, 1.0, 3);
+    for (size_t i = 0; i < m.nv; i++) {
+        double r = 1 + 0.04 * (double)rnd(1000) / 1000;
+        for (int k = 0; k < 3; k++)
+            m.v[3 * i + (size_t)k] *= r;
+    }
+    ps_error e;
+    CHECK_OK(ps_shape_from_mesh(&m, s, &e), &e);
+}
+
 static void bumpy_sphere_matches_oracle(void)
 {
     for (int round = 0; round < 4; round++) {
-        ps_mesh m;
-        shape_icosphere(&m, 1.0, 3);
-        for (size_t i = 0; i < m.nv; i++) { /* radial bumps: concave edges everywhere, some loops closed */
-            double r = 1 + 0.04 * (double)rnd(1000) / 1000;
-            for (int k = 0; k < 3; k++)
-                m.v[3 * i + (size_t)k] *= r;
-        }
         ps_shape s;
         ps_error e;
-        CHECK_OK(ps_shape_from_mesh(&m, &s, &e), &e);
+        bumpy_sphere(&s);
         size_t nf = s.mesh.nf, nt = s.mesh.nt;
         uint32_t *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b), *piece = malloc(nt * sizeof *piece);
         for (size_t f = 0; f < nf; f++) { /* octants, relabelled by a permutation in odd rounds */
@@ -219,23 +226,15 @@ static void bumpy_sphere_matches_oracle(void)
     }
 }
 
-
 /* The clean-up's two outputs: the segment ids are the same whether or not the labels are asked for; with the
  * split alone the labels are exactly the input's; after the merges too, each segment has one label, from the
  * input's set, and a segment that kept its faces' input label shows it. */
 static void finish_keeps_labels(void)
 {
     for (int round = 0; round < 4; round++) {
-        ps_mesh m;
-        shape_icosphere(&m, 1.0, 3);
-        for (size_t i = 0; i < m.nv; i++) {
-            double r = 1 + 0.04 * (double)rnd(1000) / 1000;
-            for (int k = 0; k < 3; k++)
-                m.v[3 * i + (size_t)k] *= r;
-        }
         ps_shape s;
         ps_error e;
-        CHECK_OK(ps_shape_from_mesh(&m, &s, &e), &e);
+        bumpy_sphere(&s);
         size_t nf = s.mesh.nf;
         uint32_t *in = malloc(nf * sizeof *in), *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b);
         uint32_t *sem = malloc(nf * sizeof *sem), *seg = malloc(nf * sizeof *seg);
