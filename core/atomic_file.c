@@ -1,38 +1,141 @@
-/* atomic_file.c — temporary file, fsync, rename: nothing half written survives a failure or a kill. */
+/* atomic_file.c — temporary file, fsync, rename: nothing half written survives a failure or a kill. The
+ * temporary name is created with O_EXCL, so a link planted under it (in /tmp, say) is never written
+ * through; a device or pipe is written in place, as a shell redirection would. */
 #include "atomic_file.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdatomic.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+/* A uniquifier for temporary names within this process (the pid tells processes apart); it only has to
+ * differ between calls, so its value never reaches any output. */
+static atomic_uint tmp_serial;
+
+/* Creates a fresh temporary file next to dest, ending in suffix; its descriptor, or -1 with errno set. */
+static int create_tmp(const char *dest, const char *suffix, char *tmp, size_t cap)
+{
+    for (int tries = 0; tries < 1000; tries++) {
+        unsigned n = atomic_fetch_add(&tmp_serial, 1);
+        if ((size_t)snprintf(tmp, cap, "%s.tmp.%ld.%u%s", dest, (long)getpid(), n, suffix) >= cap) {
+            errno = ENAMETOOLONG;
+            return -1;
+        }
+        int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd >= 0 || errno != EEXIST)
+            return fd;
+    }
+    errno = EEXIST;
+    return -1;
+}
+
+/* What writing path means: in place (a device, pipe or socket), or a rename over dest with mode bits. */
+static int classify(const char *path, int *in_place, char *dest, size_t cap, int *mode, ps_error *err)
+{
+    struct stat ls, st;
+    *in_place = 0, *mode = -1;
+    if (strlen(path) >= cap)
+        return ps_fail(err, PS_EUSAGE, "%s: path too long", path);
+    snprintf(dest, cap, "%s", path);
+    if (lstat(path, &ls) != 0)
+        return errno == ENOENT ? PS_OK : ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno));
+    if (stat(path, &st) != 0) /* a link to nothing: the link itself is replaced */
+        return PS_OK;
+    if (S_ISDIR(st.st_mode))
+        return ps_fail(err, PS_EFAIL, "%s: cannot write: it is a directory", path);
+    if (!S_ISREG(st.st_mode)) {
+        *in_place = 1;
+        return PS_OK;
+    }
+    *mode = (int)(st.st_mode & 07777);
+    if (S_ISLNK(ls.st_mode)) {
+        char real[PATH_MAX];
+        if (!realpath(path, real))
+            return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno));
+        if (strlen(real) >= cap)
+            return ps_fail(err, PS_EUSAGE, "%s: the file it links to has too long a path", path);
+        snprintf(dest, cap, "%s", real);
+    }
+    return PS_OK;
+}
+
+int ps_afile_reserve(const char *path, const char *suffix, int *in_place, char *dest, size_t dest_cap, char *tmp,
+                     size_t tmp_cap, int *mode, ps_error *err)
+{
+    int rc = classify(path, in_place, dest, dest_cap, mode, err);
+    if (rc || *in_place) {
+        if (tmp_cap)
+            tmp[0] = 0;
+        return rc;
+    }
+    int fd = create_tmp(dest, suffix, tmp, tmp_cap);
+    if (fd < 0)
+        return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno));
+    if (*mode >= 0 && fchmod(fd, (mode_t)*mode) != 0) {
+        int e = errno;
+        close(fd), unlink(tmp);
+        return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(e));
+    }
+    close(fd);
+    return PS_OK;
+}
 
 int ps_afile_open(ps_afile *a, const char *path, ps_error *err)
 {
     memset(a, 0, sizeof *a);
+    int in_place, mode;
     if (strlen(path) >= sizeof a->path)
         return ps_fail(err, PS_EUSAGE, "%s: path too long", path);
     snprintf(a->path, sizeof a->path, "%s", path);
-    snprintf(a->tmp, sizeof a->tmp, "%s.tmp.%ld", path, (long)getpid());
-    a->f = fopen(a->tmp, "wb");
-    if (!a->f)
+    int rc = classify(path, &in_place, a->dest, sizeof a->dest, &mode, err);
+    if (rc)
+        return rc;
+    if (in_place) {
+        a->f = fopen(path, "wb");
+        if (!a->f)
+            return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno));
+        return PS_OK;
+    }
+    int fd = create_tmp(a->dest, "", a->tmp, sizeof a->tmp);
+    if (fd >= 0 && mode >= 0 && fchmod(fd, (mode_t)mode) != 0) { /* the old file's bits from the start */
+        int e = errno;
+        close(fd), unlink(a->tmp);
+        fd = -1, errno = e;
+    }
+    if (fd >= 0 && !(a->f = fdopen(fd, "wb"))) {
+        int e = errno;
+        close(fd), unlink(a->tmp);
+        fd = -1, errno = e;
+    }
+    if (fd < 0) {
+        a->tmp[0] = 0;
         return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno));
+    }
     return PS_OK;
 }
 
 int ps_afile_commit(ps_afile *a, ps_error *err)
 {
-    int bad = ferror(a->f) || fflush(a->f) != 0 || fsync(fileno(a->f)) != 0;
+    int in_place = !a->tmp[0];
+    /* a device or pipe has nothing to make durable (fsync on one fails with EINVAL) */
+    int bad = ferror(a->f) || fflush(a->f) != 0 || (!in_place && fsync(fileno(a->f)) != 0);
     int e = errno;
     if (fclose(a->f) != 0 && !bad) {
         bad = 1;
         e = errno;
     }
     a->f = NULL;
-    if (!bad && rename(a->tmp, a->path) != 0) {
+    if (!bad && !in_place && rename(a->tmp, a->dest) != 0) {
         bad = 1;
         e = errno;
     }
     if (bad) {
-        unlink(a->tmp);
+        if (!in_place)
+            unlink(a->tmp);
         return ps_fail(err, PS_EFAIL, "%s: write failed: %s", a->path, strerror(e));
     }
     return PS_OK;

@@ -1,5 +1,9 @@
 /* atomic_file.h — writing an output file so that readers only ever see the old file or the complete new
- * one: data goes to "path.tmp.<pid>" next to it, is flushed and fsync'd, then renamed over path. */
+ * one: data goes to a fresh "path.tmp.<pid>.<n>" next to it (created exclusively, never through a link
+ * someone left there), is flushed and fsync'd, then renamed over path. A path that names a device, a pipe
+ * or a socket (/dev/null, /dev/stdout, a FIFO) is written in place instead: renaming over it would replace
+ * the device with a plain file. A symbolic link is followed, so the file it points to is replaced and the
+ * link stays; an existing file keeps its permission bits. */
 #ifndef PS_ATOMIC_FILE_H
 #define PS_ATOMIC_FILE_H
 
@@ -9,15 +13,25 @@
 
 typedef struct ps_afile {
     FILE *f;
-    char path[4096];
-    char tmp[4120];
+    char path[4096]; /* as given, for messages */
+    char dest[4096]; /* what the rename replaces: path, or the file a link at path points to */
+    char tmp[4160];  /* empty when writing in place */
 } ps_afile;
 
-/* Opens the temporary file. Errors: PS_EFAIL naming path and the system's reason. */
+/* Opens the temporary file (or, for a device, pipe or socket, path itself). Errors: PS_EUSAGE for a path
+ * too long, PS_EFAIL naming path and the system's reason (a directory, a folder that cannot be written). */
 int ps_afile_open(ps_afile *a, const char *path, ps_error *err);
 /* Flushes, fsyncs, closes and renames into place; on any failure removes the temporary file. */
 int ps_afile_commit(ps_afile *a, ps_error *err);
-/* Closes and removes the temporary file (path is left untouched). */
+/* Closes and removes the temporary file (path is left untouched; in place, what was written stays). */
 void ps_afile_abort(ps_afile *a);
+
+/* Where a writer that cannot take a FILE * (the PNG plugin writes to a path) should write for path:
+ * *in_place set when path is a device, pipe or socket; else dest gets the file the rename must replace
+ * (links followed) and tmp a fresh file next to it, created exclusively (ending in suffix, which may be
+ * ""). *mode gets the permission bits dest should end with (-1: leave the new file's). Errors as
+ * ps_afile_open. */
+int ps_afile_reserve(const char *path, const char *suffix, int *in_place, char *dest, size_t dest_cap, char *tmp,
+                     size_t tmp_cap, int *mode, ps_error *err);
 
 #endif

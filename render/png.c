@@ -2,6 +2,7 @@
  * tree's render/ and an installed lib/peakseg/ relative to it. The handle is opened once and kept: a
  * process-wide cache of a read-only library, the one piece of static state in render/. */
 #include "png.h"
+#include "../core/atomic_file.h"
 
 #include <dlfcn.h>
 #include <stdint.h>
@@ -10,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #define PLUGIN "peakseg-png.so"
@@ -55,6 +57,26 @@ static int load(ps_error *err)
 
 const char *ps_png_plugin_path(void) { return loaded; }
 
+/* Copies the finished PNG at src into path, a device or pipe, and removes src. */
+static int copy_into(const char *src, const char *path, ps_error *err)
+{
+    FILE *in = fopen(src, "rb");
+    ps_afile out;
+    int rc = in ? ps_afile_open(&out, path, err) : ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno));
+    char buf[65536];
+    size_t n;
+    while (rc == PS_OK && (n = fread(buf, 1, sizeof buf, in)) > 0)
+        if (fwrite(buf, 1, n, out.f) != n)
+            break;
+    if (rc == PS_OK)
+        rc = ferror(in) ? (ps_afile_abort(&out), ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno)))
+                        : ps_afile_commit(&out, err);
+    if (in)
+        fclose(in);
+    unlink(src);
+    return rc;
+}
+
 int ps_png_write(const ps_image *img, const char *path, ps_error *err)
 {
     int rc = load(err);
@@ -63,19 +85,34 @@ int ps_png_write(const ps_image *img, const char *path, ps_error *err)
     write_fn w = (write_fn)(uintptr_t)dlsym(handle, "ps_plugin_png_write");
     if (!w)
         return ps_fail(err, PS_EFAIL, "%s: the PNG plugin lacks ps_plugin_png_write", loaded);
-    char tmp[PATH_MAX + 32], msg[512] = "";
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld.png", path, (long)getpid());
+    /* the plugin writes to a path: to a fresh file next to the destination, renamed over it once complete
+     * (ps_afile's rules); for a device or pipe, to a fresh file in $TMPDIR, then copied in */
+    char dest[4096], tmp[4160], msg[512] = "";
+    int in_place, mode;
+    if ((rc = ps_afile_reserve(path, ".png", &in_place, dest, sizeof dest, tmp, sizeof tmp, &mode, err)))
+        return rc;
+    if (in_place) {
+        const char *dir = getenv("TMPDIR");
+        snprintf(tmp, sizeof tmp, "%s/peakseg-XXXXXX.png", dir && *dir ? dir : "/tmp");
+        int fd = mkstemps(tmp, 4);
+        if (fd < 0)
+            return ps_fail(err, PS_EFAIL, "%s: cannot write: no temporary file in %s: %s", path, dir && *dir ? dir : "/tmp",
+                           strerror(errno));
+        close(fd);
+    }
     if (w(tmp, img->w, img->h, img->rgb, msg, sizeof msg) != 0) {
         unlink(tmp);
         return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, msg);
     }
+    if (in_place)
+        return copy_into(tmp, path, err);
     FILE *f = fopen(tmp, "rb+");
+    int ok = f != NULL;
     if (f) { /* durable before the rename, like every other output */
-        fflush(f);
-        fsync(fileno(f));
-        fclose(f);
+        ok = fflush(f) == 0 && fsync(fileno(f)) == 0 && (mode < 0 || fchmod(fileno(f), (mode_t)mode) == 0);
+        ok = fclose(f) == 0 && ok;
     }
-    if (rename(tmp, path) != 0) {
+    if (!ok || rename(tmp, dest) != 0) {
         int e = errno;
         unlink(tmp);
         return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(e));

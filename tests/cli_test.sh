@@ -86,6 +86,18 @@ segf="$T/demo/data/seg/Benchmark/1/1_0.seg"
 check render-png 0 "" -- "$P" render "$m" --seg "$segf" --size 96x64 -o "$T/r.png"
 [ -s "$T/r.png" ] && head -c 8 "$T/r.png" | od -c | grep -q "P   N   G" && echo "ok   render-png-file" ||
     { echo "FAIL render-png-file"; fails=$((fails + 1)); }
+# outputs into a pipe or through a link: written in place (the pipe stays a pipe), the link kept and its
+# file replaced, the file's permission bits kept
+mkfifo "$T/fifo"
+cat "$T/fifo" >"$T/fromfifo.png" &
+"$P" -q render "$m" --size 64x48 -o "$T/fifo" && wait $! && [ -p "$T/fifo" ] && head -c 8 "$T/fromfifo.png" | od -c |
+    grep -q "P   N   G" && echo "ok   render-into-pipe" || { echo "FAIL render-into-pipe"; fails=$((fails + 1)); }
+rows=$("$P" -q features "$m" -o /dev/stdout | wc -l)
+[ "$rows" = $((nf + 1)) ] && echo "ok   features-to-stdout" || { echo "FAIL features-to-stdout: $rows rows"; fails=$((fails + 1)); }
+cp "$T/r.png" "$T/kept.png" && chmod 600 "$T/kept.png" && ln -s kept.png "$T/link.png" &&
+    "$P" -q render "$m" --size 32x32 -o "$T/link.png" && [ -L "$T/link.png" ] && ! cmp -s "$T/r.png" "$T/kept.png" &&
+    [ "$(stat -c %a "$T/kept.png")" = 600 ] && [ -z "$(ls "$T" | grep '\.tmp\.')" ] && echo "ok   render-through-link" ||
+    { echo "FAIL render-through-link"; fails=$((fails + 1)); }
 check render-term 0 "" -- "$P" render "$m" --term --cols 40 --rows 12 --term-mode mono
 [ "$(wc -l <"$T/out")" = 12 ] && echo "ok   render-term-rows" || { echo "FAIL render-term-rows"; fails=$((fails + 1)); }
 check render-256 0 "" -- "$P" render "$m" --labels "$T/demo/data/labels/1.labels" --term --cols 30 --rows 10 --term-mode 256

@@ -1,7 +1,7 @@
 test_shapes = static_library('testshapes', files('shapes.c'), dependencies : [core_dep])
 test_env = ['PEAKSEG=' + peakseg_exe.full_path(), 'SHARED=' + meson.project_source_root() / '..' / 'shared',
             'TESTS_SRC=' + meson.current_source_dir()]
-foreach t : ['topology', 'gc', 'sdf', 'agd', 'io', 'demo', 'features', 'metrics', 'graphcut', 'dpc', 'mlp', 'overseg', 'engine', 'merge', 'patch_rand', 'vote', 'join', 'split', 'disc', 'parallel', 'segprice', 'tube']
+foreach t : ['topology', 'gc', 'sdf', 'agd', 'io', 'demo', 'features', 'metrics', 'graphcut', 'dpc', 'mlp', 'overseg', 'engine', 'merge', 'patch_rand', 'vote', 'join', 'split', 'disc', 'parallel', 'segprice', 'tube', 'atomic']
   exe = executable('test_' + t, files('test_' + t + '.c'), dependencies : [core_dep], link_with : test_shapes)
   test(t, exe, env : test_env, timeout : 300, suite : 'core')
 endforeach
