@@ -181,6 +181,18 @@ head -c 100 "$T/m.psm" >"$T/trunc.psm"
 check segment-truncated-model 3 "trunc.psm: truncated model" -- "$P" segment -m "$T/trunc.psm" "$m" -o "$T/segd"
 check segment-foreign-model 3 "not a peakseg model" -- "$P" segment -m "$m" "$m" -o "$T/segd"
 check segment-bad-shard 2 "--shard: expected K/N" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --shard 3/2
+# a batch: the meshes run side by side, one per thread, but files and messages (in mesh order) are the
+# same for any thread count; a bad mesh is reported by name and the others are still written
+m2="$T/demo/data/off/2.off"
+"$P" --threads 1 segment -m "$T/m.psm" "$m" "$m2" "$T/bad.off" "$T/tet.off" -o "$T/batch1" 2>"$T/batch1.err"
+rc1=$?
+"$P" --threads 2 segment -m "$T/m.psm" "$m" "$m2" "$T/bad.off" "$T/tet.off" -o "$T/batch2" 2>"$T/batch2.err"
+rc2=$?
+[ $rc1 = 3 ] && [ $rc2 = 3 ] && cmp -s "$T/batch1.err" "$T/batch2.err" && diff -r "$T/batch1" "$T/batch2" >/dev/null &&
+    [ -s "$T/batch2/1.seg" ] && [ -s "$T/batch2/2.seg" ] && [ -s "$T/batch2/tet.seg" ] && [ ! -e "$T/batch2/bad.seg" ] &&
+    grep -q "bad.off:6: face 0 refers to vertex 7" "$T/batch2.err" && grep -q "1 of 4 meshes failed" "$T/batch2.err" &&
+    [ "$(grep -n 'bad.off' "$T/batch2.err" | cut -d: -f1 | head -1)" = 3 ] && echo "ok   segment-batch" ||
+    { echo "FAIL segment-batch: rc $rc1 $rc2: $(cat "$T/batch2.err")"; fails=$((fails + 1)); }
 check bench-no-category 3 "no category found" -- "$P" bench psb "$T/demo"
 check bench-usage 2 "usage: peakseg bench" -- "$P" bench coco "$T/demo"
 check bench-coseg-none 3 "no category found (expected at least 4 meshes shapes/<id>.off)" -- "$P" bench coseg "$T/demo"

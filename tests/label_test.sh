@@ -399,7 +399,10 @@ else
     waitfor 'joint graph' >/dev/null
     tm resize-window -t t -x 70 -y 22
     expect tmux-follows-resize "waitfor 'shapes' && [ \$(wc -L <'$T/pane') -le 70 ] && [ \$(wc -l <'$T/pane') -le 22 ] && waitfor 'centres'"
-    # a name typed in a real terminal, with its Backspace
+    # a name typed in a real terminal, with its Backspace. First the shape's preview: the status bar counts
+    # the box's centres as soon as the joint graph is up, but a cluster can be picked only once the shape is
+    # loaded and its preview made (segments counted); keys typed before that are commands ('p', 'l', Enter)
+    until_pane grep -q 'segments [1-9]' "$T/pane" >/dev/null
     tm send-keys -t t ']' i p a l x BSpace m Enter
     expect tmux-name-typed "waitfor 'label 0 is palm' && grep -qx 'name 0 palm' '$R/session.txt'"
     tm send-keys -t t Left

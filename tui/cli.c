@@ -23,6 +23,11 @@ void cli_error(const char *fmt, ...)
 int cli_report(const ps_error *e)
 {
     cli_error("%s", e->msg[0] ? e->msg : "unknown error");
+    return cli_exit_code(e);
+}
+
+int cli_exit_code(const ps_error *e)
+{
     switch (e->code) {
     case PS_EUSAGE: return EXIT_USAGE;
     case PS_EINPUT: return EXIT_INPUT;

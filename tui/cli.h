@@ -14,6 +14,8 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* Prints the core error and returns the matching exit code. */
 int cli_report(const ps_error *e);
+/* The exit code for a core error: EXIT_USAGE, EXIT_INPUT or EXIT_FAIL (EXIT_OK for none). */
+int cli_exit_code(const ps_error *e);
 
 /* Prints the command's usage and returns EXIT_USAGE (to stderr) or EXIT_OK (to stdout, for --help). */
 int cli_usage(const ps_command *c, int to_stdout);

@@ -4,11 +4,80 @@
 #include "mesh_list.h"
 #include "seg_output.h"
 
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "../core/model_io.h"
+#include "../core/parallel.h"
+
+/* One mesh of the shard per task. Each result is reported in mesh order, as soon as the meshes before it
+ * are done, so what is printed is the same for any thread count; a mesh that fails is reported and the
+ * others still run, so one bad file in a large batch costs only itself. */
+typedef struct seg_job {
+    const ps_model *m;
+    const mesh_list *ml;
+    size_t first, step, n; /* the shard: meshes first, first + step, ... (n of them) */
+    const char *out;
+    int labels_too, quiet;
+    int *rc;             /* per mesh: EXIT_OK or its failure's exit code */
+    unsigned char *done; /* per mesh: finished; then its line is in msg */
+    size_t next;         /* the first mesh whose result is not printed yet */
+    size_t failed;
+    int first_rc; /* the first failure's exit code, in mesh order */
+    pthread_mutex_t lock;
+    char **msg; /* per mesh: its line, from when it is done until printed */
+} seg_job;
+
+static void segment_one(seg_job *J, size_t j)
+{
+    const char *path = J->ml->path[J->first + j * J->step];
+    ps_error err;
+    ps_error_clear(&err);
+    ps_prepared sh;
+    size_t nseg = 0;
+    char line[sizeof err.msg + 4400];
+    int rc = ps_prepare(path, &J->m->params, &sh, &err);
+    if (rc == PS_OK) {
+        size_t nf = sh.shape.mesh.nf;
+        uint32_t *fl = malloc(2 * nf * sizeof *fl); /* the segments' ids, then each face's label */
+        char stem[256];
+        mesh_list_stem(path, stem, sizeof stem);
+        if (!fl)
+            rc = ps_fail(&err, PS_EFAIL, "%s: out of memory", path);
+        else if (!(rc = ps_segment(J->m, &sh, NULL, NULL, fl, fl + nf, &err)))
+            rc = seg_output_write(&sh.shape, fl, fl + nf, J->out, stem, J->labels_too, &nseg, &err);
+        if (rc == PS_OK)
+            snprintf(line, sizeof line, "segment: %s: %zu faces, %zu segments", path, nf, nseg);
+        free(fl);
+        ps_prepared_free(&sh);
+    }
+    if (rc != PS_OK)
+        snprintf(line, sizeof line, "peakseg: %s", err.msg[0] ? err.msg : "unknown error");
+    pthread_mutex_lock(&J->lock);
+    J->rc[j] = rc == PS_OK ? EXIT_OK : cli_exit_code(&err);
+    J->msg[j] = strdup(line); /* NULL without memory: the line is lost, the result is not */
+    J->done[j] = 1;
+    for (; J->next < J->n && J->done[J->next]; J->next++) {
+        size_t k = J->next;
+        if (J->rc[k] != EXIT_OK && !J->failed++)
+            J->first_rc = J->rc[k];
+        if (J->msg[k] && (J->rc[k] != EXIT_OK || !J->quiet))
+            fprintf(stderr, "%s\n", J->msg[k]);
+        free(J->msg[k]);
+        J->msg[k] = NULL;
+    }
+    pthread_mutex_unlock(&J->lock);
+}
+
+static void segment_range(void *ctx, size_t b, size_t e, int w)
+{
+    (void)w;
+    for (size_t j = b; j < e; j++)
+        segment_one(ctx, j);
+}
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
@@ -63,29 +132,38 @@ static int run(int argc, char **argv, const ps_globals *g)
     int rc = fs_mkdirs(out) ? EXIT_FAIL : EXIT_OK;
     if (rc == EXIT_OK && labels_too && seg_output_names(&m, out, &err)) /* the .labels files' legend */
         rc = cli_report(&err);
-    m.params.threads = g->threads;
-    for (size_t i = (size_t)shard_k - 1; rc == EXIT_OK && i < ml.n; i += (size_t)shard_n) {
-        ps_prepared sh;
-        if (ps_prepare(ml.path[i], &m.params, &sh, &err)) {
-            rc = cli_report(&err);
-            break;
-        }
-        size_t nf = sh.shape.mesh.nf, nseg = 0;
-        uint32_t *fl = malloc(2 * nf * sizeof *fl); /* the segments' ids, then each face's label */
-        char stem[256];
-        mesh_list_stem(ml.path[i], stem, sizeof stem);
-        if (!fl) {
-            cli_error("out of memory");
-            rc = EXIT_FAIL;
-        } else if (ps_segment(&m, &sh, NULL, NULL, fl, fl + nf, &err) ||
-                   seg_output_write(&sh.shape, fl, fl + nf, out, stem, labels_too, &nseg, &err)) {
-            rc = cli_report(&err);
-        } else if (!g->quiet) {
-            fprintf(stderr, "segment: %s: %zu faces, %zu segments\n", ml.path[i], nf, nseg);
-        }
-        free(fl);
-        ps_prepared_free(&sh);
+    /* the shard's meshes, one per worker (each on one thread inside: a mesh's work is mostly serial, and
+     * METIS is one lock for all); with fewer meshes than threads, the threads go inside the meshes */
+    size_t n = 0;
+    for (size_t i = (size_t)shard_k - 1; i < ml.n; i += (size_t)shard_n)
+        n++;
+    int outer = g->threads < 1 ? 1 : (size_t)g->threads < n ? g->threads : (int)(n ? n : 1);
+    m.params.threads = g->threads / outer > 1 ? g->threads / outer : 1;
+    seg_job J = {.m = &m, .ml = &ml, .first = (size_t)shard_k - 1, .step = (size_t)shard_n, .n = n, .out = out,
+                 .labels_too = labels_too, .quiet = g->quiet, .rc = calloc(n + 1, sizeof *J.rc), .done = calloc(n + 1, 1),
+                 .lock = PTHREAD_MUTEX_INITIALIZER, .msg = calloc(n + 1, sizeof *J.msg)};
+    double *bytes = malloc((n + 1) * sizeof *bytes);
+    size_t *order = malloc((n + 1) * sizeof *order);
+    if (rc == EXIT_OK && (!J.rc || !J.done || !J.msg || !bytes || !order)) {
+        cli_error("out of memory");
+        rc = EXIT_FAIL;
     }
+    if (rc == EXIT_OK) {
+        for (size_t j = 0; j < n; j++) { /* the largest files first: no large mesh left to one worker at the end */
+            struct stat st;
+            bytes[j] = stat(ml.path[J.first + j * J.step], &st) == 0 ? (double)st.st_size : 0;
+        }
+        if (ps_heaviest_first(bytes, n, order) == 0)
+            ps_parallel_for_order(outer, n, order, segment_range, &J);
+        else
+            ps_parallel_for(outer, n, 1, segment_range, &J);
+        if (J.failed) {
+            fprintf(stderr, "peakseg: segment: %zu of %zu meshes failed (the others are written)\n", J.failed, n);
+            rc = J.first_rc;
+        }
+    }
+    free(J.rc), free(J.done), free(J.msg), free(bytes), free(order);
+    pthread_mutex_destroy(&J.lock);
     mesh_list_free(&ml);
     ps_model_free(&m);
     return rc;
@@ -100,7 +178,9 @@ const ps_command cmd_segment = {
     "Writes DIR/<name>.seg (segment ids 0..S-1: connected pieces of equal label, PSB format) for every mesh,\n"
     "and with --labels DIR/<name>.labels (the semantic label of each face) and DIR/label-names.txt (each\n"
     "label's id and name: the names given in the workstation, label<ID> for the others). --shard K/N takes\n"
-    "every N-th mesh starting with the K-th, so a batch scheduler can split a dataset across machines.\n",
+    "every N-th mesh starting with the K-th, so a batch scheduler can split a dataset across machines.\n"
+    "Meshes run side by side, one per thread; the files and messages are the same for any thread count. A\n"
+    "mesh that fails is reported and the others are still written (exit code: the first failure's).\n",
     run,
     NULL,
 };
