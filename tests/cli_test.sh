@@ -118,6 +118,9 @@ check eval-self 0 "mean                                       0.0000" -- "$P" ev
 check eval-json 0 '"rand_index": 0.000000' -- "$P" eval "$segf" "$segf" --json
 check eval-short 3 "short.seg:6: 5 labels for a mesh of $nf faces" -- "$P" eval "$segf" "$T/short.seg" --mesh "$m"
 check eval-one-file 2 "usage: peakseg eval" -- "$P" eval "$segf"
+# a prediction from a pipe (process substitution) reads as the file does; a folder is named as one
+check eval-from-pipe 0 '"rand_index": 0.000000' -- "$P" eval <(cat "$segf") "$segf" --json
+check eval-folder 3 "is a directory" -- "$P" eval "$T" "$segf"
 # train / segment on the two demo creatures, then bad input to both
 check train 0 "model written" -- "$P" --threads 2 train "$T/demo" --select auto -o "$T/m.psm" --patches 200 --epochs 5 --iters 1 --seg-out "$T/trseg"
 [ "$(wc -l <"$T/trseg/1.seg")" = "$nf" ] && echo "ok   train-seg-out" || { echo "FAIL train-seg-out"; fails=$((fails + 1)); }

@@ -7,6 +7,7 @@
 #include <dirent.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -193,7 +194,23 @@ static void bad_files(void)
     char sub[128];
     snprintf(sub, sizeof sub, "%s/adir.off", dir);
     mkdir(sub, 0700);
-    CHECK(ps_mesh_load(sub, PS_READER_AUTO, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "not a regular file"));
+    CHECK(ps_mesh_load(sub, PS_READER_AUTO, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "is a directory"));
+    /* a pipe: read to its end natively; OpenMesh, which would open it a second time, refuses it */
+    char fifo[128];
+    snprintf(fifo, sizeof fifo, "%s/piped.off", dir);
+    CHECK(mkfifo(fifo, 0600) == 0);
+    pid_t pid = fork();
+    if (pid == 0) { /* the writer: the two-face tetrahedron part above, in one go */
+        alarm(10);
+        FILE *w = fopen(fifo, "wb");
+        _exit(w && fputs(n2, w) >= 0 && fclose(w) == 0 ? 0 : 1);
+    }
+    CHECK(ps_mesh_load(fifo, PS_READER_NATIVE, NULL, &m, &e) == PS_OK && m.nf == 2 && m.nv == 4);
+    ps_mesh_free(&m);
+    int status = 1;
+    waitpid(pid, &status, 0);
+    CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    CHECK(ps_mesh_load(fifo, PS_READER_OPENMESH, NULL, &m, &e) == PS_EINPUT && strstr(e.msg, "not a regular file"));
 }
 
 static void regressions(void)

@@ -11,6 +11,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <strings.h>
 
 ps_format ps_format_from_path(const char *path)
@@ -116,6 +117,10 @@ int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *o
         reader = fmt == PS_FMT_OFF ? PS_READER_NATIVE : PS_READER_OPENMESH;
     if (used)
         *used = reader;
+    struct stat st;
+    if (reader == PS_READER_OPENMESH && stat(path, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+        return ps_fail(err, PS_EINPUT, "%s: not a regular file: OpenMesh opens the file again after our checks, and a "
+                                       "pipe can be read only once (an OFF, read natively, can come from a pipe)", path);
     char *buf;
     size_t len;
     int rc = ps_read_file(path, &buf, &len, err);

@@ -7,8 +7,9 @@
 
 #include "../ps_error.h"
 
-/* Reads path into *buf (malloc'd, caller frees) and its length into *len. Refuses directories and
- * unreadable paths with PS_EINPUT and a message naming the path and the system's reason. */
+/* Reads path into *buf (malloc'd, caller frees) and its length into *len: a file, or a pipe, FIFO or
+ * device read to its end (at most 1 GiB). Refuses directories and unreadable paths with PS_EINPUT and a
+ * message naming the path and the system's reason. */
 int ps_read_file(const char *path, char **buf, size_t *len, ps_error *err);
 
 #endif
