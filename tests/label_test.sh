@@ -377,6 +377,13 @@ else
     # the shape count once loading is over: while shapes load, the status bar shows their progress instead
     # (on a busy machine the graph, from the cache, can be drawn before the first shape is in)
     expect tmux-shape-count "loaded && grep -q 'shapes 0/6' '$T/pane'"
+    # a second workstation on the same session (another SSH login, say) is refused, naming the first; the
+    # first goes on (and after its kill -9 below, the session opens again: the kernel drops the lock)
+    pid=$(pgrep -f "^$P label $T/cat --session $R" | head -1)
+    printf 'q' >"$T/keys2"
+    "$P" label --session "$R" --headless 80x24 --keys "$T/keys2" >"$T/second.out" 2>&1
+    second_rc=$?
+    expect tmux-second-refused "[ $second_rc = 1 ] && grep -q 'is open in another peakseg label (pid $pid on ' '$T/second.out' && grep -q 'pid $pid on ' '$R/lock'"
     tm send-keys -t t '?'
     expect tmux-help "waitfor 'undo / redo'"
     tm send-keys -t t Escape

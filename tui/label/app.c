@@ -156,9 +156,14 @@ int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg
     memset(a, 0, sizeof *a);
     a->pick = -1, a->last_label = -1;
     int resumed;
-    int rc = lb_session_open(&a->ses, &a->doc, dir, paths, n, p, &resumed, err);
+    int rc = lb_session_lock(dir, &a->lock_fd, err);
     if (rc)
         return rc;
+    if ((rc = lb_session_open(&a->ses, &a->doc, dir, paths, n, p, &resumed, err))) {
+        lb_session_unlock(a->lock_fd);
+        a->lock_fd = -1;
+        return rc;
+    }
     size_t ns = a->ses.ns;
     a->threads = threads;
     a->ses.params.threads = threads;
@@ -225,7 +230,9 @@ void lb_app_close(lb_app *a)
     free(a->job_pred), free(a->key), free(a->fp), free(a->ref), free(a->ref_read), free(a->jlabel), free(a->olabel), free(a->map), free(a->map0), free(a->face);
     lb_doc_free(&a->doc);
     lb_session_close(&a->ses);
+    lb_session_unlock(a->lock_fd);
     memset(a, 0, sizeof *a);
+    a->lock_fd = -1;
 }
 
 int lb_fits(const lb_app *a, const lb_blob *b, size_t i)

@@ -44,6 +44,7 @@ typedef struct lb_app {
     long *joint_of;         /* ns: the shape's index in the joint, or -1 */
     pthread_t worker;
     int worker_started;
+    int lock_fd; /* the session's lock (lb_session_lock), held while the workstation is open; -1 none */
     atomic_int stop;
     /* per-shape graphs, built on first use */
     ps_dpc *own;

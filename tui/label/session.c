@@ -3,11 +3,12 @@
 #include "session.h"
 
 #include <errno.h>
-#include <math.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -736,6 +737,45 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
     s->params = *params;
     s->next_serial = 1;
     return lb_session_save(s, d, err);
+}
+
+int lb_session_lock(const char *dir, int *fd, ps_error *err)
+{
+    *fd = -1;
+    char file[4200];
+    if (fs_mkdirs(dir))
+        return ps_fail(err, PS_EFAIL, "%s: cannot create the session folder", dir);
+    snprintf(file, sizeof file, "%s/lock", dir);
+    int f = open(file, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (f < 0)
+        return ps_fail(err, PS_EFAIL, "%s: cannot open the session's lock: %s", file, strerror(errno));
+    if (flock(f, LOCK_EX | LOCK_NB) != 0) {
+        int e = errno;
+        char who[256] = "";
+        ssize_t n = e == EWOULDBLOCK ? pread(f, who, sizeof who - 1, 0) : -1;
+        who[n > 0 ? n : 0] = 0;
+        who[strcspn(who, "\n")] = 0;
+        close(f);
+        if (e != EWOULDBLOCK)
+            return ps_fail(err, PS_EFAIL, "%s: cannot lock the session: %s", file, strerror(e));
+        return ps_fail(err, PS_EFAIL, "%s is open in another peakseg label (%s); quit that one first: a session has one "
+                                      "writer", dir, who[0] ? who : "a process that has not said which");
+    }
+    char host[128] = "?", line[256];
+    gethostname(host, sizeof host - 1);
+    host[sizeof host - 1] = 0;
+    int len = snprintf(line, sizeof line, "pid %ld on %s\n", (long)getpid(), host);
+    if (ftruncate(f, 0) != 0 || pwrite(f, line, (size_t)len, 0) != len) {
+        /* the lock holds without its note; only a refused second workstation's message is poorer */
+    }
+    *fd = f;
+    return PS_OK;
+}
+
+void lb_session_unlock(int fd)
+{
+    if (fd >= 0)
+        close(fd); /* closing the descriptor drops the flock */
 }
 
 void lb_session_close(lb_session *s)

@@ -99,6 +99,14 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
                     int *resumed, ps_error *err);
 void lb_session_close(lb_session *s);
 
+/* One workstation writes a session: two would each save after every action, and the later would silently
+ * undo the other's work. Takes dir/lock (creating dir) with flock, which the kernel drops when the process
+ * ends, however it ends, so no stale lock survives a kill -9 or a dropped SSH connection. The file holds
+ * the holder's pid and host for the message. *fd gets the lock's descriptor for lb_session_unlock.
+ * Errors: PS_EFAIL naming the holder when another process holds it, or the system's reason. */
+int lb_session_lock(const char *dir, int *fd, ps_error *err);
+void lb_session_unlock(int fd);
+
 /* Label l's name in d, or NULL when it has none. */
 const char *lb_doc_name(const lb_doc *d, uint32_t l);
 /* Names label l (name "" removes its name; else ps_label_name_ok). Returns -1 when out of memory. */
