@@ -196,6 +196,10 @@ rc2=$?
     grep -q "bad.off:6: face 0 refers to vertex 7" "$T/batch2.err" && grep -q "1 of 4 meshes failed" "$T/batch2.err" &&
     [ "$(grep -n 'bad.off' "$T/batch2.err" | cut -d: -f1 | head -1)" = 3 ] && echo "ok   segment-batch" ||
     { echo "FAIL segment-batch: rc $rc1 $rc2: $(cat "$T/batch2.err")"; fails=$((fails + 1)); }
+# two meshes whose names differ only by folder would write one file (in parallel, whichever ends last)
+mkdir -p "$T/other" && cp "$m2" "$T/other/1.off"
+check segment-same-stem 2 "$T/other/1.off would both write $T/dup/1.seg" -- "$P" segment -m "$T/m.psm" "$m" "$T/other/1.off" -o "$T/dup"
+[ ! -e "$T/dup" ] && echo "ok   segment-same-stem-nothing" || { echo "FAIL segment-same-stem-nothing"; fails=$((fails + 1)); }
 check bench-no-category 3 "no category found" -- "$P" bench psb "$T/demo"
 check bench-usage 2 "usage: peakseg bench" -- "$P" bench coco "$T/demo"
 check bench-coseg-none 3 "no category found (expected at least 4 meshes shapes/<id>.off)" -- "$P" bench coseg "$T/demo"

@@ -129,6 +129,10 @@ static int run(int argc, char **argv, const ps_globals *g)
         return EXIT_INPUT;
     }
     free(pos);
+    if (mesh_list_unique_stems(&ml, out)) {
+        mesh_list_free(&ml), ps_model_free(&m);
+        return EXIT_USAGE;
+    }
     int rc = fs_mkdirs(out) ? EXIT_FAIL : EXIT_OK;
     if (rc == EXIT_OK && labels_too && seg_output_names(&m, out, &err)) /* the .labels files' legend */
         rc = cli_report(&err);

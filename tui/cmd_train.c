@@ -258,6 +258,10 @@ static int run(int argc, char **argv, const ps_globals *g)
         mesh_list_free(&ml), free(centers);
         return EXIT_USAGE;
     }
+    if (seg_out && mesh_list_unique_stems(&ml, seg_out)) {
+        mesh_list_free(&ml), free(centers);
+        return EXIT_USAGE;
+    }
     if ((size_t)p.tune_folds > ml.n) {
         cli_error("--tune-folds %d: %zu training shapes, and each fold holds at least one out", p.tune_folds, ml.n);
         mesh_list_free(&ml), free(centers);

@@ -114,3 +114,36 @@ void mesh_list_stem(const char *path, char *out, size_t cap)
     if (dot && dot != out)
         *dot = 0;
 }
+
+typedef struct stem_at {
+    char stem[256];
+    size_t i;
+} stem_at;
+
+static int by_stem(const void *a, const void *b)
+{
+    const stem_at *x = a, *y = b;
+    int c = strcmp(x->stem, y->stem);
+    return c ? c : (x->i > y->i) - (x->i < y->i);
+}
+
+int mesh_list_unique_stems(const mesh_list *l, const char *dir)
+{
+    stem_at *s = malloc((l->n + 1) * sizeof *s);
+    if (!s) {
+        cli_error("out of memory");
+        return -1;
+    }
+    for (size_t i = 0; i < l->n; i++)
+        mesh_list_stem(l->path[i], s[i].stem, sizeof s[i].stem), s[i].i = i;
+    qsort(s, l->n, sizeof *s, by_stem);
+    int rc = 0;
+    for (size_t i = 1; i < l->n && !rc; i++)
+        if (strcmp(s[i].stem, s[i - 1].stem) == 0) {
+            cli_error("%s and %s would both write %s/%s.seg; give meshes whose names differ", l->path[s[i - 1].i],
+                      l->path[s[i].i], dir, s[i].stem);
+            rc = -1;
+        }
+    free(s);
+    return rc;
+}

@@ -17,5 +17,9 @@ void mesh_list_free(mesh_list *l);
 
 /* The file name without folder and extension ("data/off/12.off" -> "12"), into out. */
 void mesh_list_stem(const char *path, char *out, size_t cap);
+/* Returns 0 when no two meshes share a stem, else prints "peakseg: A and B would both write DIR/STEM.seg"
+ * and returns -1: outputs are named by stem, so one would overwrite the other (in parallel, whichever
+ * finished last). */
+int mesh_list_unique_stems(const mesh_list *l, const char *dir);
 
 #endif
