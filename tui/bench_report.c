@@ -18,6 +18,22 @@ static void json_num(FILE *f, double x)
         fputs("null", f);
 }
 
+/* The CD as the other scores are written (%.6f), or null */
+static void json_cd(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.6f", x);
+    else
+        fputs("null", f);
+}
+
+/* A table cell; a score that does not exist (no paper figure for a category of our own, no CD without
+ * cuts) reads "-", not nan. */
+static void cell(double x, int width, int prec)
+{
+    isfinite(x) ? printf(" %*.*f", width, prec, x) : printf(" %*s", width, "-");
+}
+
 void bench_report_header(void)
 {
     printf("%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
@@ -28,10 +44,13 @@ void bench_report_row(const result *r, const bench_opts *o, const double (*wlist
                       const ps_patch_rep *wrep, size_t nw)
 {
     double tt = r->t_prep + r->t_user + r->t_train + r->t_seg;
-    printf("%-10s %6.3f %6.3f %8.3f %8.3f %8.3f %8.3f %6.3f %6.3f %6.1f %6zu %6d %6.3f %7.1f\n", r->c->name,
-           r->tr.ri / r->tr.n, r->te.ri / r->te.n, r->c->paper_train, r->c->paper_test,
-           r->te.ncd ? r->te.cd / r->te.ncd : NAN, r->te.hd / r->te.n, r->te.gce / r->te.n, r->te.acc / r->te.n,
-           r->te.segs / r->te.n, r->labels, r->moves, r->preview, tt);
+    printf("%-10s", r->c->name);
+    cell(r->tr.ri / r->tr.n, 6, 3), cell(r->te.ri / r->te.n, 6, 3), cell(r->c->paper_train, 8, 3);
+    cell(r->c->paper_test, 8, 3), cell(r->te.ncd ? r->te.cd / r->te.ncd : NAN, 8, 3), cell(r->te.hd / r->te.n, 8, 3);
+    cell(r->te.gce / r->te.n, 6, 3), cell(r->te.acc / r->te.n, 6, 3), cell(r->te.segs / r->te.n, 6, 1);
+    printf(" %6zu %6d", r->labels, r->moves);
+    cell(r->preview, 6, 3), cell(tt, 7, 1);
+    putchar('\n');
     if (nw > 1)
         printf("%-10s weights %g,%g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
                wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
@@ -66,8 +85,9 @@ int bench_report_mean(const result *res, size_t nres, const char *json, const be
         mtr += res[i].tr.ri / res[i].tr.n / nres, mte += res[i].te.ri / res[i].te.n / nres;
         ptr += res[i].c->paper_train / nres, pte += res[i].c->paper_test / nres;
     }
-    printf("%-10s %6.3f %6.3f %8.3f %8.3f   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", "mean",
-           mtr, mte, ptr, pte, nres);
+    printf("%-10s", "mean");
+    cell(mtr, 6, 3), cell(mte, 6, 3), cell(ptr, 8, 3), cell(pte, 8, 3);
+    printf("   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", nres);
     if (json) {
         ps_afile af;
         if (ps_afile_open(&af, json, err))
@@ -85,14 +105,15 @@ int bench_report_mean(const result *res, size_t nres, const char *json, const be
             fprintf(af.f, "], \"test_ids\": [");
             for (int k = r->ntrain; k < r->nids; k++)
                 fprintf(af.f, "%s%d", k > r->ntrain ? ", " : "", r->ids[k]);
-            fprintf(af.f, "], \"train\": {\"rand_index\": %.6f, \"cut_discrepancy\": %.6f, \"hamming\": %.6f, \"gce\": %.6f, "
-                          "\"accuracy\": %.6f, \"segments\": %.2f}",
-                    r->tr.ri / r->tr.n, r->tr.ncd ? r->tr.cd / r->tr.ncd : 0, r->tr.hd / r->tr.n, r->tr.gce / r->tr.n,
-                    r->tr.acc / r->tr.n, r->tr.segs / r->tr.n);
-            fprintf(af.f, ", \"test\": {\"rand_index\": %.6f, \"cut_discrepancy\": %.6f, \"hamming\": %.6f, \"gce\": %.6f, "
-                          "\"accuracy\": %.6f, \"segments\": %.2f}",
-                    r->te.ri / r->te.n, r->te.ncd ? r->te.cd / r->te.ncd : 0, r->te.hd / r->te.n, r->te.gce / r->te.n,
-                    r->te.acc / r->te.n, r->te.segs / r->te.n);
+            /* a CD no shape has (no cuts anywhere) is null, not 0, which would read as perfect */
+            for (int part = 0; part < 2; part++) {
+                const tally *t = part ? &r->te : &r->tr;
+                fprintf(af.f, "%s\"%s\": {\"rand_index\": %.6f, \"cut_discrepancy\": ", part ? ", " : "], ",
+                        part ? "test" : "train", t->ri / t->n);
+                json_cd(af.f, t->ncd ? t->cd / t->ncd : NAN);
+                fprintf(af.f, ", \"hamming\": %.6f, \"gce\": %.6f, \"accuracy\": %.6f, \"segments\": %.2f}", t->hd / t->n,
+                        t->gce / t->n, t->acc / t->n, t->segs / t->n);
+            }
             if (o->nflat || r->tuned)
                 fprintf(af.f, ", \"merge_flat_degrees\": %g", r->merge_flat * 180 / M_PI);
             if (r->tuned)

@@ -31,6 +31,15 @@ static void json_num(double x)
         printf("null");
 }
 
+/* One row of the table; a score that cannot be had (CD without --mesh or without cuts) reads "-", not nan. */
+static void table_row(const char *name, const double *v, int nv)
+{
+    printf("%-40.40s", name);
+    for (int i = 0; i < nv; i++)
+        isfinite(v[i]) ? printf(" %8.4f", v[i]) : printf(" %8s", "-");
+    putchar('\n');
+}
+
 static int run(int argc, char **argv, const ps_globals *g)
 {
     (void)g;
@@ -111,8 +120,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             printf(", \"accuracy\": "), json_num(sc.accuracy);
             printf("}");
         } else {
-            printf("%-40.40s %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n", files[i], sc.rand_index, sc.cut_discrepancy,
-                   sc.hamming, sc.gce, sc.lce, sc.accuracy);
+            const double row[] = {sc.rand_index, sc.cut_discrepancy, sc.hamming, sc.gce, sc.lce, sc.accuracy};
+            table_row(files[i], row, 6);
         }
     }
     free(pred);
@@ -134,8 +143,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         printf(", \"accuracy\": "), json_num(sum.accuracy / k);
         printf("}}\n");
     } else {
-        printf("%-40s %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n", "mean", sum.rand_index / k, cd, sum.hamming / k,
-               sum.gce / k, sum.lce / k, sum.accuracy / k);
+        const double row[] = {sum.rand_index / k, cd, sum.hamming / k, sum.gce / k, sum.lce / k, sum.accuracy / k};
+        table_row("mean", row, 6);
         if (!have_mesh)
             printf("(no --mesh: faces weigh alike, the prediction is not split into connected segments, no CD)\n");
     }
