@@ -381,9 +381,10 @@ else
     # first goes on (and after its kill -9 below, the session opens again: the kernel drops the lock)
     pid=$(pgrep -f "^$P label $T/cat --session $R" | head -1)
     printf 'q' >"$T/keys2"
-    "$P" label --session "$R" --headless 80x24 --keys "$T/keys2" >"$T/second.out" 2>&1
+    printf 'kept' >"$T/rec-kept"
+    "$P" label --session "$R" --headless 80x24 --keys "$T/keys2" --record "$T/rec-kept" >"$T/second.out" 2>&1
     second_rc=$?
-    expect tmux-second-refused "[ $second_rc = 1 ] && grep -q 'is open in another peakseg label (pid $pid on ' '$T/second.out' && grep -q 'pid $pid on ' '$R/lock'"
+    expect tmux-second-refused "[ $second_rc = 1 ] && grep -q 'is open in another peakseg label (pid $pid on ' '$T/second.out' && grep -q 'pid $pid on ' '$R/lock' && [ \"\$(cat '$T/rec-kept')\" = kept ]"
     tm send-keys -t t '?'
     expect tmux-help "waitfor 'undo / redo'"
     tm send-keys -t t Escape

@@ -337,7 +337,9 @@ static int run(int argc, char **argv, const ps_globals *g)
     free(pos);
     pos = NULL;
     FILE *rec = NULL;
-    if (record && !(rec = fopen(record, "w"))) {
+    /* opened now, so an unwritable record fails before the session loads; emptied only once the session is
+     * ours (a second workstation, refused, must not wipe the first one's record) */
+    if (record && !(rec = fopen(record, "a"))) {
         cli_error("%s: cannot write the key record", record);
         mesh_list_free(&ml), lb_keys_free(&keys);
         return EXIT_FAIL;
@@ -359,6 +361,11 @@ static int run(int argc, char **argv, const ps_globals *g)
         return cli_report(&e);
     }
     mesh_list_free(&ml);
+    if (rec && (fflush(rec) != 0 || ftruncate(fileno(rec), 0) != 0)) {
+        cli_error("%s: cannot write the key record", record);
+        fclose(rec), lb_app_close(&a), lb_keys_free(&keys);
+        return EXIT_FAIL;
+    }
     /* before ncurses starts, so it leaves these to us: the loop ends, the terminal is restored */
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
