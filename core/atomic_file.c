@@ -12,6 +12,39 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* The temporaries open now, for ps_afile_remove_pending: state 0 free, 1 being written, 2 listed. A slot's
+ * path is complete before its state says 2, and the state goes back to 0 only after the rename or
+ * unlink, so a handler removes at worst a name that is already gone. */
+enum { PENDING = 64 };
+static char pending_path[PENDING][4160];
+static atomic_int pending_state[PENDING];
+
+static int pending_add(const char *tmp)
+{
+    for (int i = 0; i < PENDING; i++) {
+        int free_slot = 0;
+        if (atomic_compare_exchange_strong(&pending_state[i], &free_slot, 1)) {
+            snprintf(pending_path[i], sizeof pending_path[i], "%s", tmp);
+            atomic_store(&pending_state[i], 2);
+            return i;
+        }
+    }
+    return -1;
+}
+
+static void pending_drop(int slot)
+{
+    if (slot >= 0)
+        atomic_store(&pending_state[slot], 0);
+}
+
+void ps_afile_remove_pending(void)
+{
+    for (int i = 0; i < PENDING; i++)
+        if (atomic_load(&pending_state[i]) == 2)
+            unlink(pending_path[i]);
+}
+
 /* A uniquifier for temporary names within this process (the pid tells processes apart); it only has to
  * differ between calls, so its value never reaches any output. */
 static atomic_uint tmp_serial;
@@ -87,6 +120,7 @@ int ps_afile_reserve(const char *path, const char *suffix, int *in_place, char *
 int ps_afile_open(ps_afile *a, const char *path, ps_error *err)
 {
     memset(a, 0, sizeof *a);
+    a->slot = -1;
     int in_place, mode;
     if (strlen(path) >= sizeof a->path)
         return ps_fail(err, PS_EUSAGE, "%s: path too long", path);
@@ -115,6 +149,7 @@ int ps_afile_open(ps_afile *a, const char *path, ps_error *err)
         a->tmp[0] = 0;
         return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno));
     }
+    a->slot = pending_add(a->tmp);
     return PS_OK;
 }
 
@@ -133,11 +168,12 @@ int ps_afile_commit(ps_afile *a, ps_error *err)
         bad = 1;
         e = errno;
     }
-    if (bad) {
-        if (!in_place)
-            unlink(a->tmp);
+    if (bad && !in_place)
+        unlink(a->tmp);
+    pending_drop(a->slot);
+    a->slot = -1;
+    if (bad)
         return ps_fail(err, PS_EFAIL, "%s: write failed: %s", a->path, strerror(e));
-    }
     return PS_OK;
 }
 
@@ -148,4 +184,6 @@ void ps_afile_abort(ps_afile *a)
     a->f = NULL;
     if (a->tmp[0])
         unlink(a->tmp);
+    pending_drop(a->slot);
+    a->slot = -1;
 }

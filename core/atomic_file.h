@@ -16,6 +16,7 @@ typedef struct ps_afile {
     char path[4096]; /* as given, for messages */
     char dest[4096]; /* what the rename replaces: path, or the file a link at path points to */
     char tmp[4160];  /* empty when writing in place */
+    int slot;        /* its entry among the pending temporaries (ps_afile_remove_pending), or -1 */
 } ps_afile;
 
 /* Opens the temporary file (or, for a device, pipe or socket, path itself). Errors: PS_EUSAGE for a path
@@ -25,6 +26,11 @@ int ps_afile_open(ps_afile *a, const char *path, ps_error *err);
 int ps_afile_commit(ps_afile *a, ps_error *err);
 /* Closes and removes the temporary file (path is left untouched; in place, what was written stays). */
 void ps_afile_abort(ps_afile *a);
+
+/* Removes every temporary file of this process's ps_afile writes still open, for a SIGINT or SIGTERM
+ * handler (async-signal-safe: unlink only), so an interrupted command leaves no FILE.tmp.* behind. The
+ * list is process-wide, as signals are; a write that finds it full (64 at once) is just not listed. */
+void ps_afile_remove_pending(void);
 
 /* Where a writer that cannot take a FILE * (the PNG plugin writes to a path) should write for path:
  * *in_place set when path is a device, pipe or socket; else dest gets the file the rename must replace

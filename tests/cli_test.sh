@@ -278,6 +278,11 @@ python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/b.json" &&
     grep -q '"merge_flat_degrees"' "$T/b.json" && grep -q '"weights"' "$T/b.json" && grep -q "kept" "$T/out" &&
     echo "ok   bench-pick-json" || { echo "FAIL bench-pick-json"; fails=$((fails + 1)); }
 check bench-bad-pick 2 "--pick-variant: expected trained or preview" -- "$P" bench category "$T/cat5" --pick-variant best
+# Ctrl-C during a command: it ends by the signal (130) and leaves no temporary file behind
+timeout --preserve-status -s INT 0.7 "$P" -q bench category "$T/cat5" --out "$T/intr" --json "$T/intr.json" >/dev/null 2>&1
+rc_int=$?
+[ $rc_int = 130 ] && [ -z "$(find "$T" -name '*.tmp.*')" ] && echo "ok   sigint-clean" ||
+    { echo "FAIL sigint-clean: rc $rc_int, $(find "$T" -name '*.tmp.*' | head -3)"; fails=$((fails + 1)); }
 check bench-bad-flat 2 "--try-merge-flat: expected" -- "$P" bench category "$T/cat5" --try-merge-flat 0,95
 check bench-bad-grid 2 "--grid: expected an integer" -- "$P" bench category "$T/cat5" --grid 1
 # per-shape refinement with its own soft rows, a heavier prior and the clean-up tuned on the model's

@@ -206,6 +206,27 @@ static void devices(void)
     }
 }
 
+/* What a SIGINT handler does: the temporaries of writes still open go; a committed write is no longer
+ * listed (its slot is reused: more writes than slots, then one left open is still found). */
+static void pending_removed(void)
+{
+    ps_error err = {0};
+    for (int i = 0; i < 100; i++)
+        CHECK_OK(write_text(at("many"), "x", &err), &err);
+    put(at("kept"), "old");
+    ps_afile a;
+    CHECK_OK(ps_afile_open(&a, at("kept"), &err), &err);
+    fputs("interrupted", a.f);
+    fflush(a.f);
+    CHECK(leftovers() == 1);
+    ps_afile_remove_pending();
+    CHECK(leftovers() == 0);
+    CHECK(ps_afile_commit(&a, &err) == PS_EFAIL); /* its temporary is gone: nothing half written lands */
+    CHECK(has(at("kept"), "old") && has(at("many"), "x"));
+    ps_afile_remove_pending(); /* nothing listed any more */
+    CHECK(has(at("kept"), "old") && leftovers() == 0);
+}
+
 int main(void)
 {
     const char *base = getenv("TMPDIR");
@@ -220,6 +241,7 @@ int main(void)
     RUN(refused);
     RUN(fifo);
     RUN(devices);
+    RUN(pending_removed);
     char cmd[4200];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0)

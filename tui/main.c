@@ -2,10 +2,12 @@
 #include "cli.h"
 #include "command.h"
 
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "../core/atomic_file.h"
 #include "../core/parallel.h"
 
 #ifndef PEAKSEG_VERSION
@@ -30,8 +32,33 @@ static void help(FILE *f)
                "exit codes: 0 ok, 1 failure, 2 usage error, 3 bad input\n");
 }
 
+/* Ctrl-C, a kill or a dropped link during a command: its temporary files go, then the signal takes its
+ * default course (the exit status says which). The workstation installs its own handlers, which end its
+ * loop and save. */
+static void on_fatal_signal(int sig)
+{
+    ps_afile_remove_pending();
+    raise(sig); /* SA_RESETHAND put the default back */
+}
+
+static void remove_temporaries_on_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_fatal_signal;
+    sa.sa_flags = SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        struct sigaction old;
+        if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler != SIG_IGN) /* nohup's SIGHUP stays ignored */
+            sigaction(sigs[i], &sa, NULL);
+    }
+}
+
 int main(int argc, char **argv)
 {
+    remove_temporaries_on_signals();
     ps_globals g = {0, ps_default_threads(), 0};
     int i = 1;
     for (; i < argc && argv[i][0] == '-'; i++) {
