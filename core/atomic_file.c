@@ -38,6 +38,9 @@ static void pending_drop(int slot)
         atomic_store(&pending_state[slot], 0);
 }
 
+int ps_afile_list_pending(const char *tmp) { return pending_add(tmp); }
+void ps_afile_unlist(int slot) { pending_drop(slot); }
+
 void ps_afile_remove_pending(void)
 {
     for (int i = 0; i < PENDING; i++)

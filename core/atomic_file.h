@@ -31,6 +31,10 @@ void ps_afile_abort(ps_afile *a);
  * handler (async-signal-safe: unlink only), so an interrupted command leaves no FILE.tmp.* behind. The
  * list is process-wide, as signals are; a write that finds it full (64 at once) is just not listed. */
 void ps_afile_remove_pending(void);
+/* For a writer with its own temporary file (the PNG plugin's): lists tmp for ps_afile_remove_pending and
+ * returns its slot (-1: the list is full), which ps_afile_unlist frees once tmp is renamed or removed. */
+int ps_afile_list_pending(const char *tmp);
+void ps_afile_unlist(int slot);
 
 /* Where a writer that cannot take a FILE * (the PNG plugin writes to a path) should write for path:
  * *in_place set when path is a device, pipe or socket; else dest gets the file the rename must replace

@@ -100,24 +100,27 @@ int ps_png_write(const ps_image *img, const char *path, ps_error *err)
                            strerror(errno));
         close(fd);
     }
+    int slot = ps_afile_list_pending(tmp); /* so a Ctrl-C meanwhile removes it */
     if (w(tmp, img->w, img->h, img->rgb, msg, sizeof msg) != 0) {
         unlink(tmp);
-        return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, msg);
+        rc = ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, msg);
+    } else if (in_place) {
+        rc = copy_into(tmp, path, err);
+    } else {
+        FILE *f = fopen(tmp, "rb+");
+        int ok = f != NULL;
+        if (f) { /* durable before the rename, like every other output */
+            ok = fflush(f) == 0 && fsync(fileno(f)) == 0 && (mode < 0 || fchmod(fileno(f), (mode_t)mode) == 0);
+            ok = fclose(f) == 0 && ok;
+        }
+        if (!ok || rename(tmp, dest) != 0) {
+            int e = errno;
+            unlink(tmp);
+            rc = ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(e));
+        }
     }
-    if (in_place)
-        return copy_into(tmp, path, err);
-    FILE *f = fopen(tmp, "rb+");
-    int ok = f != NULL;
-    if (f) { /* durable before the rename, like every other output */
-        ok = fflush(f) == 0 && fsync(fileno(f)) == 0 && (mode < 0 || fchmod(fileno(f), (mode_t)mode) == 0);
-        ok = fclose(f) == 0 && ok;
-    }
-    if (!ok || rename(tmp, dest) != 0) {
-        int e = errno;
-        unlink(tmp);
-        return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(e));
-    }
-    return PS_OK;
+    ps_afile_unlist(slot);
+    return rc;
 }
 
 int ps_png_read(const char *path, ps_image *img, ps_error *err)
