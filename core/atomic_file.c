@@ -1,6 +1,7 @@
 /* atomic_file.c — temporary file, fsync, rename: nothing half written survives a failure or a kill. The
  * temporary name is created with O_EXCL, so a link planted under it (in /tmp, say) is never written
- * through; a device or pipe is written in place, as a shell redirection would. */
+ * through; a device or pipe is written in place, as a shell redirection would. Its one process-wide state
+ * is the list of temporaries open now, for signal handlers, and a counter that keeps their names apart. */
 #include "atomic_file.h"
 
 #include <errno.h>
