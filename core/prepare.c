@@ -109,6 +109,18 @@ static void prep_range(void *ctx, size_t b, size_t e, int w)
         J->rc[i] = ps_prepare(J->paths[i], &one, &J->out[i], &J->err[i]);
 }
 
+int ps_largest_files_first(const char *const *paths, size_t n, size_t *order)
+{
+    double *bytes = malloc((n + 1) * sizeof *bytes);
+    for (size_t i = 0; bytes && i < n; i++) {
+        struct stat st;
+        bytes[i] = stat(paths[i], &st) == 0 ? (double)st.st_size : 0;
+    }
+    int rc = bytes ? ps_heaviest_first(bytes, n, order) : -1;
+    free(bytes);
+    return rc;
+}
+
 int ps_prepare_all(const char *const *paths, size_t n, const ps_seg_params *p, ps_prepared *out, ps_error *err)
 {
     memset(out, 0, n * sizeof *out);
@@ -119,18 +131,12 @@ int ps_prepare_all(const char *const *paths, size_t n, const ps_seg_params *p, p
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
     prep_job J = {paths, p, out, rcs, errs};
-    /* the largest files first, so no large mesh is left to one worker at the end */
-    double *bytes = malloc((n + 1) * sizeof *bytes);
     size_t *order = malloc((n + 1) * sizeof *order);
-    for (size_t i = 0; bytes && i < n; i++) {
-        struct stat st;
-        bytes[i] = stat(paths[i], &st) == 0 ? (double)st.st_size : 0;
-    }
-    if (bytes && order && ps_heaviest_first(bytes, n, order) == 0)
+    if (order && ps_largest_files_first(paths, n, order) == 0)
         ps_parallel_for_order(p->threads, n, order, prep_range, &J);
     else
         ps_parallel_for(p->threads, n, 1, prep_range, &J);
-    free(bytes), free(order);
+    free(order);
     int rc = ps_first_error(rcs, errs, n, err);
     if (rc)
         for (size_t i = 0; i < n; i++)

@@ -64,6 +64,9 @@ int ps_prepare(const char *path, const ps_seg_params *p, ps_prepared *out, ps_er
  * the same results as one at a time, but METIS, which runs on one thread, overlaps the other shapes'
  * descriptors. On failure every out[] is freed and the first failing path's error (in order) returned. */
 int ps_prepare_all(const char *const *paths, size_t n, const ps_seg_params *p, ps_prepared *out, ps_error *err);
+/* order = 0..n-1 by file size, largest first (unreadable: 0 bytes), the order ps_prepare_all hands meshes
+ * to its workers in, so no large mesh is left to one worker at the end. -1 (order unset) without memory. */
+int ps_largest_files_first(const char *const *paths, size_t n, size_t *order);
 /* Takes ownership of *m. */
 int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_error *err);
 /* The features and patch graph of out->shape, already built (the rest of out zeroed); frees out on failure. */

@@ -242,9 +242,7 @@ int main(void)
     RUN(fifo);
     RUN(devices);
     RUN(pending_removed);
-    char cmd[4200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0)
+    if (tl_remove_tree(dir) != 0)
         fprintf(stderr, "could not remove %s\n", dir);
     TEST_END();
 }

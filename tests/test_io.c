@@ -266,9 +266,7 @@ int main(void)
     RUN(readers_agree);
     RUN(bad_files);
     RUN(regressions);
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    if (system(cmd) != 0)
+    if (tl_remove_tree(dir) != 0)
         return 1;
     TEST_END();
 }

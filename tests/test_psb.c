@@ -67,8 +67,7 @@ int main(void)
     }
     printf("%d Ant meshes, %d human segmentations checked\n", meshes, segs);
     CHECK(meshes == 20 && segs >= 100);
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0)
+    if (tl_remove_tree(dir) != 0)
         return 1;
     TEST_END();
 }

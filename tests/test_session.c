@@ -320,9 +320,7 @@ int main(void)
     RUN(test_round_trip);
     RUN(test_blobs);
     RUN(test_mutations);
-    char cmd[4300];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    if (system(cmd) != 0)
+    if (tl_remove_tree(dir) != 0)
         fprintf(stderr, "could not remove %s\n", dir);
     return tl_failures ? 1 : 0;
 }

@@ -44,4 +44,12 @@ static int tl_failures;
 
 #define TEST_END() return tl_failures ? 1 : 0
 
+/* Removes a test's scratch folder and all in it; 0 when done. */
+static inline int tl_remove_tree(const char *dir)
+{
+    char cmd[4300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd);
+}
+
 #endif

@@ -192,34 +192,16 @@ static void draw(loop *L)
     lb_term_flush(L->t);
 }
 
-/* Any readable file, pipes included (`--keys <(printf ...)`), up to 16 MiB. */
+/* Any readable file, pipes included (`--keys <(printf ...)`; "-" is standard input): ps_read_file reads
+ * a stream to its end. */
 static int read_keys(const char *path, lb_keys *k)
 {
-    FILE *f = strcmp(path, "-") ? fopen(path, "rb") : stdin;
-    if (!f) {
-        cli_error("%s: cannot open the key script: %s", path, strerror(errno));
-        return -1;
-    }
-    size_t cap = 4096, len = 0;
-    char *text = malloc(cap), msg[300];
-    for (size_t n; text && (n = fread(text + len, 1, cap - len, f)) > 0;) {
-        len += n;
-        if (len == cap) {
-            char *t = cap < (16u << 20) ? realloc(text, cap *= 2) : NULL;
-            if (!t) {
-                free(text);
-                text = NULL;
-            } else {
-                text = t;
-            }
-        }
-    }
-    int bad = ferror(f);
-    if (f != stdin)
-        fclose(f);
-    if (!text || bad) {
-        free(text);
-        cli_error("%s: %s", path, bad ? "read error" : "key script larger than 16 MiB, or out of memory");
+    char *text, msg[300];
+    size_t len;
+    ps_error e;
+    ps_error_clear(&e);
+    if (ps_read_file(strcmp(path, "-") ? path : "/dev/stdin", &text, &len, &e)) {
+        cli_error("key script %s", e.msg);
         return -1;
     }
     int rc = lb_keys_parse(text, len, k, msg, sizeof msg);

@@ -8,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "../core/model_io.h"
 #include "../core/parallel.h"
@@ -146,18 +145,16 @@ static int run(int argc, char **argv, const ps_globals *g)
     seg_job J = {.m = &m, .ml = &ml, .first = (size_t)shard_k - 1, .step = (size_t)shard_n, .n = n, .out = out,
                  .labels_too = labels_too, .quiet = g->quiet, .rc = calloc(n + 1, sizeof *J.rc), .done = calloc(n + 1, 1),
                  .lock = PTHREAD_MUTEX_INITIALIZER, .msg = calloc(n + 1, sizeof *J.msg)};
-    double *bytes = malloc((n + 1) * sizeof *bytes);
+    const char **paths = malloc((n + 1) * sizeof *paths);
     size_t *order = malloc((n + 1) * sizeof *order);
-    if (rc == EXIT_OK && (!J.rc || !J.done || !J.msg || !bytes || !order)) {
+    if (rc == EXIT_OK && (!J.rc || !J.done || !J.msg || !paths || !order)) {
         cli_error("out of memory");
         rc = EXIT_FAIL;
     }
     if (rc == EXIT_OK) {
-        for (size_t j = 0; j < n; j++) { /* the largest files first: no large mesh left to one worker at the end */
-            struct stat st;
-            bytes[j] = stat(ml.path[J.first + j * J.step], &st) == 0 ? (double)st.st_size : 0;
-        }
-        if (ps_heaviest_first(bytes, n, order) == 0)
+        for (size_t j = 0; j < n; j++)
+            paths[j] = ml.path[J.first + j * J.step];
+        if (ps_largest_files_first(paths, n, order) == 0)
             ps_parallel_for_order(outer, n, order, segment_range, &J);
         else
             ps_parallel_for(outer, n, 1, segment_range, &J);
@@ -166,7 +163,7 @@ static int run(int argc, char **argv, const ps_globals *g)
             rc = J.first_rc;
         }
     }
-    free(J.rc), free(J.done), free(J.msg), free(bytes), free(order);
+    free(J.rc), free(J.done), free(J.msg), free(paths), free(order);
     pthread_mutex_destroy(&J.lock);
     mesh_list_free(&ml);
     ps_model_free(&m);
