@@ -143,6 +143,27 @@ for l in $kl; do grep -q "^$l	" "$T/segsc/label-names.txt" || legend_ok=0; done
 sc_ri=$("$P" -q eval "$T/segsc/1.labels" "$T/segsc/1.seg" --mesh "$m" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["mean"]["rand_index"])')
 [ -n "$kl" ] && [ $legend_ok = 1 ] && python3 -c "import sys; sys.exit(not float('$sc_ri') > 0)" &&
     echo "ok   segment-split-labels" || { echo "FAIL segment-split-labels"; fails=$((fails + 1)); }
+# the clean-up replaced for one run: the model's own values give its files byte for byte; without the
+# crease split the segments are exactly the labels' connected pieces; a larger share never gives more
+# pieces, and at 0.2 every piece holds a fifth of the surface (at most five on the one-piece creature)
+"$P" -q segment -m "$T/msc.psm" "$m" -o "$T/sego" --labels --min-segment 0.001 --merge-flat 0 --split-crease 12 &&
+    cmp -s "$T/sego/1.seg" "$T/segsc/1.seg" && cmp -s "$T/sego/1.labels" "$T/segsc/1.labels" &&
+    echo "ok   segment-cleanup-same" || { echo "FAIL segment-cleanup-same"; fails=$((fails + 1)); }
+"$P" -q segment -m "$T/msc.psm" "$m" -o "$T/sego0" --labels --split-crease 0 &&
+    ! cmp -s "$T/sego0/1.seg" "$T/segsc/1.seg" &&
+    "$P" -q eval "$T/sego0/1.labels" "$T/sego0/1.seg" --mesh "$m" --json |
+    python3 -c 'import json,sys; sys.exit(json.load(sys.stdin)["mean"]["rand_index"] != 0)' &&
+    echo "ok   segment-cleanup-nosplit" || { echo "FAIL segment-cleanup-nosplit"; fails=$((fails + 1)); }
+prev=999999; mono=1
+for share in 0 0.01 0.05 0.2; do
+    "$P" -q segment -m "$T/msc.psm" "$m" -o "$T/segm$share" --min-segment $share || mono=0
+    ns=$(sort -u "$T/segm$share/1.seg" | wc -l)
+    [ "$ns" -le "$prev" ] || mono=0
+    prev=$ns
+done
+[ $mono = 1 ] && [ "$prev" -le 5 ] && [ "$(sort -u "$T/segm0/1.seg" | wc -l)" -gt "$prev" ] &&
+    echo "ok   segment-cleanup-shares" || { echo "FAIL segment-cleanup-shares: $prev"; fails=$((fails + 1)); }
+check segment-cleanup-range 2 "--min-segment" -- "$P" segment -m "$T/msc.psm" "$m" -o "$T/segx" --min-segment 0.7
 # render with both: coloured by label, lines between segments too: not the labels' picture alone
 "$P" -q render "$m" --labels "$T/segsc/1.labels" --seg "$T/segsc/1.seg" -o "$T/both.png" &&
     "$P" -q render "$m" --labels "$T/segsc/1.labels" -o "$T/labonly.png" && ! cmp -s "$T/both.png" "$T/labonly.png" &&

@@ -87,9 +87,22 @@ static int run(int argc, char **argv, const ps_globals *g)
     size_t npos = 0;
     int is_opt, labels_too = 0;
     long shard_k = 1, shard_n = 1;
+    /* the clean-up's three thresholds, given here, replace the model's for this batch: they act after the
+     * networks and the cuts, so a model tuned for the benchmark can be cleaned harder without retraining */
+    static const char *const cleanup_opt[] = {"--min-segment", "--merge-flat", "--split-crease"};
+    ps_seg_params over;
+    ps_seg_params_default(&over);
+    int given[3] = {0, 0, 0};
     while ((s = cli_next(&a, &is_opt))) {
+        int c = 0;
+        while (is_opt && c < 3 && strcmp(s, cleanup_opt[c]) != 0)
+            c++;
         if (!is_opt) {
             pos[npos++] = (char *)s;
+        } else if (c < 3) {
+            if (cli_seg_option(&a, s, &over) < 0)
+                goto usage;
+            given[c] = 1;
         } else if (strcmp(s, "-m") == 0) {
             if (!(model = cli_value(&a, s)))
                 goto usage;
@@ -122,6 +135,12 @@ static int run(int argc, char **argv, const ps_globals *g)
         free(pos);
         return cli_report(&err);
     }
+    if (given[0])
+        m.params.min_segment = over.min_segment;
+    if (given[1])
+        m.params.merge_flat = over.merge_flat;
+    if (given[2])
+        m.params.split_crease = over.split_crease;
     mesh_list ml;
     if (mesh_list_expand(pos, npos, &ml)) {
         free(pos), ps_model_free(&m);
@@ -175,13 +194,20 @@ usage:
 
 const ps_command cmd_segment = {
     "segment", "segment new shapes of a category with a trained model",
-    "-m MODEL MESH...|DIR -o DIR [--labels] [--shard K/N]\n\n"
+    "-m MODEL MESH...|DIR -o DIR [--labels] [--shard K/N] [--min-segment X] [--merge-flat DEG]\n"
+    "       [--split-crease DEG]\n\n"
     "Writes DIR/<name>.seg (segment ids 0..S-1: connected pieces of equal label, PSB format) for every mesh,\n"
     "and with --labels DIR/<name>.labels (the semantic label of each face) and DIR/label-names.txt (each\n"
     "label's id and name: the names given in the workstation, label<ID> for the others). --shard K/N takes\n"
     "every N-th mesh starting with the K-th, so a batch scheduler can split a dataset across machines.\n"
     "Meshes run side by side, one per thread; the files and messages are the same for any thread count. A\n"
-    "mesh that fails is reported and the others are still written (exit code: the first failure's).\n",
+    "mesh that fails is reported and the others are still written (exit code: the first failure's).\n\n"
+    "The model's clean-up (tuned in training, or `train`'s options) can be replaced for one run, with no\n"
+    "retraining: --min-segment X merges pieces under X of the surface (0..0.5) into the neighbour with the\n"
+    "longest border, --merge-flat DEG joins neighbours whose border is less concave than DEG, --split-crease\n"
+    "DEG cuts segments along closed loops of edges more concave than DEG (0 turns each off). Bench-tuned\n"
+    "models may keep pieces down to 0.1 % of the surface, which 1-RI rewards; a larger share leaves fewer,\n"
+    "larger pieces, and can join parts that only a crumb kept apart (PSB Chair 103's back and seat at 0.003).\n",
     run,
     NULL,
 };
