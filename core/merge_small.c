@@ -114,6 +114,7 @@ int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_
     uint32_t *first = malloc((ns + 1) * sizeof *first), *touched = malloc((ns + 1) * sizeof *touched);
     unsigned char *done = calloc(ns + 1, 1), *seen = calloc(ns + 1, 1);
     seg_set *set = calloc(ns + 1, sizeof *set);
+    size_t waiting = 0; /* pieces with done 2: every merge open to them would join two large pieces */
     int rc = PS_OK;
     if (!parent || !area || !acc || !first || !touched || !done || !seen || !set) {
         rc = ps_fail(err, PS_EFAIL, "out of memory");
@@ -125,12 +126,13 @@ int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_
         set[k] = (seg_set){g->nb + g->nb_start[k], g->nb_start[k + 1] - g->nb_start[k], 0};
     }
     size_t live = ns;
+    const double guard = PS_MERGE_APART_SHARE * total_area;
     /* a higher threshold only continues the merges of a lower one (smallest first), so each level
-     * starts where the one below stopped */
+     * starts where the one below stopped: what a piece does depends on the pieces, never on the level */
     for (size_t lv = 0; lv < nl; lv++) {
         double thr = shares[lv] * total_area;
         for (;;) {
-            /* the smallest live piece under the threshold (ties: the first in mesh order) */
+            /* the smallest live piece under the threshold (ties: the first in mesh order) not waiting */
             size_t small = ns;
             for (size_t k = 0; k < ns; k++)
                 if (parent[k] == k && !done[k] && first[k] != UINT32_MAX && area[k] < thr &&
@@ -148,14 +150,23 @@ int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_
                     seen[r] = 1, touched[nt_++] = r;
                 acc[r] += set[small].nb[q].len;
             }
-            size_t best = ns;
+            /* the longest border whose label does not join two large pieces through small: a crumb between
+             * a seat and a back of one label is all that keeps them two segments */
+            size_t best = ns, any = 0;
             for (size_t q = 0; q < nt_; q++) {
                 uint32_t r = touched[q];
-                if (acc[r] > 0 && (best == ns || acc[r] > acc[best] || (acc[r] == acc[best] && first[r] < first[best])))
+                if (!(acc[r] > 0))
+                    continue;
+                any = 1;
+                size_t large = 0;
+                for (size_t z = 0; z < nt_; z++)
+                    large += g->lab[touched[z]] == g->lab[r] && area[touched[z]] >= guard;
+                if (large < 2 && (best == ns || acc[r] > acc[best] || (acc[r] == acc[best] && first[r] < first[best])))
                     best = r;
             }
-            if (best == ns) { /* an isolated component: nothing to merge into, but others may still merge */
-                done[small] = 1;
+            if (best == ns) { /* isolated for good, or waiting until a merge changes the pieces about it */
+                done[small] = any ? 2 : 1;
+                waiting += any;
                 for (size_t q = 0; q < nt_; q++)
                     acc[touched[q]] = 0, seen[touched[q]] = 0;
                 continue;
@@ -195,6 +206,11 @@ int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_
                     set[best].nb[w++] = set[best].nb[z];
             set[best].n = w;
             done[best] = 0;
+            if (waiting) { /* the pieces about the waiting ones may have changed: they are looked at again */
+                for (size_t k = 0; k < ns; k++)
+                    done[k] = done[k] == 2 ? 0 : done[k];
+                waiting = 0;
+            }
         }
         for (size_t k = 0; k < ns; k++)
             root[lv * ns + k] = seg_find(parent, (uint32_t)k);

@@ -1,6 +1,7 @@
 /* merge_small.h — the small-segment clean-up: pieces under a share of the surface merge, smallest first,
- * into the neighbour they share the longest border with. A segment graph built once can be merged at any
- * number of thresholds, each in time proportional to the segments, not to the mesh. */
+ * into the neighbour they share the longest border with, unless that joins two large pieces of one label
+ * into one segment. A segment graph built once can be merged at any number of thresholds, each in time
+ * proportional to the segments, not to the mesh. */
 #ifndef PS_MERGE_SMALL_H
 #define PS_MERGE_SMALL_H
 
@@ -9,6 +10,11 @@
 
 #include "ps_error.h"
 #include "shape.h"
+
+/* Pieces of at least this share of the surface (the clean-up tuner's largest threshold) are large: a small
+ * piece does not take a label that would join two of them, since it is then the only border between two
+ * parts (Chair 103's seat and back, BENCHMARKS.md); it takes its next longest border's label, or stays. */
+#define PS_MERGE_APART_SHARE 0.02
 
 typedef struct ps_seg_nb {
     uint32_t to;  /* the neighbouring segment */
@@ -45,7 +51,9 @@ int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_
 
 /* Both steps on a labelling of file faces, in place: connected pieces of equal label smaller than min_share
  * of the surface take the label of the neighbouring piece they share the longest border with, smallest
- * first, until none is left (a piece alone on its component stays). */
+ * first, until none is left (a piece alone on its component stays), except where that label would join
+ * two large pieces (PS_MERGE_APART_SHARE): then the longest border that does not, or none until the
+ * pieces about it change. */
 int ps_merge_small_segments(const ps_shape *s, uint32_t *labels, double min_share, ps_error *err);
 
 #endif

@@ -20,12 +20,14 @@ static void reference(const ps_shape *s, uint32_t *labels, double min_share)
 {
     const ps_mesh *m = &s->mesh;
     size_t nf = m->nf, nt = m->nt;
+    double guard = PS_MERGE_APART_SHARE * s->geom.total_area;
     uint32_t *seg = malloc(nf * sizeof *seg);
     unsigned char *skip = calloc(nt + 1, 1); /* by first triangle: isolated pieces */
     for (;;) {
         size_t ns = ps_segments_from_labels(s, labels, seg);
         double *area = calloc(ns, sizeof *area), *border = calloc(ns, sizeof *border);
         uint32_t *lab = malloc(ns * sizeof *lab), *first = malloc(ns * sizeof *first);
+        unsigned char *tried = calloc(ns, 1);
         for (size_t k = 0; k < ns; k++)
             first[k] = UINT32_MAX;
         for (size_t t = 0; t < nt; t++) {
@@ -34,12 +36,19 @@ static void reference(const ps_shape *s, uint32_t *labels, double min_share)
             if (first[k] == UINT32_MAX)
                 first[k] = (uint32_t)t;
         }
-        size_t small = ns;
-        for (size_t k = 0; k < ns; k++)
-            if (!skip[first[k]] && area[k] < min_share * s->geom.total_area && (small == ns || area[k] < area[small]))
-                small = k;
-        int stop = small == ns || ns < 2;
-        if (!stop) {
+        /* the pieces under the threshold from the smallest up; the first that has a border to take (one
+         * whose label does not join two large pieces) takes it, and the segments are counted again */
+        int merged = 0;
+        while (!merged && ns >= 2) {
+            size_t small = ns;
+            for (size_t k = 0; k < ns; k++)
+                if (!tried[k] && !skip[first[k]] && area[k] < min_share * s->geom.total_area &&
+                    (small == ns || area[k] < area[small]))
+                    small = k;
+            if (small == ns)
+                break;
+            tried[small] = 1;
+            memset(border, 0, ns * sizeof *border);
             for (size_t t = 0; t < nt; t++)
                 if (seg[m->tri_face[t]] == small)
                     for (uint32_t j = s->topo.adj_start[t]; j < s->topo.adj_start[t + 1]; j++) {
@@ -47,19 +56,28 @@ static void reference(const ps_shape *s, uint32_t *labels, double min_share)
                         if (u != small)
                             border[u] += v3_dist(m->v + 3 * (size_t)s->topo.edge_v[2 * e], m->v + 3 * (size_t)s->topo.edge_v[2 * e + 1]);
                     }
-            size_t best = ns;
-            for (size_t k = 0; k < ns; k++)
-                if (border[k] > 0 && (best == ns || border[k] > border[best]))
+            size_t best = ns, any = 0;
+            for (size_t k = 0; k < ns; k++) {
+                if (!(border[k] > 0))
+                    continue;
+                any = 1;
+                size_t large = 0;
+                for (size_t z = 0; z < ns; z++)
+                    large += border[z] > 0 && lab[z] == lab[k] && area[z] >= guard;
+                if (large < 2 && (best == ns || border[k] > border[best]))
                     best = k;
-            if (best == ns)
+            }
+            if (!any)
                 skip[first[small]] = 1;
-            else
+            else if (best < ns) {
                 for (size_t f = 0; f < nf; f++)
                     if (seg[f] == small)
                         labels[f] = lab[best];
+                merged = 1;
+            }
         }
-        free(area), free(border), free(lab), free(first);
-        if (stop)
+        free(area), free(border), free(lab), free(first), free(tried);
+        if (!merged)
             break;
     }
     free(seg), free(skip);
@@ -93,10 +111,29 @@ static void check_case(ps_mesh *mesh, int mode, double share)
     double *area = calloc(ns, sizeof *area);
     for (size_t t = 0; t < s.mesh.nt; t++)
         area[sg[s.mesh.tri_face[t]]] += s.geom.area[t];
-    size_t under = 0;
-    for (size_t k = 0; k < ns; k++)
-        under += area[k] < share * s.geom.total_area;
-    CHECK(under <= s.topo.ncomp);
+    /* afterwards a piece under the threshold is alone on its component, or each of its neighbours' labels
+     * would join two large pieces */
+    ps_seg_graph rg;
+    CHECK_OK(ps_seg_graph_build(&s, b, &rg, &e), &e);
+    size_t alone = 0;
+    for (size_t k = 0; k < rg.ns; k++) {
+        if (!(rg.area[k] < share * s.geom.total_area))
+            continue;
+        alone += rg.nb_start[k] == rg.nb_start[k + 1];
+        for (uint32_t q = rg.nb_start[k]; q < rg.nb_start[k + 1]; q++) {
+            size_t large = 0;
+            for (uint32_t z = rg.nb_start[k]; z < rg.nb_start[k + 1]; z++) { /* distinct large neighbours */
+                uint32_t u = rg.nb[z].to;
+                int dup = 0;
+                for (uint32_t y = rg.nb_start[k]; y < z; y++)
+                    dup |= rg.nb[y].to == u;
+                large += !dup && rg.lab[u] == rg.lab[rg.nb[q].to] && rg.area[u] >= PS_MERGE_APART_SHARE * s.geom.total_area;
+            }
+            CHECK(large >= 2);
+        }
+    }
+    CHECK(alone <= s.topo.ncomp);
+    ps_seg_graph_free(&rg);
     /* one merge through rising thresholds: each level is the labelling the reference gives at it, and its
      * pieces are exactly that labelling's segments */
     double lv[3] = {share / 4, share / 2, share};
@@ -135,6 +172,37 @@ static void merge_equals_reference(void)
         check_case(&m, 0, 0.6);
         shape_torus(&m, 1.0, 0.3, 40, 16);
         check_case(&m, round % 2, 0.03);
+    }
+}
+
+/* A ring of a tube between two large halves of one label: merging it would make the tube one segment, so it
+ * stays; split into two half-rings of two labels, the smaller half takes the other's label (its next longest
+ * border), and the ring is still one piece of its own. The reference agrees in both. */
+static void ring_between_halves(void)
+{
+    for (int halves = 0; halves < 2; halves++) {
+        ps_mesh mesh;
+        shape_cylinder(&mesh, 0.2, 4.0, 16, 40);
+        ps_shape s;
+        ps_error e;
+        CHECK_OK(ps_shape_from_mesh(&mesh, &s, &e), &e);
+        size_t nf = s.mesh.nf, nu = 16;
+        uint32_t *a = malloc(nf * sizeof *a), *b = malloc(nf * sizeof *b), *sg = malloc(nf * sizeof *sg);
+        for (size_t t = 0; t < s.mesh.nt; t++) { /* ring 20's triangles are 2 * 20 * nu .. 2 * 21 * nu - 1 */
+            size_t ring = t < 2 * 40 * nu ? t / (2 * nu) : 99, j = t % (2 * nu) / 2;
+            a[s.mesh.tri_face[t]] = ring == 20 ? (halves && j < nu / 2 ? 2 : 1) : 0;
+        }
+        memcpy(b, a, nf * sizeof *a);
+        CHECK_OK(ps_merge_small_segments(&s, b, 0.05, &e), &e);
+        reference(&s, a, 0.05);
+        CHECK(memcmp(a, b, nf * sizeof *a) == 0);
+        CHECK(ps_segments_from_labels(&s, b, sg) == 3);
+        uint32_t ring_label = b[s.mesh.tri_face[2 * 20 * nu]]; /* with halves, whichever half was smaller went */
+        CHECK(ring_label == 1 || (halves && ring_label == 2));
+        for (size_t t = 0; t < 2 * 40 * nu; t++)
+            CHECK(b[s.mesh.tri_face[t]] == (t / (2 * nu) == 20 ? ring_label : 0u));
+        ps_shape_free(&s);
+        free(a), free(b), free(sg);
     }
 }
 
@@ -228,6 +296,7 @@ static void flat_merge_equals_reference(void)
 int main(void)
 {
     RUN(merge_equals_reference);
+    RUN(ring_between_halves);
     RUN(flat_merge_equals_reference);
     TEST_END();
 }
