@@ -207,7 +207,8 @@ const ps_command cmd_segment = {
     "longest border, --merge-flat DEG joins neighbours whose border is less concave than DEG, --split-crease\n"
     "DEG cuts segments along closed loops of edges more concave than DEG (0 turns each off). Bench-tuned\n"
     "models may keep pieces down to 0.1 % of the surface, which 1-RI rewards; a larger share leaves fewer,\n"
-    "larger pieces, and can join parts that only a crumb kept apart (PSB Chair 103's back and seat at 0.003).\n",
+    "larger pieces, and can merge small real parts away (on PSB, --min-segment 0.01 gives 8.5 pieces a test\n"
+    "shape against 11.6, at test 1-RI 0.093 against 0.090, most of the loss Table's).\n",
     run,
     NULL,
 };
