@@ -152,15 +152,19 @@ int ps_seg_graph_merge_levels(const ps_seg_graph *g, const double *shares, size_
             }
             /* the longest border whose label does not join two large pieces through small: a crumb between
              * a seat and a back of one label is all that keeps them two segments */
-            size_t best = ns, any = 0;
+            size_t best = ns, any = 0, nbig = 0;
+            uint32_t big_lab[64]; /* the large neighbours' labels: at most 1 / PS_MERGE_APART_SHARE of them */
+            for (size_t q = 0; q < nt_; q++)
+                if (area[touched[q]] >= guard && nbig < sizeof big_lab / sizeof *big_lab)
+                    big_lab[nbig++] = g->lab[touched[q]];
             for (size_t q = 0; q < nt_; q++) {
                 uint32_t r = touched[q];
                 if (!(acc[r] > 0))
                     continue;
                 any = 1;
                 size_t large = 0;
-                for (size_t z = 0; z < nt_; z++)
-                    large += g->lab[touched[z]] == g->lab[r] && area[touched[z]] >= guard;
+                for (size_t z = 0; z < nbig; z++)
+                    large += big_lab[z] == g->lab[r];
                 if (large < 2 && (best == ns || acc[r] > acc[best] || (acc[r] == acc[best] && first[r] < first[best])))
                     best = r;
             }
