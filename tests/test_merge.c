@@ -1,8 +1,10 @@
 /* test_merge.c — the small-segment merge against a brute-force oracle: recompute the segments every round,
- * merge the smallest piece under the threshold into the neighbour it shares the longest border with, until
- * none is left (isolated pieces stay). Random labellings with many tiny pieces on a sphere and on two
- * separate components; the results must be identical, and no piece may stay under the threshold unless it
- * is alone on its component. One merge through rising thresholds gives each threshold's result. */
+ * merge the smallest piece under the threshold into the neighbour it shares the longest border with whose
+ * label does not join two large pieces, until none is left (isolated pieces, and pieces with no such
+ * border, stay). Random labellings with many tiny pieces on a sphere and on two separate components, and a
+ * tube's ring between two halves of one label; the results must be identical, and a piece may stay under
+ * the threshold only alone on its component or between large pieces of each neighbour's label. One merge
+ * through rising thresholds gives each threshold's result. */
 #include "testlib.h"
 
 #include <math.h>
@@ -106,11 +108,6 @@ static void check_case(ps_mesh *mesh, int mode, double share)
     CHECK_OK(ps_merge_small_segments(&s, b, share, &e), &e);
     CHECK(memcmp(a, b, nf * sizeof *a) == 0);
     CHECK(mode != 0 || memcmp(orig, b, nf * sizeof *b) != 0); /* the noise did get merged */
-    /* afterwards no piece is under the threshold, except one alone on its component */
-    size_t ns = ps_segments_from_labels(&s, b, sg);
-    double *area = calloc(ns, sizeof *area);
-    for (size_t t = 0; t < s.mesh.nt; t++)
-        area[sg[s.mesh.tri_face[t]]] += s.geom.area[t];
     /* afterwards a piece under the threshold is alone on its component, or each of its neighbours' labels
      * would join two large pieces */
     ps_seg_graph rg;
@@ -157,7 +154,7 @@ static void check_case(ps_mesh *mesh, int mode, double share)
     CHECK(ps_seg_graph_merge_levels(&g, down, 2, s.geom.total_area, root, NULL, &e) == PS_EUSAGE);
     free(root), free(c), free(pc);
     ps_seg_graph_free(&g);
-    free(area), free(orig);
+    free(orig);
     ps_shape_free(&s);
     free(a), free(b), free(sg);
 }
