@@ -34,6 +34,7 @@ typedef struct job {
     uint32_t **raw;    /* ng * ns: each shape's segmentation by raw_m at each candidate, then with its joins */
     uint32_t **map;    /* ng: the joins kept at each candidate (label -> label), NULL for none */
     double *sc;        /* ns rows of ng * NS * NF */
+    double *pc;        /* the same: pieces each choice leaves */
     int *rc;           /* ns */
     ps_error *err;
 } job;
@@ -202,7 +203,7 @@ static int grid_one(const job *j, size_t i)
          * The small merges of one flat-merged labelling share its segment graph and its table against the
          * reference and run as one merge through the rising thresholds, so each costs the segments, not
          * the faces. */
-        double *row = j->sc + (i * j->ng + g) * NS * NF;
+        double *row = j->sc + (i * j->ng + g) * NS * NF, *prow = j->pc + (i * j->ng + g) * NS * NF;
         for (int c = 0; rc == PS_OK && c < NSPLIT; c++) {
             memcpy(split, raw, nf * sizeof *split);
             if (split_deg[c] > 0 && (rc = ps_split_creases(&s->shape, split, split_deg[c] * M_PI / 180, NULL, &j->err[i])))
@@ -211,7 +212,8 @@ static int grid_one(const job *j, size_t i)
             if (c > 0 && memcmp(split, psplit, nf * sizeof *split) == 0) {
                 for (int b = 0; b < NF / NSPLIT; b++)
                     for (int a = 0; a < NS; a++)
-                        row[a * NF + b * NSPLIT + c] = row[a * NF + b * NSPLIT + c - 1];
+                        row[a * NF + b * NSPLIT + c] = row[a * NF + b * NSPLIT + c - 1],
+                        prow[a * NF + b * NSPLIT + c] = prow[a * NF + b * NSPLIT + c - 1];
                 continue;
             }
             memcpy(psplit, split, nf * sizeof *split);
@@ -221,7 +223,8 @@ static int grid_one(const job *j, size_t i)
                     break;
                 if (b > 0 && memcmp(flat, pflat, nf * sizeof *flat) == 0) {
                     for (int a = 0; a < NS; a++)
-                        row[a * NF + b * NSPLIT + c] = row[a * NF + (b - 1) * NSPLIT + c];
+                        row[a * NF + b * NSPLIT + c] = row[a * NF + (b - 1) * NSPLIT + c],
+                        prow[a * NF + b * NSPLIT + c] = prow[a * NF + (b - 1) * NSPLIT + c];
                     continue;
                 }
                 memcpy(pflat, flat, nf * sizeof *flat);
@@ -237,8 +240,14 @@ static int grid_one(const job *j, size_t i)
                     break;
                 }
                 rc = ps_seg_graph_merge_levels(&sg, share, NS, s->shape.geom.total_area, root, NULL, &j->err[i]);
-                for (int a = 0; rc == PS_OK && a < NS; a++)
-                    row[a * NF + b * NSPLIT + c] = cells_rand_index(&tab, sg.ns, root + (size_t)a * sg.ns);
+                for (int a = 0; rc == PS_OK && a < NS; a++) {
+                    const uint32_t *ra = root + (size_t)a * sg.ns;
+                    size_t np = 0;
+                    for (size_t k = 0; k < sg.ns; k++)
+                        np += ra[k] == k;
+                    row[a * NF + b * NSPLIT + c] = cells_rand_index(&tab, sg.ns, ra);
+                    prow[a * NF + b * NSPLIT + c] = (double)np;
+                }
                 cells_free(&tab);
                 ps_seg_graph_free(&sg);
             }
@@ -265,6 +274,12 @@ int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_
 int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared *sh, size_t ns,
                        const uint32_t *const *ref, int what, double *score, ps_error *err)
 {
+    return ps_tune_cleanup_tol(m, by, sh, ns, ref, what, PS_CLEANUP_TOLERANCE, score, err);
+}
+
+int ps_tune_cleanup_tol(ps_model *m, const ps_model *const *by, const ps_prepared *sh, size_t ns,
+                        const uint32_t *const *ref, int what, double tolerance, double *score, ps_error *err)
+{
     if (ns == 0)
         return ps_fail(err, PS_EUSAGE, "no shapes to tune the clean-up on");
     for (size_t i = 0; by && i < ns; i++)
@@ -278,7 +293,7 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
             price[ng] = what & PS_TUNE_SEG_PRICE ? seg_prices[a] : m->params.seg_price;
             gam[ng] = what & PS_TUNE_FACE_GAMMA ? face_gammas[g] : m->params.face_gamma;
         }
-    double *sc = calloc(ns * ng * NS * NF, sizeof *sc);
+    double *sc = calloc(ns * ng * NS * NF, sizeof *sc), *pc = calloc(ns * ng * NS * NF, sizeof *pc);
     int *rcs = calloc(ns, sizeof *rcs);
     ps_error *errs = calloc(ns, sizeof *errs);
     uint32_t **raw = calloc(ns * ng, sizeof *raw), *map[NG_MAX] = {NULL};
@@ -286,7 +301,7 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
     /* the largest shapes first, so none is left to one worker at the end */
     size_t *order = malloc((ns + 1) * sizeof *order);
     double *size = malloc((ns + 1) * sizeof *size);
-    int rc = sc && rcs && errs && raw && shp && order && size ? PS_OK : PS_EFAIL;
+    int rc = sc && pc && rcs && errs && raw && shp && order && size ? PS_OK : PS_EFAIL;
     for (size_t i = 0; rc == PS_OK && i < ns; i++)
         size[i] = (double)sh[i].shape.mesh.nt;
     if (rc == PS_OK && ps_heaviest_first(size, ns, order))
@@ -302,7 +317,7 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
     ps_model raw_m = *m; /* a shallow copy: the network is only read */
     raw_m.params.min_segment = 0, raw_m.params.merge_flat = 0, raw_m.params.split_crease = 0;
     raw_m.join = what & PS_TUNE_JOINS ? NULL : m->join; /* joins are chosen afresh, or the model's kept */
-    job j = {&raw_m, by, &m->params, sh, ref, ns, ng, gam, price, raw, map, sc, rcs, errs};
+    job j = {&raw_m, by, &m->params, sh, ref, ns, ng, gam, price, raw, map, sc, pc, rcs, errs};
     if (rc == PS_OK) {
         ps_parallel_for_order(m->params.threads, ns, order, segment_range, &j);
         rc = ps_first_error(j.rc, j.err, ns, err);
@@ -318,15 +333,24 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
     }
     if (rc == PS_OK) {
         size_t nc = ng * NS * NF, best = 0;
-        double *total = calloc(nc, sizeof *total);
+        double *total = calloc(2 * nc, sizeof *total), *pieces = total ? total + nc : NULL;
         if (!total)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
         for (size_t i = 0; total && i < ns; i++) /* in shape order: the same sums for any thread count */
             for (size_t c = 0; c < nc; c++)
-                total[c] += sc[i * nc + c] / (double)ns;
+                total[c] += sc[i * nc + c] / (double)ns, pieces[c] += pc[i * nc + c] / (double)ns;
         for (size_t c = 1; total && c < nc; c++)
             if (total[c] < total[best])
                 best = c;
+        /* 1 - RI barely sees a crumb, a user does: of the best choice's own borders (its smoothness,
+         * price, joins, flat merge and split) under the other shares, which only merge more or fewer small
+         * pieces, the one within the tolerance that leaves the fewest pieces */
+        size_t pick = best;
+        for (size_t c = 0; total && c < nc; c++)
+            if (c / (NS * NF) == best / (NS * NF) && c % NF == best % NF && total[c] <= total[best] + tolerance &&
+                (pieces[c] < pieces[pick] || (pieces[c] == pieces[pick] && total[c] < total[pick])))
+                pick = c;
+        best = pick;
         if (total) {
             size_t g = best / (NS * NF), ab = best % (NS * NF);
             m->params.face_gamma = gam[g], m->params.seg_price = price[g];
@@ -350,6 +374,6 @@ int ps_tune_cleanup_by(ps_model *m, const ps_model *const *by, const ps_prepared
         free(raw[i]);
     for (size_t g = 0; g < NG_MAX; g++)
         free(map[g]);
-    free(sc), free(rcs), free(errs), free(raw), free(shp), free(order), free(size);
+    free(sc), free(pc), free(rcs), free(errs), free(raw), free(shp), free(order), free(size);
     return rc;
 }

@@ -2,7 +2,8 @@
  * deterministic (any thread count), predictions beat the trivial one-segment answer, the model file
  * round-trips and refuses truncated, corrupt, foreign and newer files; an ensemble predicts its members' mean; a training shape's face level keeps
  * its patch labels without smoothness and never raises the energy with it; the clean-up tuner recovers a
- * clean-up that produced its references exactly and leaves the network alone, and likewise label joins and a
+ * clean-up that produced its references exactly and leaves the network alone, keeps what a plain recomputation
+ * of its grid keeps (the best mean, then the share within a tolerance of it that leaves the fewest pieces), and likewise label joins and a
  * face-level smoothness; cross-validation folds never see their own shapes, the tuner scores shapes
  * segmented by their folds exactly, and a model adopting the folds' networks predicts the ensemble's mean;
  * the folds' tuning as `train --tune-folds` runs it scores what it reports and no worse than no tuning. */
@@ -507,6 +508,119 @@ static void make_refs(const ps_model *q, uint32_t **ref)
     }
 }
 
+/* The tuner's choice recomputed the plain way: each shape segmented once with no clean-up, then
+ * ps_finish_labels at every point of the grid in the tuner's order, scored and counted face by face; the
+ * best mean 1 - RI, then of its flat merge and split under the other shares, within tol of it, the fewest
+ * pieces, the lower mean, the earlier point. *plain gets the best mean's point, so a caller can tell whether the tolerance moved the choice. */
+typedef struct grid_pick {
+    double share, flat, split, score, pieces;
+} grid_pick;
+
+static void cleanup_oracle(const ps_model *m, uint32_t *const *ref, double tol, grid_pick *pick, grid_pick *plain)
+{
+    static const double shares[] = PS_CLEANUP_SHARES, flats[] = PS_CLEANUP_FLAT_DEG, splits[] = PS_CLEANUP_SPLIT_DEG;
+    enum { NA = sizeof shares / sizeof shares[0], NB = sizeof flats / sizeof flats[0], NC = sizeof splits / sizeof splits[0] };
+    ps_error e;
+    ps_model raw = *m;
+    raw.params.min_segment = 0, raw.params.merge_flat = 0, raw.params.split_crease = 0;
+    uint32_t *rawl[NTRAIN + NTEST], *rs[NTRAIN + NTEST];
+    for (int i = 0; i < NTRAIN + NTEST; i++) {
+        size_t nf = sh[i].shape.mesh.nf;
+        rawl[i] = malloc(nf * sizeof **rawl), rs[i] = malloc(nf * sizeof **rs);
+        CHECK_OK(ps_segment(&raw, &sh[i], NULL, NULL, rawl[i], NULL, &e), &e);
+        ps_segments_from_labels(&sh[i].shape, ref[i], rs[i]);
+    }
+    grid_pick all[NA * NB * NC];
+    size_t n = 0;
+    for (int a = 0; a < NA; a++)
+        for (int b = 0; b < NB; b++)
+            for (int c = 0; c < NC; c++, n++) {
+                ps_seg_params q = m->params;
+                q.min_segment = shares[a], q.merge_flat = flats[b] * M_PI / 180, q.split_crease = splits[c] * M_PI / 180;
+                all[n] = (grid_pick){shares[a], flats[b], splits[c], 0, 0};
+                for (int i = 0; i < NTRAIN + NTEST; i++) { /* in shape order, as the tuner sums */
+                    size_t nf = sh[i].shape.mesh.nf;
+                    uint32_t *fl = malloc(nf * sizeof *fl), *seg = malloc(nf * sizeof *seg);
+                    memcpy(fl, rawl[i], nf * sizeof *fl);
+                    CHECK_OK(ps_finish_labels(&sh[i].shape, fl, &q, NULL, &e), &e);
+                    size_t np = ps_segments_from_labels(&sh[i].shape, fl, seg);
+                    all[n].score += ps_rand_index(nf, seg, rs[i]) / (NTRAIN + NTEST);
+                    all[n].pieces += (double)np / (NTRAIN + NTEST);
+                    free(fl), free(seg);
+                }
+            }
+    size_t best = 0, k = 0;
+    for (size_t c = 1; c < n; c++)
+        if (all[c].score < all[best].score)
+            best = c;
+    k = best;
+    for (size_t c = 0; c < n; c++)
+        if (all[c].flat == all[best].flat && all[c].split == all[best].split && all[c].score <= all[best].score + tol &&
+            (all[c].pieces < all[k].pieces || (all[c].pieces == all[k].pieces && all[c].score < all[k].score)))
+            k = c;
+    *pick = all[k], *plain = all[best];
+    for (int i = 0; i < NTRAIN + NTEST; i++)
+        free(rawl[i]), free(rs[i]);
+}
+
+static int same_pick(const ps_model *m, const grid_pick *g)
+{
+    return m->params.min_segment == g->share && fabs(m->params.merge_flat * 180 / M_PI - g->flat) < 1e-9 &&
+           fabs(m->params.split_crease * 180 / M_PI - g->split) < 1e-9;
+}
+
+/* The tuner against the oracle on references from three clean-ups of the model and on the ground truth, at
+ * no tolerance, the default and a wide one; the wide one must move the choice somewhere, or the check of
+ * the rule would prove nothing. */
+static void tune_cleanup_oracle(void)
+{
+    ps_model m;
+    uint32_t *lab;
+    if (train(1, &m, &lab))
+        return;
+    free(lab);
+    ps_error e;
+    /* the last: the ground truth, which no clean-up reproduces */
+    static const double cases[][3] = {{0.001, 0, 0}, {0.005, 2, 5}, {0.02, 4, 0}, {-1, 0, 0}};
+    const double tols[] = {0, PS_CLEANUP_TOLERANCE, 0.02};
+    int moved = 0;
+    for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t++) {
+        ps_model q = m;
+        q.params.min_segment = cases[t][0], q.params.merge_flat = cases[t][1] * M_PI / 180;
+        q.params.split_crease = cases[t][2] * M_PI / 180;
+        uint32_t *ref[NTRAIN + NTEST];
+        if (cases[t][0] >= 0)
+            make_refs(&q, ref);
+        for (int i = 0; cases[t][0] < 0 && i < NTRAIN + NTEST; i++) {
+            ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
+            memcpy(ref[i], gt[i], sh[i].shape.mesh.nf * sizeof **ref);
+        }
+        for (size_t u = 0; u < sizeof tols / sizeof tols[0]; u++) {
+            grid_pick want, plain;
+            cleanup_oracle(&m, ref, tols[u], &want, &plain);
+            ps_model t1 = m;
+            double score = 1;
+            CHECK_OK(ps_tune_cleanup_tol(&t1, NULL, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, tols[u], &score, &e), &e);
+            printf("  references %zu, tolerance %g: best %g, %g, %g (1-RI %.4g, %.3g pieces); kept %g, %g, %g "
+                   "(1-RI %.4g, %.3g pieces)\n", t, tols[u], plain.share, plain.flat, plain.split, plain.score,
+                   plain.pieces, want.share, want.flat, want.split, want.score, want.pieces);
+            CHECK(same_pick(&t1, &want) && score == want.score);
+            CHECK(want.score <= plain.score + tols[u] && want.pieces <= plain.pieces);
+            if (tols[u] == PS_CLEANUP_TOLERANCE) { /* the default is what the plain entry point keeps */
+                ps_model t2 = m;
+                double s2 = 2;
+                CHECK_OK(ps_tune_cleanup(&t2, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s2, &e), &e);
+                CHECK(same_pick(&t2, &want) && s2 == score);
+            }
+            moved += want.pieces < plain.pieces;
+        }
+        for (int i = 0; i < NTRAIN + NTEST; i++)
+            free(ref[i]);
+    }
+    CHECK(moved > 0);
+    ps_model_free(&m);
+}
+
 static void tune_cleanup(void)
 {
     ps_model m;
@@ -700,7 +814,8 @@ static int cancel_at_once(void *ctx, int step, size_t changed)
 
 /* ps_tune_folds as `train --tune-folds` runs it: its score is what the folds it trains give under the
  * clean-up it chose, recomputed here against the training's own segmentations (what a NULL reference
- * means), and no worse than the untuned clean-up on those folds (the grid holds it); the same on two
+ * means), and no worse than the untuned clean-up on those folds (the grid holds it) by more than the
+ * tolerance the tuner gives fewer pieces; the same on two
  * threads; the folds' networks join the model's; bad fold counts, an ensemble past PS_MAX_NETS and a
  * cancel leave the model unchanged. */
 static void tune_folds(void)
@@ -732,7 +847,7 @@ static void tune_folds(void)
     double again = fold_score(&t, fa, own);
     printf("  tuned on 2 folds against the training's own segmentations: 1-RI %.4g (recomputed %.4g, untuned %.4g)\n",
            st, again, untuned);
-    CHECK(fabs(again - st) < 1e-12 && st <= untuned + 1e-12 && st == su);
+    CHECK(fabs(again - st) < 1e-12 && st <= untuned + PS_CLEANUP_TOLERANCE + 1e-12 && st == su);
     CHECK(t.params.nets == 1 + 2 * 2 && u.params.nets == 5 && t.params.face_gamma == u.params.face_gamma &&
           t.params.min_segment == u.params.min_segment && t.params.merge_flat == u.params.merge_flat &&
           t.params.split_crease == u.params.split_crease && (t.join == NULL) == (u.join == NULL));
@@ -943,6 +1058,7 @@ int main(void)
     RUN(ensemble);
     RUN(training_faces);
     RUN(tune_cleanup);
+    RUN(tune_cleanup_oracle);
     RUN(folds);
     RUN(tune_folds);
     RUN(tune_joins);
