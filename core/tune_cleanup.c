@@ -342,12 +342,13 @@ int ps_tune_cleanup_tol(ps_model *m, const ps_model *const *by, const ps_prepare
         for (size_t c = 1; total && c < nc; c++)
             if (total[c] < total[best])
                 best = c;
-        /* 1 - RI barely sees a crumb, a user does: of the best choice's own borders (its smoothness,
-         * price, joins, flat merge and split) under the other shares, which only merge more or fewer small
-         * pieces, the one within the tolerance that leaves the fewest pieces */
+        /* 1 - RI barely sees a crumb, a user does: the best choice's price, flat merge and split (which
+         * decide what parts there are) under the other shares and face-level smoothnesses (which only
+         * merge small pieces or straighten borders), the one within the tolerance that leaves the fewest
+         * pieces */
         size_t pick = best;
         for (size_t c = 0; total && c < nc; c++)
-            if (c / (NS * NF) == best / (NS * NF) && c % NF == best % NF && total[c] <= total[best] + tolerance &&
+            if (price[c / (NS * NF)] == price[best / (NS * NF)] && c % NF == best % NF && total[c] <= total[best] + tolerance &&
                 (pieces[c] < pieces[pick] || (pieces[c] == pieces[pick] && total[c] < total[pick])))
                 pick = c;
         best = pick;

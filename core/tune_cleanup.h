@@ -12,9 +12,10 @@
 #define PS_CLEANUP_FLAT_DEG {0, 2, 4}
 /* 0: off */
 #define PS_CLEANUP_SPLIT_DEG {0, 5, 8, 12, 18, 30}
-/* A larger share than the best choice's, with the rest of that choice, counts as equally good when its
- * mean 1 - RI is within this of the best; of those, the one that leaves the fewest pieces (mean over the
- * shapes) is kept. Only the share: it merges small pieces and moves no other border (BENCHMARKS.md). */
+/* Another share or face-level smoothness than the best choice's, with its price, flat merge and split,
+ * counts as equally good when its mean 1 - RI is within this of the best; of those, the one that leaves
+ * the fewest pieces (mean over the shapes) is kept. Those two only merge small pieces or straighten
+ * borders; the others decide what parts there are (BENCHMARKS.md, twenty-fifth session). */
 #define PS_CLEANUP_TOLERANCE 0.001
 /* With PS_TUNE_FACE_GAMMA, the face-level smoothness candidates tried under the whole grid. */
 #define PS_CLEANUP_FACE_GAMMA {0.5, 1, 2, 4}
@@ -30,8 +31,9 @@ enum { PS_TUNE_JOINS = 1, PS_TUNE_FACE_GAMMA = 2, PS_TUNE_SEG_PRICE = 4 };
  * smoothness, joins (m->join, replaced: NULL when none helps), share, threshold and split whose segments
  * agree best (mean 1 - RI) with the segments of ref[i] (file-face labels of shape i, any ids); ties keep the
  * earlier choice (smaller price, smoothness, share, threshold, then split). Then, of that choice under the
- * grid's other shares, the one within PS_CLEANUP_TOLERANCE of its mean that leaves the fewest pieces (then
- * the lower mean, the smaller share). *score (may be NULL) gets the kept choice's mean. Shapes run on m->params.threads threads;
+ * grid's other shares and smoothnesses (each smoothness with its own joins), the one within
+ * PS_CLEANUP_TOLERANCE of its mean that leaves the fewest pieces (then the lower mean, the earlier choice).
+ * *score (may be NULL) gets the kept choice's mean. Shapes run on m->params.threads threads;
  * the result does not depend on their number. Errors: PS_EUSAGE for no shapes; those of ps_segment. m is
  * unchanged on error. */
 int ps_tune_cleanup(ps_model *m, const ps_prepared *sh, size_t ns, const uint32_t *const *ref, int what,

@@ -508,47 +508,72 @@ static void make_refs(const ps_model *q, uint32_t **ref)
     }
 }
 
-/* The tuner's choice recomputed the plain way: each shape segmented once with no clean-up, then
- * ps_finish_labels at every point of the grid in the tuner's order, scored and counted face by face; the
- * best mean 1 - RI, then of its flat merge and split under the other shares, within tol of it, the fewest
- * pieces, the lower mean, the earlier point. *plain gets the best mean's point, so a caller can tell whether the tolerance moved the choice. */
+/* The tuner's choice recomputed the plain way: each shape segmented once with no clean-up (at each
+ * face-level smoothness of the grid when `smooth`, else at the model's), then ps_finish_labels at every
+ * point of the grid in the tuner's order, scored and counted face by face; the best mean 1 - RI, then of
+ * its flat merge and split under the other shares and smoothnesses, within tol of it, the fewest pieces,
+ * the lower mean, the earlier point. *plain gets the best mean's point, so a caller can tell whether the
+ * tolerance moved the choice. */
 typedef struct grid_pick {
-    double share, flat, split, score, pieces;
+    double gamma, share, flat, split, score, pieces;
 } grid_pick;
 
-static void cleanup_oracle(const ps_model *m, uint32_t *const *ref, double tol, grid_pick *pick, grid_pick *plain)
+enum { ORACLE_MAX = 4 * 4 * 3 * 6 };
+
+/* the grid's points scored: all[*n] */
+static void cleanup_grid(const ps_model *m, uint32_t *const *ref, int smooth, grid_pick *all, size_t *np_out)
 {
-    static const double shares[] = PS_CLEANUP_SHARES, flats[] = PS_CLEANUP_FLAT_DEG, splits[] = PS_CLEANUP_SPLIT_DEG;
-    enum { NA = sizeof shares / sizeof shares[0], NB = sizeof flats / sizeof flats[0], NC = sizeof splits / sizeof splits[0] };
+    static const double shares[] = PS_CLEANUP_SHARES, flats[] = PS_CLEANUP_FLAT_DEG, splits[] = PS_CLEANUP_SPLIT_DEG,
+                        gammas[] = PS_CLEANUP_FACE_GAMMA;
+    enum {
+        NA = sizeof shares / sizeof shares[0], NB = sizeof flats / sizeof flats[0], NC = sizeof splits / sizeof splits[0],
+        NG = sizeof gammas / sizeof gammas[0]
+    };
     ps_error e;
-    ps_model raw = *m;
-    raw.params.min_segment = 0, raw.params.merge_flat = 0, raw.params.split_crease = 0;
-    uint32_t *rawl[NTRAIN + NTEST], *rs[NTRAIN + NTEST];
+    uint32_t *rs[NTRAIN + NTEST];
     for (int i = 0; i < NTRAIN + NTEST; i++) {
-        size_t nf = sh[i].shape.mesh.nf;
-        rawl[i] = malloc(nf * sizeof **rawl), rs[i] = malloc(nf * sizeof **rs);
-        CHECK_OK(ps_segment(&raw, &sh[i], NULL, NULL, rawl[i], NULL, &e), &e);
+        rs[i] = malloc(sh[i].shape.mesh.nf * sizeof **rs);
         ps_segments_from_labels(&sh[i].shape, ref[i], rs[i]);
     }
-    grid_pick all[NA * NB * NC];
+    _Static_assert(NG * NA * NB * NC <= ORACLE_MAX, "the oracle's grid outgrew its array");
     size_t n = 0;
-    for (int a = 0; a < NA; a++)
-        for (int b = 0; b < NB; b++)
-            for (int c = 0; c < NC; c++, n++) {
-                ps_seg_params q = m->params;
-                q.min_segment = shares[a], q.merge_flat = flats[b] * M_PI / 180, q.split_crease = splits[c] * M_PI / 180;
-                all[n] = (grid_pick){shares[a], flats[b], splits[c], 0, 0};
-                for (int i = 0; i < NTRAIN + NTEST; i++) { /* in shape order, as the tuner sums */
-                    size_t nf = sh[i].shape.mesh.nf;
-                    uint32_t *fl = malloc(nf * sizeof *fl), *seg = malloc(nf * sizeof *seg);
-                    memcpy(fl, rawl[i], nf * sizeof *fl);
-                    CHECK_OK(ps_finish_labels(&sh[i].shape, fl, &q, NULL, &e), &e);
-                    size_t np = ps_segments_from_labels(&sh[i].shape, fl, seg);
-                    all[n].score += ps_rand_index(nf, seg, rs[i]) / (NTRAIN + NTEST);
-                    all[n].pieces += (double)np / (NTRAIN + NTEST);
-                    free(fl), free(seg);
+    for (int g = 0; g < (smooth ? NG : 1); g++) {
+        ps_model raw = *m;
+        raw.params.min_segment = 0, raw.params.merge_flat = 0, raw.params.split_crease = 0;
+        if (smooth)
+            raw.params.face_gamma = gammas[g];
+        uint32_t *rawl[NTRAIN + NTEST];
+        for (int i = 0; i < NTRAIN + NTEST; i++) {
+            rawl[i] = malloc(sh[i].shape.mesh.nf * sizeof **rawl);
+            CHECK_OK(ps_segment(&raw, &sh[i], NULL, NULL, rawl[i], NULL, &e), &e);
+        }
+        for (int a = 0; a < NA; a++)
+            for (int b = 0; b < NB; b++)
+                for (int c = 0; c < NC; c++, n++) {
+                    ps_seg_params q = raw.params;
+                    q.min_segment = shares[a], q.merge_flat = flats[b] * M_PI / 180, q.split_crease = splits[c] * M_PI / 180;
+                    all[n] = (grid_pick){raw.params.face_gamma, shares[a], flats[b], splits[c], 0, 0};
+                    for (int i = 0; i < NTRAIN + NTEST; i++) { /* in shape order, as the tuner sums */
+                        size_t nf = sh[i].shape.mesh.nf;
+                        uint32_t *fl = malloc(nf * sizeof *fl), *seg = malloc(nf * sizeof *seg);
+                        memcpy(fl, rawl[i], nf * sizeof *fl);
+                        CHECK_OK(ps_finish_labels(&sh[i].shape, fl, &q, NULL, &e), &e);
+                        size_t np = ps_segments_from_labels(&sh[i].shape, fl, seg);
+                        all[n].score += ps_rand_index(nf, seg, rs[i]) / (NTRAIN + NTEST);
+                        all[n].pieces += (double)np / (NTRAIN + NTEST);
+                        free(fl), free(seg);
+                    }
                 }
-            }
+        for (int i = 0; i < NTRAIN + NTEST; i++)
+            free(rawl[i]);
+    }
+    for (int i = 0; i < NTRAIN + NTEST; i++)
+        free(rs[i]);
+    *np_out = n;
+}
+
+static void oracle_pick(const grid_pick *all, size_t n, double tol, grid_pick *pick, grid_pick *plain)
+{
     size_t best = 0, k = 0;
     for (size_t c = 1; c < n; c++)
         if (all[c].score < all[best].score)
@@ -559,19 +584,17 @@ static void cleanup_oracle(const ps_model *m, uint32_t *const *ref, double tol, 
             (all[c].pieces < all[k].pieces || (all[c].pieces == all[k].pieces && all[c].score < all[k].score)))
             k = c;
     *pick = all[k], *plain = all[best];
-    for (int i = 0; i < NTRAIN + NTEST; i++)
-        free(rawl[i]), free(rs[i]);
 }
 
 static int same_pick(const ps_model *m, const grid_pick *g)
 {
-    return m->params.min_segment == g->share && fabs(m->params.merge_flat * 180 / M_PI - g->flat) < 1e-9 &&
-           fabs(m->params.split_crease * 180 / M_PI - g->split) < 1e-9;
+    return m->params.face_gamma == g->gamma && m->params.min_segment == g->share &&
+           fabs(m->params.merge_flat * 180 / M_PI - g->flat) < 1e-9 && fabs(m->params.split_crease * 180 / M_PI - g->split) < 1e-9;
 }
 
 /* The tuner against the oracle on references from three clean-ups of the model and on the ground truth, at
- * no tolerance, the default and a wide one; the wide one must move the choice somewhere, or the check of
- * the rule would prove nothing. */
+ * no tolerance, the default and a wide one, with the model's smoothness and choosing it too; the wide one
+ * must move the choice somewhere in each, or the check of the rule would prove nothing. */
 static void tune_cleanup_oracle(void)
 {
     ps_model m;
@@ -583,7 +606,7 @@ static void tune_cleanup_oracle(void)
     /* the last: the ground truth, which no clean-up reproduces */
     static const double cases[][3] = {{0.001, 0, 0}, {0.005, 2, 5}, {0.02, 4, 0}, {-1, 0, 0}};
     const double tols[] = {0, PS_CLEANUP_TOLERANCE, 0.02};
-    int moved = 0;
+    int moved[2] = {0, 0};
     for (size_t t = 0; t < sizeof cases / sizeof cases[0]; t++) {
         ps_model q = m;
         q.params.min_segment = cases[t][0], q.params.merge_flat = cases[t][1] * M_PI / 180;
@@ -595,29 +618,37 @@ static void tune_cleanup_oracle(void)
             ref[i] = malloc(sh[i].shape.mesh.nf * sizeof **ref);
             memcpy(ref[i], gt[i], sh[i].shape.mesh.nf * sizeof **ref);
         }
-        for (size_t u = 0; u < sizeof tols / sizeof tols[0]; u++) {
-            grid_pick want, plain;
-            cleanup_oracle(&m, ref, tols[u], &want, &plain);
-            ps_model t1 = m;
-            double score = 1;
-            CHECK_OK(ps_tune_cleanup_tol(&t1, NULL, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, tols[u], &score, &e), &e);
-            printf("  references %zu, tolerance %g: best %g, %g, %g (1-RI %.4g, %.3g pieces); kept %g, %g, %g "
-                   "(1-RI %.4g, %.3g pieces)\n", t, tols[u], plain.share, plain.flat, plain.split, plain.score,
-                   plain.pieces, want.share, want.flat, want.split, want.score, want.pieces);
-            CHECK(same_pick(&t1, &want) && score == want.score);
-            CHECK(want.score <= plain.score + tols[u] && want.pieces <= plain.pieces);
-            if (tols[u] == PS_CLEANUP_TOLERANCE) { /* the default is what the plain entry point keeps */
-                ps_model t2 = m;
-                double s2 = 2;
-                CHECK_OK(ps_tune_cleanup(&t2, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, 0, &s2, &e), &e);
-                CHECK(same_pick(&t2, &want) && s2 == score);
+        for (int smooth = 0; smooth < 2; smooth++) {
+            static grid_pick all[ORACLE_MAX];
+            size_t n = 0;
+            cleanup_grid(&m, ref, smooth, all, &n);
+            for (size_t u = 0; u < sizeof tols / sizeof tols[0]; u++) {
+                grid_pick want, plain;
+                oracle_pick(all, n, tols[u], &want, &plain);
+                int what = smooth ? PS_TUNE_FACE_GAMMA : 0;
+                ps_model t1 = m;
+                double score = 1;
+                CHECK_OK(ps_tune_cleanup_tol(&t1, NULL, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, what, tols[u],
+                                             &score, &e), &e);
+                printf("  references %zu, %s, tolerance %g: best %g, %g, %g, %g (1-RI %.4g, %.3g pieces); kept %g, %g, "
+                       "%g, %g (1-RI %.4g, %.3g pieces)\n", t, smooth ? "smoothness tuned" : "smoothness kept", tols[u],
+                       plain.gamma, plain.share, plain.flat, plain.split, plain.score, plain.pieces, want.gamma, want.share,
+                       want.flat, want.split, want.score, want.pieces);
+                CHECK(same_pick(&t1, &want) && score == want.score);
+                CHECK(want.score <= plain.score + tols[u] && want.pieces <= plain.pieces);
+                if (tols[u] == PS_CLEANUP_TOLERANCE) { /* the default is what the plain entry point keeps */
+                    ps_model t2 = m;
+                    double s2 = 2;
+                    CHECK_OK(ps_tune_cleanup(&t2, sh, NTRAIN + NTEST, (const uint32_t *const *)ref, what, &s2, &e), &e);
+                    CHECK(same_pick(&t2, &want) && s2 == score);
+                }
+                moved[smooth] += want.pieces < plain.pieces;
             }
-            moved += want.pieces < plain.pieces;
         }
         for (int i = 0; i < NTRAIN + NTEST; i++)
             free(ref[i]);
     }
-    CHECK(moved > 0);
+    CHECK(moved[0] > 0 && moved[1] > 0);
     ps_model_free(&m);
 }
 
