@@ -347,10 +347,12 @@ int ps_tune_cleanup_tol(ps_model *m, const ps_model *const *by, const ps_prepare
          * merge small pieces or straighten borders), the one within the tolerance that leaves the fewest
          * pieces */
         size_t pick = best;
-        for (size_t c = 0; total && c < nc; c++)
-            if (price[c / (NS * NF)] == price[best / (NS * NF)] && c % NF == best % NF && total[c] <= total[best] + tolerance &&
+        for (size_t c = 0; total && c < nc; c++) {
+            int same_parts = price[c / (NS * NF)] == price[best / (NS * NF)] && c % NF == best % NF;
+            if (same_parts && total[c] <= total[best] + tolerance &&
                 (pieces[c] < pieces[pick] || (pieces[c] == pieces[pick] && total[c] < total[pick])))
                 pick = c;
+        }
         best = pick;
         if (total) {
             size_t g = best / (NS * NF), ab = best % (NS * NF);

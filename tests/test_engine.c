@@ -526,7 +526,8 @@ static void cleanup_grid(const ps_model *m, uint32_t *const *ref, int smooth, gr
     static const double shares[] = PS_CLEANUP_SHARES, flats[] = PS_CLEANUP_FLAT_DEG, splits[] = PS_CLEANUP_SPLIT_DEG,
                         gammas[] = PS_CLEANUP_FACE_GAMMA;
     enum {
-        NA = sizeof shares / sizeof shares[0], NB = sizeof flats / sizeof flats[0], NC = sizeof splits / sizeof splits[0],
+        NA = sizeof shares / sizeof shares[0], NB = sizeof flats / sizeof flats[0],
+        NC = sizeof splits / sizeof splits[0],
         NG = sizeof gammas / sizeof gammas[0]
     };
     ps_error e;
@@ -551,7 +552,8 @@ static void cleanup_grid(const ps_model *m, uint32_t *const *ref, int smooth, gr
             for (int b = 0; b < NB; b++)
                 for (int c = 0; c < NC; c++, n++) {
                     ps_seg_params q = raw.params;
-                    q.min_segment = shares[a], q.merge_flat = flats[b] * M_PI / 180, q.split_crease = splits[c] * M_PI / 180;
+                    q.min_segment = shares[a], q.merge_flat = flats[b] * M_PI / 180;
+                    q.split_crease = splits[c] * M_PI / 180;
                     all[n] = (grid_pick){raw.params.face_gamma, shares[a], flats[b], splits[c], 0, 0};
                     for (int i = 0; i < NTRAIN + NTEST; i++) { /* in shape order, as the tuner sums */
                         size_t nf = sh[i].shape.mesh.nf;
@@ -589,7 +591,8 @@ static void oracle_pick(const grid_pick *all, size_t n, double tol, grid_pick *p
 static int same_pick(const ps_model *m, const grid_pick *g)
 {
     return m->params.face_gamma == g->gamma && m->params.min_segment == g->share &&
-           fabs(m->params.merge_flat * 180 / M_PI - g->flat) < 1e-9 && fabs(m->params.split_crease * 180 / M_PI - g->split) < 1e-9;
+           fabs(m->params.merge_flat * 180 / M_PI - g->flat) < 1e-9 &&
+           fabs(m->params.split_crease * 180 / M_PI - g->split) < 1e-9;
 }
 
 /* The tuner against the oracle on references from three clean-ups of the model and on the ground truth, at
