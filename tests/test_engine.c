@@ -2,9 +2,9 @@
  * deterministic (any thread count), predictions beat the trivial one-segment answer, the model file
  * round-trips and refuses truncated, corrupt, foreign and newer files; an ensemble predicts its members' mean; a training shape's face level keeps
  * its patch labels without smoothness and never raises the energy with it; the clean-up tuner recovers a
- * clean-up that produced its references exactly and leaves the network alone, keeps what a plain recomputation
- * of its grid keeps (the best mean, then the share within a tolerance of it that leaves the fewest pieces), and likewise label joins and a
- * face-level smoothness; cross-validation folds never see their own shapes, the tuner scores shapes
+ * clean-up that produced its references exactly and leaves the network alone, keeps what a plain
+ * recomputation of its grid keeps (the best mean, then the share and smoothness within a tolerance of it
+ * that leave the fewest pieces), and likewise label joins and a face-level smoothness; cross-validation folds never see their own shapes, the tuner scores shapes
  * segmented by their folds exactly, and a model adopting the folds' networks predicts the ensemble's mean;
  * the folds' tuning as `train --tune-folds` runs it scores what it reports and no worse than no tuning. */
 #include "testlib.h"
@@ -508,19 +508,19 @@ static void make_refs(const ps_model *q, uint32_t **ref)
     }
 }
 
-/* The tuner's choice recomputed the plain way: each shape segmented once with no clean-up (at each
- * face-level smoothness of the grid when `smooth`, else at the model's), then ps_finish_labels at every
- * point of the grid in the tuner's order, scored and counted face by face; the best mean 1 - RI, then of
- * its flat merge and split under the other shares and smoothnesses, within tol of it, the fewest pieces,
- * the lower mean, the earlier point. *plain gets the best mean's point, so a caller can tell whether the
- * tolerance moved the choice. */
+/* The tuner's choice recomputed the plain way. cleanup_grid segments each shape once with no clean-up (at
+ * each face-level smoothness of the grid when `smooth`, else at the model's), then runs ps_finish_labels at
+ * every point of the grid in the tuner's order, scored and counted face by face. oracle_pick takes the best
+ * mean 1 - RI, then of its flat merge and split under the other shares and smoothnesses, within tol of it,
+ * the fewest pieces, the lower mean, the earlier point; *plain gets the best mean's point, so a caller can
+ * tell whether the tolerance moved the choice. */
 typedef struct grid_pick {
     double gamma, share, flat, split, score, pieces;
 } grid_pick;
 
-enum { ORACLE_MAX = 4 * 4 * 3 * 6 };
+enum { ORACLE_MAX = 4 * 4 * 3 * 6 }; /* smoothnesses x shares x flat thresholds x splits */
 
-/* the grid's points scored: all[*n] */
+/* all[*np_out]: the grid's points, scored */
 static void cleanup_grid(const ps_model *m, uint32_t *const *ref, int smooth, grid_pick *all, size_t *np_out)
 {
     static const double shares[] = PS_CLEANUP_SHARES, flats[] = PS_CLEANUP_FLAT_DEG, splits[] = PS_CLEANUP_SPLIT_DEG,
