@@ -208,7 +208,7 @@ const ps_command cmd_segment = {
     "DEG cuts segments along closed loops of edges more concave than DEG (0 turns each off). Bench-tuned\n"
     "models may keep pieces down to 0.1 % of the surface, which 1-RI rewards; a larger share leaves fewer,\n"
     "larger pieces, and can merge small real parts away (on PSB, --min-segment 0.01 gives 8.5 pieces a test\n"
-    "shape against 11.6, at test 1-RI 0.093 against 0.090, most of the loss Table's).\n",
+    "shape against 10.3, at test 1-RI 0.093 against 0.090, most of the loss Table's).\n",
     run,
     NULL,
 };
