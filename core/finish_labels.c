@@ -2,7 +2,6 @@
  * through: crease split, flat-border merge, small-segment merge, with each face's label kept apart from the
  * segments' ids. */
 #include "segmenter.h"
-#include "bend_angle.h"
 #include "merge_flat.h"
 #include "split_creases.h"
 
@@ -33,7 +32,7 @@ int ps_finish_labels(const ps_shape *s, uint32_t *labels, const ps_seg_params *p
                 origin[labels[f] - top - 1] = semantic[f];
     }
     if (rc == PS_OK && p->merge_flat > 0)
-        rc = ps_merge_flat_borders(s, labels, ps_bend_angle(s->mesh.nt, p->train_tri_lo, p->train_tri_hi, p->merge_flat), err);
+        rc = ps_merge_flat_borders(s, labels, p->merge_flat, err);
     if (rc == PS_OK && p->min_segment > 0)
         rc = ps_merge_small_segments(s, labels, p->min_segment, err);
     /* the merges only hand a segment an id some other segment has, so every id is still a label or a piece */

@@ -87,7 +87,6 @@ int ps_model_write(const ps_model *m, const char *path, ps_error *err)
     for (uint32_t l = 0; l < m->k; l++) /* the clean-up's label joins: each label's output label */
         put_u32(&b, m->join ? m->join[l] : l);
     put_f64(&b, p->seg_price);
-    put_u32(&b, p->train_tri_lo), put_u32(&b, p->train_tri_hi);
     if (b.bad) {
         free(b.p);
         return ps_fail(err, PS_EFAIL, "out of memory writing the model");
@@ -128,14 +127,14 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     }
     memcpy(&ver, raw + 8, 4);
     memcpy(&plen, raw + 12, 8);
-    if (ver >= 5 && ver < 11) { /* their networks read three (5-8) or four (9, 10) descriptors */
+    if (ver >= 5 && ver < PS_MODEL_VERSION) { /* their networks read three (5-8) or four (9, 10) descriptors */
         free(raw);
         return ps_fail(err, PS_EINPUT,
                        "%s: model format version %u, trained on %s descriptors; this peakseg reads version %u "
                        "(five, with the tube): train it again",
                        path, ver, ver < 9 ? "three" : "four", PS_MODEL_VERSION);
     }
-    if (ver != 11 && ver != PS_MODEL_VERSION) { /* 11 is 12 without the training resolutions */
+    if (ver != PS_MODEL_VERSION) {
         free(raw);
         return ps_fail(err, PS_EINPUT, "%s: model format version %u; this peakseg reads version %u", path, ver,
                        PS_MODEL_VERSION);
@@ -246,12 +245,8 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     else
         free(join);
     p->seg_price = get_f64(&b);
-    p->train_tri_lo = p->train_tri_hi = 0;
-    if (ver >= 12)
-        p->train_tri_lo = get_u32(&b), p->train_tri_hi = get_u32(&b);
-    int range_ok = p->train_tri_lo <= p->train_tri_hi && (p->train_tri_lo == 0) == (p->train_tri_hi == 0);
     int price_ok = p->seg_price >= 0 && p->seg_price <= 1e6; /* ps_seg_params_check's range */
-    if (b.bad || b.at != b.n || !finite || !joins_ok || !price_ok || !range_ok) {
+    if (b.bad || b.at != b.n || !finite || !joins_ok || !price_ok) {
         free(raw);
         ps_model_free(m);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (payload does not match its shape)", path);

@@ -52,8 +52,6 @@ int ps_seg_params_check(const ps_seg_params *p, ps_error *err)
                       : !(p->min_segment >= 0 && p->min_segment <= 0.5)    ? "min-segment"
                       : !(p->merge_flat >= 0 && p->merge_flat <= 2)        ? "merge-flat"
                       : !(p->split_crease >= 0 && p->split_crease <= 3.15) ? "split-crease"
-                      : p->train_tri_lo > p->train_tri_hi || (p->train_tri_lo == 0) != (p->train_tri_hi == 0)
-                          ? "training triangle counts"
                       : !(p->seg_price >= 0 && p->seg_price <= 1e6)        ? "segment-price"
                       : !(p->prior_weight >= 0 && p->prior_weight <= 100)  ? "prior-weight"
                       : p->context < 0 || p->context > 1                   ? "context"

@@ -36,8 +36,6 @@ typedef struct ps_seg_params {
     int self_prior;      /* 1: a new shape's own density peaks, matched to the network's labels, act as P_sdpc */
     int nets;            /* networks whose probabilities are averaged (1..PS_MAX_NETS; training trains at most
                           * PS_TRAIN_NETS, the rest a model adopts: ensemble.h), default 1 */
-    uint32_t train_tri_lo, train_tri_hi; /* the fewest and most triangles of the shapes a model trained on (0, 0:
-                          * unknown); the flat merge reads its threshold as at the nearer end beyond them (bend_angle.h) */
     int tune_folds;      /* after training (train, the workstation; not in the model file): 0 off, or F >= 2
                           * cross-validation folds of `nets` networks each, on whose segmentations of the
                           * training shapes the clean-up is tuned, and whose networks then join the model's

@@ -193,12 +193,6 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
             ps__net_input(&sh[s].pg, p->context, sh[s].pg.feat + i * dim, i, xm + (j->offset[s] + i) * in);
     out->k = (uint32_t)k;
     out->params = *p;
-    out->params.train_tri_lo = out->params.train_tri_hi = 0;
-    for (size_t s = 0; s < j->ns; s++) { /* the resolutions the clean-up is tuned at (bend_angle.h) */
-        uint32_t t = sh[s].shape.mesh.nt > UINT32_MAX ? UINT32_MAX : (uint32_t)sh[s].shape.mesh.nt;
-        out->params.train_tri_lo = s == 0 || t < out->params.train_tri_lo ? t : out->params.train_tri_lo;
-        out->params.train_tri_hi = t > out->params.train_tri_hi ? t : out->params.train_tri_hi;
-    }
     out->feat_sigma = feature_sigma(sh, j->ns);
     double *w = malloc((n + 1) * sizeof *w), *pm = malloc((n * k + 1) * sizeof *pm);
     double *un = malloc((n * k + 1) * sizeof *un);

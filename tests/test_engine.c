@@ -271,9 +271,6 @@ static void end_to_end(void)
     CHECK(r.params.patches == a.params.patches && r.params.lambda == a.params.lambda && r.feat_sigma == a.feat_sigma);
     CHECK(r.params.prior_weight == a.params.prior_weight && r.params.merge_flat == a.params.merge_flat);
     CHECK(r.params.split_crease == 0.25 && r.params.seg_price == 7.5);
-    /* the training shapes' resolutions, which the flat merge's threshold is read at (bend_angle.h) */
-    CHECK(a.params.train_tri_lo > 0 && a.params.train_tri_lo <= a.params.train_tri_hi);
-    CHECK(r.params.train_tri_lo == a.params.train_tri_lo && r.params.train_tri_hi == a.params.train_tri_hi);
     ps_model_free(&r);
     FILE *f = fopen(path, "rb");
     fseek(f, 0, SEEK_END);
@@ -282,23 +279,6 @@ static void end_to_end(void)
     unsigned char *raw = malloc((size_t)len);
     CHECK(fread(raw, 1, (size_t)len, f) == (size_t)len);
     fclose(f);
-    { /* a version 11 file is the payload without the two counts: it reads, with no range known */
-        unsigned char *old = malloc((size_t)len);
-        memcpy(old, raw, (size_t)len - 16); /* header and payload but its last 8 bytes */
-        uint32_t v11 = 11;
-        uint64_t plen = (uint64_t)len - 28 - 8, h = 0xcbf29ce484222325ull;
-        memcpy(old + 8, &v11, 4), memcpy(old + 12, &plen, 8);
-        for (uint64_t i = 0; i < plen; i++)
-            h = (h ^ old[20 + i]) * 0x100000001b3ull;
-        memcpy(old + 20 + plen, &h, 8);
-        f = fopen(path, "wb");
-        fwrite(old, 1, (size_t)(28 + plen), f);
-        fclose(f);
-        CHECK_OK(ps_model_read(path, &r, &e), &e);
-        CHECK(r.params.train_tri_lo == 0 && r.params.train_tri_hi == 0 && r.k == a.k);
-        ps_model_free(&r);
-        free(old);
-    }
     struct { long cut; long flip; unsigned version; const char *expect; } cases[] = {
         {len / 2, -1, 0, "truncated"}, {len, len / 2, 0, "corrupt"}, {len, 0, 0, "not a peakseg model"},
         {len, -1, 99, "model format version 99"}, {10, -1, 0, "truncated"}};

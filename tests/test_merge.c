@@ -4,15 +4,12 @@
  * border, stay). Random labellings with many tiny pieces on a sphere and on two separate components, and a
  * tube's ring between two halves of one label; the results must be identical, and a piece may stay under
  * the threshold only alone on its component or between large pieces of each neighbour's label. One merge
- * through rising thresholds gives each threshold's result. The flat-border merge against its own
- * recomputation, and across resolutions: a torus's halves merge at the same thresholds at 9K and 37K
- * triangles. */
+ * through rising thresholds gives each threshold's result. */
 #include "testlib.h"
 
 #include <math.h>
 #include <string.h>
 
-#include "../core/bend_angle.h"
 #include "../core/merge_flat.h"
 #include "../core/merge_small.h"
 #include "../core/metrics.h"
@@ -293,85 +290,10 @@ static void flat_merge_equals_reference(void)
     flat_case(&m, 0, 1, 0); /* nothing is below 0: unchanged */
 }
 
-/* A torus cut into two halves across its tube: each border runs round the tube, concave on the inner half,
- * where an edge turns by its share of the ring's bend. At twice the resolution each way an edge turns half
- * as much, so the per-edge threshold a model tuned on the coarse torus would merge the halves of the fine
- * one where it does not merge the coarse one's; read as at the tuned resolution, every threshold decides
- * alike on both. */
-static double halves_concavity(const ps_shape *s, const uint32_t *lab)
-{
-    const ps_mesh *m = &s->mesh;
-    double len = 0, conc = 0;
-    for (size_t t = 0; t < m->nt; t++)
-        for (uint32_t j = s->topo.adj_start[t]; j < s->topo.adj_start[t + 1]; j++) {
-            uint32_t u = s->topo.adj_tri[j], e = s->topo.adj_edge[j];
-            if (u <= t || lab[m->tri_face[t]] == lab[m->tri_face[u]])
-                continue;
-            double l = v3_dist(m->v + 3 * (size_t)s->topo.edge_v[2 * e], m->v + 3 * (size_t)s->topo.edge_v[2 * e + 1]);
-            len += l, conc += l * (s->geom.dihedral[j] < 0 ? -s->geom.dihedral[j] : 0);
-        }
-    return conc / len;
-}
-
-static void flat_merge_resolution(void)
-{
-    /* the scale itself: the angle inside the range or with none known, sqrt(end / nt) outside, held at 1/2..2 */
-    CHECK(ps_bend_angle(5000, 0, 0, 0.1) == 0.1 && ps_bend_angle(5000, 4000, 9000, 0.1) == 0.1);
-    CHECK(fabs(ps_bend_angle(36000, 4000, 9000, 0.1) - 0.05) < 1e-15);
-    CHECK(fabs(ps_bend_angle(2000, 4000, 9000, 0.1) - 0.1 * sqrt(2.0)) < 1e-15);
-    CHECK(ps_bend_angle(90000, 4000, 9000, 0.1) == 0.05 && ps_bend_angle(100, 4000, 9000, 0.1) == 0.2);
-    const int nu[2] = {96, 192}, nv[2] = {48, 96}; /* 9,216 and 36,864 triangles */
-    ps_shape s[2];
-    uint32_t *lab[2], *work[2], *sg[2];
-    double conc[2];
-    ps_error e;
-    for (int r = 0; r < 2; r++) {
-        ps_mesh m;
-        shape_torus(&m, 2.0, 0.7, nu[r], nv[r]);
-        CHECK_OK(ps_shape_from_mesh(&m, &s[r], &e), &e);
-        size_t nf = s[r].mesh.nf;
-        lab[r] = malloc(nf * sizeof *lab[r]), work[r] = malloc(nf * sizeof *work[r]), sg[r] = malloc(nf * sizeof *sg[r]);
-        for (size_t t = 0; t < s[r].mesh.nt; t++)
-            lab[r][s[r].mesh.tri_face[t]] = s[r].geom.centroid[3 * t + 1] < 0;
-        CHECK(ps_segments_from_labels(&s[r], lab[r], sg[r]) == 2);
-        conc[r] = halves_concavity(&s[r], lab[r]);
-    }
-    /* the surface's bend, read per edge: analytically (2 pi / nu) / pi on average round the tube */
-    CHECK(fabs(conc[0] - 2.0 / nu[0]) < 0.05 * conc[0] && fabs(conc[1] - 2.0 / nu[1]) < 0.05 * conc[1]);
-    ps_seg_params p;
-    ps_seg_params_default(&p);
-    p.min_segment = 0, p.split_crease = 0;
-    p.train_tri_lo = p.train_tri_hi = (uint32_t)s[0].mesh.nt; /* tuned on the coarse torus */
-    int merged[2] = {0, 0}, differ = 0;
-    for (double deg = 0.2; deg < 4; deg *= 1.05) {
-        p.merge_flat = deg * M_PI / 180;
-        for (int r = 0; r < 2; r++) {
-            memcpy(work[r], lab[r], s[r].mesh.nf * sizeof *work[r]);
-            CHECK_OK(ps_finish_labels(&s[r], work[r], &p, NULL, &e), &e);
-            merged[r] = ps_segments_from_labels(&s[r], work[r], sg[r]) == 1;
-        }
-        CHECK(merged[0] == merged[1]);
-        /* the per-edge reading would have split them: the coarse border reads concave, the fine one flat */
-        differ += conc[1] < p.merge_flat && !(conc[0] < p.merge_flat);
-    }
-    CHECK(merged[0] && merged[1] && differ > 0);
-    /* and it does, with no training resolutions known: the plain merge at a threshold between the two */
-    p.merge_flat = 0.5 * (conc[0] + conc[1]), p.train_tri_lo = p.train_tri_hi = 0;
-    for (int r = 0; r < 2; r++) {
-        memcpy(work[r], lab[r], s[r].mesh.nf * sizeof *work[r]);
-        CHECK_OK(ps_finish_labels(&s[r], work[r], &p, NULL, &e), &e);
-        merged[r] = ps_segments_from_labels(&s[r], work[r], sg[r]) == 1;
-    }
-    CHECK(!merged[0] && merged[1]);
-    for (int r = 0; r < 2; r++)
-        free(lab[r]), free(work[r]), free(sg[r]), ps_shape_free(&s[r]);
-}
-
 int main(void)
 {
     RUN(merge_equals_reference);
     RUN(ring_between_halves);
     RUN(flat_merge_equals_reference);
-    RUN(flat_merge_resolution);
     TEST_END();
 }
