@@ -380,6 +380,17 @@ else
     # a second workstation on the same session (another SSH login, say) is refused, naming the first; the
     # first goes on (and after its kill -9 below, the session opens again: the kernel drops the lock)
     pid=$(pgrep -f "^$P label $T/cat --session $R" | head -1)
+    # while the workstation is up its stdout is /dev/null and the screen has a descriptor of its own, so a
+    # library that prints on stdout (METIS does, on some small uneven meshes) cannot write over the screen
+    stdout_parked() {
+        local tty f
+        tty=$(readlink "/proc/$pid/fd/0") && [ "$(readlink "/proc/$pid/fd/1")" = /dev/null ] || return 1
+        for f in /proc/"$pid"/fd/*; do
+            [ "${f##*/}" -gt 2 ] && [ "$(readlink "$f")" = "$tty" ] && return 0
+        done
+        return 1
+    }
+    expect tmux-stdout-parked "stdout_parked"
     printf 'q' >"$T/keys2"
     printf 'kept' >"$T/rec-kept"
     "$P" label --session "$R" --headless 80x24 --keys "$T/keys2" --record "$T/rec-kept" >"$T/second.out" 2>&1

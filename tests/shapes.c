@@ -178,6 +178,25 @@ void shape_cylinder(ps_mesh *m, double r, double len, int nu, int nl)
     finish(&b, m);
 }
 
+void shape_graded_disk(ps_mesh *m, int rings, int sectors, double growth)
+{
+    mb b = {0};
+    addv(&b, 0, 0, 0);
+    for (int i = 0; i < rings; i++)
+        for (int k = 0; k < sectors; k++) {
+            double r = pow(growth, i), w = 2 * M_PI * k / sectors;
+            addv(&b, r * cos(w), r * sin(w), 0);
+        }
+    for (int k = 0; k < sectors; k++)
+        addt(&b, 0, (uint32_t)(1 + k), (uint32_t)(1 + (k + 1) % sectors));
+    for (int i = 0; i + 1 < rings; i++)
+        for (int k = 0; k < sectors; k++) {
+            uint32_t a = (uint32_t)(1 + i * sectors + k), e = (uint32_t)(1 + i * sectors + (k + 1) % sectors);
+            addt(&b, a, a + (uint32_t)sectors, e + (uint32_t)sectors), addt(&b, a, e + (uint32_t)sectors, e);
+        }
+    finish(&b, m);
+}
+
 void shape_box_grid(ps_mesh *m, double lx, double ly, double lz, int per_unit)
 {
     /* six grids; shared border vertices are deduplicated by exact position */

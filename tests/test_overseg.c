@@ -3,6 +3,7 @@
 #include "shapes.h"
 #include "testlib.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "../core/demo/creature.h"
@@ -63,9 +64,49 @@ static void small_cases(void)
     ps_shape_free(&s);
 }
 
+/* Few triangles a patch and areas spanning 10^6: area weights leave METIS most parts empty (289 patches of
+ * 750 on this disk), and the count is made up by partitioning again by triangle count */
+static void uneven_small_mesh(void)
+{
+    ps_mesh m;
+    shape_graded_disk(&m, 25, 80, 1.35);
+    ps_shape s;
+    ps_error e;
+    CHECK_OK(ps_shape_from_mesh(&m, &s, &e), &e);
+    size_t nt = s.mesh.nt, np = 0, np2 = 0;
+    double amin = INFINITY, amax = 0;
+    for (size_t t = 0; t < nt; t++)
+        amin = fmin(amin, s.geom.area[t]), amax = fmax(amax, s.geom.area[t]);
+    printf("  %zu triangles, areas %.3g..%.3g\n", nt, amin, amax);
+    CHECK(nt == 3920 && amax / amin > 1e6);
+    uint32_t *patch = malloc(nt * sizeof *patch), *again = malloc(nt * sizeof *again);
+    CHECK_OK(ps_overseg(&s, 750, patch, &np, &e), &e);
+    printf("  %zu patches of 750 asked\n", np);
+    CHECK(np >= 700 && np <= 800);
+    CHECK(ps_patches_make_connected(&s, patch, np) == np);
+    CHECK_OK(ps_overseg(&s, 750, again, &np2, &e), &e);
+    CHECK(np2 == np && memcmp(patch, again, nt * sizeof *patch) == 0);
+    free(patch), free(again);
+    ps_shape_free(&s);
+    /* 760 triangles for 750 patches: METIS fills 148 by area, and by count stays further from 750 than one
+     * triangle a patch (760) */
+    shape_graded_disk(&m, 10, 40, 1.5);
+    CHECK_OK(ps_shape_from_mesh(&m, &s, &e), &e);
+    nt = s.mesh.nt;
+    patch = malloc(nt * sizeof *patch);
+    CHECK_OK(ps_overseg(&s, 750, patch, &np, &e), &e);
+    printf("  %zu triangles -> %zu patches of 750 asked\n", nt, np);
+    CHECK(nt == 760 && np == nt);
+    for (size_t t = 0; t < nt; t++)
+        CHECK(patch[t] == t);
+    free(patch);
+    ps_shape_free(&s);
+}
+
 int main(void)
 {
     RUN(creature_patches);
+    RUN(uneven_small_mesh);
     RUN(small_cases);
     TEST_END();
 }

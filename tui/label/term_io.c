@@ -3,6 +3,7 @@
 #include "term_io.h"
 
 #include <curses.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -27,8 +28,24 @@ int lb_term_open_tty(lb_term *t, char *msg, size_t cap)
         snprintf(msg, cap, "label needs a terminal on stdin and stdout (or --headless WxH for scripted runs)");
         return -1;
     }
-    SCREEN *s = newterm(NULL, stdout, stdin);
+    /* ncurses draws through its own descriptor for the terminal, and fd 1 points at /dev/null until
+     * lb_term_close: a library that prints on stdout (METIS does, on some small uneven meshes) would
+     * otherwise write over the screen. Without the spare descriptors, ncurses uses stdout as it is. */
+    fflush(stdout);
+    int tfd = dup(1), nul = open("/dev/null", O_WRONLY);
+    FILE *tout = tfd >= 0 && nul >= 0 ? fdopen(tfd, "w") : NULL;
+    if (tout && dup2(nul, 1) >= 0) {
+        t->out = tout, t->stdout_moved = 1;
+    } else if (tout) {
+        fclose(tout);
+    } else if (tfd >= 0) {
+        close(tfd);
+    }
+    if (nul >= 0)
+        close(nul);
+    SCREEN *s = newterm(NULL, t->out ? t->out : stdout, stdin);
     if (!s) {
+        lb_term_close(t);
         snprintf(msg, cap, "cannot start the terminal (TERM=%s unknown to terminfo?)", getenv("TERM") ? getenv("TERM") : "");
         return -1;
     }
@@ -211,6 +228,10 @@ void lb_term_close(lb_term *t)
     }
     if (t->vt)
         vterm_free(t->vt);
+    if (t->stdout_moved) {
+        fflush(stdout); /* what a library printed meanwhile goes to /dev/null, not to the restored stdout */
+        dup2(fileno(t->out), 1);
+    }
     if (t->out)
         fclose(t->out);
     if (t->in)

@@ -10,7 +10,8 @@
 
 typedef struct lb_term {
     int headless;
-    void *screen; /* SCREEN * */
+    int stdout_moved; /* tty: fd 1 is /dev/null while open; out is the terminal's own descriptor */
+    void *screen;     /* SCREEN * */
     FILE *out, *in;
     void *vt;     /* VTerm * */
     int w, h;
