@@ -32,7 +32,7 @@ int lb_term_open_tty(lb_term *t, char *msg, size_t cap)
      * lb_term_close: a library that prints on stdout (METIS does, on some small uneven meshes) would
      * otherwise write over the screen. Without the spare descriptors, ncurses uses stdout as it is. */
     fflush(stdout);
-    int tfd = dup(1), nul = open("/dev/null", O_WRONLY);
+    int tfd = fcntl(1, F_DUPFD_CLOEXEC, 3), nul = open("/dev/null", O_WRONLY | O_CLOEXEC);
     FILE *tout = tfd >= 0 && nul >= 0 ? fdopen(tfd, "w") : NULL;
     if (tout && dup2(nul, 1) >= 0) {
         t->out = tout, t->stdout_moved = 1;
