@@ -357,6 +357,9 @@ else
     waitfor() { # waitfor PATTERN: up to 60 s for the pane to show it
         for _ in $(seq 600); do tm capture-pane -p -t t >"$T/pane" 2>/dev/null; grep -q "$1" "$T/pane" && return 0; sleep 0.1; done
         echo "waited 60 s for '$1'; the pane shows:"; cat "$T/pane"
+        # what a rare timeout needs for a diagnosis: is the session there, and what are the workstations doing
+        echo "tmux sessions:"; tm list-sessions 2>&1
+        echo "peakseg processes:"; ps -o pid,stat,wchan:24,etime,args -C "$(basename "$P")" 2>&1
         return 1
     }
     until_pane() { # until_pane CHECK...: up to 60 s for a fresh capture of the pane to pass CHECK
@@ -409,7 +412,7 @@ else
     expect resume-after-kill "grep -q '1/6 labeled' '$T/k1' && grep -q ' accept ' '$R/history.log'"
     tm kill-session -t t
     tm -f /dev/null new-session -d -s t -x 100 -y 30 "env LANG=C.UTF-8 TERM=tmux-256color $P label --session $R; echo EXITED \$?; sleep 30"
-    waitfor 'joint graph' >/dev/null
+    waitfor 'joint graph' || echo "(the workstation was not up before SIGTERM)"
     pid=$(pgrep -f "^$P label --session $R" | head -1)
     kill -TERM "$pid"
     expect tmux-sigterm-restores "waitfor 'EXITED 143' && ! grep -q 'joint graph' '$T/pane'"
