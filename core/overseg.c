@@ -130,10 +130,12 @@ int ps_overseg(const ps_shape *s, size_t n, uint32_t *patch, size_t *npatch, ps_
          * 0.018 on test over three seeds for no gain on decimated shapes (BENCHMARKS.md). */
         size_t best = 0;
         for (int by_count = 0; by_count < 2; by_count++) {
-            for (idx_t v = 0; v < nv; v++) {
+            for (idx_t v = 0; v < nv && !by_count; v++) {
                 double rel = s->geom.area[members[cstart[c] + (size_t)v]] / (carea[c] / (double)nv);
-                vw[v] = by_count ? 1 : (idx_t)(1 + 100.0 * fmin(rel, 20.0));
+                vw[v] = (idx_t)(1 + 100.0 * fmin(rel, 20.0));
             }
+            for (idx_t v = 0; v < nv && by_count; v++)
+                vw[v] = 1;
             idx_t ncon = 1, nparts = (idx_t)kc, objval, opts[METIS_NOPTIONS];
             METIS_SetDefaultOptions(opts);
             opts[METIS_OPTION_SEED] = 7;

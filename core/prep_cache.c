@@ -12,7 +12,7 @@
 #include "io/read_file.h"
 #include "io/mesh_load.h"
 
-#define CACHE_VERSION 3u /* 3: patches of small uneven meshes changed (capped area weights) */
+#define CACHE_VERSION 3u /* 3: meshes METIS left over half empty are partitioned again by triangle count */
 
 uint64_t ps_prep_key(const char *path, const ps_seg_params *p, ps_error *err)
 {
