@@ -127,6 +127,25 @@ check train 0 "model written" -- "$P" --threads 2 train "$T/demo" --select auto 
 check segment 0 "segments" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --labels
 [ "$(wc -l <"$T/segd/1.seg")" = "$nf" ] && [ -s "$T/segd/1.labels" ] && echo "ok   segment-files" ||
     { echo "FAIL segment-files"; fails=$((fails + 1)); }
+# What a library prints stays out of a command's output. METIS prints "Cannot bisect a graph with 0
+# vertices!" with printf while it cuts this graded disk (570 triangles whose areas span 10^5) into the
+# model's 200 patches: on stderr, and under -q nowhere; stdout stays empty and the .seg is the same
+awk 'BEGIN { R = 10; S = 30; pi = atan2(0, -1); print "OFF"; print 1 + R * S, S + 2 * (R - 1) * S, 0; print 0, 0, 0
+    for (i = 0; i < R; i++) for (k = 0; k < S; k++) printf "%.17g %.17g 0\n", 2 ^ i * cos(2 * pi * k / S), 2 ^ i * sin(2 * pi * k / S)
+    for (k = 0; k < S; k++) print 3, 0, 1 + k, 1 + (k + 1) % S
+    for (i = 0; i + 1 < R; i++) for (k = 0; k < S; k++) { a = 1 + i * S + k; e = 1 + i * S + (k + 1) % S; print 3, a, a + S, e + S; print 3, a, e + S, e } }' >"$T/disk.off"
+"$P" segment -m "$T/m.psm" "$T/disk.off" -o "$T/dsk" >"$T/dsk.out" 2>"$T/dsk.err" && [ ! -s "$T/dsk.out" ] &&
+    grep -q "Cannot bisect" "$T/dsk.err" && "$P" -q segment -m "$T/m.psm" "$T/disk.off" -o "$T/dskq" >"$T/dskq.out" 2>"$T/dskq.err" &&
+    [ ! -s "$T/dskq.out" ] && [ ! -s "$T/dskq.err" ] && cmp -s "$T/dsk/disk.seg" "$T/dskq/disk.seg" && echo "ok   library-prints-off-stdout" ||
+    { echo "FAIL library-prints-off-stdout: stdout $(head -c 200 "$T/dsk.out")"; fails=$((fails + 1)); }
+# ... while the commands' own output is on stdout, and nothing else is; a model written to /dev/stdout (a
+# pipe) is the model written to a file
+"$P" -q --threads 2 train "$T/demo" --select auto -o /dev/stdout --patches 200 --epochs 5 --iters 1 2>"$T/tp.err" | cat >"$T/tp.psm"
+cmp -s "$T/tp.psm" "$T/m.psm" && [ ! -s "$T/tp.err" ] && echo "ok   train-model-to-stdout" || { echo "FAIL train-model-to-stdout"; fails=$((fails + 1)); }
+"$P" info --json "$T/disk.off" >"$T/o1" 2>"$T/e1" && "$P" features "$T/disk.off" >"$T/o2" 2>"$T/e2" &&
+    "$P" eval "$T/dsk/disk.seg" "$T/dsk/disk.seg" --json >"$T/o3" 2>"$T/e3" && [ ! -s "$T/e1" ] && [ ! -s "$T/e2" ] && [ ! -s "$T/e3" ] &&
+    python3 -c 'import json, sys; assert json.load(open(sys.argv[1]))["faces"] == 570; assert json.load(open(sys.argv[2]))["mean"]["rand_index"] == 0' "$T/o1" "$T/o3" &&
+    [ "$(wc -l <"$T/o2")" = 571 ] && echo "ok   output-on-stdout" || { echo "FAIL output-on-stdout"; fails=$((fails + 1)); }
 # the legend of the .labels files (not written without --labels): unnamed labels as label<ID>; every id in
 # a .labels file is in it
 kl=$(sort -un "$T/segd/1.labels" | awk '{print $1}')
@@ -239,7 +258,17 @@ CQ="--patches 150 --epochs 8 --iters 2 --grid 6"
 "$P" -q bench category "$T/ps" $CQ --json "$T/bp.json" --out "$T/bpo" >"$T/bp.txt" 2>&1
 "$P" -q bench coseg "$T/cp" $CQ --json "$T/bc.json" >"$T/bc.txt" 2>&1
 "$P" -q bench coseg "$T/cs" $CQ --json "$T/bs.json" --out "$T/bso" >"$T/bs.txt" 2>&1
-"$P" -q bench category "$T/cs/Creature" $CQ --json "$T/bs1.json" >"$T/bs1.txt" 2>&1
+# (with the JSON on stdout, a pipe, after the table; nothing on stderr under -q)
+"$P" -q bench category "$T/cs/Creature" $CQ --json /dev/stdout 2>"$T/bs1.txt" | cat >"$T/bs1.out"
+python3 - "$T" <<'PY' && echo "ok   bench-json-stdout" || { echo "FAIL bench-json-stdout"; fails=$((fails + 1)); }
+import sys
+T = sys.argv[1]
+lines = open(f"{T}/bs1.out").read().splitlines()
+assert lines[0].startswith("category ") and lines[1].startswith("Category ") and open(f"{T}/bs1.txt").read() == ""
+j = next(i for i, l in enumerate(lines) if l.startswith("{"))
+assert lines[j - 1].startswith("mean ") and j == len(lines) - 1, lines
+open(f"{T}/bs1.json", "w").write(lines[j] + "\n")
+PY
 python3 - "$T" <<'PY' && echo "ok   bench-coseg" || { echo "FAIL bench-coseg"; fails=$((fails + 1)); }
 import json, sys
 T = sys.argv[1]

@@ -29,66 +29,68 @@ static void json_cd(FILE *f, double x)
 
 /* A table cell; a score that does not exist (no paper figure for a category of our own, no CD without
  * cuts) reads "-", not nan. */
-static void cell(double x, int width, int prec)
+static void cell(FILE *out, double x, int width, int prec)
 {
-    isfinite(x) ? printf(" %*.*f", width, prec, x) : printf(" %*s", width, "-");
+    isfinite(x) ? fprintf(out, " %*.*f", width, prec, x) : fprintf(out, " %*s", width, "-");
 }
 
-void bench_report_header(void)
+void bench_report_header(FILE *out)
 {
-    printf("%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
+    fprintf(out, "%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
            "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");
 }
 
-void bench_report_row(const result *r, const bench_opts *o, const double (*wlist)[PS_N_DESCRIPTORS],
+void bench_report_row(FILE *out, const result *r, const bench_opts *o, const double (*wlist)[PS_N_DESCRIPTORS],
                       const ps_patch_rep *wrep, size_t nw)
 {
     double tt = r->t_prep + r->t_user + r->t_train + r->t_seg;
-    printf("%-10s", r->c->name);
-    cell(r->tr.ri / r->tr.n, 6, 3), cell(r->te.ri / r->te.n, 6, 3), cell(r->c->paper_train, 8, 3);
-    cell(r->c->paper_test, 8, 3), cell(r->te.ncd ? r->te.cd / r->te.ncd : NAN, 8, 3), cell(r->te.hd / r->te.n, 8, 3);
-    cell(r->te.gce / r->te.n, 6, 3), cell(r->te.acc / r->te.n, 6, 3), cell(r->te.segs / r->te.n, 6, 1);
-    printf(" %6zu %6d", r->labels, r->moves);
-    cell(r->preview, 6, 3), cell(tt, 7, 1);
-    putchar('\n');
+    fprintf(out, "%-10s", r->c->name);
+    cell(out, r->tr.ri / r->tr.n, 6, 3), cell(out, r->te.ri / r->te.n, 6, 3), cell(out, r->c->paper_train, 8, 3);
+    cell(out, r->c->paper_test, 8, 3), cell(out, r->te.ncd ? r->te.cd / r->te.ncd : NAN, 8, 3);
+    cell(out, r->te.hd / r->te.n, 8, 3);
+    cell(out, r->te.gce / r->te.n, 6, 3), cell(out, r->te.acc / r->te.n, 6, 3), cell(out, r->te.segs / r->te.n, 6, 1);
+    fprintf(out, " %6zu %6d", r->labels, r->moves);
+    cell(out, r->preview, 6, 3), cell(out, tt, 7, 1);
+    fputc('\n', out);
     if (nw > 1)
-        printf("%-10s weights %g,%g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
+        fprintf(out, "%-10s weights %g,%g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
                wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
                wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
     if (o->nflat)
-        printf("%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
+        fprintf(out, "%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
     if (r->tuned)
-        printf("%-10s clean-up: min-segment %g, merge-flat %g degrees, crease split %g degrees%s kept\n", "",
+        fprintf(out, "%-10s clean-up: min-segment %g, merge-flat %g degrees, crease split %g degrees%s kept\n", "",
                r->min_segment, r->merge_flat * 180 / M_PI, r->split_crease * 180 / M_PI,
                o->tune_join ? (r->joined ? ", joins" : ", no join") : "");
     if (r->tuned && o->tune_smooth)
-        printf("%-10s           face-level smoothness %g kept\n", "", r->face_gamma);
+        fprintf(out, "%-10s           face-level smoothness %g kept\n", "", r->face_gamma);
     if (r->tuned && o->tune_price)
-        printf("%-10s           segment price %g kept\n", "", r->seg_price);
+        fprintf(out, "%-10s           segment price %g kept\n", "", r->seg_price);
     if (r->tuned && o->tune_join && r->joined)
-        printf("%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
+        fprintf(out, "%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
     if (o->nrates)
-        printf("%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
+        fprintf(out, "%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
     if (o->train_final != TRAIN_FINAL_LABELS)
-        printf("%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them%s", "",
+        fprintf(out, "%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them%s", "",
                r->reviewed, r->ntrain, r->accepted, o->train_final == TRAIN_FINAL_BEST ? "," : "\n");
     if (o->train_final == TRAIN_FINAL_BEST)
-        printf(" %d as trained with the model's clean-up\n", r->cleaned);
-    fflush(stdout);
+        fprintf(out, " %d as trained with the model's clean-up\n", r->cleaned);
+    fflush(out);
 }
 
-int bench_report_mean(const result *res, size_t nres, const char *json, const bench_opts *o, const ps_seg_params *base,
-                      const double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, ps_error *err)
+int bench_report_mean(FILE *out, const result *res, size_t nres, const char *json, const bench_opts *o,
+                      const ps_seg_params *base, const double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, ps_error *err)
 {
     double mtr = 0, mte = 0, ptr = 0, pte = 0;
     for (size_t i = 0; i < nres; i++) {
         mtr += res[i].tr.ri / res[i].tr.n / nres, mte += res[i].te.ri / res[i].te.n / nres;
         ptr += res[i].c->paper_train / nres, pte += res[i].c->paper_test / nres;
     }
-    printf("%-10s", "mean");
-    cell(mtr, 6, 3), cell(mte, 6, 3), cell(ptr, 8, 3), cell(pte, 8, 3);
-    printf("   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", nres);
+    fprintf(out, "%-10s", "mean");
+    cell(out, mtr, 6, 3), cell(out, mte, 6, 3), cell(out, ptr, 8, 3), cell(out, pte, 8, 3);
+    fprintf(out, "   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", nres);
     if (json) {
+        fflush(out); /* the table before the JSON where both go to stdout */
         ps_afile af;
         if (ps_afile_open(&af, json, err))
             return err->code;

@@ -36,6 +36,15 @@ int cli_exit_code(const ps_error *e)
     }
 }
 
+const char *cli_output_path(const char *path, const ps_globals *g, char *buf, size_t cap)
+{
+    if (!path || g->out == stdout ||
+        (strcmp(path, "/dev/stdout") != 0 && strcmp(path, "/dev/fd/1") != 0 && strcmp(path, "/proc/self/fd/1") != 0))
+        return path;
+    snprintf(buf, cap, "/dev/fd/%d", fileno(g->out));
+    return buf;
+}
+
 int cli_usage(const ps_command *c, int to_stdout)
 {
     FILE *f = to_stdout ? stdout : stderr;

@@ -17,6 +17,10 @@ int cli_report(const ps_error *e);
 /* The exit code for a core error: EXIT_USAGE, EXIT_INPUT or EXIT_FAIL (EXIT_OK for none). */
 int cli_exit_code(const ps_error *e);
 
+/* An output path as given, or where it names the process's stdout (/dev/stdout, /dev/fd/1, /proc/self/fd/1)
+ * while main.c has moved it (g->out), the path of g->out's descriptor, in buf. */
+const char *cli_output_path(const char *path, const ps_globals *g, char *buf, size_t cap);
+
 /* Prints the command's usage and returns EXIT_USAGE (to stderr) or EXIT_OK (to stdout, for --help). */
 int cli_usage(const ps_command *c, int to_stdout);
 

@@ -747,6 +747,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         cli_error("out of memory");
         return EXIT_FAIL;
     }
+    char jbuf[32];
+    json = cli_output_path(json, g, jbuf, sizeof jbuf);
     int ret = bench_list(&L, list, nlist, only, &o, outdir, json, &base, wlist, wrep, nw, g, res);
     free(res);
     bench_free_sets(sets, nlist);
@@ -765,7 +767,7 @@ static int bench_list(const bench_layout *L, const psb_category *list, size_t nl
     ps_error err;
     ps_error_clear(&err);
     size_t nres = 0;
-    bench_report_header();
+    bench_report_header(g->out);
     for (size_t c = 0; c < nlist; c++) {
         if (only) {
             const char *q = strstr(only, list[c].name);
@@ -787,13 +789,13 @@ static int bench_list(const bench_layout *L, const psb_category *list, size_t nl
         if (r->nids < 4)
             continue;
         nres++;
-        bench_report_row(r, &o, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw);
+        bench_report_row(g->out, r, &o, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw);
     }
     if (!nres) {
         cli_error("%s: no category found (expected at least 4 meshes %s/<id>.off)", root, L->coseg ? "shapes" : "data/off");
         return EXIT_INPUT;
     }
-    if (bench_report_mean(res, nres, json, &o, &base, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw, &err))
+    if (bench_report_mean(g->out, res, nres, json, &o, &base, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw, &err))
         return cli_report(&err);
     return EXIT_OK;
 }

@@ -10,39 +10,39 @@
 #include "../core/metrics.h"
 #include "../core/seg_io.h"
 
-static void json_str(const char *s)
+static void json_str(FILE *out, const char *s)
 {
-    putchar('"');
+    fputc('"', out);
     for (; *s; s++)
         if (*s == '"' || *s == '\\')
-            printf("\\%c", *s);
+            fprintf(out, "\\%c", *s);
         else if ((unsigned char)*s < 0x20)
-            printf("\\u%04x", *s);
+            fprintf(out, "\\u%04x", *s);
         else
-            putchar(*s);
-    putchar('"');
+            fputc(*s, out);
+    fputc('"', out);
 }
 
-static void json_num(double x)
+static void json_num(FILE *out, double x)
 {
     if (isfinite(x))
-        printf("%.6f", x);
+        fprintf(out, "%.6f", x);
     else
-        printf("null");
+        fprintf(out, "null");
 }
 
 /* One row of the table; a score that cannot be had (CD without --mesh or without cuts) reads "-", not nan. */
-static void table_row(const char *name, const double *v, int nv)
+static void table_row(FILE *out, const char *name, const double *v, int nv)
 {
-    printf("%-40.40s", name);
+    fprintf(out, "%-40.40s", name);
     for (int i = 0; i < nv; i++)
-        isfinite(v[i]) ? printf(" %8.4f", v[i]) : printf(" %8s", "-");
-    putchar('\n');
+        isfinite(v[i]) ? fprintf(out, " %8.4f", v[i]) : fprintf(out, " %8s", "-");
+    fputc('\n', out);
 }
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
-    (void)g;
+    FILE *out = g->out;
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *mesh = NULL, *s, *files[4096];
@@ -88,11 +88,11 @@ static int run(int argc, char **argv, const ps_globals *g)
     ps_scores sum = {0};
     int ncd = 0;
     if (json) {
-        printf("{\"prediction\": ");
-        json_str(files[0]);
-        printf(", \"faces\": %zu, \"ground_truths\": [", nf);
+        fprintf(out, "{\"prediction\": ");
+        json_str(out, files[0]);
+        fprintf(out, ", \"faces\": %zu, \"ground_truths\": [", nf);
     } else {
-        printf("%-40s %8s %8s %8s %8s %8s %8s\n", "ground truth", "1-RI", "CD", "HD", "GCE", "LCE", "accuracy");
+        fprintf(out, "%-40s %8s %8s %8s %8s %8s %8s\n", "ground truth", "1-RI", "CD", "HD", "GCE", "LCE", "accuracy");
     }
     for (int i = 1; i < nfiles; i++) {
         uint32_t *gt;
@@ -108,20 +108,20 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (isfinite(sc.cut_discrepancy))
             sum.cut_discrepancy += sc.cut_discrepancy, ncd++;
         if (json) {
-            printf("%s{\"file\": ", i > 1 ? ", " : "");
-            json_str(files[i]);
-            printf(", \"rand_index\": "), json_num(sc.rand_index);
-            printf(", \"cut_discrepancy\": "), json_num(sc.cut_discrepancy);
-            printf(", \"hamming\": "), json_num(sc.hamming);
-            printf(", \"hamming_rm\": "), json_num(sc.hamming_rm);
-            printf(", \"hamming_rf\": "), json_num(sc.hamming_rf);
-            printf(", \"gce\": "), json_num(sc.gce);
-            printf(", \"lce\": "), json_num(sc.lce);
-            printf(", \"accuracy\": "), json_num(sc.accuracy);
-            printf("}");
+            fprintf(out, "%s{\"file\": ", i > 1 ? ", " : "");
+            json_str(out, files[i]);
+            fprintf(out, ", \"rand_index\": "), json_num(out, sc.rand_index);
+            fprintf(out, ", \"cut_discrepancy\": "), json_num(out, sc.cut_discrepancy);
+            fprintf(out, ", \"hamming\": "), json_num(out, sc.hamming);
+            fprintf(out, ", \"hamming_rm\": "), json_num(out, sc.hamming_rm);
+            fprintf(out, ", \"hamming_rf\": "), json_num(out, sc.hamming_rf);
+            fprintf(out, ", \"gce\": "), json_num(out, sc.gce);
+            fprintf(out, ", \"lce\": "), json_num(out, sc.lce);
+            fprintf(out, ", \"accuracy\": "), json_num(out, sc.accuracy);
+            fprintf(out, "}");
         } else {
             const double row[] = {sc.rand_index, sc.cut_discrepancy, sc.hamming, sc.gce, sc.lce, sc.accuracy};
-            table_row(files[i], row, 6);
+            table_row(out, files[i], row, 6);
         }
     }
     free(pred);
@@ -129,24 +129,24 @@ static int run(int argc, char **argv, const ps_globals *g)
         ps_shape_free(&sh);
     if (rc) {
         if (json)
-            printf("]}\n");
+            fprintf(out, "]}\n");
         return cli_report(&err);
     }
     double k = nfiles - 1;
     double cd = ncd ? sum.cut_discrepancy / ncd : NAN;
     if (json) {
-        printf("], \"mean\": {\"rand_index\": "), json_num(sum.rand_index / k);
-        printf(", \"cut_discrepancy\": "), json_num(cd);
-        printf(", \"hamming\": "), json_num(sum.hamming / k);
-        printf(", \"gce\": "), json_num(sum.gce / k);
-        printf(", \"lce\": "), json_num(sum.lce / k);
-        printf(", \"accuracy\": "), json_num(sum.accuracy / k);
-        printf("}}\n");
+        fprintf(out, "], \"mean\": {\"rand_index\": "), json_num(out, sum.rand_index / k);
+        fprintf(out, ", \"cut_discrepancy\": "), json_num(out, cd);
+        fprintf(out, ", \"hamming\": "), json_num(out, sum.hamming / k);
+        fprintf(out, ", \"gce\": "), json_num(out, sum.gce / k);
+        fprintf(out, ", \"lce\": "), json_num(out, sum.lce / k);
+        fprintf(out, ", \"accuracy\": "), json_num(out, sum.accuracy / k);
+        fprintf(out, "}}\n");
     } else {
         const double row[] = {sum.rand_index / k, cd, sum.hamming / k, sum.gce / k, sum.lce / k, sum.accuracy / k};
-        table_row("mean", row, 6);
+        table_row(out, "mean", row, 6);
         if (!have_mesh)
-            printf("(no --mesh: faces weigh alike, the prediction is not split into connected segments, no CD)\n");
+            fprintf(out, "(no --mesh: faces weigh alike, the prediction is not split into connected segments, no CD)\n");
     }
     return EXIT_OK;
 }

@@ -96,8 +96,8 @@ static int run(int argc, char **argv, const ps_globals *g)
                 rc = ps_afile_commit(&af, &err);
             }
         } else {
-            write_tsv(stdout, face, sh.mesh.nf);
-            if (fflush(stdout) != 0)
+            write_tsv(g->out, face, sh.mesh.nf);
+            if (fflush(g->out) != 0)
                 rc = ps_fail(&err, PS_EFAIL, "stdout: write failed");
         }
     }

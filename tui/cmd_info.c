@@ -8,7 +8,7 @@
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
-    (void)g;
+    FILE *out = g->out;
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *path = NULL, *s;
@@ -55,15 +55,15 @@ static int run(int argc, char **argv, const ps_globals *g)
     const char *fmt = ps_format_name(ps_format_from_path(path));
     const char *rd = used == PS_READER_NATIVE ? "native" : "openmesh";
     if (json) {
-        printf("{\"file\": \"");
+        fprintf(out, "{\"file\": \"");
         for (const char *c = path; *c; c++)
             if (*c == '"' || *c == '\\')
-                printf("\\%c", *c);
+                fprintf(out, "\\%c", *c);
             else if ((unsigned char)*c < 0x20)
-                printf("\\u%04x", *c);
+                fprintf(out, "\\u%04x", *c);
             else
-                putchar(*c);
-        printf("\", \"format\": \"%s\", \"reader\": \"%s\", \"vertices\": %zu, \"faces\": %zu, \"triangles\": %zu, "
+                fputc(*c, out);
+        fprintf(out, "\", \"format\": \"%s\", \"reader\": \"%s\", \"vertices\": %zu, \"faces\": %zu, \"triangles\": %zu, "
                "\"edges\": %zu, \"bbox_min\": [%.9g, %.9g, %.9g], \"bbox_max\": [%.9g, %.9g, %.9g], "
                "\"components\": %zu, \"boundary_edges\": %zu, \"nonmanifold_edges\": %zu, \"degenerate_faces\": %zu, "
                "\"degenerate_triangles\": %zu, \"duplicate_vertices\": %zu, \"isolated_vertices\": %zu, "
@@ -75,33 +75,33 @@ static int run(int argc, char **argv, const ps_globals *g)
                closed ? "true" : "false", sh.geom.total_area, sh.orient.tris_flipped, sh.orient.comps_inverted,
                sh.orient.comps_nonorientable, sh.orient.comps_open);
     } else {
-        printf("file               %s (%s, %s reader)\n", path, fmt, rd);
-        printf("vertices           %zu\n", nv);
-        printf("faces              %zu (%zu triangles)\n", nf, sh.mesh.nt);
-        printf("edges              %zu\n", sh.topo.ne);
-        printf("bounding box       [%.6g, %.6g, %.6g] .. [%.6g, %.6g, %.6g]\n", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
-        printf("surface area       %.6g\n", sh.geom.total_area);
-        printf("components         %zu\n", sh.topo.ncomp);
-        printf("boundary edges     %zu%s\n", sh.topo.n_boundary_edges, sh.topo.n_boundary_edges ? " (open mesh)" : "");
-        printf("non-manifold edges %zu%s\n", sh.topo.n_nonmanifold_edges,
+        fprintf(out, "file               %s (%s, %s reader)\n", path, fmt, rd);
+        fprintf(out, "vertices           %zu\n", nv);
+        fprintf(out, "faces              %zu (%zu triangles)\n", nf, sh.mesh.nt);
+        fprintf(out, "edges              %zu\n", sh.topo.ne);
+        fprintf(out, "bounding box       [%.6g, %.6g, %.6g] .. [%.6g, %.6g, %.6g]\n", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+        fprintf(out, "surface area       %.6g\n", sh.geom.total_area);
+        fprintf(out, "components         %zu\n", sh.topo.ncomp);
+        fprintf(out, "boundary edges     %zu%s\n", sh.topo.n_boundary_edges, sh.topo.n_boundary_edges ? " (open mesh)" : "");
+        fprintf(out, "non-manifold edges %zu%s\n", sh.topo.n_nonmanifold_edges,
                sh.topo.n_nonmanifold_edges ? " (treated as cuts)" : "");
-        printf("degenerate faces   %zu%s\n", degf, degf ? " (features taken from neighbours)" : "");
-        printf("duplicate vertices %zu%s\n", dup, dup ? " (not merged: faces keep the file's indices)" : "");
-        printf("isolated vertices  %zu\n", iso);
-        printf("euler char.        %ld%s\n", euler, closed && sh.topo.ncomp == 1 ? "" : "");
+        fprintf(out, "degenerate faces   %zu%s\n", degf, degf ? " (features taken from neighbours)" : "");
+        fprintf(out, "duplicate vertices %zu%s\n", dup, dup ? " (not merged: faces keep the file's indices)" : "");
+        fprintf(out, "isolated vertices  %zu\n", iso);
+        fprintf(out, "euler char.        %ld%s\n", euler, closed && sh.topo.ncomp == 1 ? "" : "");
         if (closed && sh.topo.ncomp == 1)
-            printf("genus              %ld\n", (2 - euler) / 2);
-        printf("orientation        ");
+            fprintf(out, "genus              %ld\n", (2 - euler) / 2);
+        fprintf(out, "orientation        ");
         if (!sh.orient.tris_flipped && !sh.orient.comps_nonorientable)
-            printf("consistent and outward, unchanged");
+            fprintf(out, "consistent and outward, unchanged");
         else
-            printf("%zu triangles flipped (%zu components were inside out)", sh.orient.tris_flipped,
+            fprintf(out, "%zu triangles flipped (%zu components were inside out)", sh.orient.tris_flipped,
                    sh.orient.comps_inverted);
         if (sh.orient.comps_nonorientable)
-            printf("; %zu non-orientable components left as found", sh.orient.comps_nonorientable);
+            fprintf(out, "; %zu non-orientable components left as found", sh.orient.comps_nonorientable);
         if (sh.orient.comps_open)
-            printf("; outside of %zu open components guessed from signed volume", sh.orient.comps_open);
-        printf("\n");
+            fprintf(out, "; outside of %zu open components guessed from signed volume", sh.orient.comps_open);
+        fprintf(out, "\n");
     }
     ps_shape_free(&sh);
     return EXIT_OK;

@@ -34,7 +34,6 @@ static int parse_pair(const char *opt, const char *s, char sep, double *a, doubl
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
-    (void)g;
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *path = NULL, *out = NULL, *seg = NULL, *lab = NULL, *s, *v;
@@ -165,7 +164,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     if (term) {
         if (!cols || !rows) {
             struct winsize ws;
-            int tty = isatty(1) && ioctl(1, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0;
+            int ofd = fileno(g->out), tty = isatty(ofd) && ioctl(ofd, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0;
             if (!cols)
                 cols = tty ? ws.ws_col : 80;
             if (!rows)
@@ -203,7 +202,7 @@ static int run(int argc, char **argv, const ps_globals *g)
             cli_error("out of memory encoding the terminal picture");
             return EXIT_FAIL;
         }
-        int bad = fwrite(text, 1, len, stdout) != len || fflush(stdout) != 0;
+        int bad = fwrite(text, 1, len, g->out) != len || fflush(g->out) != 0;
         free(text);
         if (bad) {
             cli_error("stdout: write failed");

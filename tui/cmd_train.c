@@ -197,6 +197,8 @@ static int run(int argc, char **argv, const ps_globals *g)
             goto usage;
         }
     }
+    char obuf[32];
+    out = cli_output_path(out, g, obuf, sizeof obuf);
     if (!cli_seg_check(&p))
         goto usage;
     if (session) {

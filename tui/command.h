@@ -9,6 +9,8 @@ typedef struct ps_globals {
     int quiet;
     int threads;
     int progress; /* stderr is a terminal and not quiet */
+    FILE *out;    /* the command's output (tables, JSON, TSV, pictures): the process's stdout, while fd 1 is
+                   * pointed at stderr so that what a library prints cannot mix into it (main.c) */
 } ps_globals;
 
 typedef struct ps_command {

@@ -2,6 +2,7 @@
 #include "cli.h"
 #include "command.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -56,10 +57,34 @@ static void remove_temporaries_on_signals(void)
     }
 }
 
+/* The commands that run the engine write their output through a descriptor of their own, and fd 1 points at
+ * stderr while they run (at /dev/null under -q), so that a library printing on stdout cannot mix into their
+ * table or JSON: METIS prints "Cannot bisect a graph with 0 vertices!" with printf when a small uneven mesh
+ * leaves it empty parts. Paths naming stdout are mapped to that descriptor (cli_output_path). Where this
+ * cannot be arranged (fd 1 or 2 closed), the output is plain stdout. The workstation keeps its terminal
+ * apart itself (label/term_io.c). */
+static FILE *own_output(int quiet)
+{
+    int fd = fcntl(1, F_DUPFD_CLOEXEC, 3);
+    if (fd < 0)
+        return stdout;
+    FILE *f = fdopen(fd, "w");
+    int sink = quiet ? open("/dev/null", O_WRONLY | O_CLOEXEC) : 2;
+    if (!f || sink < 0 || (fflush(stdout), dup2(sink, 1)) < 0) {
+        f ? fclose(f) : close(fd);
+        if (quiet && sink >= 0)
+            close(sink);
+        return stdout;
+    }
+    if (quiet)
+        close(sink);
+    return f;
+}
+
 int main(int argc, char **argv)
 {
     remove_temporaries_on_signals();
-    ps_globals g = {0, ps_default_threads(), 0};
+    ps_globals g = {0, ps_default_threads(), 0, stdout};
     int i = 1;
     for (; i < argc && argv[i][0] == '-'; i++) {
         const char *a = argv[i];
@@ -99,6 +124,8 @@ int main(int argc, char **argv)
                 if (strcmp(argv[k], "-h") == 0 || strcmp(argv[k], "--help") == 0)
                     return cli_usage(commands[c], 1);
             }
+            if (commands[c] == &cmd_train || commands[c] == &cmd_segment || commands[c] == &cmd_bench)
+                g.out = own_output(g.quiet); /* the commands that run METIS; the workstation guards its own */
             return commands[c]->run(argc - i, argv + i, &g);
         }
     cli_error("unknown command '%s' (see peakseg --help)", argv[i]);
