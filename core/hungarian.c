@@ -5,12 +5,20 @@
 #include <math.h>
 #include <stdlib.h>
 
+/* A weight as the search sees it: within +-1e100, so costs and potentials stay finite, and one that is not
+ * finite as the lowest (a NaN would stall the search: no column ever compares smaller). */
+static double weight(double x, double lowest)
+{
+    return isfinite(x) ? fmin(fmax(x, -1e100), 1e100) : lowest;
+}
+
 double ps_hungarian_max(const double *w, size_t rows, size_t cols, long *match)
 {
     size_t n = rows > cols ? rows : cols;
-    double wmax = 0;
+    double wmax = 0, wmin = 0;
     for (size_t i = 0; i < rows * cols; i++)
-        wmax = w[i] > wmax ? w[i] : wmax;
+        if (isfinite(w[i]))
+            wmax = fmax(wmax, weight(w[i], 0)), wmin = fmin(wmin, weight(w[i], 0));
     /* 1-based arrays as in the classic formulation */
     double *u = calloc(n + 1, sizeof *u), *v = calloc(n + 1, sizeof *v), *minv = malloc((n + 1) * sizeof *minv);
     size_t *p = calloc(n + 1, sizeof *p), *way = calloc(n + 1, sizeof *way);
@@ -19,7 +27,7 @@ double ps_hungarian_max(const double *w, size_t rows, size_t cols, long *match)
         free(u), free(v), free(minv), free(p), free(way), free(used);
         return -1;
     }
-#define COST(i, j) ((i) <= rows && (j) <= cols ? wmax - w[((i)-1) * cols + ((j)-1)] : wmax)
+#define COST(i, j) ((i) <= rows && (j) <= cols ? wmax - weight(w[((i)-1) * cols + ((j)-1)], wmin) : wmax)
     for (size_t i = 1; i <= n; i++) {
         p[0] = i;
         size_t j0 = 0;

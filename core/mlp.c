@@ -123,6 +123,28 @@ static void axpy(double *restrict acc, const double *restrict w, double s, int n
         acc[j] += w[j] * s;
 }
 
+/* p[O] logits to probabilities. Logits that are not finite (a model whose weights overflow: training keeps
+ * them small, but a file can hold any finite weight) give the uniform row, so no NaN reaches the energy,
+ * where a NaN once sent the self-prior's assignment into an endless loop. Finite rows are unchanged. */
+static void softmax_row(double *p, int O)
+{
+    double mx = -INFINITY, s = 0;
+    int finite = 1;
+    for (int o = 0; o < O; o++) {
+        finite &= isfinite(p[o]) != 0;
+        mx = p[o] > mx ? p[o] : mx;
+    }
+    if (!finite) {
+        for (int o = 0; o < O; o++)
+            p[o] = 1.0 / O;
+        return;
+    }
+    for (int o = 0; o < O; o++)
+        s += (p[o] = exp(p[o] - mx));
+    for (int o = 0; o < O; o++)
+        p[o] /= s;
+}
+
 /* forward: h1, h2 (post-ReLU), p (softmax) for standardised input z, from the transposed weights T.
  * Inputs the ReLU zeroed are skipped: adding w * 0 leaves a sum as it was, so nothing changes but time. */
 static void forward(const ps_mlp *m, const layers *T, const double *z, double *h1, double *h2, double *p)
@@ -143,14 +165,7 @@ static void forward(const ps_mlp *m, const layers *T, const double *z, double *h
         if (h2[i] > 0)
             axpy(p, T->W3 + (size_t)i * O, h2[i], O);
     }
-    double mx = -INFINITY;
-    for (int o = 0; o < O; o++)
-        mx = p[o] > mx ? p[o] : mx;
-    double s = 0;
-    for (int o = 0; o < O; o++)
-        s += (p[o] = exp(p[o] - mx));
-    for (int o = 0; o < O; o++)
-        p[o] /= s;
+    softmax_row(p, O);
 }
 
 void ps_mlp_predict(const ps_mlp *m, const double *x, double *prob)
@@ -165,15 +180,8 @@ void ps_mlp_predict(const ps_mlp *m, const double *x, double *prob)
 static void relu(double *v, size_t n);
 static void softmax_rows(double *p, size_t n, int O)
 {
-    for (size_t r = 0; r < n; r++, p += O) {
-        double mx = -INFINITY, s = 0;
-        for (int o = 0; o < O; o++)
-            mx = p[o] > mx ? p[o] : mx;
-        for (int o = 0; o < O; o++)
-            s += (p[o] = exp(p[o] - mx));
-        for (int o = 0; o < O; o++)
-            p[o] /= s;
-    }
+    for (size_t r = 0; r < n; r++, p += O)
+        softmax_row(p, O);
 }
 
 int ps_mlp_predict_rows(const ps_mlp *m, const double *x, size_t n, double *prob, ps_error *err)

@@ -199,7 +199,10 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     p->mlp.epochs = (int)get_u32(&b), p->mlp.batch = (int)get_u32(&b), p->mlp.lr = get_f64(&b);
     p->mlp.l2 = get_f64(&b), p->mlp.seed = get_u64(&b), p->nets = (int)get_u32(&b);
     ps_error pe;
-    if (b.bad || ps_seg_params_check(p, &pe) || m->k < 2 || m->k > PS_MAX_LABELS) {
+    /* the writer's feature scale is a positive mean distance (train.c); 0 or NaN would make every
+     * pairwise weight NaN */
+    int sigma_ok = isfinite(m->feat_sigma) && m->feat_sigma > 0;
+    if (b.bad || !sigma_ok || ps_seg_params_check(p, &pe) || m->k < 2 || m->k > PS_MAX_LABELS) {
         free(raw);
         ps_model_free(m);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (bad header fields)", path);
@@ -224,6 +227,9 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
         get(&b, n->w, n->nw * sizeof(double));
         for (size_t w = 0; w < n->nw && !b.bad; w++)
             finite &= isfinite(n->w[w]) != 0;
+        /* inputs are standardised by (x - mu) / sd; training keeps sd above 1e-12 (mlp.c) */
+        for (uint32_t d = 0; d < in && !b.bad; d++)
+            finite &= isfinite(n->mu[d]) && isfinite(n->sd[d]) && n->sd[d] > 1e-12;
         ps_mlp_sync(n);
     }
     uint32_t *join = malloc(((size_t)m->k + 1) * sizeof *join);
@@ -249,6 +255,9 @@ int ps_model_read(const char *path, ps_model *m, ps_error *err)
     if (b.bad || b.at != b.n || !finite || !joins_ok || !price_ok) {
         free(raw);
         ps_model_free(m);
+        if (!b.bad && !finite)
+            return ps_fail(err, PS_EINPUT, "%s: corrupt model (a network holds a weight that is not a finite number, "
+                           "or an input scale that is not a positive one)", path);
         return ps_fail(err, PS_EINPUT, "%s: corrupt model (payload does not match its shape)", path);
     }
     free(raw);

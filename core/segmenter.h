@@ -157,7 +157,8 @@ void ps_model_predict(const ps_model *m, const double *in, double *prob);
 int ps_model_predict_rows(const ps_model *m, const double *in, size_t n, double *prob, ps_error *err);
 
 /* Trains on the shapes' patches from initial labels[j->n] and SDPC probabilities P[j->n * k]; labels are
- * updated in place to the final training segmentation. progress (may be NULL) is called after each
+ * updated in place to the final training segmentation. PS_EUSAGE for k outside 2..PS_MAX_LABELS, a label
+ * of k or more, or a P outside [0, 1]. progress (may be NULL) is called after each
  * alternation with (iteration, changed patches), and with iteration -1 (changed 0) after each epoch of
  * every network and after each network of the ensemble: those polls come from any worker thread, so the
  * function must be thread-safe. A non-zero return cancels (PS_EFAIL "cancelled"; after a poll, within an

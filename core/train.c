@@ -178,7 +178,19 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
     memset(out, 0, sizeof *out);
     if (p->nets < 1 || p->nets > PS_TRAIN_NETS)
         return ps_fail(err, PS_EUSAGE, "training trains 1..%d networks (asked for %d)", PS_TRAIN_NETS, p->nets);
+    if (k < 2 || k > PS_MAX_LABELS)
+        return ps_fail(err, PS_EUSAGE, "training needs 2..%d labels (given %zu)", PS_MAX_LABELS, k);
     size_t n = j->n, dim = j->dim;
+    /* labels index per-label arrays, P's rows are probabilities: a caller's out-of-range row is an error
+     * here, not a write past an array */
+    for (size_t i = 0; i < n; i++) {
+        if (labels[i] >= k)
+            return ps_fail(err, PS_EUSAGE, "training row %zu has label %u of %zu", i, labels[i], k);
+        for (size_t l = 0; l < k; l++)
+            if (!(P[i * k + l] >= 0 && P[i * k + l] <= 1))
+                return ps_fail(err, PS_EUSAGE, "training row %zu: P of label %zu is %g, not a probability", i, l,
+                               P[i * k + l]);
+    }
     size_t in = ps_net_inputs(p->context, dim);
     int rc = ps_mlp_init(&out->mlp[0], (int)in, 64, (int)k, p->mlp.seed, err);
     if (rc)

@@ -357,6 +357,30 @@ static void end_to_end(void)
         }
         ps_model_free(&big);
     }
+    /* numbers no training writes, under a valid checksum: a feature scale that is not positive and finite
+     * (every pairwise weight would be NaN), an input mean that is not finite, an input scale that is not
+     * above 1e-12; each is refused naming what is wrong, where before each segmented into nonsense */
+    {
+        static const double sigmas[] = {0, -1, NAN, INFINITY};
+        for (size_t c = 0; c < sizeof sigmas / sizeof sigmas[0]; c++) {
+            ps_model w = a;
+            w.feat_sigma = sigmas[c];
+            CHECK_OK(ps_model_write(&w, path, &e), &e);
+            CHECK(ps_model_read(path, &r, &e) == PS_EINPUT && strstr(e.msg, "corrupt model (bad header fields)"));
+        }
+        static const double scales[][2] = {{NAN, 1}, {INFINITY, 1}, {0, 0}, {0, -1}, {0, 1e-13}, {0, INFINITY}, {0, NAN}};
+        for (size_t c = 0; c < sizeof scales / sizeof scales[0]; c++) {
+            ps_mlp *n = &a.mlp[0];
+            double mu = n->mu[1], sd = n->sd[1];
+            n->mu[1] = scales[c][0] == 0 ? mu : scales[c][0], n->sd[1] = scales[c][1];
+            CHECK_OK(ps_model_write(&a, path, &e), &e);
+            n->mu[1] = mu, n->sd[1] = sd;
+            CHECK(ps_model_read(path, &r, &e) == PS_EINPUT && strstr(e.msg, "an input scale that is not a positive one"));
+        }
+        CHECK_OK(ps_model_write(&a, path, &e), &e); /* and the model as trained still reads */
+        CHECK_OK(ps_model_read(path, &r, &e), &e);
+        ps_model_free(&r);
+    }
     /* label names: a model nobody named is written as before ("label<l>") and reads back with no names;
      * names given round-trip, the others stay "label<l>"; a name that is not one is refused as corrupt */
     CHECK_OK(ps_model_write(&a, path, &e), &e);
@@ -1081,6 +1105,21 @@ static void bad_selection(void)
     uint32_t c[2] = {0, (uint32_t)j.n + 5};
     ps_selection badc = {PS_SELECT_CENTERS, 0, 0, c, 2, 0};
     CHECK(ps_joint_label(&j, &badc, lab, &P, &k, &e) == PS_EUSAGE);
+    /* training rows a caller got wrong (a session's labelling written by hand or by a bug): a label of k or
+     * more, a P that is no probability, k out of range; refused before anything indexes by them */
+    ps_selection box = {PS_SELECT_AUTO, 0, 0, NULL, 0, 0};
+    CHECK_OK(ps_joint_label(&j, &box, lab, &P, &k, &e), &e);
+    ps_seg_params p;
+    ps_seg_params_default(&p);
+    p.mlp.epochs = 1, p.iters = 1;
+    ps_model m;
+    lab[j.n / 2] = (uint32_t)k;
+    CHECK(ps_train(sh, &j, lab, P, k, &p, NULL, NULL, &m, &e) == PS_EUSAGE && strstr(e.msg, "label"));
+    lab[j.n / 2] = 0, P[3] = NAN;
+    CHECK(ps_train(sh, &j, lab, P, k, &p, NULL, NULL, &m, &e) == PS_EUSAGE && strstr(e.msg, "not a probability"));
+    P[3] = 0.5;
+    CHECK(ps_train(sh, &j, lab, P, 1, &p, NULL, NULL, &m, &e) == PS_EUSAGE && strstr(e.msg, "2..256 labels"));
+    free(P);
     free(lab);
     ps_joint_free(&j);
 }

@@ -129,6 +129,29 @@ static void hungarian(void)
             }
         CHECK_NEAR(sum, got, 1e-9);
     }
+    /* weights that are not numbers (a NaN once stalled the search for good): it ends, with a one-to-one
+     * matching that is the brute-force best once each NaN or infinity is read as the lowest weight, 0 */
+    for (int trial = 0; trial < 100; trial++) {
+        int n = 2 + trial % 5, m = 2 + (trial / 5) % 5;
+        double w[36], wb[36];
+        for (int i = 0; i < n * m; i++) {
+            r = r * 6364136223846793005ull + 1442695040888963407ull;
+            int odd = (r >> 60) < 4;
+            w[i] = odd ? ((r >> 58) & 1 ? NAN : (r >> 57) & 1 ? INFINITY : -INFINITY) : (double)(r >> 44) / (1 << 20);
+            wb[i] = odd ? 0 : w[i];
+        }
+        long match[6];
+        ps_hungarian_max(w, (size_t)n, (size_t)m, match);
+        unsigned seen = 0;
+        double sum = 0;
+        for (int i = 0; i < n; i++)
+            if (match[i] >= 0) {
+                CHECK(!(seen >> match[i] & 1));
+                seen |= 1u << match[i];
+                sum += wb[i * m + match[i]];
+            }
+        CHECK_NEAR(sum, brute(wb, n, m, 0, 0), 1e-9);
+    }
 }
 
 int main(void)

@@ -3,6 +3,8 @@
  * of a textbook one-sample-at-a-time trainer written here (and batched prediction the one-row one's). */
 #include "testlib.h"
 
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "../core/mlp.h"
@@ -314,9 +316,43 @@ static void gemm_kernels_agree(void)
     }
 }
 
+/* Weights no training makes but a model file can hold (finite, near DBL_MAX): logits overflow to infinity,
+ * and the rows come out uniform, never NaN, one row at a time or in batches; a sane network is unchanged. */
+static void overflowing_weights(void)
+{
+    ps_mlp m;
+    ps_error e;
+    CHECK_OK(ps_mlp_init(&m, 2, 8, 3, 7, &e), &e);
+    const double x[6] = {0.1, 0.9, 0.5, 0.5, 1, 0};
+    double before[9], p[9], q[9];
+    CHECK_OK(ps_mlp_predict_rows(&m, x, 3, before, &e), &e);
+    double *keep = malloc(m.nw * sizeof *keep);
+    memcpy(keep, m.w, m.nw * sizeof *keep);
+    for (size_t i = 0; i < m.nw; i++)
+        m.w[i] *= 1e307;
+    ps_mlp_sync(&m);
+    CHECK_OK(ps_mlp_predict_rows(&m, x, 3, p, &e), &e);
+    for (int r = 0; r < 3; r++) {
+        ps_mlp_predict(&m, x + 2 * r, q + 3 * r);
+        double s = 0;
+        for (int o = 0; o < 3; o++) {
+            CHECK(isfinite(p[3 * r + o]) && isfinite(q[3 * r + o]));
+            s += p[3 * r + o];
+        }
+        CHECK_NEAR(s, 1, 1e-12);
+    }
+    memcpy(m.w, keep, m.nw * sizeof *keep);
+    ps_mlp_sync(&m);
+    CHECK_OK(ps_mlp_predict_rows(&m, x, 3, p, &e), &e);
+    CHECK(memcmp(p, before, sizeof p) == 0);
+    free(keep);
+    ps_mlp_free(&m);
+}
+
 int main(void)
 {
     RUN(spirals);
+    RUN(overflowing_weights);
     RUN(soft_targets);
     RUN(matches_textbook);
     RUN(gemm_kernels_agree);

@@ -170,9 +170,38 @@ static void test_blobs(void)
     CHECK(!lb_blob_fits(d2.lab[0], &sh, 0x123456789abcdefull)); /* other faces */
     lb_doc_free(&d2);
     lb_session_close(&s);
-    /* the same labelling as version 2 wrote it: no labels after the faces, so the segment ids show */
     size_t len;
     char *t = slurp(path, &len);
+    /* ids out of range under a valid checksum (a file edited or written by a bug): a patch's label of k, a
+     * probability that is NaN or negative, a face's segment of nf, a face's label of PS_MAX_LABELS; each
+     * refused naming the file, where a label of k once crashed training on the session */
+    CHECK(t && len == 120); /* header 48, patches 8, P 32, faces 12, labels 12, checksum 8 */
+    if (t && len == 120) {
+        static const struct { size_t at; int is_double; double v; const char *what; } bad[] = {
+            {52, 0, 2, "a patch's label"}, {64, 1, NAN, "a patch's probability"}, {56, 1, -0.25, "a patch's probability"},
+            {96, 0, 3, "a face's segment"}, {104, 0, PS_MAX_LABELS, "a face's label"}};
+        for (size_t c = 0; c < sizeof bad / sizeof bad[0]; c++) {
+            char *u = malloc(len);
+            memcpy(u, t, len);
+            if (bad[c].is_double)
+                memcpy(u + bad[c].at, &bad[c].v, 8);
+            else {
+                uint32_t w = (uint32_t)bad[c].v;
+                memcpy(u + bad[c].at, &w, 4);
+            }
+            uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, u, len - 8);
+            memcpy(u + len - 8, &h, 8);
+            spit(path, u, len);
+            free(u);
+            CHECK(lb_session_open(&s, &d2, dir, NULL, 0, NULL, &resumed, &e) == PS_EINPUT && strstr(e.msg, path) &&
+                  strstr(e.msg, "corrupt labelling") && strstr(e.msg, bad[c].what));
+        }
+        spit(path, t, len); /* as saved, it reads again */
+        CHECK_OK(lb_session_open(&s, &d2, dir, NULL, 0, NULL, &resumed, &e), &e);
+        lb_doc_free(&d2);
+        lb_session_close(&s);
+    }
+    /* the same labelling as version 2 wrote it: no labels after the faces, so the segment ids show */
     size_t head = 8 + 4 + 24 + 4;
     CHECK(t && len > head + 16 + 12 + 8);
     if (t && len > head + 16 + 12 + 8) {
@@ -223,6 +252,9 @@ static void test_mutations(void)
     CHECK(good && len > 0);
     if (!good)
         return;
+    char *orig = malloc(len); /* to put back: the lines below are cut in place */
+    if (orig)
+        memcpy(orig, good, len);
     /* the file as lines */
     char *lines[256];
     size_t nl = 0;
@@ -301,8 +333,51 @@ static void test_mutations(void)
     }
     printf("  2000 mutations: %d opened (and saved to a fixed point), %d refused\n", opened, refused);
     CHECK(opened > 100 && refused > 100); /* both sides were exercised */
+    if (orig)
+        spit(path, orig, len);
+    free(buf), free(good), free(orig);
+}
+
+/* A shape's stem names its files in labels/, predicted/, png/ and reference/: a stem with a '/' (which
+ * would write outside the session) or one that another shape has is refused at its line. */
+static void test_stems(void)
+{
+    const char *dir = sdir;
+    char path[4400];
+    snprintf(path, sizeof path, "%s/session.txt", dir);
+    size_t len;
+    char *good = slurp(path, &len);
+    CHECK(good && strstr(good, "\nshape 1 "));
+    if (!good || !strstr(good, "\nshape 1 "))
+        return;
+    char stem0[64] = "", *buf = malloc(len + 4096);
+    sscanf(strstr(good, "\nshape 0 "), "\nshape 0 %*s %*s %*s %*s %63s", stem0);
+    static const char *const bad[] = {"../escape", "a/b", "/abs", NULL};
+    for (int c = 0; c < 4; c++) {
+        const char *stem = bad[c] ? bad[c] : stem0; /* last: shape 1 named as shape 0 */
+        const char *line = strstr(good, bad[c] ? "\nshape 0 " : "\nshape 1 ") + 1;
+        /* the stem is the sixth word of the line */
+        const char *p = line;
+        for (int w = 0; w < 6; w++)
+            p = strchr(p, ' ') + 1;
+        const char *q = strchr(p, ' ');
+        size_t o = (size_t)(p - good);
+        memcpy(buf, good, o);
+        o += (size_t)sprintf(buf + o, "%s", stem);
+        memcpy(buf + o, q, len - (size_t)(q - good)), o += len - (size_t)(q - good);
+        spit(path, buf, o);
+        ps_error e;
+        int rc;
+        char *t = open_save(dir, &rc, &e);
+        CHECK(!t && rc == PS_EINPUT && strstr(e.msg, "session.txt:") && strstr(e.msg, "cannot read"));
+        free(t);
+    }
     spit(path, good, len);
-    free(buf), free(good);
+    ps_error e;
+    int rc;
+    char *t = open_save(dir, &rc, &e); /* and the file as saved opens */
+    CHECK(t != NULL);
+    free(t), free(buf), free(good);
 }
 
 int main(void)
@@ -320,6 +395,7 @@ int main(void)
     RUN(test_round_trip);
     RUN(test_blobs);
     RUN(test_mutations);
+    RUN(test_stems);
     if (tl_remove_tree(dir) != 0)
         fprintf(stderr, "could not remove %s\n", dir);
     return tl_failures ? 1 : 0;

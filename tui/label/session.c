@@ -267,6 +267,24 @@ static lb_blob *blob_read(const lb_session *s, uint64_t serial, ps_error *err)
      * it did then, until the shape is accepted again */
     memcpy(b->label, p + (ver >= 3 ? v[2] * 4 : 0), v[2] * 4);
     b->mesh = mesh, b->saved = 1;
+    /* the checksum catches accidents only: every id indexes an array somewhere (training's per-label sums,
+     * the legend, the segments' colours), so one out of range is refused, not followed */
+    const char *bad = NULL;
+    for (size_t q = 0; acc && q < b->np && !bad; q++) {
+        if (b->patch[q] >= b->k)
+            bad = "a patch's label";
+        for (size_t l = 0; l < b->k && !bad; l++)
+            if (!(b->P[q * b->k + l] >= 0 && b->P[q * b->k + l] <= 1))
+                bad = "a patch's probability";
+    }
+    for (size_t f = 0; f < b->nf && !bad; f++) /* versions 1 and 2: the labels are the segments' ids */
+        if (b->face[f] >= b->nf || (ver >= 3 && b->label[f] >= PS_MAX_LABELS))
+            bad = b->face[f] >= b->nf ? "a face's segment" : "a face's label";
+    if (bad) {
+        ps_fail(err, PS_EINPUT, "%s: corrupt labelling (%s out of range)", path, bad);
+        lb_blob_unref(b);
+        b = NULL;
+    }
 done:
     free(buf);
     return b;
@@ -542,6 +560,11 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
             int pos = 0;
             ok = sscanf(rest, " %zu %lf %lf %63s %63s %63s %n", &idx, &r.r, &r.dl, a, b, c, &pos) == 6 && pos > 0 &&
                  idx == nshape && rest[pos] && isfinite(r.r) && isfinite(r.dl);
+            /* the stem names the shape's files in labels/, predicted/, png/ and reference/: one path
+             * component (a '/' would write outside the session), each shape its own (make_stems) */
+            ok = ok && !strchr(c, '/');
+            for (size_t o = 0; ok && o < nshape; o++)
+                ok = strcmp(s->stem[o], c) != 0;
             if (ok) {
                 r.lab = strcmp(a, "-") ? atoll(a) : -1;
                 r.pred = strcmp(b, "-") ? atoll(b) : -1;
