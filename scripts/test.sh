@@ -31,7 +31,7 @@ if build build-asan -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -D
   meson test -C build-asan --print-errorlogs --num-processes 2 --timeout-multiplier 4; tally build-asan
 else failed=$((failed + 1)); fi
 
-echo "== fuzz (libFuzzer on the mesh readers for ${FUZZ_SECONDS:-45} s, on models and sessions for half that each)"
+echo "== fuzz (libFuzzer: mesh readers ${FUZZ_SECONDS:-45} s; models, sessions half that each; key scripts a quarter)"
 if CC=clang CXX=clang++ build build-fuzz -Dfuzz=true -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false; then
   if bash tests/fuzz/run.sh build-fuzz "${FUZZ_SECONDS:-45}"; then passed=$((passed + 1)); else failed=$((failed + 1)); fi
 else failed=$((failed + 1)); fi

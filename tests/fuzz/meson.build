@@ -5,3 +5,5 @@ fuzz_model = executable('fuzz_model', files('fuzz_model.c'), dependencies : [cor
 fuzz_session = executable('fuzz_session', files('fuzz_session.c', '../../tui/label/session.c', '../../tui/fsutil.c',
   '../../tui/mesh_list.c', '../../tui/cli.c'), dependencies : [core_dep, render_dep],
   c_args : ['-fsanitize=fuzzer'], link_args : ['-fsanitize=fuzzer'])
+fuzz_keys = executable('fuzz_keys', files('fuzz_keys.c', '../../tui/label/keys.c'), dependencies : [core_dep],
+  c_args : ['-fsanitize=fuzzer'], link_args : ['-fsanitize=fuzzer'])
