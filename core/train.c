@@ -187,7 +187,7 @@ int ps_train(const ps_prepared *sh, const ps_joint *j, uint32_t *labels, const d
         if (labels[i] >= k)
             return ps_fail(err, PS_EUSAGE, "training row %zu has label %u of %zu", i, labels[i], k);
         for (size_t l = 0; l < k; l++)
-            if (!(P[i * k + l] >= 0 && P[i * k + l] <= 1))
+            if (!(P[i * k + l] >= 0 && P[i * k + l] <= 1 + 1e-9)) /* rounding may pass 1 by an ulp */
                 return ps_fail(err, PS_EUSAGE, "training row %zu: P of label %zu is %g, not a probability", i, l,
                                P[i * k + l]);
     }

@@ -274,7 +274,7 @@ static lb_blob *blob_read(const lb_session *s, uint64_t serial, ps_error *err)
         if (b->patch[q] >= b->k)
             bad = "a patch's label";
         for (size_t l = 0; l < b->k && !bad; l++)
-            if (!(b->P[q * b->k + l] >= 0 && b->P[q * b->k + l] <= 1))
+            if (!(b->P[q * b->k + l] >= 0 && b->P[q * b->k + l] <= 1 + 1e-9))
                 bad = "a patch's probability";
     }
     for (size_t f = 0; f < b->nf && !bad; f++) /* versions 1 and 2: the labels are the segments' ids */
