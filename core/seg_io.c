@@ -34,6 +34,7 @@ int ps_seg_read(const char *path, size_t expect, uint32_t **labels, size_t *nout
     }
     ps_scan s;
     ps_scan_init(&s, buf, len, 0);
+    ps_scan_skip_bom(&s);
     while (ps_scan_skip_space(&s)) {
         int64_t v;
         size_t line = s.line;

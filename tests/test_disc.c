@@ -148,9 +148,65 @@ static void gc_torus(void)
     ps_shape_free(&s);
 }
 
+/* The sampled average (fine meshes) against the exact one on a torus of 36,864 triangles, 190 to a disc.
+ * A smooth field (height) comes out within 2 % of its range everywhere. Noise (sin of the index, in
+ * [-1, 1]) averages to a field still rough from triangle to triangle, which centres r/6 apart cannot
+ * follow: it is judged against the input's range, within 1.5 % everywhere and 0.3 % on average. A
+ * constant is kept, the bits are the same for any thread count, and ps_disc_average switches to it past
+ * PS_DISC_EXACT_MAX triangles a disc. */
+static void sampled(void)
+{
+    ps_mesh m;
+    ps_shape s;
+    ps_error e;
+    shape_torus(&m, 2.0, 0.7, 192, 96);
+    CHECK_OK(ps_shape_from_mesh(&m, &s, &e), &e);
+    size_t nt = s.mesh.nt;
+    double *val = malloc(nt * 2 * sizeof *val), *ex = malloc(nt * 2 * sizeof *ex), *sa = malloc(nt * 2 * sizeof *sa);
+    double *sb = malloc(nt * 2 * sizeof *sb);
+    for (size_t t = 0; t < nt; t++) /* noise, and a smooth field */
+        val[2 * t] = sin(0.37 * (double)t), val[2 * t + 1] = s.geom.centroid[3 * t + 2];
+    double radius = 0.6;
+    CHECK_OK(ps_disc_average(&s, radius, 2, val, 2, ex, &e), &e); /* exact: 190 triangles a disc */
+    CHECK_OK(ps_disc_average_sampled(&s, radius, radius / PS_DISC_SPACING_DIV, 1, val, 2, sa, &e), &e);
+    CHECK_OK(ps_disc_average_sampled(&s, radius, radius / PS_DISC_SPACING_DIV, 3, val, 2, sb, &e), &e);
+    CHECK(memcmp(sa, sb, nt * 2 * sizeof *sa) == 0);
+    for (int k = 0; k < 2; k++) {
+        double lo = INFINITY, hi = -INFINITY, worst = 0, mean = 0;
+        for (size_t t = 0; t < nt; t++) {
+            lo = fmin(lo, ex[2 * t + k]), hi = fmax(hi, ex[2 * t + k]);
+            worst = fmax(worst, fabs(sa[2 * t + k] - ex[2 * t + k]));
+            mean += fabs(sa[2 * t + k] - ex[2 * t + k]) / (double)nt;
+        }
+        printf("  %s field: exact range %.4f, sampled off by %.4f at most, %.5f on average\n", k ? "smooth" : "noise",
+               hi - lo, worst, mean);
+        if (k)
+            CHECK(worst < 0.02 * (hi - lo) && mean < 0.003 * (hi - lo));
+        else
+            CHECK(worst < 0.015 * 2 && mean < 0.003 * 2);
+    }
+    for (size_t t = 0; t < nt; t++)
+        val[2 * t] = val[2 * t + 1] = 0.3;
+    CHECK_OK(ps_disc_average_sampled(&s, radius, radius / PS_DISC_SPACING_DIV, 2, val, 2, sa, &e), &e);
+    double off = 0;
+    for (size_t t = 0; t < 2 * nt; t++)
+        off = fmax(off, fabs(sa[t] - 0.3));
+    CHECK(off < 1e-14);
+    /* past the switch, ps_disc_average is the sampled average */
+    double big = 1.2 * sqrt(PS_DISC_EXACT_MAX * s.geom.total_area / (M_PI * (double)nt));
+    for (size_t t = 0; t < nt; t++)
+        val[2 * t] = sin(0.37 * (double)t), val[2 * t + 1] = s.geom.centroid[3 * t + 2];
+    CHECK_OK(ps_disc_average(&s, big, 2, val, 2, ex, &e), &e);
+    CHECK_OK(ps_disc_average_sampled(&s, big, big / PS_DISC_SPACING_DIV, 2, val, 2, sa, &e), &e);
+    CHECK(memcmp(ex, sa, nt * 2 * sizeof *sa) == 0);
+    free(val), free(ex), free(sa), free(sb);
+    ps_shape_free(&s);
+}
+
 int main(void)
 {
     RUN(brute_force);
+    RUN(sampled);
     RUN(constant_stays);
     RUN(gc_sphere);
     RUN(gc_torus);

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "../core/io/mesh_write.h"
+#include "../core/seg_io.h"
 #include "../core/shape.h"
 
 static char dir[64];
@@ -54,6 +55,29 @@ static void round_trip(void)
         CHECK(worst <= tol);
         ps_mesh_free(&m), ps_mesh_free(&r);
     }
+}
+
+/* A UTF-8 byte-order mark before an OFF or a .seg (Windows editors write one) is skipped, so the file reads
+ * as without it; one anywhere else is still an error, at its line. */
+static void byte_order_mark(void)
+{
+    static const char off[] = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+    char bom[sizeof off + 3] = "\xEF\xBB\xBF";
+    memcpy(bom + 3, off, sizeof off);
+    ps_mesh a, b;
+    ps_error e;
+    CHECK_OK(ps_mesh_load(put("plain.off", off, sizeof off - 1), PS_READER_NATIVE, NULL, &a, &e), &e);
+    CHECK_OK(ps_mesh_load(put("bom.off", bom, sizeof bom - 1), PS_READER_NATIVE, NULL, &b, &e), &e);
+    CHECK(a.nv == b.nv && a.nt == b.nt && !memcmp(a.v, b.v, a.nv * 3 * sizeof *a.v) &&
+          !memcmp(a.tri, b.tri, a.nt * 3 * sizeof *a.tri));
+    ps_mesh_free(&a), ps_mesh_free(&b);
+    uint32_t *l;
+    size_t n;
+    CHECK_OK(ps_seg_read(put("bom.seg", "\xEF\xBB\xBF" "3\n1\n2\n", 9), 3, &l, &n, &e), &e);
+    CHECK(n == 3 && l[0] == 3 && l[1] == 1 && l[2] == 2);
+    free(l);
+    CHECK(ps_seg_read(put("mid.seg", "3\n\xEF\xBB\xBF" "1\n2\n", 9), 3, &l, &n, &e) == PS_EINPUT &&
+          strstr(e.msg, "mid.seg:2:"));
 }
 
 static void readers_agree(void)
@@ -263,6 +287,7 @@ int main(void)
     if (!mkdtemp(dir))
         return 1;
     RUN(round_trip);
+    RUN(byte_order_mark);
     RUN(readers_agree);
     RUN(bad_files);
     RUN(regressions);

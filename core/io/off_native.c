@@ -46,6 +46,7 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
     }
     ps_scan s;
     ps_scan_init(&s, buf, len, '#');
+    ps_scan_skip_bom(&s);
     if (!ps_scan_skip_space(&s))
         return ps_fail(err, PS_EINPUT, "%s:%zu: empty file", path, s.line);
     int homogeneous = 0, ndim = 0;

@@ -15,6 +15,12 @@ void ps_scan_init(ps_scan *s, const char *buf, size_t len, char comment)
     s->comment = comment;
 }
 
+void ps_scan_skip_bom(ps_scan *s)
+{
+    if (s->end - s->p >= 3 && memcmp(s->p, "\xEF\xBB\xBF", 3) == 0)
+        s->p += 3;
+}
+
 static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
 int ps_scan_skip_space(ps_scan *s)

@@ -13,6 +13,9 @@ typedef struct ps_scan {
 } ps_scan;
 
 void ps_scan_init(ps_scan *s, const char *buf, size_t len, char comment);
+/* Skips a UTF-8 byte-order mark at the start of the buffer (what Windows editors put before text), for
+ * the formats peakseg reads itself: OFF and .seg. */
+void ps_scan_skip_bom(ps_scan *s);
 /* Skips blanks, newlines and comments; returns 0 at end of buffer. */
 int ps_scan_skip_space(ps_scan *s);
 /* Skips blanks and comments within the current line only; returns 0 at end of line or buffer. */
