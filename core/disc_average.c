@@ -1,11 +1,12 @@
-/* disc_average.c — see disc_average.h. Each disc is a Dijkstra cut off at the radius (lazy deletion, as in
- * dual_dijkstra.c), so the cost is the disc's size per triangle; each worker resets only what its disc
- * touched. */
+/* disc_average.c — see disc_average.h. Each disc is a Dijkstra cut off at the radius (near()), so the cost
+ * is the disc's size per triangle, and each worker resets only what its disc touched; on a fine mesh the
+ * discs are taken at centres only, and the same search spreads them to the triangles around. */
 #include "disc_average.h"
 #include "dual_dijkstra.h"
 #include "parallel.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,72 +29,24 @@ typedef struct disc_job {
     size_t cap;       /* triangles a disc may hold */
 } disc_job;
 
-static void disc_range(void *ctx, size_t b, size_t e, int worker)
-{
-    disc_job *j = ctx;
-    disc_ws *ws = &j->ws[worker];
-    const ps_topology *t = &j->s->topo;
-    const double *area = j->s->geom.area;
-    size_t dim = j->dim;
-    for (size_t i = b; i < e; i++) {
-        size_t f = j->centre ? j->centre[i] : i;
-        double wsum = 0;
-        for (size_t k = 0; k < dim; k++)
-            ws->acc[k] = 0;
-        size_t nv = 0;
-        ws->heap.size = 0;
-        ws->dist[f] = 0;
-        if (!ps_heap_push(&ws->heap, (uint32_t)f, 0))
-            ws->oom = 1;
-        while (ws->heap.size && nv < j->cap) {
-            uint32_t u;
-            double d;
-            ps_heap_pop(&ws->heap, &u, &d);
-            if (d > ws->dist[u])
-                continue; /* stale, or settled already (negative) */
-            ws->visited[nv++] = u;
-            double wt = area[u] * exp(-d * d * j->inv2s2);
-            if (wt > 0) { /* a degenerate triangle's value may be anything: it has no weight */
-                wsum += wt;
-                for (size_t k = 0; k < dim; k++)
-                    ws->acc[k] += wt * j->val[(size_t)u * dim + k];
-            }
-            ws->dist[u] = -1 - d;
-            for (uint32_t q = t->adj_start[u]; q < t->adj_start[u + 1]; q++) {
-                uint32_t v = t->adj_tri[q];
-                double nd = d + j->w[q];
-                if (nd <= j->radius && ws->dist[v] >= 0 && nd < ws->dist[v]) {
-                    ws->dist[v] = nd;
-                    if (!ps_heap_push(&ws->heap, v, nd))
-                        ws->oom = 1;
-                }
-            }
-        }
-        for (size_t i = 0; i < nv; i++)
-            ws->dist[ws->visited[i]] = INFINITY;
-        for (size_t i = 0; i < ws->heap.size; i++) /* queued, never settled */
-            ws->dist[ws->heap.node[i]] = INFINITY;
-        for (size_t k = 0; k < dim; k++)
-            j->out[i * dim + k] = wsum > 0 ? ws->acc[k] / wsum : j->val[f * dim + k];
-    }
-}
-
-/* The triangles within `reach` of src (a Dijkstra cut off there), each passed to fn with its distance.
- * dist[] is INFINITY everywhere on entry and on return. Returns 0 when the heap cannot grow. */
-static int near(const ps_topology *t, const double *w, uint32_t src, double reach, double *dist, uint32_t *seen,
-                ps_heap *h, void (*fn)(void *, uint32_t, double), void *ctx)
+/* The triangles within `reach` of src along the dual graph, nearest first and at most cap of them, each
+ * passed to fn with its distance (a Dijkstra cut off there, lazy deletion as in dual_dijkstra.c). dist[]
+ * is INFINITY everywhere on entry and on return; seen[] holds up to cap triangles. Returns 0 when the
+ * heap could not grow (the search is then partial). */
+static int near(const ps_topology *t, const double *w, uint32_t src, double reach, size_t cap, double *dist,
+                uint32_t *seen, ps_heap *h, void (*fn)(void *, uint32_t, double), void *ctx)
 {
     size_t ns = 0;
     int ok = 1;
     h->size = 0;
     dist[src] = 0;
     ok &= ps_heap_push(h, src, 0);
-    while (h->size) {
+    while (h->size && ns < cap) {
         uint32_t u;
         double d;
         ps_heap_pop(h, &u, &d);
         if (d > dist[u])
-            continue;
+            continue; /* stale, or settled already (negative) */
         seen[ns++] = u;
         dist[u] = -1 - d;
         fn(ctx, u, d);
@@ -106,9 +59,43 @@ static int near(const ps_topology *t, const double *w, uint32_t src, double reac
     }
     for (size_t i = 0; i < ns; i++)
         dist[seen[i]] = INFINITY;
-    for (size_t i = 0; i < h->size; i++)
+    for (size_t i = 0; i < h->size; i++) /* queued, never settled (the cap stopped the search) */
         dist[h->node[i]] = INFINITY;
     return ok;
+}
+
+typedef struct disc_sum {
+    const double *area, *val;
+    size_t dim;
+    double inv2s2, wsum, *acc;
+} disc_sum;
+
+static void add_to_disc(void *ctx, uint32_t u, double d)
+{
+    disc_sum *a = ctx;
+    double wt = a->area[u] * exp(-d * d * a->inv2s2);
+    if (wt > 0) { /* a degenerate triangle's value may be anything: it has no weight */
+        a->wsum += wt;
+        for (size_t k = 0; k < a->dim; k++)
+            a->acc[k] += wt * a->val[(size_t)u * a->dim + k];
+    }
+}
+
+static void disc_range(void *ctx, size_t b, size_t e, int worker)
+{
+    disc_job *j = ctx;
+    disc_ws *ws = &j->ws[worker];
+    size_t dim = j->dim;
+    for (size_t i = b; i < e; i++) {
+        size_t f = j->centre ? j->centre[i] : i;
+        disc_sum a = {j->s->geom.area, j->val, dim, j->inv2s2, 0, ws->acc};
+        for (size_t k = 0; k < dim; k++)
+            ws->acc[k] = 0;
+        if (!near(&j->s->topo, j->w, (uint32_t)f, j->radius, j->cap, ws->dist, ws->visited, &ws->heap, add_to_disc, &a))
+            ws->oom = 1;
+        for (size_t k = 0; k < dim; k++)
+            j->out[i * dim + k] = a.wsum > 0 ? ws->acc[k] / a.wsum : j->val[f * dim + k];
+    }
 }
 
 static void mark_covered(void *ctx, uint32_t u, double d)
@@ -197,7 +184,7 @@ int ps_disc_average_sampled(const ps_shape *s, double radius, double spacing, in
     for (size_t f = 0; ok && f < nt; f++)
         if (!covered[f]) {
             centre[nc++] = (uint32_t)f;
-            ok = near(&s->topo, w, (uint32_t)f, spacing, dist, seen, &h, mark_covered, covered);
+            ok = near(&s->topo, w, (uint32_t)f, spacing, SIZE_MAX, dist, seen, &h, mark_covered, covered);
         }
     /* each centre's disc average, exactly (its disc whole: up to PS_DISC_MAX_FACES_SAMPLED triangles) */
     if (ok)
@@ -214,7 +201,7 @@ int ps_disc_average_sampled(const ps_shape *s, double radius, double spacing, in
     double inv = 1 / (2 * spacing * spacing);
     for (size_t c = 0; ok && c < nc; c++) {
         blend_ctx b = {cval + c * dim, dim, inv, acc, wsum};
-        ok = near(&s->topo, w, centre[c], 2 * spacing, dist, seen, &h, blend, &b);
+        ok = near(&s->topo, w, centre[c], 2 * spacing, SIZE_MAX, dist, seen, &h, blend, &b);
     }
     for (size_t f = 0; ok && f < nt; f++)
         for (size_t k = 0; k < dim; k++)

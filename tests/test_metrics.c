@@ -106,6 +106,20 @@ static double brute(const double *w, int n, int m, int row, unsigned used)
     return best;
 }
 
+/* The weight of w[n x m] that match picks, checking that no column is matched twice. */
+static double matched_sum(const double *w, int n, int m, const long *match)
+{
+    unsigned seen = 0;
+    double sum = 0;
+    for (int i = 0; i < n; i++)
+        if (match[i] >= 0) {
+            CHECK(!(seen >> match[i] & 1));
+            seen |= 1u << match[i];
+            sum += w[i * m + match[i]];
+        }
+    return sum;
+}
+
 static void hungarian(void)
 {
     uint64_t r = 99;
@@ -119,15 +133,7 @@ static void hungarian(void)
         long match[6];
         double got = ps_hungarian_max(w, (size_t)n, (size_t)m, match);
         CHECK_NEAR(got, brute(w, n, m, 0, 0), 1e-9);
-        unsigned seen = 0;
-        double sum = 0;
-        for (int i = 0; i < n; i++)
-            if (match[i] >= 0) {
-                CHECK(!(seen >> match[i] & 1));
-                seen |= 1u << match[i];
-                sum += w[i * m + match[i]];
-            }
-        CHECK_NEAR(sum, got, 1e-9);
+        CHECK_NEAR(matched_sum(w, n, m, match), got, 1e-9);
     }
     /* weights that are not numbers (a NaN once stalled the search for good): it ends, with a one-to-one
      * matching that is the brute-force best once each NaN or infinity is read as the lowest weight, 0 */
@@ -142,15 +148,7 @@ static void hungarian(void)
         }
         long match[6];
         ps_hungarian_max(w, (size_t)n, (size_t)m, match);
-        unsigned seen = 0;
-        double sum = 0;
-        for (int i = 0; i < n; i++)
-            if (match[i] >= 0) {
-                CHECK(!(seen >> match[i] & 1));
-                seen |= 1u << match[i];
-                sum += wb[i * m + match[i]];
-            }
-        CHECK_NEAR(sum, brute(wb, n, m, 0, 0), 1e-9);
+        CHECK_NEAR(matched_sum(wb, n, m, match), brute(wb, n, m, 0, 0), 1e-9);
     }
 }
 

@@ -242,13 +242,19 @@ static void test_blobs(void)
     CHECK(ps_mesh_fingerprint(&m) != f1);
 }
 
+/* sdir's session.txt: its path into path, and its text (NULL when it cannot be read) */
+static char *session_text(char *path, size_t cap, size_t *len)
+{
+    snprintf(path, cap, "%s/session.txt", sdir);
+    return slurp(path, len);
+}
+
 static void test_mutations(void)
 {
     const char *dir = sdir;
     char path[4400];
-    snprintf(path, sizeof path, "%s/session.txt", dir);
     size_t len;
-    char *good = slurp(path, &len);
+    char *good = session_text(path, sizeof path, &len);
     CHECK(good && len > 0);
     if (!good)
         return;
@@ -344,9 +350,8 @@ static void test_stems(void)
 {
     const char *dir = sdir;
     char path[4400];
-    snprintf(path, sizeof path, "%s/session.txt", dir);
     size_t len;
-    char *good = slurp(path, &len);
+    char *good = session_text(path, sizeof path, &len);
     CHECK(good && strstr(good, "\nshape 1 "));
     if (!good || !strstr(good, "\nshape 1 "))
         return;
