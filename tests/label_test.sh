@@ -354,6 +354,10 @@ else
     R=$T/tm
     rm -rf "$R"; mkdir -p "$R"; cp -r "$T/cache-keep" "$R/cache"
     tm() { tmux -L "$SOCK" "$@"; }
+    # a session of its own keeps the server up between the test's sessions: killing the last session makes
+    # the server exit, and a new-session that connects while it is exiting fails with "server exited
+    # unexpectedly" (seen once in CI, before tmux-ascii-locale)
+    tm -f /dev/null new-session -d -s keep -x 20 -y 5 "sleep 100000"
     waitfor() { # waitfor PATTERN: up to 60 s for the pane to show it
         for _ in $(seq 600); do tm capture-pane -p -t t >"$T/pane" 2>/dev/null; grep -q "$1" "$T/pane" && return 0; sleep 0.1; done
         echo "waited 60 s for '$1'; the pane shows:"; cat "$T/pane"
