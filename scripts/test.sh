@@ -25,7 +25,11 @@ if build build; then
 else failed=$((failed + 1)); fi
 
 echo "== build (address,undefined sanitizers)"
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# intercept_tls_get_addr=0: the __tls_get_addr interceptor of GCC 12's and clang 14's runtimes takes a
+# dynamic TLS block that happens to start 16 bytes into a page for a pre-2.25 glibc header and reads a
+# bogus range from it, and LeakSanitizer's tracer then dies at exit ("Tracer caught signal 11", seen in CI
+# on a `label --headless` run). Leaks are still found: the blocks hang off the thread's DTV, which is scanned.
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:intercept_tls_get_addr=0 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp
 if build build-asan -Dbuildtype=debugoptimized -Db_sanitize=address,undefined -Db_lundef=false; then
   meson test -C build-asan --print-errorlogs --num-processes 2 --timeout-multiplier 4; tally build-asan
