@@ -70,14 +70,45 @@ static int create_tmp(const char *dest, const char *suffix, char *tmp, size_t ca
     return -1;
 }
 
-/* What writing path means: in place (a device, pipe or socket), or a rename over dest with mode bits. */
-static int classify(const char *path, int *in_place, char *dest, size_t cap, int *mode, ps_error *err)
+/* The descriptor a path names (/dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N), else -1. Such a
+ * path is written through a duplicate of the descriptor, at its offset: reopening it would truncate what
+ * the rest of a shell redirection wrote before (`{ echo x; peakseg ... -o /dev/stdout; } >f`), and a
+ * rename would swap the redirection's file for a new one, so what came after was written to nothing. */
+static long named_descriptor(const char *path)
+{
+    if (strcmp(path, "/dev/stdout") == 0)
+        return 1;
+    if (strcmp(path, "/dev/stderr") == 0)
+        return 2;
+    const char *d = strncmp(path, "/dev/fd/", 8) == 0 ? path + 8 : strncmp(path, "/proc/self/fd/", 14) == 0 ? path + 14 : NULL;
+    if (!d || *d < '0' || *d > '9')
+        return -1;
+    long n = 0;
+    for (; *d >= '0' && *d <= '9'; d++)
+        if ((n = n * 10 + (*d - '0')) > INT_MAX)
+            return -1;
+    return *d ? -1 : n;
+}
+
+/* What writing path means: in place (a device, pipe or socket, or a descriptor named: *fd), or a rename
+ * over dest with mode bits. */
+static int classify(const char *path, int *in_place, int *fd, char *dest, size_t cap, int *mode, ps_error *err)
 {
     struct stat ls, st;
-    *in_place = 0, *mode = -1;
+    *in_place = 0, *mode = -1, *fd = -1;
     if (strlen(path) >= cap)
         return ps_fail(err, PS_EUSAGE, "%s: path too long", path);
     snprintf(dest, cap, "%s", path);
+    long n = named_descriptor(path);
+    if (n >= 0) { /* never the path: with the descriptor closed, /dev/stdout is a link to nothing */
+        int fl = fcntl((int)n, F_GETFL);
+        if (fl == -1)
+            return ps_fail(err, PS_EFAIL, "%s: cannot write: descriptor %ld is not open", path, n);
+        if ((fl & O_ACCMODE) == O_RDONLY)
+            return ps_fail(err, PS_EFAIL, "%s: cannot write: descriptor %ld is open for reading only", path, n);
+        *in_place = 1, *fd = (int)n;
+        return PS_OK;
+    }
     if (lstat(path, &ls) != 0)
         return errno == ENOENT ? PS_OK : ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(errno));
     if (stat(path, &st) != 0) /* a link to nothing: the link itself is replaced */
@@ -103,7 +134,8 @@ static int classify(const char *path, int *in_place, char *dest, size_t cap, int
 int ps_afile_reserve(const char *path, const char *suffix, int *in_place, char *dest, size_t dest_cap, char *tmp,
                      size_t tmp_cap, int *mode, ps_error *err)
 {
-    int rc = classify(path, in_place, dest, dest_cap, mode, err);
+    int named;
+    int rc = classify(path, in_place, &named, dest, dest_cap, mode, err);
     if (rc || *in_place) {
         if (tmp_cap)
             tmp[0] = 0;
@@ -125,13 +157,23 @@ int ps_afile_open(ps_afile *a, const char *path, ps_error *err)
 {
     memset(a, 0, sizeof *a);
     a->slot = -1;
-    int in_place, mode;
+    int in_place, mode, named;
     if (strlen(path) >= sizeof a->path)
         return ps_fail(err, PS_EUSAGE, "%s: path too long", path);
     snprintf(a->path, sizeof a->path, "%s", path);
-    int rc = classify(path, &in_place, a->dest, sizeof a->dest, &mode, err);
+    int rc = classify(path, &in_place, &named, a->dest, sizeof a->dest, &mode, err);
     if (rc)
         return rc;
+    if (named >= 0) { /* fdopen's "w" does not truncate; closing the stream closes only the duplicate */
+        int d = fcntl(named, F_DUPFD_CLOEXEC, 0);
+        if (d < 0 || !(a->f = fdopen(d, "wb"))) {
+            int e = errno;
+            if (d >= 0)
+                close(d);
+            return ps_fail(err, PS_EFAIL, "%s: cannot write: %s", path, strerror(e));
+        }
+        return PS_OK;
+    }
     if (in_place) {
         a->f = fopen(path, "wb");
         if (!a->f)

@@ -146,6 +146,17 @@ cmp -s "$T/tp.psm" "$T/m.psm" && [ ! -s "$T/tp.err" ] && echo "ok   train-model-
     "$P" eval "$T/dsk/disk.seg" "$T/dsk/disk.seg" --json >"$T/o3" 2>"$T/e3" && [ ! -s "$T/e1" ] && [ ! -s "$T/e2" ] && [ ! -s "$T/e3" ] &&
     python3 -c 'import json, sys; assert json.load(open(sys.argv[1]))["faces"] == 570; assert json.load(open(sys.argv[2]))["mean"]["rand_index"] == 0' "$T/o1" "$T/o3" &&
     [ "$(wc -l <"$T/o2")" = 571 ] && echo "ok   output-on-stdout" || { echo "FAIL output-on-stdout"; fails=$((fails + 1)); }
+# a path naming a descriptor is written through it, at its offset, so what the redirection's file holds
+# before and after stays; a descriptor not open, or open only for reading, is refused
+{ echo first; "$P" -q features "$T/disk.off" -o /dev/stdout; echo last; } >"$T/fd.tsv" 2>"$T/fd.err"
+"$P" -q features "$T/disk.off" -o /dev/fd/97 >"$T/fd97.out" 2>&1
+rc97=$?
+"$P" -q features "$T/disk.off" -o /proc/self/fd/0 <"$T/fd.tsv" >"$T/fd0.out" 2>&1
+rc0=$?
+[ "$(head -1 "$T/fd.tsv")" = first ] && [ "$(tail -1 "$T/fd.tsv")" = last ] && [ ! -s "$T/fd.err" ] &&
+    sed '1d;$d' "$T/fd.tsv" | cmp -s - "$T/o2" && [ $rc97 = 1 ] && grep -q '/dev/fd/97: cannot write: descriptor 97 is not open' "$T/fd97.out" &&
+    [ $rc0 = 1 ] && grep -q 'descriptor 0 is open for reading only' "$T/fd0.out" && [ "$(head -1 "$T/fd.tsv")" = first ] &&
+    echo "ok   output-through-descriptor" || { echo "FAIL output-through-descriptor"; fails=$((fails + 1)); }
 # the legend of the .labels files (not written without --labels): unnamed labels as label<ID>; every id in
 # a .labels file is in it
 kl=$(sort -un "$T/segd/1.labels" | awk '{print $1}')
@@ -258,8 +269,10 @@ CQ="--patches 150 --epochs 8 --iters 2 --grid 6"
 "$P" -q bench category "$T/ps" $CQ --json "$T/bp.json" --out "$T/bpo" >"$T/bp.txt" 2>&1
 "$P" -q bench coseg "$T/cp" $CQ --json "$T/bc.json" >"$T/bc.txt" 2>&1
 "$P" -q bench coseg "$T/cs" $CQ --json "$T/bs.json" --out "$T/bso" >"$T/bs.txt" 2>&1
-# (with the JSON on stdout, a pipe, after the table; nothing on stderr under -q)
-"$P" -q bench category "$T/cs/Creature" $CQ --json /dev/stdout 2>"$T/bs1.txt" | cat >"$T/bs1.out"
+# (with the JSON on stdout after the table, stdout a regular file: the JSON written through the descriptor
+# keeps the table before it, where a rename over the redirection's file kept only the JSON; nothing on
+# stderr under -q)
+"$P" -q bench category "$T/cs/Creature" $CQ --json /dev/stdout 2>"$T/bs1.txt" >"$T/bs1.out"
 python3 - "$T" <<'PY' && echo "ok   bench-json-stdout" || { echo "FAIL bench-json-stdout"; fails=$((fails + 1)); }
 import sys
 T = sys.argv[1]

@@ -5,6 +5,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -206,6 +207,54 @@ static void devices(void)
     }
 }
 
+/* A path naming an open descriptor is written through it, at its offset, as a shell redirection writes:
+ * what the file held before stays, what is written to the descriptor after lands after it, the file is
+ * not replaced; a descriptor not open or open only for reading is refused, and nothing is created. */
+static void descriptors(void)
+{
+    ps_error err = {0};
+    put(at("redirected"), "");
+    int fd = open(at("redirected"), O_WRONLY | O_CLOEXEC);
+    CHECK(fd > 2 && write(fd, "before ", 7) == 7);
+    struct stat st0, st1;
+    CHECK(stat(at("redirected"), &st0) == 0);
+    char path[64];
+    snprintf(path, sizeof path, "/dev/fd/%d", fd);
+    CHECK_OK(write_text(path, "written ", &err), &err);
+    snprintf(path, sizeof path, "/proc/self/fd/%d", fd);
+    CHECK_OK(write_text(path, "twice ", &err), &err);
+    CHECK(write(fd, "after", 5) == 5 && close(fd) == 0);
+    CHECK(has(at("redirected"), "before written twice after"));
+    CHECK(stat(at("redirected"), &st1) == 0 && st1.st_ino == st0.st_ino && leftovers() == 0);
+    /* closed: refused by number, and /dev/fd/N is never created or replaced (as root it could be) */
+    snprintf(path, sizeof path, "/dev/fd/%d", fd);
+    int rc = write_text(path, "x", &err);
+    printf("  %s\n", err.msg);
+    CHECK(rc == PS_EFAIL && strstr(err.msg, path) && strstr(err.msg, "not open"));
+    fd = open(at("redirected"), O_RDONLY | O_CLOEXEC);
+    snprintf(path, sizeof path, "/dev/fd/%d", fd);
+    rc = write_text(path, "x", &err);
+    printf("  %s\n", err.msg);
+    CHECK(rc == PS_EFAIL && strstr(err.msg, "reading only"));
+    close(fd);
+    CHECK(has(at("redirected"), "before written twice after"));
+    /* with stdout closed, /dev/stdout is a link to nothing, which the ordinary rules would replace: for
+     * root, the system's link itself. Refused, and the link stays (in a child, which may close its fd 1) */
+    struct stat ls0, ls1;
+    int linked = lstat("/dev/stdout", &ls0) == 0 && S_ISLNK(ls0.st_mode);
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid == 0) {
+        close(1);
+        ps_error e = {0};
+        _exit(write_text("/dev/stdout", "x", &e) == PS_EFAIL && strstr(e.msg, "descriptor 1 is not open") ? 0 : 1);
+    }
+    int status = 1;
+    waitpid(pid, &status, 0);
+    CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    CHECK(!linked || (lstat("/dev/stdout", &ls1) == 0 && S_ISLNK(ls1.st_mode) && ls1.st_ino == ls0.st_ino));
+}
+
 /* What a SIGINT handler does: the temporaries of writes still open go; a committed write is no longer
  * listed (its slot is reused: more writes than slots, then one left open is still found). */
 static void pending_removed(void)
@@ -241,6 +290,7 @@ int main(void)
     RUN(refused);
     RUN(fifo);
     RUN(devices);
+    RUN(descriptors);
     RUN(pending_removed);
     if (tl_remove_tree(dir) != 0)
         fprintf(stderr, "could not remove %s\n", dir);
