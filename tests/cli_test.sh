@@ -37,7 +37,10 @@ check info-json 0 '"components": 1' -- "$P" info --json "$T/tet.off"
 check bad-index 3 "bad.off:6: face 0 refers to vertex 7" -- "$P" info "$T/bad.off"
 check huge-header 3 "huge.off:2: header declares" -- "$P" features "$T/huge.off"
 check missing-file 3 "nope.off: cannot open" -- "$P" info "$T/nope.off"
-check unknown-ext 3 "unknown mesh extension" -- "$P" info "$T/tet.xyz"
+printf '0 0 0\n1 0 0\n0 1 0\n' >"$T/tet.xyz"
+check unknown-ext 3 "tet.xyz: unknown mesh extension (expected .off, .obj, .ply or .stl), and the content is not OFF" -- "$P" info "$T/tet.xyz"
+cp "$T/tet.off" "$T/tet.mesh"
+check off-content-no-ext 0 "tet.mesh (OFF, native reader)" -- "$P" info "$T/tet.mesh"
 check native-not-obj 2 "native reader reads OFF only" -- "$P" info --reader native "$T/x.obj"
 
 # features: one row per face plus a header, written atomically
@@ -157,6 +160,12 @@ rc0=$?
     sed '1d;$d' "$T/fd.tsv" | cmp -s - "$T/o2" && [ $rc97 = 1 ] && grep -q '/dev/fd/97: cannot write: descriptor 97 is not open' "$T/fd97.out" &&
     [ $rc0 = 1 ] && grep -q 'descriptor 0 is open for reading only' "$T/fd0.out" && [ "$(head -1 "$T/fd.tsv")" = first ] &&
     echo "ok   output-through-descriptor" || { echo "FAIL output-through-descriptor"; fails=$((fails + 1)); }
+# a mesh from a pipe (no extension to go by): OFF content is read, as from the file; other content is refused
+"$P" info "$T/disk.off" | sed 1d >"$T/pi1" && cat "$T/disk.off" | "$P" info /dev/stdin >"$T/pi2" &&
+    head -1 "$T/pi2" | grep -q '/dev/stdin (OFF, native reader)' && sed 1d "$T/pi2" | cmp -s - "$T/pi1" &&
+    "$P" -q render "$T/disk.off" --size 64x64 -o "$T/pr1.png" && "$P" -q render <(cat "$T/disk.off") --size 64x64 -o "$T/pr2.png" &&
+    cmp -s "$T/pr1.png" "$T/pr2.png" && ! printf 'ply\n' | "$P" info /dev/stdin 2>"$T/pi3" && grep -q 'content is not OFF' "$T/pi3" &&
+    echo "ok   mesh-from-pipe" || { echo "FAIL mesh-from-pipe"; fails=$((fails + 1)); }
 # the legend of the .labels files (not written without --labels): unnamed labels as label<ID>; every id in
 # a .labels file is in it
 kl=$(sort -un "$T/segd/1.labels" | awk '{print $1}')

@@ -80,6 +80,49 @@ static void byte_order_mark(void)
           strstr(e.msg, "mid.seg:2:"));
 }
 
+/* A path without a known extension (/dev/stdin, a process substitution) is read when its content is OFF,
+ * through a pipe too, and reads as the same file named .off; any other content, or asking OpenMesh for it
+ * (which opens the path again by extension), is refused naming the path. */
+static void no_extension(void)
+{
+    static const char off[] = "\xEF\xBB\xBF# made by hand\n\nCOFF\n3 1 0\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n3 0 1 2\n";
+    ps_mesh a, b, c;
+    ps_error e;
+    CHECK_OK(ps_mesh_load(put("tri.off", off, sizeof off - 1), PS_READER_AUTO, NULL, &a, &e), &e);
+    ps_reader used = PS_READER_OPENMESH;
+    CHECK_OK(ps_mesh_load(put("tri", off, sizeof off - 1), PS_READER_AUTO, &used, &b, &e), &e);
+    CHECK(used == PS_READER_NATIVE && a.nv == b.nv && a.nt == b.nt && !memcmp(a.v, b.v, a.nv * 3 * sizeof *a.v));
+    int fd[2];
+    CHECK(pipe(fd) == 0);
+    pid_t pid = fork();
+    if (pid == 0) {
+        close(fd[0]);
+        _exit(write(fd[1], off, sizeof off - 1) == (ssize_t)(sizeof off - 1) ? 0 : 1);
+    }
+    close(fd[1]);
+    char path[64];
+    snprintf(path, sizeof path, "/dev/fd/%d", fd[0]);
+    CHECK_OK(ps_mesh_load(path, PS_READER_AUTO, NULL, &c, &e), &e);
+    CHECK(c.nt == a.nt && !memcmp(c.v, a.v, a.nv * 3 * sizeof *a.v));
+    close(fd[0]);
+    waitpid(pid, NULL, 0);
+    ps_mesh_free(&a), ps_mesh_free(&b), ps_mesh_free(&c);
+    static const char ply[] = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                              "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                              "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    const char *pp = put("tri-ply", ply, sizeof ply - 1);
+    CHECK(ps_mesh_load(pp, PS_READER_AUTO, NULL, &a, &e) == PS_EINPUT && strstr(e.msg, "tri-ply: unknown mesh extension") &&
+          strstr(e.msg, "not OFF"));
+    printf("  %s\n", e.msg);
+    CHECK(ps_mesh_load(put("tri", off, sizeof off - 1), PS_READER_OPENMESH, NULL, &a, &e) == PS_EINPUT &&
+          strstr(e.msg, "unknown mesh extension"));
+    /* a header-less OFF (the counts first) is legal with the extension but not recognised without one */
+    static const char bare[] = "3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    CHECK_OK(ps_mesh_load(put("bare.off", bare, sizeof bare - 1), PS_READER_AUTO, NULL, &a, &e), &e);
+    ps_mesh_free(&a);
+    CHECK(ps_mesh_load(put("bare", bare, sizeof bare - 1), PS_READER_AUTO, NULL, &a, &e) == PS_EINPUT);
+}
+
 static void readers_agree(void)
 {
     /* a quad, an L-shaped hexagon (non-convex) and a triangle, with comments and colours to skip */
@@ -173,7 +216,7 @@ static void bad_files(void)
         {"facet.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n", 0,
          ":2: facet has 2 vertices"},
         {"tiny.stl", "abc", 0, "not an STL file"},
-        {"mesh.xyz", "OFF\n", 0, "unknown mesh extension"},
+        {"mesh.xyz", "0.5 1 2\n", 0, "unknown mesh extension"}, /* OFF content would be read (no_extension) */
         {"nul.off", "OFF\n3 1 0\n0 0 0\n1 0\0 0\n0 1 0\n3 0 1 2\n", 34, ":4: NUL byte"},
         {"nul.obj", "v 0 0 0\0\nv 1 0 0\n", 17, "NUL byte"},
     };
@@ -288,6 +331,7 @@ int main(void)
         return 1;
     RUN(round_trip);
     RUN(byte_order_mark);
+    RUN(no_extension);
     RUN(readers_agree);
     RUN(bad_files);
     RUN(regressions);

@@ -52,7 +52,8 @@ static int run(int argc, char **argv, const ps_globals *g)
     size_t degf = ps_shape_degenerate_faces(&sh);
     long euler = (long)nv - (long)iso - (long)sh.topo.ne + (long)sh.mesh.nt;
     int closed = sh.topo.n_boundary_edges == 0 && sh.topo.n_nonmanifold_edges == 0;
-    const char *fmt = ps_format_name(ps_format_from_path(path));
+    ps_format f = ps_format_from_path(path);
+    const char *fmt = ps_format_name(f == PS_FMT_UNKNOWN ? PS_FMT_OFF : f); /* loaded without one: OFF content */
     const char *rd = used == PS_READER_NATIVE ? "native" : "openmesh";
     if (json) {
         fprintf(out, "{\"file\": \"");
@@ -77,7 +78,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     } else {
         fprintf(out, "file               %s (%s, %s reader)\n", path, fmt, rd);
         fprintf(out, "vertices           %zu\n", nv);
-        fprintf(out, "faces              %zu (%zu triangles)\n", nf, sh.mesh.nt);
+        fprintf(out, "faces              %zu (%zu triangle%s)\n", nf, sh.mesh.nt, sh.mesh.nt == 1 ? "" : "s");
         fprintf(out, "edges              %zu\n", sh.topo.ne);
         fprintf(out, "bounding box       [%.6g, %.6g, %.6g] .. [%.6g, %.6g, %.6g]\n", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
         fprintf(out, "surface area       %.6g\n", sh.geom.total_area);

@@ -6,6 +6,7 @@
 #include "openmesh_shim.h"
 #include "prescan.h"
 #include "read_file.h"
+#include "text_scan.h"
 
 #include <float.h>
 #include <math.h>
@@ -105,12 +106,44 @@ static int load_openmesh(const char *path, const ps_declared *d, ps_format fmt, 
     return PS_OK;
 }
 
+/* Whether text opens as an OFF file does: the keyword ([ST][C][N][4][n]OFF, or OFF BINARY) after any
+ * byte-order mark, blank space and '#' comments. A header-less OFF (counts first) is not recognised. */
+static int looks_like_off(const char *buf, size_t len)
+{
+    ps_scan sc;
+    ps_scan_init(&sc, buf, len, '#');
+    ps_scan_skip_bom(&sc);
+    char word[64];
+    if (!ps_scan_skip_space(&sc) || !ps_scan_word(&sc, word, sizeof word))
+        return 0;
+    size_t wl = strlen(word);
+    if (wl < 3 || strcmp(word + wl - 3, "OFF") != 0)
+        return 0;
+    return strspn(word, "STCN4n") == wl - 3;
+}
+
 int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *out, ps_error *err)
 {
     memset(out, 0, sizeof *out);
     ps_format fmt = ps_format_from_path(path);
-    if (fmt == PS_FMT_UNKNOWN)
-        return ps_fail(err, PS_EINPUT, "%s: unknown mesh extension (expected .off, .obj, .ply or .stl)", path);
+    char *buf = NULL;
+    size_t len;
+    int rc;
+    /* A path without a known extension (/dev/stdin, <(zcat m.off.gz)) is read if its content is OFF, which
+     * peakseg parses itself. The other formats go by extension only: OpenMesh opens the path again, by
+     * extension, and a pipe cannot be read twice. */
+    if (fmt == PS_FMT_UNKNOWN) {
+        if (reader == PS_READER_OPENMESH)
+            return ps_fail(err, PS_EINPUT, "%s: unknown mesh extension (expected .off, .obj, .ply or .stl)", path);
+        if ((rc = ps_read_file(path, &buf, &len, err)))
+            return rc;
+        if (!looks_like_off(buf, len)) {
+            free(buf);
+            return ps_fail(err, PS_EINPUT, "%s: unknown mesh extension (expected .off, .obj, .ply or .stl), and the "
+                                           "content is not OFF, the one format read without one", path);
+        }
+        fmt = PS_FMT_OFF;
+    }
     if (reader == PS_READER_NATIVE && fmt != PS_FMT_OFF)
         return ps_fail(err, PS_EUSAGE, "%s: the native reader reads OFF only", path);
     if (reader == PS_READER_AUTO)
@@ -121,10 +154,7 @@ int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *o
     if (reader == PS_READER_OPENMESH && stat(path, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
         return ps_fail(err, PS_EINPUT, "%s: not a regular file: OpenMesh opens the file again after our checks, and a "
                                        "pipe can be read only once (an OFF, read natively, can come from a pipe)", path);
-    char *buf;
-    size_t len;
-    int rc = ps_read_file(path, &buf, &len, err);
-    if (rc)
+    if (!buf && (rc = ps_read_file(path, &buf, &len, err)))
         return rc;
     ps_polysoup soup;
     ps_declared d = {0};
