@@ -70,12 +70,14 @@ static int create_tmp(const char *dest, const char *suffix, char *tmp, size_t ca
     return -1;
 }
 
-/* The descriptor a path names (/dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N), else -1. Such a
+/* The descriptor a path names (/dev/stdin, /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N), else -1. Such a
  * path is written through a duplicate of the descriptor, at its offset: reopening it would truncate what
  * the rest of a shell redirection wrote before (`{ echo x; peakseg ... -o /dev/stdout; } >f`), and a
  * rename would swap the redirection's file for a new one, so what came after was written to nothing. */
 static long named_descriptor(const char *path)
 {
+    if (strcmp(path, "/dev/stdin") == 0) /* named so it is refused, not followed to the file it reads */
+        return 0;
     if (strcmp(path, "/dev/stdout") == 0)
         return 1;
     if (strcmp(path, "/dev/stderr") == 0)

@@ -154,7 +154,7 @@ cmp -s "$T/tp.psm" "$T/m.psm" && [ ! -s "$T/tp.err" ] && echo "ok   train-model-
 { echo first; "$P" -q features "$T/disk.off" -o /dev/stdout; echo last; } >"$T/fd.tsv" 2>"$T/fd.err"
 "$P" -q features "$T/disk.off" -o /dev/fd/97 >"$T/fd97.out" 2>&1
 rc97=$?
-"$P" -q features "$T/disk.off" -o /proc/self/fd/0 <"$T/fd.tsv" >"$T/fd0.out" 2>&1
+"$P" -q features "$T/disk.off" -o /dev/stdin <"$T/fd.tsv" >"$T/fd0.out" 2>&1
 rc0=$?
 [ "$(head -1 "$T/fd.tsv")" = first ] && [ "$(tail -1 "$T/fd.tsv")" = last ] && [ ! -s "$T/fd.err" ] &&
     sed '1d;$d' "$T/fd.tsv" | cmp -s - "$T/o2" && [ $rc97 = 1 ] && grep -q '/dev/fd/97: cannot write: descriptor 97 is not open' "$T/fd97.out" &&
