@@ -145,6 +145,16 @@ awk 'BEGIN { R = 10; S = 30; pi = atan2(0, -1); print "OFF"; print 1 + R * S, S 
 # pipe) is the model written to a file
 "$P" -q --threads 2 train "$T/demo" --select auto -o /dev/stdout --patches 200 --epochs 5 --iters 1 2>"$T/tp.err" | cat >"$T/tp.psm"
 cmp -s "$T/tp.psm" "$T/m.psm" && [ ! -s "$T/tp.err" ] && echo "ok   train-model-to-stdout" || { echo "FAIL train-model-to-stdout"; fails=$((fails + 1)); }
+# ... but not onto a terminal (here a pseudo-terminal from script(1)): a model or a PNG there is refused
+# before any work, with exit 2
+if command -v script >/dev/null; then
+    script -qec "'$P' -q train '$T/demo' --select auto -o /dev/stdout --patches 200; echo rc=\$?; '$P' -q render '$T/disk.off' -o /dev/stdout; echo rc=\$?" /dev/null >"$T/tty.out" 2>&1
+    grep -q 'train: -o /dev/stdout is a terminal; a model is binary' "$T/tty.out" && grep -q 'render: -o /dev/stdout is a terminal' "$T/tty.out" &&
+        [ "$(grep -c 'rc=2' "$T/tty.out")" = 2 ] && [ "$(wc -c <"$T/tty.out")" -lt 400 ] &&
+        echo "ok   binary-not-to-terminal" || { echo "FAIL binary-not-to-terminal: $(head -c 300 "$T/tty.out")"; fails=$((fails + 1)); }
+else
+    echo "skip binary-not-to-terminal: script(1) is not installed"
+fi
 "$P" info --json "$T/disk.off" >"$T/o1" 2>"$T/e1" && "$P" features "$T/disk.off" >"$T/o2" 2>"$T/e2" &&
     "$P" eval "$T/dsk/disk.seg" "$T/dsk/disk.seg" --json >"$T/o3" 2>"$T/e3" && [ ! -s "$T/e1" ] && [ ! -s "$T/e2" ] && [ ! -s "$T/e3" ] &&
     python3 -c 'import json, sys; assert json.load(open(sys.argv[1]))["faces"] == 570; assert json.load(open(sys.argv[2]))["mean"]["rand_index"] == 0' "$T/o1" "$T/o3" &&

@@ -2,11 +2,14 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "../core/segmenter.h"
 
@@ -43,6 +46,19 @@ const char *cli_output_path(const char *path, const ps_globals *g, char *buf, si
         return path;
     snprintf(buf, cap, "/dev/fd/%d", fileno(g->out));
     return buf;
+}
+
+int cli_is_terminal(const char *path)
+{
+    struct stat st;
+    if (!path || stat(path, &st) != 0 || !S_ISCHR(st.st_mode))
+        return 0;
+    int fd = open(path, O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
+        return 0;
+    int tty = isatty(fd);
+    close(fd);
+    return tty;
 }
 
 int cli_usage(const ps_command *c, int to_stdout)

@@ -21,6 +21,10 @@ int cli_exit_code(const ps_error *e);
  * while main.c has moved it (g->out), the path of g->out's descriptor, in buf. */
 const char *cli_output_path(const char *path, const ps_globals *g, char *buf, size_t cap);
 
+/* Whether path is a terminal (a tty device, or a descriptor open on one, as /dev/stdout is when nothing
+ * redirects it): binary output there (a model, a PNG) only garbles the screen, so it is refused. */
+int cli_is_terminal(const char *path);
+
 /* Prints the command's usage and returns EXIT_USAGE (to stderr) or EXIT_OK (to stdout, for --help). */
 int cli_usage(const ps_command *c, int to_stdout);
 

@@ -129,6 +129,10 @@ static int run(int argc, char **argv, const ps_globals *g)
             cli_error("render: give exactly one of -o OUT.png and --term");
         return cli_usage(&cmd_render, 0);
     }
+    if (cli_is_terminal(out)) {
+        cli_error("render: -o %s is a terminal; for a picture there, use --term", out);
+        return EXIT_USAGE;
+    }
     if (mode == PS_TERM_AUTO)
         mode = ps_term_mode_detect();
     if (mode >= PS_TERM_CHAFA && !ps_term_have_chafa()) {

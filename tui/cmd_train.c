@@ -199,6 +199,11 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     char obuf[32];
     out = cli_output_path(out, g, obuf, sizeof obuf);
+    if (cli_is_terminal(out)) {
+        cli_error("train: -o %s is a terminal; a model is binary: give a file, or redirect stdout", out == obuf ? "/dev/stdout" : out);
+        free(pos);
+        return EXIT_USAGE;
+    }
     if (!cli_seg_check(&p))
         goto usage;
     if (session) {
