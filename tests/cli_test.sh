@@ -176,6 +176,12 @@ rc0=$?
     "$P" -q render "$T/disk.off" --size 64x64 -o "$T/pr1.png" && "$P" -q render <(cat "$T/disk.off") --size 64x64 -o "$T/pr2.png" &&
     cmp -s "$T/pr1.png" "$T/pr2.png" && ! printf 'ply\n' | "$P" info /dev/stdin 2>"$T/pi3" && grep -q 'content is not OFF' "$T/pi3" &&
     echo "ok   mesh-from-pipe" || { echo "FAIL mesh-from-pipe"; fails=$((fails + 1)); }
+# "-" is stdin for an input and stdout for an output, as in most Unix tools (before, "-o -" made a file "-")
+(cd "$T" && "$P" info - <disk.off | sed 1d | cmp -s - pi1 && "$P" -q features disk.off -o - | cmp -s - o2 && [ ! -e ./- ] &&
+    "$P" -q render - --size 64x64 -o - <disk.off | cmp -s - pr1.png && "$P" -q segment -m m.psm - -o dash <disk.off &&
+    cmp -s dash/stdin.seg dsk/disk.seg && "$P" -q eval - dsk/disk.seg --json <dash/stdin.seg | grep -q '"rand_index": 0.000000' &&
+    "$P" -q train demo --select auto -o - --patches 200 --epochs 5 --iters 1 | cmp -s - m.psm) &&
+    echo "ok   dash-is-stdin-and-stdout" || { echo "FAIL dash-is-stdin-and-stdout"; fails=$((fails + 1)); }
 # the legend of the .labels files (not written without --labels): unnamed labels as label<ID>; every id in
 # a .labels file is in it
 kl=$(sort -un "$T/segd/1.labels" | awk '{print $1}')

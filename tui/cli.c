@@ -39,8 +39,12 @@ int cli_exit_code(const ps_error *e)
     }
 }
 
+const char *cli_input_path(const char *path) { return path && strcmp(path, "-") == 0 ? "/dev/stdin" : path; }
+
 const char *cli_output_path(const char *path, const ps_globals *g, char *buf, size_t cap)
 {
+    if (path && strcmp(path, "-") == 0)
+        path = "/dev/stdout";
     if (!path || g->out == stdout ||
         (strcmp(path, "/dev/stdout") != 0 && strcmp(path, "/dev/fd/1") != 0 && strcmp(path, "/proc/self/fd/1") != 0))
         return path;

@@ -17,9 +17,12 @@ int cli_report(const ps_error *e);
 /* The exit code for a core error: EXIT_USAGE, EXIT_INPUT or EXIT_FAIL (EXIT_OK for none). */
 int cli_exit_code(const ps_error *e);
 
-/* An output path as given, or where it names the process's stdout (/dev/stdout, /dev/fd/1, /proc/self/fd/1)
- * while main.c has moved it (g->out), the path of g->out's descriptor, in buf. */
+/* An output path as given, "-" as /dev/stdout (the Unix convention), and where it names the process's
+ * stdout (/dev/stdout, /dev/fd/1, /proc/self/fd/1) while main.c has moved it (g->out), the path of
+ * g->out's descriptor, in buf. */
 const char *cli_output_path(const char *path, const ps_globals *g, char *buf, size_t cap);
+/* An input path as given, "-" as /dev/stdin. */
+const char *cli_input_path(const char *path);
 
 /* Whether path is a terminal (a tty device, or a descriptor open on one, as /dev/stdout is when nothing
  * redirects it): binary output there (a model, a PNG) only garbles the screen, so it is refused. */

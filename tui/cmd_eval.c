@@ -53,9 +53,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                 cli_error("eval: too many files");
                 return EXIT_USAGE;
             }
-            files[nfiles++] = s;
+            files[nfiles++] = cli_input_path(s);
         } else if (strcmp(s, "--mesh") == 0) {
-            if (!(mesh = cli_value(&a, s)))
+            if (!(mesh = cli_input_path(cli_value(&a, s))))
                 return EXIT_USAGE;
         } else if (strcmp(s, "--json") == 0) {
             json = 1;

@@ -24,6 +24,7 @@ static void write_tsv(FILE *f, const double *vals, size_t nf)
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
+    char obuf[32];
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *path = NULL, *out = NULL, *s, *v;
@@ -39,9 +40,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                 cli_error("features: one mesh at a time");
                 return cli_usage(&cmd_features, 0);
             }
-            path = s;
+            path = cli_input_path(s);
         } else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0) {
-            if (!(out = cli_value(&a, s)))
+            if (!(out = cli_output_path(cli_value(&a, s), g, obuf, sizeof obuf)))
                 return EXIT_USAGE;
         } else if (strcmp(s, "--raw") == 0) {
             p.raw = 1;

@@ -20,7 +20,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 cli_error("info: one mesh at a time");
                 return cli_usage(&cmd_info, 0);
             }
-            path = s;
+            path = cli_input_path(s);
         } else if (strcmp(s, "--json") == 0) {
             json = 1;
         } else if (strcmp(s, "--reader") == 0) {

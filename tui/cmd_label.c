@@ -226,6 +226,7 @@ static long peak_rss_kb(void)
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
+    char dbuf[32];
     double t_start = now_ms();
     cli_args ca;
     cli_args_init(&ca, argc, argv);
@@ -242,13 +243,13 @@ static int run(int argc, char **argv, const ps_globals *g)
             if (!(session = cli_value(&ca, s)))
                 goto usage;
         } else if (strcmp(s, "--keys") == 0) {
-            if (!(keys_path = cli_value(&ca, s)))
+            if (!(keys_path = cli_input_path(cli_value(&ca, s))))
                 goto usage;
         } else if (strcmp(s, "--record") == 0) {
             if (!(record = cli_value(&ca, s)))
                 goto usage;
         } else if (strcmp(s, "--dump-screen") == 0) {
-            if (!(dump = cli_value(&ca, s)))
+            if (!(dump = cli_output_path(cli_value(&ca, s), g, dbuf, sizeof dbuf)))
                 goto usage;
         } else if (strcmp(s, "--headless") == 0) {
             if (!(headless = cli_value(&ca, s)))

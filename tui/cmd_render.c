@@ -34,6 +34,7 @@ static int parse_pair(const char *opt, const char *s, char sep, double *a, doubl
 
 static int run(int argc, char **argv, const ps_globals *g)
 {
+    char obuf[32];
     cli_args a;
     cli_args_init(&a, argc, argv);
     const char *path = NULL, *out = NULL, *seg = NULL, *lab = NULL, *s, *v;
@@ -49,9 +50,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                 cli_error("render: one mesh at a time");
                 return cli_usage(&cmd_render, 0);
             }
-            path = s;
+            path = cli_input_path(s);
         } else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0) {
-            if (!(out = cli_value(&a, s)))
+            if (!(out = cli_output_path(cli_value(&a, s), g, obuf, sizeof obuf)))
                 return EXIT_USAGE;
         } else if (strcmp(s, "--seg") == 0 || strcmp(s, "--labels") == 0) {
             const char **dst = s[2] == 's' ? &seg : &lab;
@@ -59,7 +60,7 @@ static int run(int argc, char **argv, const ps_globals *g)
                 cli_error("render: %s given twice", s);
                 return EXIT_USAGE;
             }
-            if (!(*dst = cli_value(&a, s)))
+            if (!(*dst = cli_input_path(cli_value(&a, s))))
                 return EXIT_USAGE;
         } else if (strcmp(s, "--view") == 0) {
             if (!(v = cli_value(&a, s)) || !parse_pair(s, v, ',', &x, &y))

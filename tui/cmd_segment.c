@@ -98,13 +98,13 @@ static int run(int argc, char **argv, const ps_globals *g)
         while (is_opt && c < 3 && strcmp(s, cleanup_opt[c]) != 0)
             c++;
         if (!is_opt) {
-            pos[npos++] = (char *)s;
+            pos[npos++] = (char *)cli_input_path(s);
         } else if (c < 3) {
             if (cli_seg_option(&a, s, &over) < 0)
                 goto usage;
             given[c] = 1;
         } else if (strcmp(s, "-m") == 0) {
-            if (!(model = cli_value(&a, s)))
+            if (!(model = cli_input_path(cli_value(&a, s))))
                 goto usage;
         } else if (strcmp(s, "-o") == 0) {
             if (!(out = cli_value(&a, s)))

@@ -172,7 +172,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     p.threads = g->threads;
     while ((s = cli_next(&a, &is_opt))) {
         if (!is_opt) {
-            pos[npos++] = (char *)s;
+            pos[npos++] = (char *)cli_input_path(s);
         } else if (strcmp(s, "-o") == 0) {
             if (!(out = cli_value(&a, s)))
                 goto usage;
