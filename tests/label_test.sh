@@ -336,9 +336,24 @@ expect bad-key-unclosed "[ $? = 3 ] && grep -q \"without a closing '>'\" '$T/out
 "$P" label "$T/cat" --session "$T/never" --headless 8x3 >"$T/out" 2>&1
 expect bad-headless-size "[ $? = 2 ] && grep -q 'expected WxH' '$T/out'"
 "$P" label --session "$T/never" --headless 80x24 >"$T/out" 2>&1
-expect session-without-meshes "[ $? = 2 ] && grep -q 'holds no session yet' '$T/out'"
+expect session-without-meshes "[ $? = 2 ] && grep -q 'holds no session yet' '$T/out' && [ ! -e '$T/never' ]"
 "$P" label "$T/cat" --session "$T/never" </dev/null >"$T/out" 2>&1
-expect no-tty "[ $? = 1 ] && grep -q 'needs a terminal' '$T/out'"
+expect no-tty "[ $? = 1 ] && grep -q 'needs a terminal' '$T/out' && [ ! -e '$T/never' ]"
+# a terminal that cannot be drawn on (under script(1)'s pseudo-terminal): refused before the session or the
+# key record is created, naming TERM and what to set instead
+if command -v script >/dev/null; then
+    for tt in dumb nosuchterm-xyz ''; do
+        script -qec "env TERM=$tt '$P' label '$T/cat' --session '$T/never' --record '$T/never.rec'; echo rc=\$?" /dev/null </dev/null >"$T/out" 2>&1
+        case $tt in
+        dumb) want='TERM=dumb cannot move the cursor' ;;
+        '') want='TERM is not set' ;;
+        *) want="TERM=$tt is unknown to terminfo" ;;
+        esac
+        expect "unusable-term-${tt:-unset}" "grep -q '$want' '$T/out' && grep -q 'rc=1' '$T/out' && [ ! -e '$T/never' ] && [ ! -e '$T/never.rec' ]"
+    done
+else
+    echo "skip unusable-term: script(1) is not installed"
+fi
 fresh; label "$U" '' "$T/du" "$T/cat" $ENGINE
 "$P" -q train --session "$U" -o "$T/x.psm" >"$T/out" 2>&1
 expect train-session-none-accepted "[ $? = 2 ] && grep -q '0 accepted shapes; training needs at least 2' '$T/out' && [ ! -e '$T/x.psm' ]"

@@ -319,6 +319,12 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     free(pos);
     pos = NULL;
+    char tmsg[300];
+    if (!headless && lb_term_check(tmsg, sizeof tmsg)) { /* before the session or the record is created */
+        cli_error("%s", tmsg);
+        mesh_list_free(&ml), lb_keys_free(&keys);
+        return EXIT_FAIL;
+    }
     FILE *rec = NULL;
     /* opened now, so an unwritable record fails before the session loads; emptied only once the session is
      * ours (a second workstation, refused, must not wipe the first one's record) */

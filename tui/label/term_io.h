@@ -17,6 +17,9 @@ typedef struct lb_term {
     int w, h;
 } lb_term;
 
+/* Whether the real terminal can be drawn on, asked before anything is opened or created: stdin and
+ * stdout a terminal, TERM set, known to terminfo, able to move the cursor. 0, or -1 with a message. */
+int lb_term_check(char *msg, size_t cap);
 /* Real terminal: fails with a message when stdin/stdout are not a terminal. */
 int lb_term_open_tty(lb_term *t, char *msg, size_t cap);
 /* In-memory terminal of w x h cells. */
