@@ -449,8 +449,24 @@ void lb_view_draw(lb_view *v, lb_app *a)
 {
     erase();
     int W = COLS, H = LINES;
-    if (W < 40 || H < 12) {
-        mvaddnstr(0, 0, "peakseg label: the terminal is too small (40x12 at least)", W);
+    if (W < 40 || H < 12) { /* word-wrapped, so it reads in a pane of any size; keys still work */
+        char msg[160];
+        snprintf(msg, sizeof msg, "peakseg label: %dx%d is too small, 40x12 at least", W, H);
+        const char *p = msg;
+        for (int y = 0; y < H && *p; y++) {
+            int n = (int)strlen(p);
+            if (n > W) {
+                n = W;
+                while (n > 0 && p[n] != ' ')
+                    n--;
+                if (n == 0)
+                    n = W;
+            }
+            mvaddnstr(y, 0, p, n);
+            p += n;
+            while (*p == ' ')
+                p++;
+        }
         return;
     }
     int body = H - 2, lw = W * 9 / 20 < 30 ? 30 : W * 9 / 20, gh = body * 3 / 5;
