@@ -70,10 +70,10 @@ static int create_tmp(const char *dest, const char *suffix, char *tmp, size_t ca
     return -1;
 }
 
-/* The descriptor a path names (/dev/stdin, /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N), else -1. Such a
- * path is written through a duplicate of the descriptor, at its offset: reopening it would truncate what
- * the rest of a shell redirection wrote before (`{ echo x; peakseg ... -o /dev/stdout; } >f`), and a
- * rename would swap the redirection's file for a new one, so what came after was written to nothing. */
+/* The descriptor a path names (/dev/stdin, /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N), else
+ * -1. Such a path is written through a duplicate of the descriptor, at its offset: reopening it would
+ * truncate what the rest of a shell redirection wrote before (`{ echo x; peakseg ... -o /dev/stdout; }
+ * >f`), and a rename would swap the redirection's file for a new one, so what came after was lost. */
 static long named_descriptor(const char *path)
 {
     if (strcmp(path, "/dev/stdin") == 0) /* named so it is refused, not followed to the file it reads */
@@ -82,7 +82,9 @@ static long named_descriptor(const char *path)
         return 1;
     if (strcmp(path, "/dev/stderr") == 0)
         return 2;
-    const char *d = strncmp(path, "/dev/fd/", 8) == 0 ? path + 8 : strncmp(path, "/proc/self/fd/", 14) == 0 ? path + 14 : NULL;
+    const char *d = strncmp(path, "/dev/fd/", 8) == 0          ? path + 8
+                    : strncmp(path, "/proc/self/fd/", 14) == 0 ? path + 14
+                                                               : NULL;
     if (!d || *d < '0' || *d > '9')
         return -1;
     long n = 0;

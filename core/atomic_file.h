@@ -3,9 +3,9 @@
  * someone left there), is flushed and fsync'd, then renamed over path. A path that names a device, a pipe
  * or a socket (/dev/null, a FIFO) is written in place instead: renaming over it would replace the device
  * with a plain file. A path that names an open descriptor (/dev/stdout, /dev/fd/N) is written through it,
- * at its offset, whatever it is open on, as a shell redirection is. A symbolic link is followed, so the file it points to is replaced and the
- * link stays; an existing file keeps its permission bits. Open temporaries are listed process-wide, so a
- * signal handler can remove them (ps_afile_remove_pending). */
+ * at its offset, whatever it is open on, as a shell redirection is. A symbolic link is followed, so the
+ * file it points to is replaced and the link stays; an existing file keeps its permission bits. Open
+ * temporaries are listed process-wide, so a signal handler can remove them (ps_afile_remove_pending). */
 #ifndef PS_ATOMIC_FILE_H
 #define PS_ATOMIC_FILE_H
 

@@ -2,14 +2,13 @@
 #include "cli.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
+#include <sys/sysmacros.h>
 
 #include "../core/segmenter.h"
 
@@ -54,15 +53,14 @@ const char *cli_output_path(const char *path, const ps_globals *g, char *buf, si
 
 int cli_is_terminal(const char *path)
 {
+    /* by the device's major number, without opening it (opening some devices acts: a tape rewinds, a
+     * watchdog arms): 4 virtual consoles and serial lines, 5 /dev/tty and the console, 136-143 ptys. A
+     * descriptor's path (/dev/stdout, /dev/fd/N) is followed to the device it is open on. */
     struct stat st;
     if (!path || stat(path, &st) != 0 || !S_ISCHR(st.st_mode))
         return 0;
-    int fd = open(path, O_WRONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0)
-        return 0;
-    int tty = isatty(fd);
-    close(fd);
-    return tty;
+    unsigned maj = major(st.st_rdev);
+    return maj == 4 || maj == 5 || (maj >= 136 && maj <= 143);
 }
 
 int cli_usage(const ps_command *c, int to_stdout)

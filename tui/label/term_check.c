@@ -15,7 +15,8 @@ int lb_term_check(char *msg, size_t cap)
     }
     const char *term = getenv("TERM");
     if (!term || !*term) {
-        snprintf(msg, cap, "TERM is not set; set it to the terminal's type (xterm-256color, tmux-256color, screen, ...)");
+        snprintf(msg, cap,
+                 "TERM is not set; set it to the terminal's type (xterm-256color, tmux-256color, screen, ...)");
         return -1;
     }
     TERMINAL *was = cur_term;
