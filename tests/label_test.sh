@@ -342,6 +342,8 @@ expect bad-key-unclosed "[ $? = 3 ] && grep -q \"without a closing '>'\" '$T/out
 expect bad-headless-size "[ $? = 2 ] && grep -q 'expected WxH' '$T/out'"
 "$P" label --session "$T/never" --headless 80x24 >"$T/out" 2>&1
 expect session-without-meshes "[ $? = 2 ] && grep -q 'holds no session yet' '$T/out' && [ ! -e '$T/never' ]"
+"$P" label "$T/cat/data/off/1.off" "$T/cat/data/off/nosuch.off" --session "$T/never" --headless 80x24 >"$T/out" 2>&1
+expect missing-mesh "[ $? = 3 ] && grep -q 'nosuch.off: cannot open: No such file' '$T/out' && [ ! -e '$T/never' ]"
 "$P" label "$T/cat" --session "$T/never" </dev/null >"$T/out" 2>&1
 expect no-tty "[ $? = 1 ] && grep -q 'needs a terminal' '$T/out' && [ ! -e '$T/never' ]"
 # a terminal that cannot be drawn on (under script(1)'s pseudo-terminal): refused before the session or the

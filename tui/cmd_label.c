@@ -317,6 +317,14 @@ static int run(int argc, char **argv, const ps_globals *g)
         free(pos), lb_keys_free(&keys);
         return EXIT_INPUT;
     }
+    /* a mistyped mesh is refused now, before a session is made over it (a mesh that goes missing later, in
+     * a resumed session, shows as failed in the list instead) */
+    for (size_t i = 0; i < ml.n; i++)
+        if (access(ml.path[i], R_OK) != 0) {
+            cli_error("%s: cannot open: %s", ml.path[i], strerror(errno));
+            mesh_list_free(&ml), free(pos), lb_keys_free(&keys);
+            return EXIT_INPUT;
+        }
     free(pos);
     pos = NULL;
     char tmsg[300];
