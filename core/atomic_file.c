@@ -70,11 +70,10 @@ static int create_tmp(const char *dest, const char *suffix, char *tmp, size_t ca
     return -1;
 }
 
-/* The descriptor a path names (/dev/stdin, /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N), else
- * -1. Such a path is written through a duplicate of the descriptor, at its offset: reopening it would
+/* A path naming a descriptor is written through a duplicate of it, at its offset: reopening it would
  * truncate what the rest of a shell redirection wrote before (`{ echo x; peakseg ... -o /dev/stdout; }
  * >f`), and a rename would swap the redirection's file for a new one, so what came after was lost. */
-static long named_descriptor(const char *path)
+long ps_afile_descriptor(const char *path)
 {
     if (strcmp(path, "/dev/stdin") == 0) /* named so it is refused, not followed to the file it reads */
         return 0;
@@ -103,7 +102,7 @@ static int classify(const char *path, int *in_place, int *fd, char *dest, size_t
     if (strlen(path) >= cap)
         return ps_fail(err, PS_EUSAGE, "%s: path too long", path);
     snprintf(dest, cap, "%s", path);
-    long n = named_descriptor(path);
+    long n = ps_afile_descriptor(path);
     if (n >= 0) { /* never the path: with the descriptor closed, /dev/stdout is a link to nothing */
         int fl = fcntl((int)n, F_GETFL);
         if (fl == -1)

@@ -29,6 +29,10 @@ int ps_afile_commit(ps_afile *a, ps_error *err);
 /* Closes and removes the temporary file (path is left untouched; in place, what was written stays). */
 void ps_afile_abort(ps_afile *a);
 
+/* The descriptor path names (/dev/stdin, /dev/stdout, /dev/stderr, /dev/fd/N, /proc/self/fd/N; open or
+ * not), else -1: such a path is written through the descriptor, never reopened or replaced. */
+long ps_afile_descriptor(const char *path);
+
 /* Removes every temporary file of this process's ps_afile writes still open, for a SIGINT or SIGTERM
  * handler (async-signal-safe: unlink only), so an interrupted command leaves no FILE.tmp.* behind. The
  * list is process-wide, as signals are; a write that finds it full (64 at once) is just not listed. */

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 
+#include "../core/atomic_file.h"
 #include "../core/segmenter.h"
 
 void cli_error(const char *fmt, ...)
@@ -44,8 +45,7 @@ const char *cli_output_path(const char *path, const ps_globals *g, char *buf, si
 {
     if (path && strcmp(path, "-") == 0)
         path = "/dev/stdout";
-    if (!path || g->out == stdout ||
-        (strcmp(path, "/dev/stdout") != 0 && strcmp(path, "/dev/fd/1") != 0 && strcmp(path, "/proc/self/fd/1") != 0))
+    if (!path || g->out == stdout || ps_afile_descriptor(path) != 1)
         return path;
     snprintf(buf, cap, "/dev/fd/%d", fileno(g->out));
     return buf;

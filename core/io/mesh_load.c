@@ -6,7 +6,6 @@
 #include "openmesh_shim.h"
 #include "prescan.h"
 #include "read_file.h"
-#include "text_scan.h"
 
 #include <float.h>
 #include <math.h>
@@ -106,22 +105,6 @@ static int load_openmesh(const char *path, const ps_declared *d, ps_format fmt, 
     return PS_OK;
 }
 
-/* Whether text opens as an OFF file does: the keyword ([ST][C][N][4][n]OFF, or OFF BINARY) after any
- * byte-order mark, blank space and '#' comments. A header-less OFF (counts first) is not recognised. */
-static int looks_like_off(const char *buf, size_t len)
-{
-    ps_scan sc;
-    ps_scan_init(&sc, buf, len, '#');
-    ps_scan_skip_bom(&sc);
-    char word[64];
-    if (!ps_scan_skip_space(&sc) || !ps_scan_word(&sc, word, sizeof word))
-        return 0;
-    size_t wl = strlen(word);
-    if (wl < 3 || strcmp(word + wl - 3, "OFF") != 0)
-        return 0;
-    return strspn(word, "STCN4n") == wl - 3;
-}
-
 int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *out, ps_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -137,7 +120,7 @@ int ps_mesh_load(const char *path, ps_reader reader, ps_reader *used, ps_mesh *o
             return ps_fail(err, PS_EINPUT, "%s: unknown mesh extension (expected .off, .obj, .ply or .stl)", path);
         if ((rc = ps_read_file(path, &buf, &len, err)))
             return rc;
-        if (!looks_like_off(buf, len)) {
+        if (!ps_off_sniff(buf, len)) {
             free(buf);
             return ps_fail(err, PS_EINPUT, "%s: unknown mesh extension (expected .off, .obj, .ply or .stl), and the "
                                            "content is not OFF, the one format read without one", path);

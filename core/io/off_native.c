@@ -25,6 +25,34 @@ static int grow(int64_t **a, size_t *cap, size_t need)
     return 1;
 }
 
+/* The header keyword [ST][C][N][4][n]OFF: 0 and its flags, 1 not ending in OFF, 2 an unknown prefix letter. */
+static int keyword(const char *word, int *homogeneous, int *ndim)
+{
+    size_t wl = strlen(word);
+    if (wl < 3 || strcmp(word + wl - 3, "OFF") != 0)
+        return 1;
+    for (size_t i = 0; i + 3 < wl; i++) {
+        switch (word[i]) {
+        case 'S': case 'T': case 'C': break; /* texture and colour data are skipped with the line */
+        case 'N': break; /* vertex normals are skipped with the line */
+        case '4': *homogeneous = 1; break;
+        case 'n': *ndim = 1; break;
+        default: return 2;
+        }
+    }
+    return 0;
+}
+
+int ps_off_sniff(const char *buf, size_t len)
+{
+    ps_scan s;
+    ps_scan_init(&s, buf, len, '#');
+    ps_scan_skip_bom(&s);
+    char word[64];
+    int h = 0, n = 0;
+    return ps_scan_skip_space(&s) && ps_scan_word(&s, word, sizeof word) && keyword(word, &h, &n) == 0;
+}
+
 int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out, int *binary, ps_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -53,19 +81,11 @@ int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out
     char word[64];
     if (!(*s.p >= '0' && *s.p <= '9')) {
         ps_scan_word(&s, word, sizeof word);
-        size_t wl = strlen(word);
-        if (wl < 3 || strcmp(word + wl - 3, "OFF") != 0)
+        int k = keyword(word, &homogeneous, &ndim);
+        if (k == 1)
             return ps_fail(err, PS_EINPUT, "%s:%zu: not an OFF file (header '%.20s')", path, s.line, word);
-        for (size_t i = 0; i + 3 < wl; i++) {
-            switch (word[i]) {
-            case 'S': case 'T': case 'C': break; /* texture and colour data are skipped with the line */
-            case 'N': break; /* vertex normals are skipped with the line */
-            case '4': homogeneous = 1; break;
-            case 'n': ndim = 1; break;
-            default:
-                return ps_fail(err, PS_EINPUT, "%s:%zu: unknown OFF variant '%s'", path, s.line, word);
-            }
-        }
+        if (k == 2)
+            return ps_fail(err, PS_EINPUT, "%s:%zu: unknown OFF variant '%s'", path, s.line, word);
         if (ps_scan_skip_blank(&s)) {
             const char *q = s.p;
             ps_scan_word(&s, word, sizeof word);

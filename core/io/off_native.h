@@ -11,5 +11,8 @@
  * Returns PS_EINPUT "path:line: ..." on malformed input; *binary is set (and nothing parsed) when the
  * header says "OFF BINARY", which the caller hands to OpenMesh. */
 int ps_off_parse(const char *buf, size_t len, const char *path, ps_polysoup *out, int *binary, ps_error *err);
+/* Whether buf opens as ps_off_parse expects a header: the keyword after any byte-order mark, blank space and
+ * '#' comments (a header-less OFF, counts first, is not recognised). For a file named without an extension. */
+int ps_off_sniff(const char *buf, size_t len);
 
 #endif

@@ -156,13 +156,11 @@ int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg
     memset(a, 0, sizeof *a);
     a->pick = -1, a->last_label = -1;
     int resumed;
-    /* asked again under the lock (lb_session_open); asked first so that a mistyped folder is not left
-     * behind as an empty session skeleton */
-    char file[4200];
-    snprintf(file, sizeof file, "%s/session.txt", dir);
-    if (!n && access(file, F_OK) != 0)
-        return ps_fail(err, PS_EUSAGE, "%s holds no session yet: give the meshes to label", dir);
-    int rc = lb_session_lock(dir, &a->lock_fd, err);
+    /* before the lock creates dir, so a mistyped folder is not left behind as an empty session skeleton */
+    int rc = lb_session_needs_meshes(dir, n, err);
+    if (rc)
+        return rc;
+    rc = lb_session_lock(dir, &a->lock_fd, err);
     if (rc)
         return rc;
     if ((rc = lb_session_open(&a->ses, &a->doc, dir, paths, n, p, &resumed, err))) {

@@ -694,6 +694,15 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
     return rc;
 }
 
+int lb_session_needs_meshes(const char *dir, size_t n, ps_error *err)
+{
+    char file[4200];
+    snprintf(file, sizeof file, "%s/session.txt", dir);
+    if (!n && access(file, F_OK) != 0)
+        return ps_fail(err, PS_EUSAGE, "%s holds no session yet: give the meshes to label", dir);
+    return PS_OK;
+}
+
 int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, size_t n, const ps_seg_params *params,
                     int *resumed, ps_error *err)
 {
@@ -704,9 +713,11 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
     if (strlen(dir) >= sizeof s->dir - 64)
         return ps_fail(err, PS_EUSAGE, "%s: session path too long", dir);
     snprintf(s->dir, sizeof s->dir, "%s", dir);
+    int rc;
+    if ((rc = lb_session_needs_meshes(dir, n, err)))
+        return rc;
     if (fs_mkdirs(dir))
         return ps_fail(err, PS_EFAIL, "%s: cannot create the session folder", dir);
-    int rc;
     if ((rc = mkdir_sub(s, "blobs", err)) || (rc = mkdir_sub(s, "models", err)) || (rc = mkdir_sub(s, "cache", err)) ||
         (rc = mkdir_sub(s, "labels", err)) || (rc = mkdir_sub(s, "predicted", err)) || (rc = mkdir_sub(s, "png", err)))
         return rc;
@@ -738,8 +749,6 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
         *resumed = 1;
         return PS_OK;
     }
-    if (!n)
-        return ps_fail(err, PS_EUSAGE, "%s holds no session yet: give the meshes to label", dir);
     if (alloc_shapes(s, n) || lb_doc_init(d, n)) {
         lb_session_close(s);
         return ps_fail(err, PS_EFAIL, "out of memory");

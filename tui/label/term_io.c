@@ -24,10 +24,6 @@ static void setup(void)
 int lb_term_open_tty(lb_term *t, char *msg, size_t cap)
 {
     memset(t, 0, sizeof *t);
-    if (!isatty(0) || !isatty(1)) {
-        snprintf(msg, cap, "label needs a terminal on stdin and stdout (or --headless WxH for scripted runs)");
-        return -1;
-    }
     /* ncurses draws through its own descriptor for the terminal, and fd 1 points at /dev/null until
      * lb_term_close: a library that prints on stdout (METIS does, on some small uneven meshes) would
      * otherwise write over the screen. Without the spare descriptors, ncurses uses stdout as it is. */

@@ -20,7 +20,7 @@ typedef struct lb_term {
 /* Whether the real terminal can be drawn on, asked before anything is opened or created: stdin and
  * stdout a terminal, TERM set, known to terminfo, able to move the cursor. 0, or -1 with a message. */
 int lb_term_check(char *msg, size_t cap);
-/* Real terminal: fails with a message when stdin/stdout are not a terminal. */
+/* Real terminal, once lb_term_check has passed: fails with a message when ncurses cannot start on it. */
 int lb_term_open_tty(lb_term *t, char *msg, size_t cap);
 /* In-memory terminal of w x h cells. */
 int lb_term_open_headless(lb_term *t, int w, int h, char *msg, size_t cap);
