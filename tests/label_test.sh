@@ -344,6 +344,13 @@ expect bad-headless-size "[ $? = 2 ] && grep -q 'expected WxH' '$T/out'"
 expect session-without-meshes "[ $? = 2 ] && grep -q 'holds no session yet' '$T/out' && [ ! -e '$T/never' ]"
 "$P" label "$T/cat/data/off/1.off" "$T/cat/data/off/nosuch.off" --session "$T/never" --headless 80x24 >"$T/out" 2>&1
 expect missing-mesh "[ $? = 3 ] && grep -q 'nosuch.off: cannot open: No such file' '$T/out' && [ ! -e '$T/never' ]"
+# session.txt keeps one path a line: a path with a line break is refused before the folder is made
+nl="$T/a
+b.off"
+cp "$T/cat/data/off/1.off" "$nl"
+"$P" label "$T/cat/data/off/2.off" "$nl" --session "$T/never" --headless 80x24 >"$T/out" 2>&1
+expect mesh-path-line-break "[ $? = 2 ] && grep -q 'a mesh path with a line break cannot be kept' '$T/out' && [ ! -e '$T/never' ]"
+rm -f "$nl"
 "$P" label "$T/cat" --session "$T/never" </dev/null >"$T/out" 2>&1
 expect no-tty "[ $? = 1 ] && grep -q 'needs a terminal' '$T/out' && [ ! -e '$T/never' ]"
 # a terminal that cannot be drawn on (under script(1)'s pseudo-terminal): refused before the session or the

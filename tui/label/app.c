@@ -157,7 +157,7 @@ int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg
     a->pick = -1, a->last_label = -1;
     int resumed;
     /* before the lock creates dir, so a mistyped folder is not left behind as an empty session skeleton */
-    int rc = lb_session_needs_meshes(dir, n, err);
+    int rc = lb_session_check_args(dir, paths, n, err);
     if (rc)
         return rc;
     rc = lb_session_lock(dir, &a->lock_fd, err);

@@ -694,12 +694,20 @@ static int parse_session(lb_session *s, lb_doc *d, char *text, const char *file,
     return rc;
 }
 
-int lb_session_needs_meshes(const char *dir, size_t n, ps_error *err)
+int lb_session_check_args(const char *dir, char **paths, size_t n, ps_error *err)
 {
     char file[4200];
     snprintf(file, sizeof file, "%s/session.txt", dir);
     if (!n && access(file, F_OK) != 0)
         return ps_fail(err, PS_EUSAGE, "%s holds no session yet: give the meshes to label", dir);
+    for (size_t i = 0; i < n; i++) {
+        /* the kept path is the absolute one, which a linked folder can give a line break the argument lacks */
+        char *abs = realpath(paths[i], NULL);
+        int bad = strchr(paths[i], '\n') || (abs && strchr(abs, '\n'));
+        free(abs);
+        if (bad)
+            return ps_fail(err, PS_EUSAGE, "%s: a mesh path with a line break cannot be kept in a session", paths[i]);
+    }
     return PS_OK;
 }
 
@@ -714,7 +722,7 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
         return ps_fail(err, PS_EUSAGE, "%s: session path too long", dir);
     snprintf(s->dir, sizeof s->dir, "%s", dir);
     int rc;
-    if ((rc = lb_session_needs_meshes(dir, n, err)))
+    if ((rc = lb_session_check_args(dir, paths, n, err)))
         return rc;
     if (fs_mkdirs(dir))
         return ps_fail(err, PS_EFAIL, "%s: cannot create the session folder", dir);
@@ -757,7 +765,7 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
         /* absolute, so the session reopens from any folder */
         char *abs = realpath(paths[i], NULL);
         s->path[i] = abs ? abs : strdup(paths[i]);
-        if (!s->path[i] || strchr(s->path[i], '\n')) {
+        if (!s->path[i] || strchr(s->path[i], '\n')) { /* a line break can only come from a race with a rename */
             int oom = !s->path[i];
             lb_doc_free(d);
             lb_session_close(s);

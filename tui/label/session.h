@@ -98,9 +98,10 @@ void lb_doc_free(lb_doc *d);
 int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, size_t n, const ps_seg_params *params,
                     int *resumed, ps_error *err);
 void lb_session_close(lb_session *s);
-/* PS_EUSAGE when dir holds no session.txt and no meshes are given (nothing to open or start), else PS_OK.
- * lb_session_open asks it; a caller asks it first too, before lb_session_lock creates dir. */
-int lb_session_needs_meshes(const char *dir, size_t n, ps_error *err);
+/* PS_EUSAGE when the arguments cannot open or start a session: dir holds no session.txt and no meshes are
+ * given, or a mesh path holds a line break (session.txt keeps one per line). lb_session_open asks it; a
+ * caller asks it first too, before lb_session_lock creates dir, so a refusal leaves nothing behind. */
+int lb_session_check_args(const char *dir, char **paths, size_t n, ps_error *err);
 
 /* One workstation writes a session: two would each save after every action, and the later would silently
  * undo the other's work. Takes dir/lock (creating dir) with flock, which the kernel drops when the process
