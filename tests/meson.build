@@ -10,7 +10,7 @@ test('render', render_test, env : test_env, timeout : 300, suite : 'render', dep
 label_test = executable('test_label', files('test_label.c', '../tui/label/braille.c', '../tui/label/keys.c'),
   dependencies : [core_dep], link_with : test_shapes)
 test('label', label_test, env : test_env, timeout : 300, suite : 'tui')
-session_test = executable('test_session', files('test_session.c', '../tui/label/session.c', '../tui/fsutil.c',
+session_test = executable('test_session', files('test_session.c', '../tui/label/doc.c', '../tui/label/session.c', '../tui/fsutil.c',
   '../tui/mesh_list.c', '../tui/cli.c'), dependencies : [core_dep, render_dep])
 test('session', session_test, env : test_env, timeout : 300, suite : 'tui')
 psb = executable('test_psb', files('test_psb.c'), dependencies : [core_dep])
