@@ -802,8 +802,8 @@ static int bench_list(const bench_layout *L, const psb_category *list, size_t nl
 
 const ps_command cmd_bench = {
     "bench", "the PSB benchmark protocol of the paper's Table 2",
-    "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--models DIR] [--select oracle|auto]\n"
-    "       [--intent typical|first]\n"
+    "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--models DIR]\n"
+    "       [--select oracle|auto] [--intent typical|first]\n"
     "       category DIR [same options]\n"
     "       coseg ROOT [same options]\n"
     "--models DIR: each category's final model as DIR/<category>.psm, for `peakseg segment -m`\n"
@@ -850,9 +850,9 @@ const ps_command cmd_bench = {
     "       and the labels of the others, as `train --tune-ref` with N painted segmentations),\n"
     "       --fold-nets N (networks per fold, default 1), --fold-epochs E (their epochs, default twice --epochs),\n"
     "       --fold-ensemble (after the tuning, the folds' networks join the model's ensemble for segmenting),\n"
-    "       --pick-top N (--pick-variant preview trains the N best\n"
-    "       previews of each tube weight tried and keeps the one whose folds agree best with the intent; without --tune-folds, the one\n"
-    "       whose training shapes do)\n\n"
+    "       --pick-top N (--pick-variant preview trains the N best previews of each tube weight tried and\n"
+    "       keeps the one whose folds agree best with the intent; without --tune-folds, the one whose training\n"
+    "       shapes do)\n\n"
     "ROOT is the original PSB layout (data/off/<id>.off, data/seg/Benchmark/<id>/<id>_<k>.seg); every\n"
     "category present is run. Per category: a fixed seeded 15/5 train/test split; a simulated user moves the\n"
     "box corner over a grid on the joint decision graph of the training shapes and keeps the box whose\n"

@@ -107,9 +107,9 @@ static int run(int argc, char **argv, const ps_globals *g)
 }
 
 const ps_command cmd_features = {
-    "features", "per-face AGD, SDF and GC of a mesh as TSV",
-    "MESH [-o FILE] [--raw] [--rays N] [--cone DEG] [--agd-sources K] [--sdf-clip Q] [--gc-scale R]\n"
-    "       [--reader R]\n\n"
+    "features", "per-face AGD, SDF, GC, anisotropy and tube of a mesh as TSV",
+    "MESH [-o FILE] [--raw] [--rays N] [--cone DEG] [--agd-sources K] [--sdf-clip Q]\n"
+    "       [--gc-scale R] [--reader R]\n\n"
     "Writes one row per face of the file (polygons included): face, agd, sdf, gc, aniso, tube,\n"
     "tab-separated, with a header line. Values are normalised (per shape; the tube by a fixed map) unless --raw\n"
     "(see README, 'Features').\n\n"

@@ -495,7 +495,8 @@ static void more_help(FILE *f)
 
 const ps_command cmd_label = {
     "label", "the keyboard-only labeling workstation (ncurses; works over SSH)",
-    "DIR|MESHES...|PSB --category NAME [--session DIR] [--keys FILE] [--record FILE] [--headless WxH --dump-screen FILE]\n"
+    "DIR|MESHES...|PSB --category NAME [--session DIR] [--keys FILE] [--record FILE]\n"
+    "       [--headless WxH --dump-screen FILE]\n"
     "       [--ascii] [--timing] [--patches 750] [--lambda 1.0] [--gamma 0.13] ...\n\n"
     "Label a category's shapes by moving a selection box on the density-peaks decision graph: the box\n"
     "(anchored top right) picks the cluster centres, the preview shows the labels it gives, Space accepts\n"

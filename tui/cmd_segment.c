@@ -194,8 +194,8 @@ usage:
 
 const ps_command cmd_segment = {
     "segment", "segment new shapes of a category with a trained model",
-    "-m MODEL MESH...|DIR -o DIR [--labels] [--shard K/N] [--min-segment X] [--merge-flat DEG]\n"
-    "       [--split-crease DEG]\n\n"
+    "-m MODEL MESH...|DIR -o DIR [--labels] [--shard K/N] [--min-segment X]\n"
+    "       [--merge-flat DEG] [--split-crease DEG]\n\n"
     "Writes DIR/<name>.seg (segment ids 0..S-1: connected pieces of equal label, PSB format) for every mesh,\n"
     "and with --labels DIR/<name>.labels (the semantic label of each face) and DIR/label-names.txt (each\n"
     "label's id and name: the names given in the workstation, label<ID> for the others). --shard K/N takes\n"
