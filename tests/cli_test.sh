@@ -250,6 +250,17 @@ check train-tune-ref-none 3 "no <name>.seg for any of the 2 training shapes" -- 
 check train-tune-ref-no-folds 2 "give --tune-folds F too" -- "$P" train "$T/demo" --select auto -o "$T/x.psm" --tune-ref "$T/ref"
 [ ! -e "$T/x.psm" ] && echo "ok   train-tune-ref-nothing-written" || { echo "FAIL train-tune-ref-nothing-written"; fails=$((fails + 1)); }
 check train-one 2 "at least 2 are needed" -- "$P" train "$m" --select auto -o "$T/x.psm"
+# meshes of two categories, as a PSB tree's ids tell them (1, 2 Human; 21 Cup): a model learns one category
+mkdir -p "$T/mix/data/off" && cp "$m" "$T/mix/data/off/1.off" && cp "$T/demo/data/off/2.off" "$T/mix/data/off/2.off" &&
+    cp "$m" "$T/mix/data/off/21.off"
+check train-mixed-categories 2 "these meshes are of 2 PSB categories by their ids (Human: 1.off, Cup: 21.off)" -- \
+    "$P" train "$T/mix" --select auto -o "$T/x.psm"
+check train-mixed-files 2 "2 PSB categories by their ids" -- "$P" train "$T/mix/data/off/2.off" "$T/mix/data/off/21.off" --select auto -o "$T/x.psm"
+[ ! -e "$T/x.psm" ] && echo "ok   train-mixed-nothing-written" || { echo "FAIL train-mixed-nothing-written"; fails=$((fails + 1)); }
+check train-category 0 "model written" -- "$P" train "$T/mix" --category human --select auto -o "$T/xc.psm" --patches 200 --epochs 5 --iters 1
+check train-category-all 0 "model written" -- "$P" train "$T/mix" --category all --select auto -o "$T/xa.psm" --patches 200 --epochs 5 --iters 1
+check train-category-none 3 "no meshes of Hand (expected data/off/181.off ... 200.off)" -- "$P" train "$T/mix" --category Hand --select auto -o "$T/x.psm"
+check train-category-session 2 "no meshes, --select, --seg-out, --tune-ref or --category" -- "$P" train --session "$T" --category Cup -o "$T/x.psm"
 check train-bad-select 2 "--select: expected" -- "$P" train "$T/demo" --select maybe -o "$T/x.psm"
 check train-empty-box 2 "at least 2 are needed" -- "$P" train "$T/demo" --select box:0,1e30 -o "$T/x.psm" --patches 50
 # the descriptor weights: three (the anisotropy keeps its default) or four, each in 0..100

@@ -344,6 +344,10 @@ expect bad-headless-size "[ $? = 2 ] && grep -q 'expected WxH' '$T/out'"
 expect session-without-meshes "[ $? = 2 ] && grep -q 'holds no session yet' '$T/out' && [ ! -e '$T/never' ]"
 "$P" label "$T/cat/data/off/1.off" "$T/cat/data/off/nosuch.off" --session "$T/never" --headless 80x24 >"$T/out" 2>&1
 expect missing-mesh "[ $? = 3 ] && grep -q 'nosuch.off: cannot open: No such file' '$T/out' && [ ! -e '$T/never' ]"
+# meshes of two PSB categories by their ids: refused before a session is made over them
+mkdir -p "$T/mix/data/off" && cp "$T/cat/data/off/1.off" "$T/mix/data/off/1.off" && cp "$T/cat/data/off/2.off" "$T/mix/data/off/121.off"
+"$P" label "$T/mix" --session "$T/never" --headless 80x24 >"$T/out" 2>&1
+expect mixed-categories "[ $? = 2 ] && grep -q '2 PSB categories by their ids (Human: 1.off, Octopus: 121.off)' '$T/out' && [ ! -e '$T/never' ]"
 # session.txt keeps one path a line: a path with a line break is refused before the folder is made
 nl="$T/a
 b.off"

@@ -13,6 +13,9 @@ test('label', label_test, env : test_env, timeout : 300, suite : 'tui')
 session_test = executable('test_session', files('test_session.c', '../tui/label/doc.c', '../tui/label/session.c', '../tui/fsutil.c',
   '../tui/mesh_list.c', '../tui/cli.c'), dependencies : [core_dep, render_dep])
 test('session', session_test, env : test_env, timeout : 300, suite : 'tui')
+categories_test = executable('test_categories', files('test_categories.c', '../tui/mesh_category.c', '../tui/mesh_list.c',
+  '../tui/psb_categories.c', '../tui/cli.c'), dependencies : [core_dep, render_dep])
+test('categories', categories_test, env : test_env, timeout : 60, suite : 'tui')
 psb = executable('test_psb', files('test_psb.c'), dependencies : [core_dep])
 test('psb', psb, env : test_env, timeout : 300, suite : 'data')
 test('label-ui', find_program('label_test.sh'), env : test_env, timeout : 600, suite : 'tui', depends : [peakseg_exe, png_plugin])

@@ -4,7 +4,7 @@
 #define _XOPEN_SOURCE_EXTENDED 1
 #include "cli.h"
 #include "mesh_list.h"
-#include "psb_categories.h"
+#include "mesh_category.h"
 
 #include <curses.h>
 #include <errno.h>
@@ -289,33 +289,12 @@ static int run(int argc, char **argv, const ps_globals *g)
         return EXIT_INPUT;
     }
     mesh_list ml = {NULL, 0};
-    if (category) { /* one category of a PSB tree: its 20 ids, those present */
-        const psb_category *c = psb_category_find(category);
-        if (!c || npos != 1) {
-            if (!c)
-                cli_error("--category: no PSB category '%s' (Human, Cup, Glasses, Airplane, Ant, Chair, ...)", category);
-            else
-                cli_error("--category needs the PSB folder (the one holding data/off) as its one argument");
+    if (npos || category) {
+        int mrc = mesh_list_category(pos, npos, category, "label", &ml);
+        if (mrc) {
             free(pos), lb_keys_free(&keys);
-            return EXIT_USAGE;
+            return mrc;
         }
-        char **files = calloc(21, sizeof *files);
-        size_t nf = 0;
-        for (int id = c->first; files && id < c->first + 20; id++) {
-            char path[4200];
-            snprintf(path, sizeof path, "%.4000s/data/off/%d.off", pos[0], id);
-            if (access(path, R_OK) == 0)
-                files[nf++] = strdup(path);
-        }
-        if (!nf) {
-            cli_error("%s: no meshes of %s (expected data/off/%d.off ... %d.off)", pos[0], c->name, c->first, c->first + 19);
-            free(files), free(pos), lb_keys_free(&keys);
-            return EXIT_INPUT;
-        }
-        ml.path = files, ml.n = nf;
-    } else if (npos && mesh_list_expand(pos, npos, &ml)) {
-        free(pos), lb_keys_free(&keys);
-        return EXIT_INPUT;
     }
     /* a mistyped mesh is refused now, before a session is made over it (a mesh that goes missing later, in
      * a resumed session, shows as failed in the list instead) */
@@ -495,7 +474,7 @@ static void more_help(FILE *f)
 
 const ps_command cmd_label = {
     "label", "the keyboard-only labeling workstation (ncurses; works over SSH)",
-    "DIR|MESHES...|PSB --category NAME [--session DIR] [--keys FILE] [--record FILE]\n"
+    "DIR|MESHES...|PSB --category NAME|all [--session DIR] [--keys FILE] [--record FILE]\n"
     "       [--headless WxH --dump-screen FILE]\n"
     "       [--ascii] [--timing] [--patches 750] [--lambda 1.0] [--gamma 0.13] ...\n\n"
     "Label a category's shapes by moving a selection box on the density-peaks decision graph: the box\n"
@@ -503,8 +482,9 @@ const ps_command cmd_label = {
     "them. Train on the accepted shapes, segment the rest, review. Everything is saved in the session\n"
     "folder (default ./peakseg-session) after every action; reopening resumes exactly. DIR may be a PSB\n"
     "tree (data/off), a COSEG tree (shapes/) or a folder of meshes; without meshes the session's own list\n"
-    "is used; --category NAME takes one category's 20 meshes from a PSB tree. Engine options apply to a new\n"
-    "session and are stored in it.\n\n"
+    "is used; --category NAME takes one category's 20 meshes from a PSB tree. Meshes of several PSB\n"
+    "categories (by their ids in data/off) or of several COSEG sets are refused; --category all takes them as\n"
+    "one. Engine options apply to a new session and are stored in it.\n\n"
     "  --session DIR      the session folder\n"
     "  --keys FILE        replay a keystroke script, then go on interactively (or end, when headless)\n"
     "  --record FILE      write the keys typed as a script\n"

@@ -2,6 +2,7 @@
  * decision graph, learn the model, write it (and, on request, the training segmentations). */
 #include "cli.h"
 #include "fsutil.h"
+#include "mesh_category.h"
 #include "mesh_list.h"
 #include "seg_output.h"
 
@@ -163,7 +164,7 @@ static int run(int argc, char **argv, const ps_globals *g)
 {
     cli_args a;
     cli_args_init(&a, argc, argv);
-    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *session = NULL, *tune_ref = NULL, *s;
+    const char *out = NULL, *sel_s = NULL, *seg_out = NULL, *session = NULL, *tune_ref = NULL, *category = NULL, *s;
     char **pos = calloc((size_t)argc, sizeof *pos);
     size_t npos = 0;
     int is_opt, h, nseg = 0; /* nseg: engine options given */
@@ -188,6 +189,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         } else if (strcmp(s, "--tune-ref") == 0) {
             if (!(tune_ref = cli_value(&a, s)))
                 goto usage;
+        } else if (strcmp(s, "--category") == 0) {
+            if (!(category = cli_value(&a, s)))
+                goto usage;
         } else if ((h = cli_seg_option(&a, s, &p)) != 0) {
             if (h < 0)
                 goto usage;
@@ -207,9 +211,9 @@ static int run(int argc, char **argv, const ps_globals *g)
     if (!cli_seg_check(&p))
         goto usage;
     if (session) {
-        if (npos || sel_s || seg_out || tune_ref) {
-            cli_error("train --session takes the shapes and labels from the session: no meshes, --select, --seg-out "
-                      "or --tune-ref");
+        if (npos || sel_s || seg_out || tune_ref || category) {
+            cli_error("train --session takes the shapes and labels from the session: no meshes, --select, --seg-out, "
+                      "--tune-ref or --category");
             goto usage;
         }
         if (nseg) { /* they would be ignored: the model must be the workstation's, bit for bit */
@@ -251,9 +255,10 @@ static int run(int argc, char **argv, const ps_globals *g)
         goto usage;
     }
     mesh_list ml;
-    if (mesh_list_expand(pos, npos, &ml)) {
+    int mrc = mesh_list_category(pos, npos, category, "train", &ml);
+    if (mrc) {
         free(pos), free(centers);
-        return EXIT_INPUT;
+        return mrc;
     }
     free(pos);
     pos = NULL;
@@ -351,7 +356,8 @@ usage:
 
 const ps_command cmd_train = {
     "train", "learn a category's model from one selection on the joint decision graph",
-    "MESHES...|DIR --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL [--seg-out DIR]\n"
+    "MESHES...|DIR [--category NAME|all] --select box:RHO0,DELTA0|centers:FILE|auto -o MODEL\n"
+    "       [--seg-out DIR]\n"
     "       --session DIR -o MODEL\n"
     "       [--patches 750] [--iters 4] [--epochs 60] [--lambda 1.0] [--gamma 0.13] [--face-gamma 0.5]\n"
     "       [--context] [--self-prior] [--prior-weight 1] [--nets 1] [--seed 1] [--sdf-clip 0] [--gc-scale 0]\n"
@@ -362,7 +368,9 @@ const ps_command cmd_train = {
     "(box: rho >= RHO0 and delta >= DELTA0; centers: a file of patch rows, one per line; auto: the largest gap\n"
     "in rho * delta), and alternates MLP training with alpha-expansion graph cuts; with --nets N, N - 1 more\n"
     "networks, fresh from their own seeds, learn training's final labels and the model averages all N. DIR may\n"
-    "be a PSB tree (data/off), a COSEG tree (shapes/) or a folder of meshes. --seg-out writes each training\n"
+    "be a PSB tree (data/off), a COSEG tree (shapes/) or a folder of meshes. A model learns one category:\n"
+    "meshes of several PSB categories (by their ids in data/off) or COSEG sets are refused; --category NAME\n"
+    "takes one category of a PSB tree, --category all takes every mesh as one. --seg-out writes each training\n"
     "shape's segmentation (.seg) and labels (.labels). --session trains on a workstation session's accepted\n"
     "shapes with the session's own parameters: the same model, bit for bit, as training from the workstation.\n"
     "--segment-price X: the model's segmentations relabel whole patch-level segments while that lowers the\n"

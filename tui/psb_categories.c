@@ -20,3 +20,11 @@ const psb_category *psb_category_find(const char *name)
             return &psb_categories[i];
     return NULL;
 }
+
+const psb_category *psb_category_of_id(int id)
+{
+    for (size_t i = 0; i < PSB_NCATEGORIES; i++)
+        if (id >= psb_categories[i].first && id < psb_categories[i].first + 20)
+            return &psb_categories[i];
+    return NULL;
+}

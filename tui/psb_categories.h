@@ -1,5 +1,5 @@
 /* psb_categories.h — the Princeton Segmentation Benchmark's 19 categories: names, id ranges (20 meshes each,
- * Spring 261-280 excluded) and the paper's Table 2 scores, for `bench psb` and `label --category`. */
+ * Spring 261-280 excluded) and the paper's Table 2 scores, for `bench psb` and `--category` (train, label). */
 #ifndef PS_PSB_CATEGORIES_H
 #define PS_PSB_CATEGORIES_H
 
@@ -16,5 +16,7 @@ extern const psb_category psb_categories[PSB_NCATEGORIES];
 
 /* The category of that name (case-insensitive), or NULL. */
 const psb_category *psb_category_find(const char *name);
+/* The category whose ids hold id, or NULL (Spring's 261-280 and ids past 400 have none here). */
+const psb_category *psb_category_of_id(int id);
 
 #endif
