@@ -260,6 +260,10 @@ check train-mixed-files 2 "2 PSB categories by their ids" -- "$P" train "$T/mix/
 check train-category 0 "model written" -- "$P" train "$T/mix" --category human --select auto -o "$T/xc.psm" --patches 200 --epochs 5 --iters 1
 check train-category-all 0 "model written" -- "$P" train "$T/mix" --category all --select auto -o "$T/xa.psm" --patches 200 --epochs 5 --iters 1
 check train-category-none 3 "no meshes of Hand (expected data/off/181.off ... 200.off)" -- "$P" train "$T/mix" --category Hand --select auto -o "$T/x.psm"
+check segment-mixed-categories 2 "2 PSB categories by their ids (Human: 1.off, Cup: 21.off)" -- "$P" segment -m "$T/xc.psm" "$T/mix" -o "$T/mixo"
+[ ! -e "$T/mixo" ] && echo "ok   segment-mixed-nothing-written" || { echo "FAIL segment-mixed-nothing-written"; fails=$((fails + 1)); }
+check segment-category 0 "21.off" -- "$P" segment -m "$T/xc.psm" "$T/mix" --category Cup -o "$T/mixo"
+[ -s "$T/mixo/21.seg" ] && [ ! -e "$T/mixo/1.seg" ] && echo "ok   segment-category-files" || { echo "FAIL segment-category-files"; fails=$((fails + 1)); }
 check train-category-session 2 "no meshes, --select, --seg-out, --tune-ref or --category" -- "$P" train --session "$T" --category Cup -o "$T/x.psm"
 check train-bad-select 2 "--select: expected" -- "$P" train "$T/demo" --select maybe -o "$T/x.psm"
 check train-empty-box 2 "at least 2 are needed" -- "$P" train "$T/demo" --select box:0,1e30 -o "$T/x.psm" --patches 50

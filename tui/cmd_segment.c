@@ -1,6 +1,7 @@
 /* cmd_segment.c — `peakseg segment -m MODEL MESH...`: new shapes of the category, segmented by the model. */
 #include "cli.h"
 #include "fsutil.h"
+#include "mesh_category.h"
 #include "mesh_list.h"
 #include "seg_output.h"
 
@@ -82,7 +83,7 @@ static int run(int argc, char **argv, const ps_globals *g)
 {
     cli_args a;
     cli_args_init(&a, argc, argv);
-    const char *model = NULL, *out = NULL, *s, *v;
+    const char *model = NULL, *out = NULL, *category = NULL, *s, *v;
     char **pos = calloc((size_t)argc, sizeof *pos);
     size_t npos = 0;
     int is_opt, labels_too = 0;
@@ -111,6 +112,9 @@ static int run(int argc, char **argv, const ps_globals *g)
                 goto usage;
         } else if (strcmp(s, "--labels") == 0) {
             labels_too = 1;
+        } else if (strcmp(s, "--category") == 0) {
+            if (!(category = cli_value(&a, s)))
+                goto usage;
         } else if (strcmp(s, "--shard") == 0) {
             char *end;
             if (!(v = cli_value(&a, s)))
@@ -142,9 +146,10 @@ static int run(int argc, char **argv, const ps_globals *g)
     if (given[2])
         m.params.split_crease = over.split_crease;
     mesh_list ml;
-    if (mesh_list_expand(pos, npos, &ml)) {
+    int mrc = mesh_list_category(pos, npos, category, "segment", &ml);
+    if (mrc) {
         free(pos), ps_model_free(&m);
-        return EXIT_INPUT;
+        return mrc;
     }
     free(pos);
     if (mesh_list_unique_stems(&ml, out)) {
@@ -194,14 +199,16 @@ usage:
 
 const ps_command cmd_segment = {
     "segment", "segment new shapes of a category with a trained model",
-    "-m MODEL MESH...|DIR -o DIR [--labels] [--shard K/N] [--min-segment X]\n"
-    "       [--merge-flat DEG] [--split-crease DEG]\n\n"
+    "-m MODEL MESH...|DIR -o DIR [--category NAME|all] [--labels] [--shard K/N]\n"
+    "       [--min-segment X] [--merge-flat DEG] [--split-crease DEG]\n\n"
     "Writes DIR/<name>.seg (segment ids 0..S-1: connected pieces of equal label, PSB format) for every mesh,\n"
     "and with --labels DIR/<name>.labels (the semantic label of each face) and DIR/label-names.txt (each\n"
     "label's id and name: the names given in the workstation, label<ID> for the others). --shard K/N takes\n"
     "every N-th mesh starting with the K-th, so a batch scheduler can split a dataset across machines.\n"
     "Meshes run side by side, one per thread; the files and messages are the same for any thread count. A\n"
-    "mesh that fails is reported and the others are still written (exit code: the first failure's).\n\n"
+    "mesh that fails is reported and the others are still written (exit code: the first failure's).\n"
+    "A model is made for one category: meshes of several PSB categories (by their ids in data/off) or COSEG\n"
+    "sets are refused; --category NAME takes one category of a PSB tree, --category all every mesh.\n\n"
     "The model's clean-up (tuned in training, or `train`'s options) can be replaced for one run, with no\n"
     "retraining: --min-segment X merges pieces under X of the surface (0..0.5) into the neighbour with the\n"
     "longest border, --merge-flat DEG joins neighbours whose border is less concave than DEG, --split-crease\n"

@@ -52,7 +52,7 @@ static void refuse(const char *cmd, const mesh_list *l, const size_t *first, siz
     }
     if (n > SHOWN)
         snprintf(buf + len, sizeof buf - len, ", and %zu more", n - SHOWN);
-    cli_error("%s: these meshes are of %zu %s (%s), and a model learns one category: %s", cmd, n, kind, buf, hint);
+    cli_error("%s: these meshes are of %zu %s (%s), and a model is made for one category: %s", cmd, n, kind, buf, hint);
 }
 
 static const char *psb_what(const char *p, char *buf, size_t cap)

@@ -1,4 +1,4 @@
-/* mesh_category.h — the meshes a learning command (train, label) takes as one category. Where a layout
+/* mesh_category.h — the meshes train, label and segment take as one category. Where a layout
  * tells a mesh's category, a list spanning several is refused: a PSB tree's data/off/<id>.off belongs to
  * the benchmark's category of that id, a COSEG set's <set>/shapes/<n>.off to its set. A folder of plain
  * meshes says nothing, so the user's word stands. */
