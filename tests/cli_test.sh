@@ -250,6 +250,13 @@ check train-tune-ref-none 3 "no <name>.seg for any of the 2 training shapes" -- 
 check train-tune-ref-no-folds 2 "give --tune-folds F too" -- "$P" train "$T/demo" --select auto -o "$T/x.psm" --tune-ref "$T/ref"
 [ ! -e "$T/x.psm" ] && echo "ok   train-tune-ref-nothing-written" || { echo "FAIL train-tune-ref-nothing-written"; fails=$((fails + 1)); }
 check train-one 2 "at least 2 are needed" -- "$P" train "$m" --select auto -o "$T/x.psm"
+# an output that cannot be written is refused before the training, not after it
+check train-out-no-folder 1 "x.psm: cannot write: $T/nodir is not a folder that exists" -- "$P" train "$T/demo" --select auto -o "$T/nodir/x.psm"
+! grep -q "patches" "$T/err" && echo "ok   train-out-refused-first" || { echo "FAIL train-out-refused-first"; fails=$((fails + 1)); }
+check train-out-folder 1 "$T: cannot write: it is a folder" -- "$P" train "$T/demo" --select auto -o "$T"
+check train-seg-out-blocked 1 "sub: cannot create the folder: $T/tet.off is not a folder" -- "$P" train "$T/demo" --select auto -o "$T/x.psm" --seg-out "$T/tet.off/sub"
+[ ! -e "$T/x.psm" ] && echo "ok   train-seg-out-nothing-written" || { echo "FAIL train-seg-out-nothing-written"; fails=$((fails + 1)); }
+check train-session-out-no-folder 1 "cannot write: $T/nodir is not a folder that exists" -- "$P" train --session "$T" -o "$T/nodir/x.psm"
 # meshes of two categories, as a PSB tree's ids tell them (1, 2 Human; 21 Cup): a model learns one category
 mkdir -p "$T/mix/data/off" && cp "$m" "$T/mix/data/off/1.off" && cp "$T/demo/data/off/2.off" "$T/mix/data/off/2.off" &&
     cp "$m" "$T/mix/data/off/21.off"

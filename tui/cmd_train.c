@@ -225,10 +225,17 @@ static int run(int argc, char **argv, const ps_globals *g)
             cli_error("train --session needs -o MODEL");
             return cli_usage(&cmd_train, 0);
         }
+        if (fs_file_writable(out)) /* now, not after the training */
+            return EXIT_FAIL;
         return train_session(session, out, g);
     }
     if (!npos || !out || !sel_s)
         goto usage;
+    /* outputs that could not be written are refused now, not after the training */
+    if (fs_file_writable(out) || (seg_out && fs_dir_creatable(seg_out))) {
+        free(pos);
+        return EXIT_FAIL;
+    }
     if (tune_ref && !p.tune_folds) {
         cli_error("--tune-ref: the references tune the folds' clean-up; give --tune-folds F too");
         goto usage;

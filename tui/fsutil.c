@@ -1,10 +1,15 @@
-/* fsutil.c — mkdir -p with a clear message on the component that failed. */
+/* fsutil.c — mkdir -p with a clear message on the component that failed, and the checks that let a long
+ * command refuse an output it could not write before its work rather than after. */
 #include "fsutil.h"
 #include "cli.h"
 
 #include <errno.h>
+#include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include "../core/atomic_file.h"
 
 int fs_mkdirs(const char *path)
 {
@@ -30,6 +35,68 @@ int fs_mkdirs(const char *path)
             return -1;
         }
         buf[i] = c;
+    }
+    return 0;
+}
+
+/* The folder part of path ("." for a bare name) into out. */
+static void parent_of(const char *path, char *out, size_t cap)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(out, cap, ".");
+    else if (slash == path)
+        snprintf(out, cap, "/");
+    else
+        snprintf(out, cap, "%.*s", (int)(slash - path), path);
+}
+
+int fs_file_writable(const char *path)
+{
+    if (ps_afile_descriptor(path) >= 0) /* written through the descriptor, which the write itself checks */
+        return 0;
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+        cli_error("%s: cannot write: it is a folder", path);
+        return -1;
+    }
+    char dir[4096];
+    parent_of(path, dir, sizeof dir);
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        cli_error("%s: cannot write: %s is not a folder that exists", path, dir);
+        return -1;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        cli_error("%s: cannot write in %s: %s", path, dir, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+int fs_dir_creatable(const char *path)
+{
+    char buf[4096];
+    struct stat st;
+    if (!*path || strlen(path) >= sizeof buf) {
+        cli_error("%s: bad directory path", path);
+        return -1;
+    }
+    snprintf(buf, sizeof buf, "%s", path);
+    /* the nearest part of the path that exists must be a folder this process can write in */
+    while (stat(buf, &st) != 0) {
+        char up[4096];
+        parent_of(buf, up, sizeof up);
+        if (strcmp(up, buf) == 0)
+            break;
+        snprintf(buf, sizeof buf, "%s", up);
+    }
+    if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        cli_error("%s: cannot create the folder: %s is not a folder", path, buf);
+        return -1;
+    }
+    if (access(buf, W_OK | X_OK) != 0) {
+        cli_error("%s: cannot write in %s: %s", path, buf, strerror(errno));
+        return -1;
     }
     return 0;
 }
