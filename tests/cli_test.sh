@@ -395,6 +395,8 @@ rc_int=$?
     { echo "FAIL sigint-clean: rc $rc_int, $(find "$T" -name '*.tmp.*' | head -3)"; fails=$((fails + 1)); }
 check bench-bad-flat 2 "--try-merge-flat: expected" -- "$P" bench category "$T/cat5" --try-merge-flat 0,95
 check bench-bad-grid 2 "--grid: expected an integer" -- "$P" bench category "$T/cat5" --grid 1
+check bench-json-unwritable 1 "x.json: cannot write: $T/nodir is not a folder that exists" -- "$P" bench category "$T/cat5" --json "$T/nodir/x.json"
+[ ! -s "$T/out" ] && echo "ok   bench-json-refused-first" || { echo "FAIL bench-json-refused-first"; fails=$((fails + 1)); }
 # per-shape refinement with its own soft rows, a heavier prior and the clean-up tuned on the model's
 # segmentations of the training shapes: runs, reports a preview and the thresholds kept (from its grid)
 check bench-refine-prior 0 "clean-up: min-segment" -- "$P" bench category "$T/cat5" --refine --prior-weight 10 \

@@ -749,6 +749,11 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     char jbuf[32];
     json = cli_output_path(json, g, jbuf, sizeof jbuf);
+    if (json && fs_file_writable(json)) { /* now, not after the whole benchmark */
+        free(res);
+        bench_free_sets(sets, nlist);
+        return EXIT_FAIL;
+    }
     int ret = bench_list(&L, list, nlist, only, &o, outdir, json, &base, wlist, wrep, nw, g, res);
     free(res);
     bench_free_sets(sets, nlist);
