@@ -344,6 +344,9 @@ expect bad-headless-size "[ $? = 2 ] && grep -q 'expected WxH' '$T/out'"
 expect session-without-meshes "[ $? = 2 ] && grep -q 'holds no session yet' '$T/out' && [ ! -e '$T/never' ]"
 "$P" label "$T/cat/data/off/1.off" "$T/cat/data/off/nosuch.off" --session "$T/never" --headless 80x24 >"$T/out" 2>&1
 expect missing-mesh "[ $? = 3 ] && grep -q 'nosuch.off: cannot open: No such file' '$T/out' && [ ! -e '$T/never' ]"
+# a screen dump that could not be written is refused before the session, not after the script ran
+"$P" label "$T/cat" --session "$T/never" --headless 80x24 --dump-screen "$T/nodir/screen.txt" >"$T/out" 2>&1
+expect dump-unwritable "[ $? = 1 ] && grep -q 'screen.txt: cannot write: $T/nodir is not a folder that exists' '$T/out' && [ ! -e '$T/never' ]"
 # meshes of two PSB categories by their ids: refused before a session is made over them
 mkdir -p "$T/mix/data/off" && cp "$T/cat/data/off/1.off" "$T/mix/data/off/1.off" && cp "$T/cat/data/off/2.off" "$T/mix/data/off/121.off"
 "$P" label "$T/mix" --session "$T/never" --headless 80x24 >"$T/out" 2>&1
@@ -397,6 +400,12 @@ else
         # what a rare timeout needs for a diagnosis: is the session there, and what are the workstations doing
         echo "tmux sessions:"; tm list-sessions 2>&1
         echo "peakseg processes:"; ps -o pid,stat,wchan:24,etime,args -C "$(basename "$P")" 2>&1
+        return 1
+    }
+    eventually() { # eventually CHECK...: up to 60 s for CHECK to pass (a frame is drawn before the session
+        # file is saved, so a check of the file right after the frame shows can fall between the two)
+        for _ in $(seq 600); do "$@" && return 0; sleep 0.1; done
+        echo "waited 60 s for '$*'"
         return 1
     }
     until_pane() { # until_pane CHECK...: up to 60 s for a fresh capture of the pane to pass CHECK
@@ -463,7 +472,7 @@ else
     # loaded and its preview made (segments counted); keys typed before that are commands ('p', 'l', Enter)
     until_pane grep -q 'segments [1-9]' "$T/pane" >/dev/null
     tm send-keys -t t ']' i p a l x BSpace m Enter
-    expect tmux-name-typed "waitfor 'label 0 is palm' && grep -qx 'name 0 palm' '$R/session.txt'"
+    expect tmux-name-typed "waitfor 'label 0 is palm' && eventually grep -qx 'name 0 palm' '$R/session.txt'"
     tm send-keys -t t Left
     tm send-keys -t t q
     expect tmux-quit-asks "waitfor 'y quits'"

@@ -3,6 +3,7 @@
  * label/view.c the drawing (tmux's split of input, state and output). */
 #define _XOPEN_SOURCE_EXTENDED 1
 #include "cli.h"
+#include "fsutil.h"
 #include "mesh_list.h"
 #include "mesh_category.h"
 
@@ -309,6 +310,10 @@ static int run(int argc, char **argv, const ps_globals *g)
     char tmsg[300];
     if (!headless && lb_term_check(tmsg, sizeof tmsg)) { /* before the session or the record is created */
         cli_error("%s", tmsg);
+        mesh_list_free(&ml), lb_keys_free(&keys);
+        return EXIT_FAIL;
+    }
+    if (dump && fs_file_writable(dump)) { /* the screen is written at the end: refused before the session */
         mesh_list_free(&ml), lb_keys_free(&keys);
         return EXIT_FAIL;
     }
