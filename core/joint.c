@@ -50,6 +50,14 @@ int ps_joint_build(const ps_prepared *sh, size_t ns, const ps_dpc_params *dp, ps
     return rc;
 }
 
+/* "st", "nd", "rd" or "th" after n */
+static const char *ordinal(size_t n)
+{
+    if (n % 100 >= 11 && n % 100 <= 13)
+        return "th";
+    return n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
+}
+
 int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels, double **P, size_t *k, ps_error *err)
 {
     uint32_t cbuf[256];
@@ -65,9 +73,14 @@ int ps_joint_label(const ps_joint *j, const ps_selection *sel, uint32_t *labels,
         break;
     default:
         centers = sel->centers, nc = sel->ncenters;
-        for (size_t c = 0; c < nc; c++)
+        for (size_t c = 0; c < nc; c++) {
             if (centers[c] >= j->n)
                 return ps_fail(err, PS_EUSAGE, "centre %u is not a patch (there are %zu)", centers[c], j->n);
+            for (size_t b = 0; b < c; b++) /* two labels with one centre: the second would own no patch */
+                if (centers[b] == centers[c])
+                    return ps_fail(err, PS_EUSAGE, "centre %u is given twice (the %zu%s and the %zu%s)", centers[c],
+                                   b + 1, ordinal(b + 1), c + 1, ordinal(c + 1));
+        }
     }
     if (nc > PS_MAX_LABELS)
         return ps_fail(err, PS_EUSAGE, "the selection holds %zu centres; at most %d labels", nc, PS_MAX_LABELS);

@@ -1105,6 +1105,10 @@ static void bad_selection(void)
     uint32_t c[2] = {0, (uint32_t)j.n + 5};
     ps_selection badc = {PS_SELECT_CENTERS, 0, 0, c, 2, 0};
     CHECK(ps_joint_label(&j, &badc, lab, &P, &k, &e) == PS_EUSAGE);
+    /* the densest patch twice: two labels for one centre, the second owning nothing */
+    uint32_t dup[3] = {j.dpc.order[0], j.dpc.order[1], j.dpc.order[0]};
+    ps_selection dupc = {PS_SELECT_CENTERS, 0, 0, dup, 3, 0};
+    CHECK(ps_joint_label(&j, &dupc, lab, &P, &k, &e) == PS_EUSAGE && strstr(e.msg, "given twice (the 1st and the 3rd)"));
     /* training rows a caller got wrong (a session's labelling written by hand or by a bug): a label of k or
      * more, a P that is no probability, k out of range; refused before anything indexes by them */
     ps_selection box = {PS_SELECT_AUTO, 0, 0, NULL, 0, 0};
