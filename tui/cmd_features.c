@@ -1,5 +1,6 @@
 /* cmd_features.c — `peakseg features MESH`: the descriptor table as TSV, one row per file face. */
 #include "cli.h"
+#include "fsutil.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -73,6 +74,8 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     if (!path)
         return cli_usage(&cmd_features, 0);
+    if (out && fs_file_writable(out)) /* before the features of a large mesh, not after */
+        return EXIT_FAIL;
     ps_error err;
     ps_error_clear(&err);
     ps_shape sh;

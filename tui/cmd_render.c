@@ -1,6 +1,7 @@
 /* cmd_render.c — `peakseg render MESH`: a shaded preview, coloured by a segmentation or a label file, to
  * PNG or straight to the terminal. */
 #include "cli.h"
+#include "fsutil.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -134,6 +135,8 @@ static int run(int argc, char **argv, const ps_globals *g)
         cli_error("render: -o %s is a terminal; for a picture there, use --term", out);
         return EXIT_USAGE;
     }
+    if (out && fs_file_writable(out))
+        return EXIT_FAIL;
     if (mode == PS_TERM_AUTO)
         mode = ps_term_mode_detect();
     if (mode >= PS_TERM_CHAFA && !ps_term_have_chafa()) {
