@@ -40,7 +40,7 @@ int ps_seg_read(const char *path, size_t expect, uint32_t **labels, size_t *nout
         size_t line = s.line;
         if (!ps_scan_int(&s, &v) || v < 0 || v > INT32_MAX || ps_scan_skip_blank(&s)) {
             free(buf), free(l);
-            return ps_fail(err, PS_EINPUT, "%s:%zu: expected one non-negative integer label", path, line);
+            return ps_fail(err, PS_EINPUT, "%s:%zu: expected one non-negative integer", path, line);
         }
         if (n == cap) {
             if (expect) {

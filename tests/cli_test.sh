@@ -273,6 +273,9 @@ check segment-category 0 "21.off" -- "$P" segment -m "$T/xc.psm" "$T/mix" --cate
 [ -s "$T/mixo/21.seg" ] && [ ! -e "$T/mixo/1.seg" ] && echo "ok   segment-category-files" || { echo "FAIL segment-category-files"; fails=$((fails + 1)); }
 check train-category-session 2 "no meshes, --select, --seg-out, --tune-ref or --category" -- "$P" train --session "$T" --category Cup -o "$T/x.psm"
 check train-bad-select 2 "--select: expected" -- "$P" train "$T/demo" --select maybe -o "$T/x.psm"
+printf '0\n1.5\n' >"$T/cbad.txt" && printf '3\n7\n3\n' >"$T/cdup.txt"
+check train-centres-bad-line 3 "cbad.txt:2: expected one non-negative integer" -- "$P" train "$T/demo" --select "centers:$T/cbad.txt" -o "$T/x.psm"
+check train-centres-twice 2 "centre 3 is given twice (the 1st and the 3rd)" -- "$P" train "$T/demo" --select "centers:$T/cdup.txt" -o "$T/x.psm" --patches 50
 check train-empty-box 2 "at least 2 are needed" -- "$P" train "$T/demo" --select box:0,1e30 -o "$T/x.psm" --patches 50
 # the descriptor weights: three (the anisotropy keeps its default) or four, each in 0..100
 check train-bad-weights 2 "--weights: expected AGD,SDF,GC[,ANISO[,TUBE]]" -- "$P" train "$T/demo" --weights 1,1,1,1,1,1 -o "$T/x.psm"
