@@ -51,6 +51,22 @@ static void parent_of(const char *path, char *out, size_t cap)
         snprintf(out, cap, "%.*s", (int)(slash - path), path);
 }
 
+/* 0 when dir is a folder this process can write in; else prints "path: <what>: dir <isnt>" (or why it
+ * cannot be written in) and returns -1. */
+static int folder_to_write(const char *path, const char *dir, const char *what, const char *isnt)
+{
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        cli_error("%s: %s: %s %s", path, what, dir, isnt);
+        return -1;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        cli_error("%s: cannot write in %s: %s", path, dir, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
 int fs_file_writable(const char *path)
 {
     if (ps_afile_descriptor(path) >= 0) /* written through the descriptor, which the write itself checks */
@@ -62,15 +78,7 @@ int fs_file_writable(const char *path)
     }
     char dir[4096];
     parent_of(path, dir, sizeof dir);
-    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        cli_error("%s: cannot write: %s is not a folder that exists", path, dir);
-        return -1;
-    }
-    if (access(dir, W_OK | X_OK) != 0) {
-        cli_error("%s: cannot write in %s: %s", path, dir, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return folder_to_write(path, dir, "cannot write", "is not a folder that exists");
 }
 
 int fs_dir_creatable(const char *path)
@@ -90,13 +98,5 @@ int fs_dir_creatable(const char *path)
             break;
         snprintf(buf, sizeof buf, "%s", up);
     }
-    if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        cli_error("%s: cannot create the folder: %s is not a folder", path, buf);
-        return -1;
-    }
-    if (access(buf, W_OK | X_OK) != 0) {
-        cli_error("%s: cannot write in %s: %s", path, buf, strerror(errno));
-        return -1;
-    }
-    return 0;
+    return folder_to_write(path, buf, "cannot create the folder", "is not a folder");
 }

@@ -22,58 +22,58 @@ int mesh_psb_id(const char *path)
     return (int)id;
 }
 
-/* The length of the COSEG set folder of path (.../<set>/shapes/<n>.ext: the part before "/shapes/"),
- * 0 for a bare shapes/<n>.ext, or -1 when path is not laid out so. */
-static long coseg_set_len(const char *path)
+/* A layout that tells a mesh's category: key() writes the category of path into buf (a PSB category's
+ * name; a COSEG set's folder, "" for a bare shapes/) and returns 1, or returns 0 when path is not laid out
+ * so. The message shows a key's last component. */
+typedef struct layout {
+    const char *kind, *hint;
+    int (*key)(const char *path, char *buf, size_t cap);
+} layout;
+
+static int psb_key(const char *path, char *buf, size_t cap)
 {
-    const char *b = strrchr(path, '/');
-    if (!b || b - path < 6 || strncmp(b - 6, "shapes", 6) != 0)
-        return -1;
-    if (b - 6 == path)
-        return 0;
-    return b[-7] == '/' ? (long)(b - 7 - path) : -1;
+    const psb_category *c = psb_category_of_id(mesh_psb_id(path));
+    return c && snprintf(buf, cap, "%s", c->name) >= 0;
 }
 
-enum { SHOWN = 4 };
+static int coseg_key(const char *path, char *buf, size_t cap)
+{
+    const char *b = strrchr(path, '/');
+    if (!b || b - path < 6 || strncmp(b - 6, "shapes", 6) != 0 || (b - 6 > path && b[-7] != '/'))
+        return 0;
+    snprintf(buf, cap, "%.*s", b - 6 > path ? (int)(b - 7 - path) : 0, path);
+    return 1;
+}
+
+static const layout layouts[] = {
+    {"PSB categories by their ids",
+     "keep one category's meshes (from a PSB tree, --category NAME), or give --category all to take them all as "
+     "one (a dataset of your own in the PSB layout, whatever its ids)",
+     psb_key},
+    {"COSEG sets", "give one set's folder, or --category all to take them all as one", coseg_key},
+};
+
+enum { SHOWN = 4, KEY_MAX = 4200 };
 
 /* Prints the refusal for a list whose meshes first[0..n) (indices into l) are each the first of their
- * category, described by what(i). */
-static void refuse(const char *cmd, const mesh_list *l, const size_t *first, size_t n, const char *kind,
-                   const char *(*what)(const char *, char *, size_t), const char *hint)
+ * category in layout L. */
+static void refuse(const char *cmd, const mesh_list *l, const size_t *first, size_t n, const layout *L)
 {
-    char buf[2048], name[512];
+    char buf[2048], key[KEY_MAX];
     size_t len = 0;
     for (size_t c = 0; c < n && c < SHOWN; c++) {
-        const char *p = l->path[first[c]], *base = strrchr(p, '/');
-        len += (size_t)snprintf(buf + len, sizeof buf - len, "%s%s: %s", c ? ", " : "", what(p, name, sizeof name),
-                                base ? base + 1 : p);
+        const char *p = l->path[first[c]], *base = strrchr(p, '/'), *kb;
+        L->key(p, key, sizeof key);
+        kb = strrchr(key, '/');
+        len += (size_t)snprintf(buf + len, sizeof buf - len, "%s%s: %s", c ? ", " : "",
+                                kb ? kb + 1 : key[0] ? key : ".", base ? base + 1 : p);
         if (len >= sizeof buf)
             len = sizeof buf - 1;
     }
     if (n > SHOWN)
         snprintf(buf + len, sizeof buf - len, ", and %zu more", n - SHOWN);
-    cli_error("%s: these meshes are of %zu %s (%s), and a model is made for one category: %s", cmd, n, kind, buf, hint);
-}
-
-static const char *psb_what(const char *p, char *buf, size_t cap)
-{
-    const psb_category *c = psb_category_of_id(mesh_psb_id(p));
-    snprintf(buf, cap, "%s", c ? c->name : "?");
-    return buf;
-}
-
-static const char *coseg_what(const char *p, char *buf, size_t cap)
-{
-    long n = coseg_set_len(p);
-    if (n <= 0)
-        snprintf(buf, cap, ".");
-    else {
-        const char *s = p + n;
-        while (s > p && s[-1] != '/')
-            s--;
-        snprintf(buf, cap, "%.*s", (int)(p + n - s), s);
-    }
-    return buf;
+    cli_error("%s: these meshes are of %zu %s (%s), and a model is made for one category: %s", cmd, n, L->kind, buf,
+              L->hint);
 }
 
 /* EXIT_OK when l holds one category as far as its paths tell, else prints why and returns EXIT_USAGE. */
@@ -84,49 +84,27 @@ static int one_category(const mesh_list *l, const char *cmd)
         cli_error("out of memory");
         return EXIT_FAIL;
     }
-    /* PSB categories by id */
-    size_t n = 0;
-    for (size_t i = 0; i < l->n; i++) {
-        const psb_category *c = psb_category_of_id(mesh_psb_id(l->path[i]));
-        if (!c)
-            continue;
-        size_t j = 0;
-        while (j < n && psb_category_of_id(mesh_psb_id(l->path[first[j]])) != c)
-            j++;
-        if (j == n)
-            first[n++] = i;
-    }
-    if (n > 1) {
-        refuse(cmd, l, first, n, "PSB categories by their ids", psb_what,
-               "keep one category's meshes (from a PSB tree, --category NAME), or give --category all to take "
-               "them all as one (a dataset of your own in the PSB layout, whatever its ids)");
-        free(first);
-        return EXIT_USAGE;
-    }
-    /* COSEG sets by folder */
-    n = 0;
-    for (size_t i = 0; i < l->n; i++) {
-        long len = coseg_set_len(l->path[i]);
-        if (len < 0)
-            continue;
-        size_t j = 0;
-        while (j < n) {
-            const char *q = l->path[first[j]];
-            if (coseg_set_len(q) == len && strncmp(q, l->path[i], (size_t)len) == 0)
-                break;
-            j++;
+    int rc = EXIT_OK;
+    for (size_t q = 0; rc == EXIT_OK && q < sizeof layouts / sizeof *layouts; q++) {
+        const layout *L = &layouts[q];
+        size_t n = 0; /* the first mesh of each category met */
+        char ki[KEY_MAX], kj[KEY_MAX];
+        for (size_t i = 0; i < l->n; i++) {
+            if (!L->key(l->path[i], ki, sizeof ki))
+                continue;
+            size_t j = 0;
+            while (j < n && (L->key(l->path[first[j]], kj, sizeof kj), strcmp(ki, kj) != 0))
+                j++;
+            if (j == n)
+                first[n++] = i;
         }
-        if (j == n)
-            first[n++] = i;
-    }
-    if (n > 1) {
-        refuse(cmd, l, first, n, "COSEG sets", coseg_what,
-               "give one set's folder, or --category all to take them all as one");
-        free(first);
-        return EXIT_USAGE;
+        if (n > 1) {
+            refuse(cmd, l, first, n, L);
+            rc = EXIT_USAGE;
+        }
     }
     free(first);
-    return EXIT_OK;
+    return rc;
 }
 
 /* The meshes of PSB category c in the tree root: data/off/<id>.off for its 20 ids, those present. */
