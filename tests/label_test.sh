@@ -188,6 +188,20 @@ NO_COLOR=1 "$P" -q label --session "$S" --headless 100x30 --dump-screen "$T/n1"
 expect no-color-preview "! grep -q '▀' '$T/n1' && braille '$T/n1'"
 label "$S" '?' "$T/h1"
 expect help-overlay "grep -q 'undo / redo' '$T/h1'"
+# the help fits a standard 80x24 terminal whole: every key line as --help prints it, none cut or wrapped
+label "$S" '<Resize:80x24>?' "$T/h2"
+"$P" label --help 2>&1 | awk '/^Keys/{on=1; next} on && /^$/{exit} on' >"$T/helplines"
+hmiss=$(while IFS= read -r l; do grep -qF -- "$l" "$T/h2" || echo "$l"; done <"$T/helplines" | wc -l)
+expect help-80x24-whole "[ \$(lines '$T/helplines') -ge 15 ] && [ $hmiss = 0 ] && ! grep -q 'rows [0-9]' '$T/h2'"
+# in a smaller pane it wraps under the key column and scrolls (j k, arrows); any other key closes it and does nothing else
+label "$S" '<Resize:50x14>?' "$T/h3"
+label "$S" "<Resize:50x14>?$(printf 'j%.0s' $(seq 60))" "$T/h4"
+label "$S" "<Resize:50x14>?jjjjjjk" "$T/h5"
+label "$S" '<Resize:50x14>?jjx' "$T/h6"
+label "$S" '<Resize:50x14>' "$T/h7"
+expect help-small-wraps "[ \$(maxw '$T/h3') -le 50 ] && grep -q '^│  arrows  h j k l   move the box corner *│' '$T/h3' && grep -q '^│                    (shifted' '$T/h3' && grep -q '(rows 1-11 of ' '$T/h3'"
+expect help-small-scrolls "grep -q 'quit (asks if the' '$T/h4' && grep -Eq '\(rows ([0-9]+)-([0-9]+) of \2;' '$T/h4' && grep -q '(rows 6-16 of ' '$T/h5'"
+expect help-small-closes "cmp -s '$T/h6' '$T/h7'"
 
 # --- per-shape graphs, PNG export ------------------------------------------------------------------------
 fresh; label "$U" 'g<Space><S-Down><Space>' "$T/dp" "$T/cat" $ENGINE

@@ -7,7 +7,7 @@ foreach t : ['topology', 'gc', 'sdf', 'agd', 'io', 'demo', 'features', 'metrics'
 endforeach
 render_test = executable('test_render', files('test_render.c'), dependencies : [core_dep, render_dep], link_with : test_shapes)
 test('render', render_test, env : test_env, timeout : 300, suite : 'render', depends : [png_plugin])
-label_test = executable('test_label', files('test_label.c', '../tui/label/braille.c', '../tui/label/keys.c'),
+label_test = executable('test_label', files('test_label.c', '../tui/label/braille.c', '../tui/label/keys.c', '../tui/label/wrap.c'),
   dependencies : [core_dep], link_with : test_shapes)
 test('label', label_test, env : test_env, timeout : 300, suite : 'tui')
 session_test = executable('test_session', files('test_session.c', '../tui/label/doc.c', '../tui/label/session.c', '../tui/fsutil.c',

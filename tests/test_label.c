@@ -1,7 +1,8 @@
 /* test_label.c — the workstation's pieces that need no terminal: the braille plotter (dot layout against
  * Unicode's numbering, clipping, one colour per cell by majority), keystroke scripts (names, round trip
  * through --record's names, errors with line and column), the prepared-shape cache (a hit equals a fresh
- * preparation bit for bit; a corrupt entry is recomputed) and soft probabilities of a row range. */
+ * preparation bit for bit; a corrupt entry is recomputed), soft probabilities of a row range, and the
+ * overlays' word wrap (rows fit, words kept in order, greedy, hanging under the key column, UTF-8 whole). */
 #include "testlib.h"
 
 #include <string.h>
@@ -12,6 +13,7 @@
 #include "../core/io/mesh_write.h"
 #include "../tui/label/braille.h"
 #include "../tui/label/keys.h"
+#include "../tui/label/wrap.h"
 #include "shapes.h"
 
 static void braille_layout(void)
@@ -249,6 +251,85 @@ static void soft_rows_equal_full(void)
     ps_dpc_free(&d);
 }
 
+static void wrap_cases(void)
+{
+    /* a key table's line hangs its continuation under the description, after the widest gap */
+    const char *t = "  [  ]   pick the previous cluster\nshort\n\nno gap here at all";
+    lb_wrap_row r[16];
+    size_t n = lb_wrap(t, 20, r, 16);
+    CHECK(n == 6);
+    CHECK(r[0].start == 0 && r[0].len == 17 && r[0].indent == 0); /* "  [  ]   pick the" */
+    CHECK(r[1].indent == 9 && strncmp(t + r[1].start, "previous", 8) == 0 && r[1].len == 8);
+    CHECK(r[2].indent == 9 && strncmp(t + r[2].start, "cluster", 7) == 0 && r[2].len == 7);
+    CHECK(r[3].len == 5 && r[3].indent == 0);                                 /* "short" */
+    CHECK(r[4].len == 0);                                                     /* the empty line */
+    CHECK(r[5].len == 18 && r[5].indent == 0);                                /* fits whole */
+    CHECK(lb_wrap(t, 20, r, 2) == 6);                                         /* counts beyond cap */
+    /* a word longer than the row is cut; a hang wider than half the row is dropped */
+    n = lb_wrap("abcdefghij", 4, r, 16);
+    CHECK(n == 3 && r[0].len == 4 && r[1].len == 4 && r[2].len == 2 && r[1].start == 4);
+    n = lb_wrap("key            text text", 10, r, 16);
+    CHECK(n == 2 && r[0].len == 3 && r[1].indent == 0 && r[1].len == 9);
+    /* UTF-8: columns are code points, and a row never splits one */
+    CHECK(lb_wrap_columns("\xc3\xa9t\xc3\xa9", 5) == 3);
+    n = lb_wrap("\xc3\xa9\xc3\xa9\xc3\xa9", 2, r, 16);
+    CHECK(n == 2 && r[0].len == 4 && r[1].start == 4 && r[1].len == 2);
+}
+
+static void wrap_random(void)
+{
+    static const char *const word[] = {"a", "box", "corner", "\xc3\xa9t\xc3\xa9", "segmentation", "j", "k",
+                                       "\xe2\xa3\xbf\xe2\xa3\xbf", "(joint", "graph)", "/", "PgDn"};
+    uint64_t x = 0x9E3779B97F4A7C15ull;
+    for (int it = 0; it < 3000; it++) {
+        char text[600];
+        size_t n = 0;
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+        int width = 25 + (int)(x % 50), words = 1 + (int)((x >> 8) % 30); /* rows hold any word: none cut */
+        const char *w[64];
+        int nw = 0;
+        for (int q = 0; q < words; q++) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            int gap = q == 0 ? (int)(x % 3) : 1 + (int)((x >> 20) % 4 == 0 ? 3 : 0);
+            memset(text + n, ' ', (size_t)gap), n += (size_t)gap;
+            w[nw] = word[(x >> 32) % (sizeof word / sizeof word[0])];
+            memcpy(text + n, w[nw], strlen(w[nw])), n += strlen(w[nw]);
+            nw++;
+        }
+        text[n] = 0;
+        lb_wrap_row r[200];
+        size_t rows = lb_wrap(text, width, r, 200);
+        CHECK(rows >= 1 && rows <= 200);
+        int k = 0, hang = r[rows > 1 ? 1 : 0].indent;
+        for (size_t i = 0; i < rows && i < 200; i++) {
+            CHECK(r[i].indent + lb_wrap_columns(text + r[i].start, (size_t)r[i].len) <= width);
+            CHECK(i == 0 ? r[i].indent == 0 : r[i].indent == hang && hang <= width / 2);
+            CHECK(r[i].start + (size_t)r[i].len <= n);
+            CHECK(r[i].len == 0 || ((unsigned char)text[r[i].start] & 0xC0) != 0x80);
+            CHECK(r[i].len == 0 || text[r[i].start + (size_t)r[i].len - 1] != ' ');
+            /* the row's words, in the text's order */
+            const char *p = text + r[i].start, *e = p + r[i].len;
+            while (p < e) {
+                while (p < e && *p == ' ')
+                    p++;
+                if (p == e)
+                    break;
+                size_t m = strlen(w[k]);
+                CHECK(k < nw && (size_t)(e - p) >= m && strncmp(p, w[k], m) == 0);
+                p += m, k++;
+            }
+            /* greedy: the next row's first word, with the spaces before it, would not have fit on this one */
+            if (i + 1 < rows && k < nw) {
+                int used = r[i].indent + lb_wrap_columns(text + r[i].start, (size_t)r[i].len);
+                int gap = (int)(r[i + 1].start - r[i].start - (size_t)r[i].len);
+                CHECK(used + gap + lb_wrap_columns(w[k], strlen(w[k])) > width);
+            }
+        }
+        CHECK(k == nw);
+    }
+    printf("  3000 random lines wrapped: every row fits, words in order, greedy\n");
+}
+
 int main(void)
 {
     RUN(braille_layout);
@@ -259,5 +340,7 @@ int main(void)
     RUN(keys_random);
     RUN(prep_cache_equals_fresh);
     RUN(soft_rows_equal_full);
+    RUN(wrap_cases);
+    RUN(wrap_random);
     TEST_END();
 }

@@ -88,8 +88,13 @@ static int handle(loop *L, lb_key k)
         lb_term_resize(L->t, k.w, k.h);
         return 0;
     }
-    if (v->help) {
-        v->help = 0;
+    if (v->help) { /* in a terminal too short for it, the help scrolls; any other key closes it */
+        int step = c == 'j' || c == LB_K_DOWN ? 1 : c == 'k' || c == LB_K_UP ? -1
+                 : c == LB_K_PGDN ? LINES - 4 : c == LB_K_PGUP ? 4 - LINES : 0;
+        if (step && (v->help_hidden || v->help_top))
+            v->help_top += step;
+        else
+            v->help = 0, v->help_top = 0;
         return 0;
     }
     if (v->naming) { /* a line editor for the name: the characters a name may hold, Backspace, Enter, Esc */

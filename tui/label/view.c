@@ -4,11 +4,13 @@
 
 #include <curses.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "../../render/palette.h"
 #include "../../render/term.h"
+#include "wrap.h"
 
 const char lb_view_keys_help[] =
     "  arrows  h j k l   move the box corner (shifted, or H J K L: 5x steps)\n"
@@ -16,10 +18,10 @@ const char lb_view_keys_help[] =
     "  Space  Enter      accept the box's labels for this shape\n"
     "  A                 accept them for every unlabeled shape (joint graph)\n"
     "  g                 joint graph of all shapes / this shape's own graph\n"
-    "  v                 own graph: clusters take the joint labels (vote) / the nearest label means\n"
-    "  [  ]              pick the previous / next cluster of the box (joint graph: a label)\n"
-    "  ,  .  N  ;        own graph: its label by hand, previous / next / a new one / the last set\n"
-    "  i                 name the picked cluster's label (typed, Enter; the model takes it too)\n"
+    "  v                 own graph: labels by joint vote / nearest label means\n"
+    "  [  ]              pick the previous / next cluster (joint graph: a label)\n"
+    "  ,  .  N  ;        own graph: its label by hand (prev / next / new / last)\n"
+    "  i                 name the picked label (type, Enter; models keep it)\n"
     "  x                 linear / log axes\n"
     "  u  C-r            undo / redo (every action)\n"
     "  r R e E + - 0     rotate, tilt, zoom, reset the preview\n"
@@ -28,8 +30,8 @@ const char lb_view_keys_help[] =
     "  s                 segment the other shapes with the model\n"
     "  t                 label this shape as the model segments it (u undoes)\n"
     "  c                 cancel training or segmentation\n"
-    "  ?  F1             this help (any key closes it)\n"
-    "  q                 quit (asks only when the box is not accepted or a job runs)\n";
+    "  ?  F1             this help (any key closes it; j k scroll it when cut)\n"
+    "  q                 quit (asks if the box is unaccepted or a job runs)\n";
 
 enum { PAIR_LABEL = 1, PAIR_GREY = 30, PAIR_BOX, PAIR_TITLE, PAIR_CELLS };
 
@@ -417,32 +419,48 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
     }
 }
 
-static void draw_overlay(const lb_view *v, const char *title, const char *text)
+/* A framed text in the middle of the screen, wrapped to its width. *top is the first row shown (clamped
+ * here); when the rows do not all fit, the last row says which are shown and how to scroll. Returns how
+ * many rows are hidden, 0 when all fit. */
+static int draw_overlay(const lb_view *v, const char *title, const char *text, int *top)
 {
-    int lines = 1, width = (int)strlen(title) + 4;
-    for (const char *p = text, *q; *p; p = q + 1) {
-        q = strchr(p, '\n');
-        if (!q)
-            q = p + strlen(p);
-        width = (int)(q - p) + 4 > width ? (int)(q - p) + 4 : width;
-        lines++;
-        if (!*q)
-            break;
+    int widest = lb_wrap_columns(title, strlen(title));
+    for (const char *p = text; *p;) {
+        const char *q = strchr(p, '\n');
+        size_t n = q ? (size_t)(q - p) : strlen(p);
+        int c = lb_wrap_columns(p, n);
+        widest = c > widest ? c : widest;
+        p += n + (q != NULL);
     }
-    int h = lines + 2 < LINES ? lines + 2 : LINES, w = width < COLS ? width : COLS;
+    int w = widest + 4 < COLS ? widest + 4 : COLS, tw = w - 3; /* a column of margin on the right */
+    if (tw < 1)
+        return 0;
+    lb_wrap_row rows[128];
+    size_t cap = sizeof rows / sizeof rows[0], n = lb_wrap(text, tw, rows, cap);
+    if (n > cap)
+        n = cap;
+    /* borders, the rows and a blank row, which says what is hidden when the terminal is too short */
+    int h = (int)n + 3 < LINES ? (int)n + 3 : LINES, shown = h - 3 < (int)n ? (h > 3 ? h - 3 : 0) : (int)n;
+    int first = top ? *top : 0;
+    first = first > (int)n - shown ? (int)n - shown : first;
+    first = first < 0 ? 0 : first;
+    if (top)
+        *top = first;
     int y = (LINES - h) / 2, x = (COLS - w) / 2;
     for (int r = 0; r < h; r++)
         mvhline(y + r, x, ' ', w);
     frame(v, y, x, h, w, title);
-    int r = 1;
-    for (const char *p = text; *p && r < h - 1; r++) {
-        const char *q = strchr(p, '\n');
-        int n = q ? (int)(q - p) : (int)strlen(p);
-        mvaddnstr(y + r, x + 1, p, n < w - 2 ? n : w - 2);
-        if (!q)
-            break;
-        p = q + 1;
+    for (int r = 0; r < shown; r++)
+        mvaddnstr(y + 1 + r, x + 1 + rows[first + r].indent, text + rows[first + r].start, rows[first + r].len);
+    if (shown < (int)n && h >= 3) {
+        char more[80];
+        snprintf(more, sizeof more, "(rows %d-%d of %d; %s)", first + 1, first + shown, (int)n,
+                 top ? "j k arrows PgUp PgDn scroll" : "a taller terminal shows all");
+        attron(A_REVERSE);
+        mvaddnstr(y + h - 2, x + 1, more, tw);
+        attroff(A_REVERSE);
     }
+    return (int)n - shown;
 }
 
 void lb_view_draw(lb_view *v, lb_app *a)
@@ -484,10 +502,11 @@ void lb_view_draw(lb_view *v, lb_app *a)
         mvaddnstr(H - 2, 0, a->message, W);
     }
     draw_status(v, a, H - 1, W);
+    v->help_hidden = 0;
     if (v->help)
-        draw_overlay(v, " keys ", lb_view_keys_help);
+        v->help_hidden = draw_overlay(v, " keys ", lb_view_keys_help, &v->help_top);
     else if (v->confirm)
         draw_overlay(v, " quit? ", a->job != LB_JOB_NONE ? "A job is running and would be cancelled.\ny quits, any other key stays."
                                                      : "The box moved since the last accept (its labels are not accepted).\n"
-                                                       "y quits, any other key stays.");
+                                                       "y quits, any other key stays.", NULL);
 }
