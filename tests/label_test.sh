@@ -202,6 +202,10 @@ label "$S" '<Resize:50x14>' "$T/h7"
 expect help-small-wraps "[ \$(maxw '$T/h3') -le 50 ] && grep -q '^│  arrows  h j k l   move the box corner *│' '$T/h3' && grep -q '^│                    (shifted' '$T/h3' && grep -q '(rows 1-11 of ' '$T/h3'"
 expect help-small-scrolls "grep -q 'quit (asks if the' '$T/h4' && grep -Eq '\(rows ([0-9]+)-([0-9]+) of \2;' '$T/h4' && grep -q '(rows 6-16 of ' '$T/h5'"
 expect help-small-closes "cmp -s '$T/h6' '$T/h7'"
+# the status bar keeps "? help" at its right end: at 80 columns the state stays whole and the hints shrink;
+# narrower, the state is cut and says so (the dump drops trailing blanks)
+expect status-80 "tail -1 '$T/h2' | grep -Eq '^ \[[0-9]+/[0-9]+\] [^ ]+ \| centres [0-9]+ clusters [0-9]+ segments [0-9]+ \| [a-z| -]+  \? help\$'"
+expect status-50 "tail -1 '$T/h7' | grep -Eq '^ \[[0-9]+/[0-9]+\] .*…  \? help\$' && [ \$(tail -1 '$T/h7' | wc -L) = 49 ]"
 
 # --- per-shape graphs, PNG export ------------------------------------------------------------------------
 fresh; label "$U" 'g<Space><S-Down><Space>' "$T/dp" "$T/cat" $ENGINE

@@ -370,7 +370,6 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
 
 static void draw_status(lb_view *v, lb_app *a, int y, int w)
 {
-    (void)v;
     char s[512];
     size_t n = 0;
     lb_job job = (lb_job)atomic_load(&a->job);
@@ -395,11 +394,13 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
         n += (size_t)snprintf(s + n, sizeof s - n, " | loading %zu/%zu", atomic_load(&a->nprepared), a->ses.ns);
     if (n >= sizeof s)
         n = sizeof s - 1;
+    /* the right end: the running job, or the next useful keys for where the user is. Where the two do not
+     * fit, the keys lose hints down to "? help", then the state is cut (and says so); a job's stays whole */
+    char r[128];
     if (job != LB_JOB_NONE)
-        snprintf(s + n, sizeof s - n, " | %s %zu/%zu  c cancels", job == LB_JOB_TRAIN ? "training" : "segmenting",
+        snprintf(r, sizeof r, "%s %zu/%zu  c cancels ", job == LB_JOB_TRAIN ? "training" : "segmenting",
                  atomic_load(&a->job_step), atomic_load(&a->job_steps));
     else {
-        /* the next useful keys for where the user is */
         size_t nl = 0, np = 0;
         for (size_t i = 0; i < a->ses.ns; i++)
             nl += (size_t)lb_app_labeled(a, i), np += a->doc.pred[i] != NULL;
@@ -407,11 +408,31 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
                            nl < 2 ? "Space accept  A accept all" :
                            !a->doc.model ? "Space accept  m train" :
                            np ? "n/p review  t take  m retrain" : "s segment the rest  t take  m retrain";
-        snprintf(s + n, sizeof s - n, " | %s  ? help", hint);
+        /* the state first: the keys drop their last hint until they fit, down to "? help" */
+        int sc = lb_wrap_columns(s, n), hl = (int)strlen(hint);
+        while (hl > 0 && sc + 2 + hl + 9 > w) {
+            const char *gap = NULL;
+            for (const char *q = hint; q + 1 < hint + hl; q++)
+                if (q[0] == ' ' && q[1] == ' ')
+                    gap = q;
+            hl = gap ? (int)(gap - hint) : 0;
+        }
+        snprintf(r, sizeof r, "%.*s%s? help ", hl, hint, hl ? "  " : "");
     }
+    size_t rb = strlen(r); /* ASCII: bytes are columns */
+    int lc = lb_wrap_columns(s, n), room = w - (int)rb - 2; /* two columns apart at least */
     attron(A_REVERSE);
     mvhline(y, 0, ' ', w);
-    mvaddnstr(y, 0, s, w);
+    if (lc <= room)
+        mvaddnstr(y, 0, s, (int)n);
+    else if (room >= 8) { /* cut the state, and say so */
+        mvaddnstr(y, 0, s, (int)lb_wrap_fit(s, n, room - 1));
+        addstr(v->utf8 ? "\xe2\x80\xa6" : "~");
+    }
+    if (room >= 8 || lc <= room)
+        mvaddstr(y, w - (int)rb, r);
+    else /* too narrow for both: the keys' end, "? help", stays */
+        mvaddstr(y, 0, r + (rb > (size_t)w ? rb - (size_t)w : 0));
     attroff(A_REVERSE);
     if (job != LB_JOB_NONE && w > 60) {
         int bw = w / 4;

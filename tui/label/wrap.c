@@ -13,8 +13,7 @@ int lb_wrap_columns(const char *s, size_t len)
     return n;
 }
 
-/* Bytes of s[0, len) that fit in cols columns, ending on a character boundary. */
-static size_t fit(const char *s, size_t len, int cols)
+size_t lb_wrap_fit(const char *s, size_t len, int cols)
 {
     size_t i = 0;
     for (int c = 0; i < len; c++) {
@@ -58,7 +57,7 @@ size_t lb_wrap(const char *text, int width, lb_wrap_row *rows, size_t cap)
         size_t at = 0;
         int indent = 0;
         do {
-            size_t rest = len - at, take = fit(p + at, rest, width - indent);
+            size_t rest = len - at, take = lb_wrap_fit(p + at, rest, width - indent);
             if (take < rest) { /* break at the last space that fits, or cut a word longer than the row */
                 size_t sp = take;
                 while (sp > 0 && p[at + sp] != ' ')

@@ -21,4 +21,7 @@ size_t lb_wrap(const char *text, int width, lb_wrap_row *rows, size_t cap);
 /* Columns of the bytes [s, s + len): the code points, counted by their lead bytes. */
 int lb_wrap_columns(const char *s, size_t len);
 
+/* How many bytes of s[0, len) fit in cols columns without splitting a character. */
+size_t lb_wrap_fit(const char *s, size_t len, int cols);
+
 #endif
