@@ -173,6 +173,8 @@ expect box-grows-monotone "[ $grow_ok = 1 ] && [ $prev -ge 2 ]"
 maxw() { wc -L <"$1" | tr -d ' '; } # display width in the UTF-8 locale
 label "$S" '<Resize:60x20>' "$T/r1"
 expect resize-60x20 "[ \$(lines '$T/r1') = 20 ] && [ \$(maxw '$T/r1') -le 60 ] && grep -q 'centres' '$T/r1'"
+# the graph's title gives way from its end, a whole word at a time, and never splits a glyph
+expect graph-title-narrow "head -1 '$T/r1' | grep -Eq '^┌─ ρ≥[^ ]+ δ≥[^ ]+ ( (joint|shape)( graph)?( log)?( [0-9]+ pts)? )?─' && head -1 '$T/r1' | iconv -f UTF-8 -t UTF-8 >/dev/null"
 label "$S" '<Resize:200x60>' "$T/r2"
 expect resize-200x60 "[ \$(lines '$T/r2') = 60 ] && [ \$(maxw '$T/r2') -le 200 ] && [ \$(maxw '$T/r2') -gt 150 ] && grep -q 'shapes' '$T/r2'"
 # below 40x12 the workstation says so, word-wrapped to the width, and draws again once it is larger
@@ -183,7 +185,7 @@ expect resize-back "cmp -s '$T/r5' '$T/r1'"
 "$P" -q label --session "$S" --headless 60x20 --dump-screen "$T/r3"
 expect headless-60x20 "[ \$(lines '$T/r3') = 20 ] && grep -q 'ρ≥' '$T/r3' && grep -q 'shapes' '$T/r3'"
 "$P" -q label --session "$S" --headless 100x30 --ascii --dump-screen "$T/a1"
-expect ascii-plot "! braille '$T/a1' && grep -q '^+-' '$T/a1' && grep -q 'joint graph' '$T/a1'"
+expect ascii-plot "! braille '$T/a1' && grep -q '^+-' '$T/a1' && grep -q '  joint' '$T/a1'"
 NO_COLOR=1 "$P" -q label --session "$S" --headless 100x30 --dump-screen "$T/n1"
 expect no-color-preview "! grep -q '▀' '$T/n1' && braille '$T/n1'"
 label "$S" '?' "$T/h1"
@@ -432,9 +434,9 @@ else
         echo "waited 60 s for '$*'; the pane shows:"; cat "$T/pane"
         return 1
     }
-    graph_drawn() { grep -q 'joint graph' "$T/pane" && braille "$T/pane"; }
+    graph_drawn() { grep -q '  joint' "$T/pane" && braille "$T/pane"; }
     loaded() { # the graph is up and every shape is loaded (accept and train wait for that)
-        waitfor 'joint graph' >/dev/null && for _ in $(seq 600); do
+        waitfor '  joint' >/dev/null && for _ in $(seq 600); do
             tm capture-pane -p -t t >"$T/pane"; grep -q 'loading [0-9]' "$T/pane" || return 0; sleep 0.1
         done
         return 1
@@ -476,13 +478,13 @@ else
     expect resume-after-kill "grep -q '1/6 labeled' '$T/k1' && grep -q ' accept ' '$R/history.log'"
     tm kill-session -t t
     tm -f /dev/null new-session -d -s t -x 100 -y 30 "env LANG=C.UTF-8 TERM=tmux-256color $P label --session $R; echo EXITED \$?; sleep 30"
-    waitfor 'joint graph' || echo "(the workstation was not up before SIGTERM)"
+    waitfor '  joint' || echo "(the workstation was not up before SIGTERM)"
     pid=$(pgrep -f "^$P label --session $R" | head -1)
     kill -TERM "$pid"
-    expect tmux-sigterm-restores "waitfor 'EXITED 143' && ! grep -q 'joint graph' '$T/pane'"
+    expect tmux-sigterm-restores "waitfor 'EXITED 143' && ! grep -q '  joint' '$T/pane'"
     tm kill-session -t t
     tm -f /dev/null new-session -d -s t -x 100 -y 30 "env LANG=C.UTF-8 TERM=tmux-256color $P label --session $R; echo EXITED \$?; sleep 30"
-    waitfor 'joint graph' >/dev/null
+    waitfor '  joint' >/dev/null
     tm resize-window -t t -x 70 -y 22
     expect tmux-follows-resize "waitfor 'shapes' && [ \$(wc -L <'$T/pane') -le 70 ] && [ \$(wc -l <'$T/pane') -le 22 ] && waitfor 'centres'"
     # a name typed in a real terminal, with its Backspace. First the shape's preview: the status bar counts
@@ -499,7 +501,7 @@ else
     tm kill-session -t t
     # a non-UTF-8 locale gets ASCII; an 8-colour terminal gets only the 8 ANSI colours
     tm -f /dev/null new-session -d -s t -x 100 -y 30 "env LANG=C LC_ALL=C TERM=screen $P label --session $R; echo EXITED \$?; sleep 30"
-    expect tmux-ascii-locale "waitfor 'joint graph' && ! braille '$T/pane' && grep -q '^+-' '$T/pane'"
+    expect tmux-ascii-locale "waitfor '  joint' && ! braille '$T/pane' && grep -q '^+-' '$T/pane'"
     tm capture-pane -p -e -t t >"$T/pane-e"
     expect tmux-8-colours "grep -q \$'\\e\\[3[0-7]m' '$T/pane-e' && ! grep -q '38;5;' '$T/pane-e'"
     tm send-keys -t t q

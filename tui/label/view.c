@@ -96,7 +96,7 @@ static void frame(const lb_view *v, int y, int x, int h, int w, const char *titl
     }
     if (title && w > 6) {
         attron(A_BOLD);
-        mvaddnstr(y, x + 2, title, w - 4);
+        mvaddnstr(y, x + 2, title, (int)lb_wrap_fit(title, strlen(title), w - 4)); /* columns, whole glyphs */
         attroff(A_BOLD);
     }
 }
@@ -123,11 +123,20 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
     lb_graph g;
     char title[200];
     int ok = lb_app_graph(a, &g);
-    if (ok)
-        snprintf(title, sizeof title, v->utf8 ? " \xcf\x81\xe2\x89\xa5%.4g \xce\xb4\xe2\x89\xa5%.3g  %s graph%s %zu pts "
-                                              : " rho>=%.4g delta>=%.3g  %s graph%s %zu pts ",
-                 g.box.rho0, g.box.delta0, a->doc.per_shape ? "shape" : "joint", a->doc.log_axes ? " log" : "", g.dpc->n);
-    else
+    if (ok) { /* the box's corner first: in a narrow panel the point count, then the mode, give way */
+        const char *mode = a->doc.per_shape ? "shape" : "joint", *lg = a->doc.log_axes ? " log" : "";
+        int n = snprintf(title, sizeof title, v->utf8 ? " \xcf\x81\xe2\x89\xa5%.4g \xce\xb4\xe2\x89\xa5%.3g "
+                                                      : " rho>=%.4g delta>=%.3g ", g.box.rho0, g.box.delta0);
+        int c = lb_wrap_columns(title, (size_t)n);
+        char tail[64];
+        snprintf(tail, sizeof tail, " %s graph%s %zu pts ", mode, lg, g.dpc->n);
+        if (c + (int)strlen(tail) > w - 4)
+            snprintf(tail, sizeof tail, " %s graph%s ", mode, lg);
+        if (c + (int)strlen(tail) > w - 4)
+            snprintf(tail, sizeof tail, " %s%s ", mode, lg);
+        if (c + (int)strlen(tail) <= w - 4)
+            snprintf(title + n, sizeof title - (size_t)n, "%s", tail);
+    } else
         snprintf(title, sizeof title, " decision graph ");
     frame(v, y, x, h, w, title);
     int pw = w - 2, ph = h - 2;
