@@ -350,6 +350,14 @@ printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' >"$T/mixed/3.off"
 expect bad-mesh-listed "[ $? = 0 ] && grep -q 'failed' '$T/dm' && tr -d '\n│ ' <'$T/dm' | grep -q '3.off:6:face0referstovertex7'"
 "$P" -q label --session "$T/mx" --headless 100x30 --keys <(printf '<Home><Space>') --dump-screen "$T/dm2"
 expect bad-mesh-others-label "grep -q '1/3 labeled' '$T/dm2'"
+# long names keep their ends (where a dataset's names differ) and whole glyphs; the message line too
+mkdir -p "$T/long"
+cp "$T/cat/data/off/1.off" "$T/long/scan_2019_chair_élan_collection_000113.off"
+cp "$T/cat/data/off/2.off" "$T/long/scan_2019_chair_élan_collection_000114.off"
+"$P" -q label "$T/long" --session "$T/lg" --headless 80x24 --dump-screen "$T/dl" $ENGINE
+expect long-names "grep -q '^│> scan_…000113  ' '$T/dl' && grep -q '^│  scan_…000114  ' '$T/dl' && iconv -f UTF-8 -t UTF-8 '$T/dl' >/dev/null"
+"$P" -q label "$T/long" --session "$T/lg" --headless 160x30 --dump-screen "$T/dl2"
+expect long-names-wide "grep -q '^│> scan_2019_chair_élan_collection_000113 ' '$T/dl2'"
 
 # --- bad scripts and options -------------------------------------------------------------------------------
 printf 'jj\n  <Foo>' >"$T/badkeys"

@@ -234,6 +234,24 @@ static const char *state_name(lb_state s)
     return n[s];
 }
 
+/* A shape's name in at most cols columns: a longer one loses its middle, since names of one dataset tend to
+ * share a prefix and differ in their numbers at the end ("scan_2019_chair_0113"). */
+static void fit_name(const lb_view *v, const char *stem, int cols, char *out, size_t cap)
+{
+    size_t len = strlen(stem);
+    int c = lb_wrap_columns(stem, len);
+    if (c <= cols) {
+        snprintf(out, cap, "%s", stem);
+        return;
+    }
+    int head = (cols - 1) / 2, tail = cols - 1 - head;
+    size_t hb = lb_wrap_fit(stem, len, head), tb = 0;
+    for (int tc = 0; tc < tail && tb < len; tc++) /* whole glyphs from the end */
+        for (tb++; tb < len && ((unsigned char)stem[len - tb] & 0xC0) == 0x80; tb++)
+            ;
+    snprintf(out, cap, "%.*s%s%s", (int)hb, stem, v->utf8 ? "\xe2\x80\xa6" : "~", stem + len - tb);
+}
+
 static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w)
 {
     char title[64];
@@ -245,17 +263,23 @@ static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w)
     int rows = h - 2;
     if (rows < 1 || w < 8)
         return;
+    /* the name column takes the width the counts and states leave: "> " name " " 9 faces " " "predicted" */
+    int nw = w - 2 - 2 - 1 - 9 - 1 - 9;
+    nw = nw < 10 ? 10 : nw > 60 ? 60 : nw;
     size_t first = a->doc.cur >= (size_t)rows ? a->doc.cur - (size_t)rows + 1 : 0;
     for (int r = 0; r < rows && first + (size_t)r < a->ses.ns; r++) {
         size_t i = first + (size_t)r;
         lb_state s = lb_app_state(a, i);
-        char line[256], faces[32] = "";
+        char line[512], faces[32] = "", name[256];
         if (atomic_load(&a->ready[i]) == 1) /* prep[i] belongs to the worker until then */
             snprintf(faces, sizeof faces, "%zu f", a->prep[i].shape.mesh.nf);
-        snprintf(line, sizeof line, "%c %-10.10s %9s %s", i == a->doc.cur ? '>' : ' ', a->ses.stem[i], faces, state_name(s));
+        fit_name(v, a->ses.stem[i], nw, name, sizeof name);
+        int pad = nw - lb_wrap_columns(name, strlen(name));
+        snprintf(line, sizeof line, "%c %s%*s %9s %s", i == a->doc.cur ? '>' : ' ', name, pad > 0 ? pad : 0, "", faces,
+                 state_name(s));
         int attr = i == a->doc.cur ? A_REVERSE : s == LB_LABELED ? A_BOLD : 0;
         attron(attr);
-        mvaddnstr(y + 1 + r, x + 1, line, w - 2);
+        mvaddnstr(y + 1 + r, x + 1, line, (int)lb_wrap_fit(line, strlen(line), w - 2));
         attroff(attr);
     }
 }
@@ -315,9 +339,11 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
         return;
     if (atomic_load(&a->ready[i]) != 1) {
         const char *m = atomic_load(&a->ready[i]) < 0 ? a->fail[i] : "features pending...";
-        int lw = cw - 2 > 1 ? cw - 2 : 1, len = (int)strlen(m), rows = (len + lw - 1) / lw;
-        for (int r = 0; r < rows && r < ch; r++) /* wrapped: the message names the file and line */
-            mvaddnstr(y + 1 + (ch - rows) / 2 + r, x + 2, m + r * lw, lw);
+        lb_wrap_row rows[64]; /* wrapped: the message names the file and line */
+        int lw = cw - 2 > 1 ? cw - 2 : 1, n = (int)lb_wrap(m, lw, rows, 64);
+        n = n > 64 ? 64 : n;
+        for (int r = 0; r < n && r < ch; r++)
+            mvaddnstr(y + 1 + (ch > n ? (ch - n) / 2 : 0) + r, x + 2 + rows[r].indent, m + rows[r].start, rows[r].len);
         return;
     }
     const ps_prepared *s = &a->prep[i];
@@ -527,9 +553,9 @@ void lb_view_draw(lb_view *v, lb_app *a)
         char line[200];
         snprintf(line, sizeof line, "name label %u: %s_   (Enter sets it, empty removes it, Esc cancels)", v->name_label,
                  v->name);
-        mvaddnstr(H - 2, 0, line, W);
+        mvaddnstr(H - 2, 0, line, (int)lb_wrap_fit(line, strlen(line), W));
     } else {
-        mvaddnstr(H - 2, 0, a->message, W);
+        mvaddnstr(H - 2, 0, a->message, (int)lb_wrap_fit(a->message, strlen(a->message), W));
     }
     draw_status(v, a, H - 1, W);
     v->help_hidden = 0;
