@@ -27,6 +27,25 @@ check help 0 "usage: peakseg" -- "$P" --help
 check version 0 "peakseg 0." -- "$P" --version
 check cmd-help 0 "usage: peakseg features" -- "$P" features --help
 check no-command 2 "usage" -- "$P"
+# help reflows to the terminal ($COLUMNS here): every command's at 80 and 60 columns, the same words in the
+# same order; into a pipe without $COLUMNS, as written (some lines are wider than 80)
+wrap_ok=1 wide=0
+for c in "" info features demo-data render eval train segment bench label; do
+    env -u COLUMNS "$P" $c --help >"$T/h0" 2>&1
+    [ "$(wc -L <"$T/h0")" -gt 80 ] && wide=$((wide + 1))
+    for w in 80 60; do
+        COLUMNS=$w "$P" $c --help >"$T/hw" 2>&1
+        [ "$(wc -L <"$T/hw")" -le $w ] && cmp -s <(tr -s ' \n' '\n\n' <"$T/h0") <(tr -s ' \n' '\n\n' <"$T/hw") ||
+            { wrap_ok=0; echo "  (${c:-peakseg} --help at $w columns)"; }
+    done
+done
+if [ $wrap_ok = 1 ] && [ $wide -ge 5 ]; then echo "ok   help-reflow"; else echo "FAIL help-reflow: $wrap_ok, $wide wide"; fails=$((fails + 1)); fi
+COLUMNS=80 "$P" render --help >"$T/hr" 2>&1
+if grep -qx '       \[--zoom Z\] \[--sheet\] \[--size WxH\]' "$T/hr" && grep -qx '                 both, faces are coloured by label and lines drawn between' "$T/hr"; then
+    echo "ok   help-reflow-layout"
+else
+    echo "FAIL help-reflow-layout: $(head -c 400 "$T/hr")"; fails=$((fails + 1))
+fi
 check unknown-command 2 "unknown command 'frobnicate'" -- "$P" frobnicate
 check unknown-option 2 "unknown option '--bogus'" -- "$P" info --bogus "$T/tet.off"
 check bad-threads 2 "--threads: expected an integer" -- "$P" --threads zero info "$T/tet.off"

@@ -5,6 +5,7 @@
  * overlays' word wrap (rows fit, words kept in order, greedy, hanging under the key column, UTF-8 whole). */
 #include "testlib.h"
 
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -13,7 +14,7 @@
 #include "../core/io/mesh_write.h"
 #include "../tui/label/braille.h"
 #include "../tui/label/keys.h"
-#include "../tui/label/wrap.h"
+#include "../tui/wrap.h"
 #include "shapes.h"
 
 static void braille_layout(void)
@@ -255,8 +256,8 @@ static void wrap_cases(void)
 {
     /* a key table's line hangs its continuation under the description, after the widest gap */
     const char *t = "  [  ]   pick the previous cluster\nshort\n\nno gap here at all";
-    lb_wrap_row r[16];
-    size_t n = lb_wrap(t, 20, r, 16);
+    wrap_row r[16];
+    size_t n = wrap_rows(t, 20, -1, r, 16);
     CHECK(n == 6);
     CHECK(r[0].start == 0 && r[0].len == 17 && r[0].indent == 0); /* "  [  ]   pick the" */
     CHECK(r[1].indent == 9 && strncmp(t + r[1].start, "previous", 8) == 0 && r[1].len == 8);
@@ -264,15 +265,15 @@ static void wrap_cases(void)
     CHECK(r[3].len == 5 && r[3].indent == 0);                                 /* "short" */
     CHECK(r[4].len == 0);                                                     /* the empty line */
     CHECK(r[5].len == 18 && r[5].indent == 0);                                /* fits whole */
-    CHECK(lb_wrap(t, 20, r, 2) == 6);                                         /* counts beyond cap */
+    CHECK(wrap_rows(t, 20, -1, r, 2) == 6);                                         /* counts beyond cap */
     /* a word longer than the row is cut; a hang wider than half the row is dropped */
-    n = lb_wrap("abcdefghij", 4, r, 16);
+    n = wrap_rows("abcdefghij", 4, -1, r, 16);
     CHECK(n == 3 && r[0].len == 4 && r[1].len == 4 && r[2].len == 2 && r[1].start == 4);
-    n = lb_wrap("key            text text", 10, r, 16);
+    n = wrap_rows("key            text text", 10, -1, r, 16);
     CHECK(n == 2 && r[0].len == 3 && r[1].indent == 0 && r[1].len == 9);
     /* UTF-8: columns are code points, and a row never splits one */
-    CHECK(lb_wrap_columns("\xc3\xa9t\xc3\xa9", 5) == 3);
-    n = lb_wrap("\xc3\xa9\xc3\xa9\xc3\xa9", 2, r, 16);
+    CHECK(wrap_columns("\xc3\xa9t\xc3\xa9", 5) == 3);
+    n = wrap_rows("\xc3\xa9\xc3\xa9\xc3\xa9", 2, -1, r, 16);
     CHECK(n == 2 && r[0].len == 4 && r[1].start == 4 && r[1].len == 2);
 }
 
@@ -297,12 +298,12 @@ static void wrap_random(void)
             nw++;
         }
         text[n] = 0;
-        lb_wrap_row r[200];
-        size_t rows = lb_wrap(text, width, r, 200);
+        wrap_row r[200];
+        size_t rows = wrap_rows(text, width, -1, r, 200);
         CHECK(rows >= 1 && rows <= 200);
         int k = 0, hang = r[rows > 1 ? 1 : 0].indent;
         for (size_t i = 0; i < rows && i < 200; i++) {
-            CHECK(r[i].indent + lb_wrap_columns(text + r[i].start, (size_t)r[i].len) <= width);
+            CHECK(r[i].indent + wrap_columns(text + r[i].start, (size_t)r[i].len) <= width);
             CHECK(i == 0 ? r[i].indent == 0 : r[i].indent == hang && hang <= width / 2);
             CHECK(r[i].start + (size_t)r[i].len <= n);
             CHECK(r[i].len == 0 || ((unsigned char)text[r[i].start] & 0xC0) != 0x80);
@@ -320,14 +321,68 @@ static void wrap_random(void)
             }
             /* greedy: the next row's first word, with the spaces before it, would not have fit on this one */
             if (i + 1 < rows && k < nw) {
-                int used = r[i].indent + lb_wrap_columns(text + r[i].start, (size_t)r[i].len);
+                int used = r[i].indent + wrap_columns(text + r[i].start, (size_t)r[i].len);
                 int gap = (int)(r[i + 1].start - r[i].start - (size_t)r[i].len);
-                CHECK(used + gap + lb_wrap_columns(w[k], strlen(w[k])) > width);
+                CHECK(used + gap + wrap_columns(w[k], strlen(w[k])) > width);
             }
         }
         CHECK(k == nw);
     }
     printf("  3000 random lines wrapped: every row fits, words in order, greedy\n");
+}
+
+static char *reflow(const char *text, int width)
+{
+    char *out = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&out, &len);
+    CHECK(m != NULL);
+    CHECK(wrap_print(m, text, width) == 0);
+    fclose(m);
+    return out;
+}
+
+static void wrap_help(void)
+{
+    /* a synopsis, an author-wrapped paragraph, a table whose first entry's text is carried on, a key table */
+    const char *text = "usage: tool run FILE [--out DIR] [--zoom Z]\n"
+                       "       --again\n"
+                       "\n"
+                       "Does the thing to FILE and writes it to DIR, at\n"
+                       "once and for good.\n"
+                       "\n"
+                       "  --out DIR   where the results go, made if\n"
+                       "              needed\n"
+                       "  --zoom Z    1 fits\n"
+                       "Last line.\n";
+    char *o = reflow(text, 100); /* every line fits: verbatim */
+    CHECK(strcmp(o, text) == 0);
+    free(o);
+    o = reflow(text, 0);
+    CHECK(strcmp(o, text) == 0);
+    free(o);
+    o = reflow(text, 30);
+    const char *want = "usage: tool run FILE\n"
+                       "       [--out DIR] [--zoom Z]\n" /* brackets stay whole, under the command */
+                       "       --again\n"
+                       "\n"
+                       "Does the thing to FILE and\n" /* the paragraph joined and wrapped again */
+                       "writes it to DIR, at once and\n"
+                       "for good.\n"
+                       "\n"
+                       "  --out DIR   where the\n" /* the carried text joined, under its column */
+                       "              results go, made\n"
+                       "              if needed\n"
+                       "  --zoom Z    1 fits\n" /* a table's line starts an entry of its own */
+                       "Last line.\n";
+    CHECK(strcmp(o, want) == 0);
+    if (strcmp(o, want) != 0)
+        printf("%s", o);
+    free(o);
+    /* a full line of prose, then a table: the table's first line is not taken for the prose's tail */
+    o = reflow("A paragraph whose line is long enough to be full.\n  --key  the text\n", 30);
+    CHECK(strcmp(o, "A paragraph whose line is long\nenough to be full.\n  --key  the text\n") == 0);
+    free(o);
 }
 
 int main(void)
@@ -342,5 +397,6 @@ int main(void)
     RUN(soft_rows_equal_full);
     RUN(wrap_cases);
     RUN(wrap_random);
+    RUN(wrap_help);
     TEST_END();
 }

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 
+#include "wrap.h"
 #include "../core/atomic_file.h"
 #include "../core/segmenter.h"
 
@@ -63,12 +64,31 @@ int cli_is_terminal(const char *path)
     return maj == 4 || maj == 5 || (maj >= 136 && maj <= 143);
 }
 
-int cli_usage(const ps_command *c, int to_stdout)
+void cli_print_reflowed(FILE *f, void (*emit)(FILE *, const void *), const void *arg)
 {
-    FILE *f = to_stdout ? stdout : stderr;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&text, &len); /* the whole text first, to reflow it */
+    if (m)
+        emit(m, arg);
+    if (m && fclose(m) == 0 && text)
+        wrap_print(f, text, wrap_width(f));
+    else
+        emit(f, arg);
+    free(text);
+}
+
+static void usage_text(FILE *f, const void *arg)
+{
+    const ps_command *c = arg;
     fprintf(f, "usage: peakseg %s %s", c->name, c->usage);
     if (c->more_help)
         c->more_help(f);
+}
+
+int cli_usage(const ps_command *c, int to_stdout)
+{
+    cli_print_reflowed(to_stdout ? stdout : stderr, usage_text, c);
     return to_stdout ? EXIT_OK : EXIT_USAGE;
 }
 

@@ -28,7 +28,11 @@ const char *cli_input_path(const char *path);
  * redirects it): binary output there (a model, a PNG) only garbles the screen, so it is refused. */
 int cli_is_terminal(const char *path);
 
-/* Prints the command's usage and returns EXIT_USAGE (to stderr) or EXIT_OK (to stdout, for --help). */
+/* Writes what emit(m, arg) writes to f, reflowed to f's terminal width (wrap.h: a pipe gets it verbatim). */
+void cli_print_reflowed(FILE *f, void (*emit)(FILE *, const void *), const void *arg);
+
+/* Prints the command's usage and returns EXIT_USAGE (to stderr) or EXIT_OK (to stdout, for --help), reflowed
+ * to the terminal. */
 int cli_usage(const ps_command *c, int to_stdout);
 
 /* Parse an integer / double option value strictly (whole string, in range); on failure prints a

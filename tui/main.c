@@ -18,8 +18,9 @@
 static const ps_command *const commands[] = {&cmd_info, &cmd_features, &cmd_demo_data, &cmd_render, &cmd_eval, &cmd_train, &cmd_segment, &cmd_bench, &cmd_label};
 static const size_t ncommands = sizeof commands / sizeof commands[0];
 
-static void help(FILE *f)
+static void help_text(FILE *f, const void *unused)
 {
+    (void)unused;
     fprintf(f, "peakseg %s — semi-supervised 3D mesh segmentation by soft density peaks\n\n"
                "usage: peakseg [-q] [--threads N] COMMAND [ARGS...]\n\ncommands:\n",
             PEAKSEG_VERSION);
@@ -31,6 +32,11 @@ static void help(FILE *f)
                "  --version       print the version\n"
                "  -h, --help      this help; 'peakseg COMMAND --help' for a command\n\n"
                "exit codes: 0 ok, 1 failure, 2 usage error, 3 bad input\n");
+}
+
+static void help(FILE *f) /* reflowed to the terminal, as every command's */
+{
+    cli_print_reflowed(f, help_text, NULL);
 }
 
 /* Ctrl-C, a kill or a dropped link during a command: its temporary files go, then the signal takes its

@@ -10,7 +10,7 @@
 
 #include "../../render/palette.h"
 #include "../../render/term.h"
-#include "wrap.h"
+#include "../wrap.h"
 
 const char lb_view_keys_help[] =
     "  arrows  h j k l   move the box corner (shifted, or H J K L: 5x steps)\n"
@@ -96,7 +96,7 @@ static void frame(const lb_view *v, int y, int x, int h, int w, const char *titl
     }
     if (title && w > 6) {
         attron(A_BOLD);
-        mvaddnstr(y, x + 2, title, (int)lb_wrap_fit(title, strlen(title), w - 4)); /* columns, whole glyphs */
+        mvaddnstr(y, x + 2, title, (int)wrap_fit(title, strlen(title), w - 4)); /* columns, whole glyphs */
         attroff(A_BOLD);
     }
 }
@@ -127,7 +127,7 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
         const char *mode = a->doc.per_shape ? "shape" : "joint", *lg = a->doc.log_axes ? " log" : "";
         int n = snprintf(title, sizeof title, v->utf8 ? " \xcf\x81\xe2\x89\xa5%.4g \xce\xb4\xe2\x89\xa5%.3g "
                                                       : " rho>=%.4g delta>=%.3g ", g.box.rho0, g.box.delta0);
-        int c = lb_wrap_columns(title, (size_t)n);
+        int c = wrap_columns(title, (size_t)n);
         char tail[64];
         snprintf(tail, sizeof tail, " %s graph%s %zu pts ", mode, lg, g.dpc->n);
         if (c + (int)strlen(tail) > w - 4)
@@ -239,13 +239,13 @@ static const char *state_name(lb_state s)
 static void fit_name(const lb_view *v, const char *stem, int cols, char *out, size_t cap)
 {
     size_t len = strlen(stem);
-    int c = lb_wrap_columns(stem, len);
+    int c = wrap_columns(stem, len);
     if (c <= cols) {
         snprintf(out, cap, "%s", stem);
         return;
     }
     int head = (cols - 1) / 2, tail = cols - 1 - head;
-    size_t hb = lb_wrap_fit(stem, len, head), tb = 0;
+    size_t hb = wrap_fit(stem, len, head), tb = 0;
     for (int tc = 0; tc < tail && tb < len; tc++) /* whole glyphs from the end */
         for (tb++; tb < len && ((unsigned char)stem[len - tb] & 0xC0) == 0x80; tb++)
             ;
@@ -274,12 +274,12 @@ static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w)
         if (atomic_load(&a->ready[i]) == 1) /* prep[i] belongs to the worker until then */
             snprintf(faces, sizeof faces, "%zu f", a->prep[i].shape.mesh.nf);
         fit_name(v, a->ses.stem[i], nw, name, sizeof name);
-        int pad = nw - lb_wrap_columns(name, strlen(name));
+        int pad = nw - wrap_columns(name, strlen(name));
         snprintf(line, sizeof line, "%c %s%*s %9s %s", i == a->doc.cur ? '>' : ' ', name, pad > 0 ? pad : 0, "", faces,
                  state_name(s));
         int attr = i == a->doc.cur ? A_REVERSE : s == LB_LABELED ? A_BOLD : 0;
         attron(attr);
-        mvaddnstr(y + 1 + r, x + 1, line, (int)lb_wrap_fit(line, strlen(line), w - 2));
+        mvaddnstr(y + 1 + r, x + 1, line, (int)wrap_fit(line, strlen(line), w - 2));
         attroff(attr);
     }
 }
@@ -339,8 +339,8 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
         return;
     if (atomic_load(&a->ready[i]) != 1) {
         const char *m = atomic_load(&a->ready[i]) < 0 ? a->fail[i] : "features pending...";
-        lb_wrap_row rows[64]; /* wrapped: the message names the file and line */
-        int lw = cw - 2 > 1 ? cw - 2 : 1, n = (int)lb_wrap(m, lw, rows, 64);
+        wrap_row rows[64]; /* wrapped: the message names the file and line */
+        int lw = cw - 2 > 1 ? cw - 2 : 1, n = (int)wrap_rows(m, lw, -1, rows, 64);
         n = n > 64 ? 64 : n;
         for (int r = 0; r < n && r < ch; r++)
             mvaddnstr(y + 1 + (ch > n ? (ch - n) / 2 : 0) + r, x + 2 + rows[r].indent, m + rows[r].start, rows[r].len);
@@ -444,7 +444,7 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
                            !a->doc.model ? "Space accept  m train" :
                            np ? "n/p review  t take  m retrain" : "s segment the rest  t take  m retrain";
         /* the state first: the keys drop their last hint until they fit, down to "? help" */
-        int sc = lb_wrap_columns(s, n), hl = (int)strlen(hint);
+        int sc = wrap_columns(s, n), hl = (int)strlen(hint);
         while (hl > 0 && sc + 2 + hl + 9 > w) {
             const char *gap = NULL;
             for (const char *q = hint; q + 1 < hint + hl; q++)
@@ -455,13 +455,13 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
         snprintf(r, sizeof r, "%.*s%s? help ", hl, hint, hl ? "  " : "");
     }
     size_t rb = strlen(r); /* ASCII: bytes are columns */
-    int lc = lb_wrap_columns(s, n), room = w - (int)rb - 2; /* two columns apart at least */
+    int lc = wrap_columns(s, n), room = w - (int)rb - 2; /* two columns apart at least */
     attron(A_REVERSE);
     mvhline(y, 0, ' ', w);
     if (lc <= room)
         mvaddnstr(y, 0, s, (int)n);
     else if (room >= 8) { /* cut the state, and say so */
-        mvaddnstr(y, 0, s, (int)lb_wrap_fit(s, n, room - 1));
+        mvaddnstr(y, 0, s, (int)wrap_fit(s, n, room - 1));
         addstr(v->utf8 ? "\xe2\x80\xa6" : "~");
     }
     if (room >= 8 || lc <= room)
@@ -480,19 +480,19 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
  * many rows are hidden, 0 when all fit. */
 static int draw_overlay(const lb_view *v, const char *title, const char *text, int *top)
 {
-    int widest = lb_wrap_columns(title, strlen(title));
+    int widest = wrap_columns(title, strlen(title));
     for (const char *p = text; *p;) {
         const char *q = strchr(p, '\n');
         size_t n = q ? (size_t)(q - p) : strlen(p);
-        int c = lb_wrap_columns(p, n);
+        int c = wrap_columns(p, n);
         widest = c > widest ? c : widest;
         p += n + (q != NULL);
     }
     int w = widest + 4 < COLS ? widest + 4 : COLS, tw = w - 3; /* a column of margin on the right */
     if (tw < 1)
         return 0;
-    lb_wrap_row rows[128];
-    size_t cap = sizeof rows / sizeof rows[0], n = lb_wrap(text, tw, rows, cap);
+    wrap_row rows[128];
+    size_t cap = sizeof rows / sizeof rows[0], n = wrap_rows(text, tw, -1, rows, cap);
     if (n > cap)
         n = cap;
     /* borders, the rows and a blank row, which says what is hidden when the terminal is too short */
@@ -553,9 +553,9 @@ void lb_view_draw(lb_view *v, lb_app *a)
         char line[200];
         snprintf(line, sizeof line, "name label %u: %s_   (Enter sets it, empty removes it, Esc cancels)", v->name_label,
                  v->name);
-        mvaddnstr(H - 2, 0, line, (int)lb_wrap_fit(line, strlen(line), W));
+        mvaddnstr(H - 2, 0, line, (int)wrap_fit(line, strlen(line), W));
     } else {
-        mvaddnstr(H - 2, 0, a->message, (int)lb_wrap_fit(a->message, strlen(a->message), W));
+        mvaddnstr(H - 2, 0, a->message, (int)wrap_fit(a->message, strlen(a->message), W));
     }
     draw_status(v, a, H - 1, W);
     v->help_hidden = 0;
