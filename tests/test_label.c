@@ -329,6 +329,31 @@ static void wrap_random(void)
         CHECK(k == nw);
     }
     printf("  3000 random lines wrapped: every row fits, words in order, greedy\n");
+    /* any width from 1, any hang, runs of spaces, UTF-8: it ends, every row fits, no byte but spaces is lost */
+    static const char *const bit[] = {" ", "    ", "x", "ab", "\xc3\xa9", "\xe2\xa3\xbf", "\n", "--key"};
+    for (int it = 0; it < 20000; it++) {
+        char text[300];
+        size_t n = 0;
+        x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+        int width = 1 + (int)(x % 30), hang = (int)((x >> 8) % 40) - 5, parts = (int)((x >> 16) % 40);
+        for (int q = 0; q < parts; q++) {
+            x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+            const char *b = bit[(x >> 24) % (sizeof bit / sizeof bit[0])];
+            memcpy(text + n, b, strlen(b)), n += strlen(b);
+        }
+        text[n] = 0;
+        wrap_row r[400];
+        size_t rows = wrap_rows(text, width, hang, r, 400), kept = 0, want = 0;
+        CHECK(rows <= 400);
+        for (size_t i = 0; i < rows && i < 400; i++) {
+            CHECK(r[i].indent + wrap_columns(text + r[i].start, (size_t)r[i].len) <= width);
+            for (int b = 0; b < r[i].len; b++)
+                kept += text[r[i].start + (size_t)b] != ' ' && text[r[i].start + (size_t)b] != '\n';
+        }
+        for (size_t b = 0; b < n; b++)
+            want += text[b] != ' ' && text[b] != '\n';
+        CHECK(kept == want);
+    }
 }
 
 static char *reflow(const char *text, int width)

@@ -70,6 +70,8 @@ size_t wrap_rows(const char *text, int width, int hang_in, wrap_row *rows, size_
                 if (sp > 0)
                     take = sp;
             }
+            if (take == 0 && rest > 0) /* a row of no columns (cannot happen: hang < width) still moves on */
+                take = wrap_fit(p + at, rest, 1);
             if (n < cap)
                 rows[n] = (wrap_row){(size_t)(p - text) + at, (int)take, indent};
             n++;
