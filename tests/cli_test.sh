@@ -140,9 +140,9 @@ check eval-self 0 "mean                                       0.0000" -- "$P" ev
 check eval-json 0 '"rand_index": 0.000000' -- "$P" eval "$segf" "$segf" --json
 check eval-short 3 "short.seg:6: 5 labels for a mesh of $nf faces" -- "$P" eval "$segf" "$T/short.seg" --mesh "$m"
 check eval-one-file 2 "usage: peakseg eval" -- "$P" eval "$segf"
-# a prediction from a pipe (process substitution) reads as the file does; a folder is named as one
+# a prediction from a pipe (process substitution) reads as the file does; a folder of predictions needs a tree
 check eval-from-pipe 0 '"rand_index": 0.000000' -- "$P" eval <(cat "$segf") "$segf" --json
-check eval-folder 3 "is a directory" -- "$P" eval "$T" "$segf"
+check eval-folder-gt-file 3 "is neither a PSB tree" -- "$P" eval "$T" "$segf"
 # train / segment on the two demo creatures, then bad input to both
 check train 0 "model written" -- "$P" --threads 2 train "$T/demo" --select auto -o "$T/m.psm" --patches 200 --epochs 5 --iters 1 --seg-out "$T/trseg"
 [ "$(wc -l <"$T/trseg/1.seg")" = "$nf" ] && echo "ok   train-seg-out" || { echo "FAIL train-seg-out"; fails=$((fails + 1)); }
@@ -395,6 +395,55 @@ for ci in $(python3 -c 'import json,sys; print(*json.load(open(sys.argv[1]))["ca
     pn=$((pn + 1))
 done
 test_scores_are "$T/bp.json" "$pn" "$pri" "$pacc" && [ $pok = 1 ] && echo "ok   bench-psb-eval" || { echo "FAIL bench-psb-eval"; fails=$((fails + 1)); }
+# eval of a whole folder against the tree: each mesh exactly as eval of its files scores it, the category
+# named by its folder, and the test shapes' mean the bench JSON's test scores; the COSEG set's likewise
+"$P" -q eval "$T/bpo" "$T/ps" --json >"$T/ef.json" 2>"$T/ef.err" && "$P" -q eval "$T/bpo" "$T/ps" >"$T/ef.txt" 2>&1 &&
+"$P" -q eval "$T/bso/Creature" "$T/cs/Creature" --json >"$T/efc.json" 2>&1
+efr=$?
+for ci in $(python3 -c 'import json,sys; print(*[m["id"] for m in json.load(open(sys.argv[1]))["meshes"]])' "$T/ef.json"); do
+    "$P" -q eval "$T/bpo/$pname/$ci.seg" "$T"/ps/data/seg/Benchmark/"$ci"/*.seg --mesh "$T/ps/data/off/$ci.off" --json >"$T/efone.$ci" || efr=1
+done
+for ci in $(python3 -c 'import json,sys; print(*[m["id"] for m in json.load(open(sys.argv[1]))["meshes"]])' "$T/efc.json"); do
+    "$P" -q eval "$T/bso/Creature/$ci.seg" "$T/cs/Creature/gt/$ci.seg" --mesh "$T/cs/Creature/shapes/$ci.off" --json >"$T/efcone.$ci" || efr=1
+done
+python3 - "$T" "$pname" "$efr" <<'PY' && echo "ok   eval-folder" || { echo "FAIL eval-folder"; fails=$((fails + 1)); }
+import json, sys
+T, pname, rc = sys.argv[1], sys.argv[2], int(sys.argv[3])
+assert rc == 0
+keys = ("rand_index", "cut_discrepancy", "hamming", "gce", "lce", "accuracy")
+for fj, one, n in (("ef", "efone", 6), ("efc", "efcone", 6)):
+    d = json.load(open(f"{T}/{fj}.json"))
+    assert len(d["meshes"]) == n and [m["id"] for m in d["meshes"]] == sorted(m["id"] for m in d["meshes"])
+    for m in d["meshes"]:
+        e = json.load(open(f"{T}/{one}.{m['id']}"))
+        assert m["humans"] == len(e["ground_truths"]), m
+        for k in keys:
+            assert m[k] == e["mean"][k], (fj, m["id"], k, m[k], e["mean"][k])
+assert [c["name"] for c in json.load(open(f"{T}/ef.json"))["categories"]] == [pname]
+assert [c["name"] for c in json.load(open(f"{T}/efc.json"))["categories"]] == ["Creature"]
+d = json.load(open(f"{T}/ef.json"))
+cat = json.load(open(f"{T}/bp.json"))["categories"][0]
+by = {m["id"]: m for m in d["meshes"]}
+for part in ("train", "test"):
+    ids = cat[part + "_ids"]
+    for k in ("rand_index", "hamming", "gce", "accuracy"):
+        mean = sum(by[i][k] for i in ids) / len(ids)
+        assert abs(mean - cat[part][k]) < 2e-6, (part, k, mean, cat[part][k])
+rows = open(f"{T}/ef.txt").read().splitlines()
+assert rows[0].split()[:4] == ["category", "mesh", "humans", "1-RI"] and rows[-1].startswith(pname) and "mean of 6" in rows[-1]
+PY
+mkdir -p "$T/efb/a" "$T/efb/b" "$T/efe" "$T/efn"
+cp "$T/bpo/$pname/1.seg" "$T/efb/a/1.seg" && cp "$T/bpo/$pname/1.seg" "$T/efb/b/1.seg"
+cp "$T/bpo/$pname/1.seg" "$T/efn/one.seg"
+check eval-folder-twice 2 "are both predictions of mesh 1" -- "$P" eval "$T/efb" "$T/ps"
+check eval-folder-bad-name 3 "efn/one.seg: a prediction is named by its mesh's id" -- "$P" eval "$T/efn" "$T/ps"
+check eval-folder-empty 3 "holds no prediction" -- "$P" eval "$T/efe" "$T/ps"
+check eval-folder-not-tree 3 "is neither a PSB tree" -- "$P" eval "$T/bpo" "$T/efe"
+check eval-folder-mesh 2 "no --mesh" -- "$P" eval "$T/bpo" "$T/ps" --mesh "$T/ps/data/off/1.off"
+rm "$T/efb/b/1.seg" && cp "$T/bpo/$pname/1.seg" "$T/efb/b/99.seg"
+check eval-folder-no-mesh 3 "99.off: cannot open" -- "$P" eval "$T/efb" "$T/ps"
+rm "$T/efb/b/99.seg" && head -3 "$T/bpo/$pname/1.seg" >"$T/efb/b/2.seg"
+check eval-folder-short 3 "efb/b/2.seg:4:" -- "$P" eval "$T/efb" "$T/ps"
 check bench-coseg-one-set 0 "Creature " -- "$P" bench coseg "$T/cs/Creature/" $CQ
 cp -r "$T/cs" "$T/cbad" && head -5 "$T/cs/Creature/gt/2.seg" >"$T/cbad/Creature/gt/2.seg"
 check bench-coseg-bad-gt 3 "cbad/Creature/gt/2.seg:6: 5 labels for a mesh of" -- "$P" bench coseg "$T/cbad" $CQ

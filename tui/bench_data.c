@@ -21,7 +21,7 @@ void bench_mesh_path(const bench_layout *L, int id, char *p, size_t n)
     snprintf(p, n, L->coseg ? "%s/shapes/%d.off" : "%s/data/off/%d.off", L->root, id);
 }
 
-static int load_humans(const bench_layout *L, int id, const ps_shape *sh, int intent_first, bench_human *h, ps_error *err)
+int bench_human_load(const bench_layout *L, int id, const ps_shape *sh, int intent_first, bench_human *h, ps_error *err)
 {
     size_t nf = sh->mesh.nf;
     h->n = 0, h->own = NULL;
@@ -67,7 +67,7 @@ static void humans_range(void *ctx, size_t b, size_t e, int w)
     (void)w;
     humans_job *J = ctx;
     for (size_t i = b; i < e; i++)
-        J->rc[i] = load_humans(J->L, J->ids[i], &J->sh[i].shape, J->intent_first, &J->hum[i], &J->err[i]);
+        J->rc[i] = bench_human_load(J->L, J->ids[i], &J->sh[i].shape, J->intent_first, &J->hum[i], &J->err[i]);
 }
 
 void bench_free_humans(bench_human *h)

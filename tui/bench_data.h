@@ -33,6 +33,8 @@ void bench_mesh_path(const bench_layout *L, int id, char *p, size_t n);
 int bench_load_humans(const bench_layout *L, const int *ids, const ps_prepared *sh, size_t n, int intent_first,
                       int threads, bench_human *hum, ps_error *err);
 void bench_free_humans(bench_human *h);
+/* One shape's humans, as bench_load_humans loads each (sh the mesh of id, loaded). */
+int bench_human_load(const bench_layout *L, int id, const ps_shape *sh, int intent_first, bench_human *h, ps_error *err);
 /* A folder category's meshes: the (at most) 20 smallest ids among its <id>.off files, ascending. */
 void bench_folder_ids(const bench_layout *L, int ids[20], int *nids);
 /* 1 when dir is a COSEG set: dir/shapes, and no PSB data/off beside it. */

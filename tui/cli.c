@@ -92,6 +92,27 @@ int cli_usage(const ps_command *c, int to_stdout)
     return to_stdout ? EXIT_OK : EXIT_USAGE;
 }
 
+void cli_json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++)
+        if (*s == '"' || *s == '\\')
+            fprintf(f, "\\%c", *s);
+        else if ((unsigned char)*s < 0x20)
+            fprintf(f, "\\u%04x", *s);
+        else
+            fputc(*s, f);
+    fputc('"', f);
+}
+
+void cli_json_num(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.6f", x);
+    else
+        fputs("null", f);
+}
+
 int cli_int(const char *opt, const char *s, long lo, long hi, long *out)
 {
     char *end;

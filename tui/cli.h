@@ -28,6 +28,10 @@ const char *cli_input_path(const char *path);
  * redirects it): binary output there (a model, a PNG) only garbles the screen, so it is refused. */
 int cli_is_terminal(const char *path);
 
+/* A JSON string (escaped) and a score (%.6f; null for NaN or infinity, which JSON lacks). */
+void cli_json_str(FILE *f, const char *s);
+void cli_json_num(FILE *f, double x);
+
 /* Writes what emit(m, arg) writes to f, reflowed to f's terminal width (wrap.h: a pipe gets it verbatim). */
 void cli_print_reflowed(FILE *f, void (*emit)(FILE *, const void *), const void *arg);
 

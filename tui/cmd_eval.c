@@ -1,35 +1,16 @@
 /* cmd_eval.c — `peakseg eval PRED.seg GT.seg...`: a prediction scored against one or more ground truths
  * (a PSB mesh's human segmentations), each and their mean, as the benchmark reports it. */
 #include "cli.h"
+#include "eval_folder.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "../core/metrics.h"
 #include "../core/seg_io.h"
-
-static void json_str(FILE *out, const char *s)
-{
-    fputc('"', out);
-    for (; *s; s++)
-        if (*s == '"' || *s == '\\')
-            fprintf(out, "\\%c", *s);
-        else if ((unsigned char)*s < 0x20)
-            fprintf(out, "\\u%04x", *s);
-        else
-            fputc(*s, out);
-    fputc('"', out);
-}
-
-static void json_num(FILE *out, double x)
-{
-    if (isfinite(x))
-        fprintf(out, "%.6f", x);
-    else
-        fprintf(out, "null");
-}
 
 /* One row of the table; a score that cannot be had (CD without --mesh or without cuts) reads "-", not nan. */
 static void table_row(FILE *out, const char *name, const double *v, int nv)
@@ -66,6 +47,14 @@ static int run(int argc, char **argv, const ps_globals *g)
     }
     if (nfiles < 2)
         return cli_usage(&cmd_eval, 0);
+    struct stat st;
+    if (stat(files[0], &st) == 0 && S_ISDIR(st.st_mode)) { /* a folder of predictions against a tree */
+        if (nfiles != 2 || mesh) {
+            cli_error("eval: a folder of predictions takes one benchmark tree (PSB or a COSEG set) and no --mesh");
+            return cli_usage(&cmd_eval, 0);
+        }
+        return eval_folder(files[0], files[1], json, g);
+    }
     ps_error err;
     ps_error_clear(&err);
     ps_shape sh;
@@ -89,7 +78,7 @@ static int run(int argc, char **argv, const ps_globals *g)
     int ncd = 0;
     if (json) {
         fprintf(out, "{\"prediction\": ");
-        json_str(out, files[0]);
+        cli_json_str(out, files[0]);
         fprintf(out, ", \"faces\": %zu, \"ground_truths\": [", nf);
     } else {
         fprintf(out, "%-40s %8s %8s %8s %8s %8s %8s\n", "ground truth", "1-RI", "CD", "HD", "GCE", "LCE", "accuracy");
@@ -109,15 +98,15 @@ static int run(int argc, char **argv, const ps_globals *g)
             sum.cut_discrepancy += sc.cut_discrepancy, ncd++;
         if (json) {
             fprintf(out, "%s{\"file\": ", i > 1 ? ", " : "");
-            json_str(out, files[i]);
-            fprintf(out, ", \"rand_index\": "), json_num(out, sc.rand_index);
-            fprintf(out, ", \"cut_discrepancy\": "), json_num(out, sc.cut_discrepancy);
-            fprintf(out, ", \"hamming\": "), json_num(out, sc.hamming);
-            fprintf(out, ", \"hamming_rm\": "), json_num(out, sc.hamming_rm);
-            fprintf(out, ", \"hamming_rf\": "), json_num(out, sc.hamming_rf);
-            fprintf(out, ", \"gce\": "), json_num(out, sc.gce);
-            fprintf(out, ", \"lce\": "), json_num(out, sc.lce);
-            fprintf(out, ", \"accuracy\": "), json_num(out, sc.accuracy);
+            cli_json_str(out, files[i]);
+            fprintf(out, ", \"rand_index\": "), cli_json_num(out, sc.rand_index);
+            fprintf(out, ", \"cut_discrepancy\": "), cli_json_num(out, sc.cut_discrepancy);
+            fprintf(out, ", \"hamming\": "), cli_json_num(out, sc.hamming);
+            fprintf(out, ", \"hamming_rm\": "), cli_json_num(out, sc.hamming_rm);
+            fprintf(out, ", \"hamming_rf\": "), cli_json_num(out, sc.hamming_rf);
+            fprintf(out, ", \"gce\": "), cli_json_num(out, sc.gce);
+            fprintf(out, ", \"lce\": "), cli_json_num(out, sc.lce);
+            fprintf(out, ", \"accuracy\": "), cli_json_num(out, sc.accuracy);
             fprintf(out, "}");
         } else {
             const double row[] = {sc.rand_index, sc.cut_discrepancy, sc.hamming, sc.gce, sc.lce, sc.accuracy};
@@ -135,12 +124,12 @@ static int run(int argc, char **argv, const ps_globals *g)
     double k = nfiles - 1;
     double cd = ncd ? sum.cut_discrepancy / ncd : NAN;
     if (json) {
-        fprintf(out, "], \"mean\": {\"rand_index\": "), json_num(out, sum.rand_index / k);
-        fprintf(out, ", \"cut_discrepancy\": "), json_num(out, cd);
-        fprintf(out, ", \"hamming\": "), json_num(out, sum.hamming / k);
-        fprintf(out, ", \"gce\": "), json_num(out, sum.gce / k);
-        fprintf(out, ", \"lce\": "), json_num(out, sum.lce / k);
-        fprintf(out, ", \"accuracy\": "), json_num(out, sum.accuracy / k);
+        fprintf(out, "], \"mean\": {\"rand_index\": "), cli_json_num(out, sum.rand_index / k);
+        fprintf(out, ", \"cut_discrepancy\": "), cli_json_num(out, cd);
+        fprintf(out, ", \"hamming\": "), cli_json_num(out, sum.hamming / k);
+        fprintf(out, ", \"gce\": "), cli_json_num(out, sum.gce / k);
+        fprintf(out, ", \"lce\": "), cli_json_num(out, sum.lce / k);
+        fprintf(out, ", \"accuracy\": "), cli_json_num(out, sum.accuracy / k);
         fprintf(out, "}}\n");
     } else {
         const double row[] = {sum.rand_index / k, cd, sum.hamming / k, sum.gce / k, sum.lce / k, sum.accuracy / k};
@@ -153,14 +142,20 @@ static int run(int argc, char **argv, const ps_globals *g)
 
 const ps_command cmd_eval = {
     "eval", "score a segmentation against ground truths (PSB metrics, accuracy)",
-    "PRED.seg GT.seg... [--mesh MESH] [--json]\n\n"
+    "PRED.seg GT.seg... [--mesh MESH] [--json]\n"
+    "       PRED_DIR ROOT [--json]\n\n"
     "Scores PRED against each GT and their mean, as the Princeton Segmentation Benchmark does:\n"
     "1 - Rand index (face pairs, faces counted), cut discrepancy (mean geodesic distance between the two\n"
     "segmentations' cut vertices, over the mesh's average radius), Hamming distance (area weighted),\n"
     "global / local consistency error, and accuracy (area share whose label matches after the best\n"
     "one-to-one label matching, COSEG style). With --mesh, labels are first split into connected segments\n"
     "(a label on four legs becomes four segments) and areas weigh; without it faces weigh alike and CD is\n"
-    "not computed. Every file needs one line per face of the mesh.\n",
+    "not computed. Every file needs one line per face of the mesh.\n"
+    "\n"
+    "With a folder, every prediction in it, PRED_DIR/<id>.seg or PRED_DIR/<folder>/<id>.seg (as segment -o and\n"
+    "bench --out write them), is scored against its mesh's humans under ROOT, a PSB tree (data/off/<id>.off,\n"
+    "data/seg/Benchmark/<id>/<id>_<k>.seg) or a COSEG set (shapes/<id>.off, gt/<id>.seg), each exactly as\n"
+    "'eval PRED GT... --mesh MESH' scores it; then the mean of each PSB category (or the set) and of all.\n",
     run,
     NULL,
 };
