@@ -213,9 +213,12 @@ static void table_row(FILE *f, const char *cat, const char *what, const row *r)
     fputc('\n', f);
 }
 
-int eval_folder(const char *pred_dir, const char *root, int json, const ps_globals *g)
+int eval_folder(const char *pred_dir, const char *root_arg, int json, const ps_globals *g)
 {
-    char off[4096];
+    char root[4096], off[4096];
+    snprintf(root, sizeof root, "%s", root_arg);
+    for (size_t n = strlen(root); n > 1 && root[n - 1] == '/'; n--) /* "set/" names the set "set" */
+        root[n - 1] = 0;
     snprintf(off, sizeof off, "%s/data/off", root);
     bench_layout L = {root, 0, 0};
     if (bench_is_coseg(root))
