@@ -549,13 +549,28 @@ void lb_view_draw(lb_view *v, lb_app *a)
     draw_graph(v, a, 0, 0, gh, lw);
     draw_list(v, a, gh, 0, body - gh, lw);
     draw_preview(v, a, 0, lw, body, W - lw);
+    char line[200];
+    const char *msg = a->message;
     if (v->naming) {
-        char line[200];
         snprintf(line, sizeof line, "name label %u: %s_   (Enter sets it, empty removes it, Esc cancels)", v->name_label,
                  v->name);
-        mvaddnstr(H - 2, 0, line, (int)wrap_fit(line, strlen(line), W));
-    } else {
-        mvaddnstr(H - 2, 0, a->message, (int)wrap_fit(a->message, strlen(a->message), W));
+        msg = line;
+    }
+    /* a message wider than the terminal wraps upwards over the panels' last rows (up to 3, as tmux's
+     * messages sit over its panes) rather than lose its end; the next frame gives the rows back */
+    wrap_row mr[3];
+    int all = (int)wrap_rows(msg, W, -1, mr, 3), nm = all > 3 ? 3 : all < 1 ? 1 : all;
+    for (int r = 0; r < nm; r++) {
+        move(H - 1 - nm + r, 0);
+        clrtoeol();
+        if (!*msg)
+            continue;
+        int len = mr[r].len, cut = r == 2 && all > 3; /* longer still: its third row ends in an ellipsis */
+        if (cut)
+            len = (int)wrap_fit(msg + mr[r].start, (size_t)len, W - mr[r].indent - 1);
+        mvaddnstr(H - 1 - nm + r, mr[r].indent, msg + mr[r].start, len);
+        if (cut)
+            addstr(v->utf8 ? "\xe2\x80\xa6" : "~");
     }
     draw_status(v, a, H - 1, W);
     v->help_hidden = 0;
