@@ -405,6 +405,7 @@ for ci in $(python3 -c 'import json,sys; print(*[m["id"] for m in json.load(open
 done
 for ci in $(python3 -c 'import json,sys; print(*[m["id"] for m in json.load(open(sys.argv[1]))["meshes"]])' "$T/efc.json"); do
     "$P" -q eval "$T/bso/Creature/$ci.seg" "$T/cs/Creature/gt/$ci.seg" --mesh "$T/cs/Creature/shapes/$ci.off" --json >"$T/efcone.$ci" || efr=1
+    "$P" -q eval "$T/bso/Creature/$ci.labels" "$T/cs/Creature/gt/$ci.seg" --mesh "$T/cs/Creature/shapes/$ci.off" --json >"$T/efclab.$ci" || efr=1
 done
 python3 - "$T" "$pname" "$efr" <<'PY' && echo "ok   eval-folder" || { echo "FAIL eval-folder"; fails=$((fails + 1)); }
 import json, sys
@@ -417,18 +418,20 @@ for fj, one, n in (("ef", "efone", 6), ("efc", "efcone", 6)):
     for m in d["meshes"]:
         e = json.load(open(f"{T}/{one}.{m['id']}"))
         assert m["humans"] == len(e["ground_truths"]), m
-        for k in keys:
-            assert m[k] == e["mean"][k], (fj, m["id"], k, m[k], e["mean"][k])
+        for k in keys:  # COSEG's accuracy: of the .labels beside the .seg, against gt's labels
+            want = json.load(open(f"{T}/efclab.{m['id']}"))["mean"][k] if fj == "efc" and k == "accuracy" else e["mean"][k]
+            assert m[k] == want, (fj, m["id"], k, m[k], want)
 assert [c["name"] for c in json.load(open(f"{T}/ef.json"))["categories"]] == [pname]
 assert [c["name"] for c in json.load(open(f"{T}/efc.json"))["categories"]] == ["Creature"]
-d = json.load(open(f"{T}/ef.json"))
-cat = json.load(open(f"{T}/bp.json"))["categories"][0]
-by = {m["id"]: m for m in d["meshes"]}
-for part in ("train", "test"):
-    ids = cat[part + "_ids"]
-    for k in ("rand_index", "hamming", "gce", "accuracy"):
-        mean = sum(by[i][k] for i in ids) / len(ids)
-        assert abs(mean - cat[part][k]) < 2e-6, (part, k, mean, cat[part][k])
+for fj, bj in (("ef", "bp"), ("efc", "bs")):
+    d = json.load(open(f"{T}/{fj}.json"))
+    cat = json.load(open(f"{T}/{bj}.json"))["categories"][0]
+    by = {m["id"]: m for m in d["meshes"]}
+    for part in ("train", "test"):
+        ids = cat[part + "_ids"]
+        for k in ("rand_index", "hamming", "gce", "accuracy"):
+            mean = sum(by[i][k] for i in ids) / len(ids)
+            assert abs(mean - cat[part][k]) < 2e-6, (fj, part, k, mean, cat[part][k])
 rows = open(f"{T}/ef.txt").read().splitlines()
 assert rows[0].split()[:4] == ["category", "mesh", "humans", "1-RI"] and rows[-1].startswith(pname) and "mean of 6" in rows[-1]
 PY

@@ -155,7 +155,8 @@ const ps_command cmd_eval = {
     "With a folder, every prediction in it, PRED_DIR/<id>.seg or PRED_DIR/<folder>/<id>.seg (as segment -o and\n"
     "bench --out write them), is scored against its mesh's humans under ROOT, a PSB tree (data/off/<id>.off,\n"
     "data/seg/Benchmark/<id>/<id>_<k>.seg) or a COSEG set (shapes/<id>.off, gt/<id>.seg), each exactly as\n"
-    "'eval PRED GT... --mesh MESH' scores it; then the mean of each PSB category (or the set) and of all.\n",
+    "'eval PRED GT... --mesh MESH' scores it; then the mean of each PSB category (or the set) and of all. On a\n"
+    "COSEG set, a <id>.labels beside the prediction (segment --labels, bench --out) is what accuracy compares.\n",
     run,
     NULL,
 };

@@ -135,10 +135,23 @@ static int score_one(const bench_layout *L, const pred *p, row *r, ps_error *err
     size_t n;
     if (!(rc = bench_human_load(L, p->id, &sh, 0, &h, err)))
         rc = ps_seg_read(p->path, sh.mesh.nf, &a, &n, err);
+    /* COSEG's gt is semantic labels: where segment --labels or bench --out wrote <id>.labels beside the .seg,
+     * accuracy compares those, COSEG style, as the bench reports it */
+    uint32_t *lab = NULL;
+    char lp[4096];
+    size_t pl = strlen(p->path);
+    struct stat st;
+    if (!rc && L->coseg && pl > 4 && pl < sizeof lp) {
+        snprintf(lp, sizeof lp, "%.*s.labels", (int)(pl - 4), p->path);
+        if (stat(lp, &st) == 0)
+            rc = ps_seg_read(lp, sh.mesh.nf, &lab, &n, err);
+    }
     ps_scores sum = {0}, sc;
     int ncd = 0;
     for (int k = 0; !rc && k < h.n; k++) { /* as `eval PRED GT... --mesh MESH` */
         if ((rc = ps_scores_compute(&sh, sh.mesh.nf, a, h.seg[k], &sc, err)))
+            break;
+        if (lab && (rc = ps_accuracy(&sh, sh.mesh.nf, lab, h.seg[k], &sc.accuracy, err)))
             break;
         sum.rand_index += sc.rand_index, sum.hamming += sc.hamming, sum.gce += sc.gce, sum.lce += sc.lce;
         sum.accuracy += sc.accuracy;
@@ -150,7 +163,7 @@ static int score_one(const bench_layout *L, const pred *p, row *r, ps_error *err
         *r = (row){sum.rand_index / k, ncd ? sum.cut_discrepancy / ncd : NAN, sum.hamming / k, sum.gce / k,
                    sum.lce / k, sum.accuracy / k, h.n};
     }
-    free(a);
+    free(a), free(lab);
     bench_free_humans(&h);
     ps_shape_free(&sh);
     return rc;
