@@ -51,6 +51,15 @@ check unknown-option 2 "unknown option '--bogus'" -- "$P" info --bogus "$T/tet.o
 check bad-threads 2 "--threads: expected an integer" -- "$P" --threads zero info "$T/tet.off"
 check bad-rays 2 "--rays: expected an integer in 1..512" -- "$P" features --rays 0 "$T/tet.off"
 check missing-arg 2 "usage: peakseg info" -- "$P" info
+# a usage error says what is wrong, then the synopsis alone (the error stays in sight), not the whole help
+check missing-arg-says 2 "info needs a MESH" -- "$P" info
+check usage-brief 2 "(peakseg train --help tells more)" -- "$P" train
+if [ "$(wc -l <"$T/err")" -le 12 ] && grep -q "train needs the training meshes" "$T/err" && ! grep -q "Over-segments" "$T/err"; then
+    echo "ok   usage-brief-short"; else echo "FAIL usage-brief-short: $(wc -l <"$T/err") lines"; fails=$((fails + 1)); fi
+check segment-needs-model 2 "segment needs -m MODEL" -- "$P" segment "$T/tet.off" -o "$T/so"
+check segment-needs-out 2 "segment needs -o DIR" -- "$P" segment -m "$T/none.psm" "$T/tet.off"
+check bench-needs-what 2 "expected psb, category or coseg, got 'coco'" -- "$P" bench coco "$T"
+check eval-needs-two 2 "eval needs a prediction and at least one ground truth" -- "$P" eval "$T/tet.off"
 check info 0 "non-manifold edges 0" -- "$P" info "$T/tet.off"
 check info-json 0 '"components": 1' -- "$P" info --json "$T/tet.off"
 check bad-index 3 "bad.off:6: face 0 refers to vertex 7" -- "$P" info "$T/bad.off"
@@ -628,6 +637,10 @@ check train-sdf-clip 0 "model written" -- "$P" --threads 1 train "$T/demo" --sel
     --epochs 5 --iters 1 --nets 3 --seed 5 --sdf-clip 0.05 --gc-scale 0.05
 ! cmp -s "$T/n1.psm" "$T/nc.psm" && "$P" -q segment -m "$T/nc.psm" "$m" -o "$T/ncseg" && [ -s "$T/ncseg/1.seg" ] &&
     echo "ok   train-sdf-clip-model" || { echo "FAIL train-sdf-clip-model"; fails=$((fails + 1)); }
+# the command line is checked before the outputs: a bad --select is a usage error even beside a bad -o
+check train-select-before-out 2 "--select: expected box:RHO0,DELTA0, centers:FILE or auto, got 'bogus'" -- \
+    "$P" train "$T/demo" -o /nonexistent-dir/x.psm --select bogus
+check train-needs-select 2 "train needs --select box:RHO0,DELTA0, centers:FILE or auto" -- "$P" train "$T/demo" -o "$T/x.psm"
 check train-bad-nets 2 "--nets: expected an integer in 1..8" -- "$P" train "$T/demo" --select auto --nets 9 -o "$T/x.psm"
 check train-bad-prior 2 "--prior-weight: expected a number in 0..100" -- "$P" train "$T/demo" --select auto --prior-weight -1 \
     -o "$T/x.psm"

@@ -86,9 +86,19 @@ static void usage_text(FILE *f, const void *arg)
         c->more_help(f);
 }
 
+/* After a usage error: the synopsis alone (the help up to its first blank line), so the error above it
+ * stays in sight, and where the rest is. */
+static void synopsis_text(FILE *f, const void *arg)
+{
+    const ps_command *c = arg;
+    const char *end = strstr(c->usage, "\n\n");
+    int n = end ? (int)(end - c->usage) + 1 : (int)strlen(c->usage);
+    fprintf(f, "usage: peakseg %s %.*s(peakseg %s --help tells more)\n", c->name, n, c->usage, c->name);
+}
+
 int cli_usage(const ps_command *c, int to_stdout)
 {
-    cli_print_reflowed(to_stdout ? stdout : stderr, usage_text, c);
+    cli_print_reflowed(to_stdout ? stdout : stderr, to_stdout ? usage_text : synopsis_text, c);
     return to_stdout ? EXIT_OK : EXIT_USAGE;
 }
 

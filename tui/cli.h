@@ -35,8 +35,8 @@ void cli_json_num(FILE *f, double x);
 /* Writes what emit(m, arg) writes to f, reflowed to f's terminal width (wrap.h: a pipe gets it verbatim). */
 void cli_print_reflowed(FILE *f, void (*emit)(FILE *, const void *), const void *arg);
 
-/* Prints the command's usage and returns EXIT_USAGE (to stderr) or EXIT_OK (to stdout, for --help), reflowed
- * to the terminal. */
+/* Prints the command's help and returns EXIT_OK (to stdout, for --help), or its synopsis alone and
+ * EXIT_USAGE (to stderr, after a usage error); reflowed to the terminal. */
 int cli_usage(const ps_command *c, int to_stdout);
 
 /* Parse an integer / double option value strictly (whole string, in range); on failure prints a

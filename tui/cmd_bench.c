@@ -523,8 +523,10 @@ static int run(int argc, char **argv, const ps_globals *g)
                 what = s;
             else if (!root)
                 root = s;
-            else
+            else {
+                cli_error("bench: one ROOT at a time ('%s' is a second)", s);
                 return cli_usage(&cmd_bench, 0);
+            }
         } else if (strcmp(s, "--try-weights") == 0) {
             /* A,S,G/A,S,G/...: the simulated user tries each weighting and keeps the one whose trained result
              * agrees best with its intent on the training shapes */
@@ -696,8 +698,13 @@ static int run(int argc, char **argv, const ps_globals *g)
             return cli_usage(&cmd_bench, 0);
         }
     }
-    if (!what || (strcmp(what, "psb") != 0 && strcmp(what, "category") != 0 && strcmp(what, "coseg") != 0) || !root)
+    if (!what || (strcmp(what, "psb") != 0 && strcmp(what, "category") != 0 && strcmp(what, "coseg") != 0) || !root) {
+        if (what && strcmp(what, "psb") != 0 && strcmp(what, "category") != 0 && strcmp(what, "coseg") != 0)
+            cli_error("bench: expected psb, category or coseg, got '%s'", what);
+        else
+            cli_error("bench needs psb ROOT, category DIR or coseg ROOT");
         return cli_usage(&cmd_bench, 0);
+    }
     for (size_t v = 0; v < nw; v++) /* a variant without its own anisotropy or tube weight takes --weights' */
         for (int d = 3; d < PS_N_DESCRIPTORS; d++)
             if (isnan(wlist[v][d]))

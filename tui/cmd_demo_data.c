@@ -49,8 +49,10 @@ static int run(int argc, char **argv, const ps_globals *g)
             return cli_usage(&cmd_demo_data, 0);
         }
     }
-    if (!dir)
+    if (!dir) {
+        cli_error("demo-data needs the DIR to write the category into");
         return cli_usage(&cmd_demo_data, 0);
+    }
     char path[4096];
     snprintf(path, sizeof path, coseg ? "%s/shapes" : "%s/data/off", dir);
     if (fs_mkdirs(path))

@@ -45,8 +45,10 @@ static int run(int argc, char **argv, const ps_globals *g)
             return cli_usage(&cmd_eval, 0);
         }
     }
-    if (nfiles < 2)
+    if (nfiles < 2) {
+        cli_error("eval needs a prediction and at least one ground truth (or a folder of predictions and a tree)");
         return cli_usage(&cmd_eval, 0);
+    }
     struct stat st;
     if (stat(files[0], &st) == 0 && S_ISDIR(st.st_mode)) { /* a folder of predictions against a tree */
         if (nfiles != 2 || mesh) {

@@ -72,8 +72,10 @@ static int run(int argc, char **argv, const ps_globals *g)
             return cli_usage(&cmd_features, 0);
         }
     }
-    if (!path)
+    if (!path) {
+        cli_error("features needs a MESH");
         return cli_usage(&cmd_features, 0);
+    }
     if (out && fs_file_writable(out)) /* before the features of a large mesh, not after */
         return EXIT_FAIL;
     ps_error err;

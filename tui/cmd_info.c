@@ -32,8 +32,10 @@ static int run(int argc, char **argv, const ps_globals *g)
             return cli_usage(&cmd_info, 0);
         }
     }
-    if (!path)
+    if (!path) {
+        cli_error("info needs a MESH");
         return cli_usage(&cmd_info, 0);
+    }
     ps_error err;
     ps_error_clear(&err);
     ps_mesh m;

@@ -129,6 +129,8 @@ static int run(int argc, char **argv, const ps_globals *g)
     if (!path || (!out && !term) || (out && term)) {
         if (path)
             cli_error("render: give exactly one of -o OUT.png and --term");
+        else
+            cli_error("render needs a MESH");
         return cli_usage(&cmd_render, 0);
     }
     if (cli_is_terminal(out)) {

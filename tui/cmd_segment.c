@@ -130,8 +130,12 @@ static int run(int argc, char **argv, const ps_globals *g)
             goto usage;
         }
     }
-    if (!model || !out || !npos)
+    if (!model || !out || !npos) {
+        cli_error("segment needs %s", !model ? "-m MODEL, a model from train, bench --models or the workstation"
+                                    : !out  ? "-o DIR, the folder to write the segmentations into"
+                                            : "the meshes to segment (files, or a folder)");
         goto usage;
+    }
     ps_error err;
     ps_error_clear(&err);
     ps_model m;

@@ -229,13 +229,13 @@ static int run(int argc, char **argv, const ps_globals *g)
             return EXIT_FAIL;
         return train_session(session, out, g);
     }
-    if (!npos || !out || !sel_s)
+    if (!npos || !out || !sel_s) {
+        cli_error("train needs %s", !npos ? "the training meshes (files, or a folder)"
+                                   : !out ? "-o MODEL, the model file to write"
+                                          : "--select box:RHO0,DELTA0, centers:FILE or auto (the centres)");
         goto usage;
-    /* outputs that could not be written are refused now, not after the training */
-    if (fs_file_writable(out) || (seg_out && fs_dir_creatable(seg_out))) {
-        free(pos);
-        return EXIT_FAIL;
     }
+    /* the command line first (exit 2), then the outputs (1), then the inputs (3) */
     if (tune_ref && !p.tune_folds) {
         cli_error("--tune-ref: the references tune the folds' clean-up; give --tune-folds F too");
         goto usage;
@@ -252,14 +252,21 @@ static int run(int argc, char **argv, const ps_globals *g)
         }
     } else if (strncmp(sel_s, "centers:", 8) == 0) {
         sel.mode = PS_SELECT_CENTERS;
+    } else if (strcmp(sel_s, "auto") != 0) {
+        cli_error("--select: expected box:RHO0,DELTA0, centers:FILE or auto, got '%s'", sel_s);
+        goto usage;
+    }
+    /* outputs that could not be written are refused now, not after the training */
+    if (fs_file_writable(out) || (seg_out && fs_dir_creatable(seg_out))) {
+        free(pos);
+        return EXIT_FAIL;
+    }
+    if (sel.mode == PS_SELECT_CENTERS) {
         if (read_centers(sel_s + 8, &centers, &sel.ncenters)) {
             free(pos);
             return EXIT_INPUT;
         }
         sel.centers = centers;
-    } else if (strcmp(sel_s, "auto") != 0) {
-        cli_error("--select: expected box:RHO0,DELTA0, centers:FILE or auto, got '%s'", sel_s);
-        goto usage;
     }
     mesh_list ml;
     int mrc = mesh_list_category(pos, npos, category, "train", &ml);
