@@ -156,6 +156,7 @@ check eval-folder-gt-file 3 "is neither a PSB tree" -- "$P" eval "$T" "$segf"
 check train 0 "model written" -- "$P" --threads 2 train "$T/demo" --select auto -o "$T/m.psm" --patches 200 --epochs 5 --iters 1 --seg-out "$T/trseg"
 [ "$(wc -l <"$T/trseg/1.seg")" = "$nf" ] && echo "ok   train-seg-out" || { echo "FAIL train-seg-out"; fails=$((fails + 1)); }
 check segment 0 "segments" -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --labels
+check segment-summary 0 "segment: 1 mesh written to $T/segd in " -- "$P" segment -m "$T/m.psm" "$m" -o "$T/segd" --labels
 [ "$(wc -l <"$T/segd/1.seg")" = "$nf" ] && [ -s "$T/segd/1.labels" ] && echo "ok   segment-files" ||
     { echo "FAIL segment-files"; fails=$((fails + 1)); }
 # What a library prints stays out of a command's output. METIS prints "Cannot bisect a graph with 0

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <time.h>
 
 #include "wrap.h"
 #include "../core/atomic_file.h"
@@ -100,6 +101,13 @@ int cli_usage(const ps_command *c, int to_stdout)
 {
     cli_print_reflowed(to_stdout ? stdout : stderr, to_stdout ? usage_text : synopsis_text, c);
     return to_stdout ? EXIT_OK : EXIT_USAGE;
+}
+
+double cli_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 void cli_json_str(FILE *f, const char *s)

@@ -28,6 +28,9 @@ const char *cli_input_path(const char *path);
  * redirects it): binary output there (a model, a PNG) only garbles the screen, so it is refused. */
 int cli_is_terminal(const char *path);
 
+/* Seconds on the monotonic clock, for the times commands report. */
+double cli_seconds(void);
+
 /* A JSON string (escaped) and a score (%.6f; null for NaN or infinity, which JSON lacks). */
 void cli_json_str(FILE *f, const char *s);
 void cli_json_num(FILE *f, double x);

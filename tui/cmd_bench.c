@@ -31,12 +31,7 @@
 
 
 
-double bench_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+double bench_now(void) { return cli_seconds(); }
 
 /* ps_tune_folds' progress: when the folds' networks are trained (step 0), so their time counts as training's */
 static int folds_done(void *ctx, int step, size_t changed)

@@ -179,6 +179,7 @@ static int run(int argc, char **argv, const ps_globals *g)
         cli_error("out of memory");
         rc = EXIT_FAIL;
     }
+    double t0 = cli_seconds();
     if (rc == EXIT_OK) {
         for (size_t j = 0; j < n; j++)
             paths[j] = ml.path[J.first + j * J.step];
@@ -189,7 +190,9 @@ static int run(int argc, char **argv, const ps_globals *g)
         if (J.failed) {
             fprintf(stderr, "peakseg: segment: %zu of %zu meshes failed (the others are written)\n", J.failed, n);
             rc = J.first_rc;
-        }
+        } else if (!g->quiet) /* the run's end, where a batch's per-mesh lines have scrolled by */
+            fprintf(stderr, "segment: %zu mesh%s written to %s in %.1f s\n", n, n == 1 ? "" : "es", out,
+                    cli_seconds() - t0);
     }
     free(J.rc), free(J.done), free(J.msg), free(paths), free(order);
     pthread_mutex_destroy(&J.lock);

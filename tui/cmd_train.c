@@ -20,12 +20,7 @@
 
 #include <unistd.h>
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+static double now(void) { return cli_seconds(); }
 
 static int progress(void *ctx, int iter, size_t changed)
 {
