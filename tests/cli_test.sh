@@ -3,6 +3,7 @@
 # 2 usage, 3 bad input), "peakseg: FILE:LINE: ..." messages, nothing half written, same output for any
 # thread count. Needs $PEAKSEG (set by meson).
 set -u
+unset COLUMNS # help reflows to $COLUMNS; the tests set it where they mean to
 P=${PEAKSEG:?}
 T=$(mktemp -d /tmp/peakseg-cli.XXXXXX)
 trap 'rm -rf "$T"' EXIT

@@ -4,6 +4,7 @@
 # check the session's files and the model (bit for bit against `train --session`); resume; undo / redo;
 # resizes to 60x20 and 200x60; ASCII and NO_COLOR; malformed scripts; kill -9 and SIGTERM. Needs $PEAKSEG.
 set -u
+unset COLUMNS # help reflows to $COLUMNS; the tests set it where they mean to
 P=${PEAKSEG:?}
 T=$(mktemp -d /tmp/peakseg-label.XXXXXX)
 SOCK="peakseg-test-$$"
@@ -195,7 +196,7 @@ label "$S" '?' "$T/h1"
 expect help-overlay "grep -q 'undo / redo' '$T/h1'"
 # the help fits a standard 80x24 terminal whole: every key line as --help prints it, none cut or wrapped
 label "$S" '<Resize:80x24>?' "$T/h2"
-"$P" label --help 2>&1 | awk '/^Keys/{on=1; next} on && /^$/{exit} on' >"$T/helplines"
+env -u COLUMNS "$P" label --help 2>&1 | awk '/^Keys/{on=1; next} on && /^$/{exit} on' >"$T/helplines"
 hmiss=$(while IFS= read -r l; do grep -qF -- "$l" "$T/h2" || echo "$l"; done <"$T/helplines" | wc -l)
 expect help-80x24-whole "[ \$(lines '$T/helplines') -ge 15 ] && [ $hmiss = 0 ] && ! grep -q 'rows [0-9]' '$T/h2'"
 # in a smaller pane it wraps under the key column and scrolls (j k, arrows); any other key closes it and does nothing else
