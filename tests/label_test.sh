@@ -359,7 +359,7 @@ mkdir -p "$T/long"
 cp "$T/cat/data/off/1.off" "$T/long/scan_2019_chair_élan_collection_000113.off"
 cp "$T/cat/data/off/2.off" "$T/long/scan_2019_chair_élan_collection_000114.off"
 "$P" -q label "$T/long" --session "$T/lg" --headless 80x24 --dump-screen "$T/dl" $ENGINE
-expect long-names "grep -q '^│> scan_…000113  ' '$T/dl' && grep -q '^│  scan_…000114  ' '$T/dl' && iconv -f UTF-8 -t UTF-8 '$T/dl' >/dev/null"
+expect long-names "grep -q '^│> scan_…000113  ' '$T/dl' && grep -q '^│  scan_…000114  ' '$T/dl' && iconv -f UTF-8 -t UTF-8 '$T/dl' >/dev/null && head -1 '$T/dl' | grep -q '─ scan_[^ ]*…[^ ]*000113: [a-z ]* ─'"
 "$P" -q label "$T/long" --session "$T/lg" --headless 160x30 --dump-screen "$T/dl2"
 expect long-names-wide "grep -q '^│> scan_2019_chair_élan_collection_000113 ' '$T/dl2'"
 

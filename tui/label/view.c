@@ -330,9 +330,12 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
 {
     size_t i = a->doc.cur;
     const uint32_t *label, *face = lb_app_preview(a, &label);
-    char title[200];
+    char title[300];
     const char *what = !face ? "surface" : (face == a->face ? "box labels" : a->doc.lab[i] && !a->box_dirty ? "accepted" : "predicted");
-    snprintf(title, sizeof title, " %s: %s ", a->ses.stem[i], what);
+    char name[200]; /* the state stays in sight: a long name gives way, from its middle */
+    int room = w - 4 - (int)strlen(what) - 4;
+    fit_name(v, a->ses.stem[i], room > 8 ? room : 8, name, sizeof name);
+    snprintf(title, sizeof title, " %s: %s ", name, what);
     frame(v, y, x, h, w, title);
     int cw = w - 2, ch = h - 2;
     if (cw < 2 || ch < 2)
