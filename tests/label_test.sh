@@ -360,6 +360,8 @@ cp "$T/cat/data/off/1.off" "$T/long/scan_2019_chair_élan_collection_000113.off"
 cp "$T/cat/data/off/2.off" "$T/long/scan_2019_chair_élan_collection_000114.off"
 "$P" -q label "$T/long" --session "$T/lg" --headless 80x24 --dump-screen "$T/dl" $ENGINE
 expect long-names "grep -q '^│> scan_…000113  ' '$T/dl' && grep -q '^│  scan_…000114  ' '$T/dl' && iconv -f UTF-8 -t UTF-8 '$T/dl' >/dev/null && head -1 '$T/dl' | grep -q '─ scan_[^ ]*…[^ ]*000113: [a-z ]* ─'"
+"$P" -q label "$T/long" --session "$T/lg" --headless 100x30 --dump-screen "$T/dl3"
+expect long-name-status "tail -1 '$T/dl3' | grep -q '^ \[1/2\] scan_[^ ]*…[^ ]*000113 | centres [0-9]* clusters [0-9]* segments [0-9]* | joint '"
 "$P" -q label "$T/long" --session "$T/lg" --headless 160x30 --dump-screen "$T/dl2"
 expect long-names-wide "grep -q '^│> scan_2019_chair_élan_collection_000113 ' '$T/dl2'"
 

@@ -411,8 +411,10 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
     char s[512];
     size_t n = 0;
     lb_job job = (lb_job)atomic_load(&a->job);
+    char name[200]; /* the shape's name in a quarter of the line at most: the counts matter more */
+    fit_name(v, a->ses.stem[a->doc.cur], w / 4 > 12 ? w / 4 : 12, name, sizeof name);
     n += (size_t)snprintf(s + n, sizeof s - n, " [%zu/%zu] %s | centres %zu clusters %zu segments %zu | %s%s", a->doc.cur + 1,
-                          a->ses.ns, a->ses.stem[a->doc.cur], a->ncenters, a->nclusters, a->nsegments,
+                          a->ses.ns, name, a->ncenters, a->nclusters, a->nsegments,
                           a->doc.per_shape ? (a->doc.match_means ? "per-shape means" : "per-shape") : "joint",
                           a->doc.model ? " | model" : "");
     if (isfinite(a->ref_score) && n < sizeof s) /* against the shape's reference/<name>.seg */
