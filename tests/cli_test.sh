@@ -151,6 +151,9 @@ check eval-json 0 '"rand_index": 0.000000' -- "$P" eval "$segf" "$segf" --json
 check eval-short 3 "short.seg:6: 5 labels for a mesh of $nf faces" -- "$P" eval "$segf" "$T/short.seg" --mesh "$m"
 check eval-one-file 2 "usage: peakseg eval" -- "$P" eval "$segf"
 # a prediction from a pipe (process substitution) reads as the file does; a folder of predictions needs a tree
+# a ground truth's path longer than the table's column keeps its end, where a mesh's files differ
+mkdir -p "$T/a/rather/long/folder/of/the/benchmark/humans" && cp "$segf" "$T/a/rather/long/folder/of/the/benchmark/humans/12_10.seg"
+check eval-long-path 0 "/benchmark/humans/12_10.seg " -- "$P" eval "$segf" "$T/a/rather/long/folder/of/the/benchmark/humans/12_10.seg"
 check eval-from-pipe 0 '"rand_index": 0.000000' -- "$P" eval <(cat "$segf") "$segf" --json
 check eval-folder-gt-file 3 "is neither a PSB tree" -- "$P" eval "$T" "$segf"
 # train / segment on the two demo creatures, then bad input to both

@@ -2,6 +2,7 @@
  * (a PSB mesh's human segmentations), each and their mean, as the benchmark reports it. */
 #include "cli.h"
 #include "eval_folder.h"
+#include "wrap.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -15,7 +16,18 @@
 /* One row of the table; a score that cannot be had (CD without --mesh or without cuts) reads "-", not nan. */
 static void table_row(FILE *out, const char *name, const double *v, int nv)
 {
-    fprintf(out, "%-40.40s", name);
+    /* a path longer than the column keeps its end, where files of one mesh differ (".../198_10.seg") */
+    size_t len = strlen(name), tail = len;
+    int cols = wrap_columns(name, len);
+    if (cols > 40) {
+        for (tail = 0; wrap_columns(name + len - tail, tail) < 37 || ((unsigned char)name[len - tail] & 0xC0) == 0x80;)
+            tail++;
+        fprintf(out, "...%s", name + len - tail);
+        cols = 3 + wrap_columns(name + len - tail, tail);
+    } else {
+        fputs(name, out);
+    }
+    fprintf(out, "%*s", 40 - cols > 0 ? 40 - cols : 0, "");
     for (int i = 0; i < nv; i++)
         isfinite(v[i]) ? fprintf(out, " %8.4f", v[i]) : fprintf(out, " %8s", "-");
     fputc('\n', out);
