@@ -457,6 +457,8 @@ check eval-folder-bad-name 3 "efn/one.seg: a prediction is named by its mesh's i
 check eval-folder-empty 3 "holds no prediction" -- "$P" eval "$T/efe" "$T/ps"
 check eval-folder-not-tree 3 "is neither a PSB tree" -- "$P" eval "$T/bpo" "$T/efe"
 check eval-folder-set-slash 0 "Creature   mean of 6" -- "$P" eval "$T/bso/Creature" "$T/cs/Creature/"
+mkdir -p "$T/efl" && cp -r "$T/bpo/$pname" "$T/efl/AVeryLongCategoryName"
+check eval-folder-long-name 0 "AVeryLongCategoryName mean of 6 " -- "$P" eval "$T/efl" "$T/ps"
 check eval-folder-mesh 2 "no --mesh" -- "$P" eval "$T/bpo" "$T/ps" --mesh "$T/ps/data/off/1.off"
 rm "$T/efb/b/1.seg" && cp "$T/bpo/$pname/1.seg" "$T/efb/b/99.seg"
 check eval-folder-no-mesh 3 "99.off: cannot open" -- "$P" eval "$T/efb" "$T/ps"

@@ -217,9 +217,9 @@ static void json_row(FILE *f, const row *r)
     fprintf(f, ", \"accuracy\": "), cli_json_num(f, r->acc);
 }
 
-static void table_row(FILE *f, const char *cat, const char *what, const row *r)
+static void table_row(FILE *f, int cw, const char *cat, const char *what, const row *r)
 {
-    fprintf(f, "%-10.10s %-12s %6d", cat, what, r->humans);
+    fprintf(f, "%-*s %-12s %6d", cw, cat, what, r->humans);
     const double v[] = {r->ri, r->cd, r->hd, r->gce, r->lce, r->acc};
     for (int i = 0; i < 6; i++)
         isfinite(v[i]) ? fprintf(f, " %8.4f", v[i]) : fprintf(f, " %8s", "-");
@@ -272,6 +272,11 @@ int eval_folder(const char *pred_dir, const char *root_arg, int json, const ps_g
     }
     if (rc == EXIT_OK) {
         FILE *f = g->out;
+        int cw = 10; /* the category column: as wide as its widest name (a folder's, a set's) */
+        for (size_t i = 0; i < P.n; i++) {
+            int c = (int)strlen(category(&L, &P.v[i]));
+            cw = c > cw ? c : cw;
+        }
         row all;
         mean_of(r, 0, P.n, &all);
         if (json) {
@@ -286,7 +291,7 @@ int eval_folder(const char *pred_dir, const char *root_arg, int json, const ps_g
             }
             fprintf(f, "], \"categories\": [");
         } else {
-            fprintf(f, "%-10s %-12s %6s %8s %8s %8s %8s %8s %8s\n", "category", "mesh", "humans", "1-RI", "CD", "HD",
+            fprintf(f, "%-*s %-12s %6s %8s %8s %8s %8s %8s %8s\n", cw, "category", "mesh", "humans", "1-RI", "CD", "HD",
                     "GCE", "LCE", "accuracy");
         }
         size_t ncat = 0;
@@ -303,7 +308,7 @@ int eval_folder(const char *pred_dir, const char *root_arg, int json, const ps_g
                     if (!json) {
                         char id[16];
                         snprintf(id, sizeof id, "%d", P.v[i].id);
-                        table_row(f, c, id, &r[i]);
+                        table_row(f, cw, c, id, &r[i]);
                     }
                 }
             row m;
@@ -314,7 +319,7 @@ int eval_folder(const char *pred_dir, const char *root_arg, int json, const ps_g
             } else {
                 char what[32];
                 snprintf(what, sizeof what, "mean of %zu", k);
-                table_row(f, c, what, &m);
+                table_row(f, cw, c, what, &m);
             }
             ncat++;
         }
@@ -330,7 +335,7 @@ int eval_folder(const char *pred_dir, const char *root_arg, int json, const ps_g
         } else if (ncat > 1) {
             char what[32];
             snprintf(what, sizeof what, "mean of %zu", P.n);
-            table_row(f, "all", what, &all);
+            table_row(f, cw, "all", what, &all);
         }
     }
     for (size_t i = 0; i < P.n; i++)
