@@ -192,18 +192,18 @@ static const char *category(const bench_layout *L, const pred *p)
     return c ? c->name : "other";
 }
 
-/* Means of rows[b, e) into *m (CD over the meshes that have one). */
-static void mean_of(const row *r, size_t b, size_t e, row *m)
+/* Means of r[0, n) into *m (CD over the meshes that have one; humans summed). */
+static void mean_of(const row *r, size_t n, row *m)
 {
     row s = {0};
     int ncd = 0;
-    for (size_t i = b; i < e; i++) {
+    for (size_t i = 0; i < n; i++) {
         s.ri += r[i].ri, s.hd += r[i].hd, s.gce += r[i].gce, s.lce += r[i].lce, s.acc += r[i].acc;
         s.humans += r[i].humans;
         if (isfinite(r[i].cd))
             s.cd += r[i].cd, ncd++;
     }
-    double k = (double)(e - b);
+    double k = (double)n;
     *m = (row){s.ri / k, ncd ? s.cd / ncd : NAN, s.hd / k, s.gce / k, s.lce / k, s.acc / k, s.humans};
 }
 
@@ -224,6 +224,75 @@ static void table_row(FILE *f, int cw, const char *cat, const char *what, const 
     for (int i = 0; i < 6; i++)
         isfinite(v[i]) ? fprintf(f, " %8.4f", v[i]) : fprintf(f, " %8s", "-");
     fputc('\n', f);
+}
+
+/* The table, or the JSON: every mesh, each category's mean (categories in the order of their first
+ * mesh's id), the mean of all. Nothing is printed when memory runs out. */
+static int report(FILE *f, const bench_layout *L, const char *pred_dir, const preds *P, const row *r, int json)
+{
+    unsigned char *done = calloc(P->n, 1);
+    row *sub = malloc(P->n * sizeof *sub);
+    if (!done || !sub) {
+        free(done), free(sub);
+        cli_error("eval: out of memory");
+        return EXIT_FAIL;
+    }
+    int cw = 10; /* the category column: as wide as its widest name (a folder's, a set's) */
+    for (size_t i = 0; i < P->n; i++) {
+        int c = (int)strlen(category(L, &P->v[i]));
+        cw = c > cw ? c : cw;
+    }
+    if (json) {
+        fprintf(f, "{\"root\": "), cli_json_str(f, L->root);
+        fprintf(f, ", \"predictions\": "), cli_json_str(f, pred_dir);
+        fprintf(f, ", \"meshes\": [");
+        for (size_t i = 0; i < P->n; i++) {
+            fprintf(f, "%s{\"id\": %d, \"category\": ", i ? ", " : "", P->v[i].id);
+            cli_json_str(f, category(L, &P->v[i]));
+            fprintf(f, ", \"file\": "), cli_json_str(f, P->v[i].path);
+            fprintf(f, ", \"humans\": %d, ", r[i].humans), json_row(f, &r[i]), fputc('}', f);
+        }
+        fprintf(f, "], \"categories\": [");
+    } else {
+        fprintf(f, "%-*s %-12s %6s %8s %8s %8s %8s %8s %8s\n", cw, "category", "mesh", "humans", "1-RI", "CD", "HD",
+                "GCE", "LCE", "accuracy");
+    }
+    size_t ncat = 0;
+    char what[32];
+    for (size_t b = 0; b < P->n; b++) {
+        if (done[b])
+            continue;
+        const char *c = category(L, &P->v[b]);
+        size_t k = 0;
+        for (size_t i = b; i < P->n; i++)
+            if (!done[i] && strcmp(category(L, &P->v[i]), c) == 0) {
+                done[i] = 1, sub[k++] = r[i];
+                if (!json) {
+                    snprintf(what, sizeof what, "%d", P->v[i].id);
+                    table_row(f, cw, c, what, &r[i]);
+                }
+            }
+        row m;
+        mean_of(sub, k, &m);
+        if (json) {
+            fprintf(f, "%s{\"name\": ", ncat ? ", " : ""), cli_json_str(f, c);
+            fprintf(f, ", \"meshes\": %zu, ", k), json_row(f, &m), fputc('}', f);
+        } else {
+            snprintf(what, sizeof what, "mean of %zu", k);
+            table_row(f, cw, c, what, &m);
+        }
+        ncat++;
+    }
+    row all;
+    mean_of(r, P->n, &all);
+    if (json) {
+        fprintf(f, "], \"mean\": {\"meshes\": %zu, ", P->n), json_row(f, &all), fprintf(f, "}}\n");
+    } else if (ncat > 1) {
+        snprintf(what, sizeof what, "mean of %zu", P->n);
+        table_row(f, cw, "all", what, &all);
+    }
+    free(done), free(sub);
+    return EXIT_OK;
 }
 
 int eval_folder(const char *pred_dir, const char *root_arg, int json, const ps_globals *g)
@@ -270,74 +339,8 @@ int eval_folder(const char *pred_dir, const char *root_arg, int json, const ps_g
         if (ps_first_error(rcs, errs, (unsigned long)P.n, &e)) /* as one mesh at a time would fail */
             rc = cli_report(&e);
     }
-    if (rc == EXIT_OK) {
-        FILE *f = g->out;
-        int cw = 10; /* the category column: as wide as its widest name (a folder's, a set's) */
-        for (size_t i = 0; i < P.n; i++) {
-            int c = (int)strlen(category(&L, &P.v[i]));
-            cw = c > cw ? c : cw;
-        }
-        row all;
-        mean_of(r, 0, P.n, &all);
-        if (json) {
-            fprintf(f, "{\"root\": "), cli_json_str(f, root);
-            fprintf(f, ", \"predictions\": "), cli_json_str(f, pred_dir);
-            fprintf(f, ", \"meshes\": [");
-            for (size_t i = 0; i < P.n; i++) {
-                fprintf(f, "%s{\"id\": %d, \"category\": ", i ? ", " : "", P.v[i].id);
-                cli_json_str(f, category(&L, &P.v[i]));
-                fprintf(f, ", \"file\": "), cli_json_str(f, P.v[i].path);
-                fprintf(f, ", \"humans\": %d, ", r[i].humans), json_row(f, &r[i]), fputc('}', f);
-            }
-            fprintf(f, "], \"categories\": [");
-        } else {
-            fprintf(f, "%-*s %-12s %6s %8s %8s %8s %8s %8s %8s\n", cw, "category", "mesh", "humans", "1-RI", "CD", "HD",
-                    "GCE", "LCE", "accuracy");
-        }
-        size_t ncat = 0;
-        unsigned char *done = calloc(P.n, 1); /* categories in the order of their first mesh's id */
-        row *sub = malloc(P.n * sizeof *sub);
-        for (size_t b = 0; done && sub && b < P.n; b++) {
-            if (done[b])
-                continue;
-            const char *c = category(&L, &P.v[b]);
-            size_t k = 0;
-            for (size_t i = b; i < P.n; i++)
-                if (!done[i] && strcmp(category(&L, &P.v[i]), c) == 0) {
-                    done[i] = 1, sub[k++] = r[i];
-                    if (!json) {
-                        char id[16];
-                        snprintf(id, sizeof id, "%d", P.v[i].id);
-                        table_row(f, cw, c, id, &r[i]);
-                    }
-                }
-            row m;
-            mean_of(sub, 0, k, &m);
-            if (json) {
-                fprintf(f, "%s{\"name\": ", ncat ? ", " : ""), cli_json_str(f, c);
-                fprintf(f, ", \"meshes\": %zu, ", k), json_row(f, &m), fputc('}', f);
-            } else {
-                char what[32];
-                snprintf(what, sizeof what, "mean of %zu", k);
-                table_row(f, cw, c, what, &m);
-            }
-            ncat++;
-        }
-        if (!done || !sub) {
-            cli_error("eval: out of memory");
-            rc = EXIT_FAIL;
-        }
-        free(done), free(sub);
-        if (rc != EXIT_OK)
-            ;
-        else if (json) {
-            fprintf(f, "], \"mean\": {\"meshes\": %zu, ", P.n), json_row(f, &all), fprintf(f, "}}\n");
-        } else if (ncat > 1) {
-            char what[32];
-            snprintf(what, sizeof what, "mean of %zu", P.n);
-            table_row(f, cw, "all", what, &all);
-        }
-    }
+    if (rc == EXIT_OK)
+        rc = report(g->out, &L, pred_dir, &P, r, json);
     for (size_t i = 0; i < P.n; i++)
         free(P.v[i].path), free(P.v[i].group);
     free(P.v), free(r), free(rcs), free(errs);

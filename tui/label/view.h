@@ -11,7 +11,7 @@
 typedef struct lb_view {
     int utf8;        /* braille and box-drawing glyphs; ASCII otherwise */
     int colours;     /* 0 (monochrome or NO_COLOR), 8, 16 or 256 */
-    int help;        /* the help overlay is up, from its row help_top; */
+    int help;        /* the help overlay is up, shown from its row help_top */
     int help_top, help_hidden; /* help_hidden: its rows the last frame could not show (scroll keys then) */
     int confirm;     /* the quit question is up */
     int naming;      /* the message line edits a name for label name_label: name[name_len] typed so far */
