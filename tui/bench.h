@@ -93,9 +93,6 @@ typedef struct variant_state {
 } variant_state;
 void variant_state_free(variant_state *v);
 
-/* Seconds on the monotonic clock. */
-double bench_now(void);
-
 /* The final stage of a variant: every shape segmented (training shapes first, nt of n) and scored into r,
  * each shape's face labels into fl_out[i] (2 nf: the segments' ids, then each face's label), and the
  * training shapes' mean 1 - RI to the intent added to *intent. maxf: the largest face count. */

@@ -159,7 +159,7 @@ int bench_finish_variant(const ps_prepared *sh, const bench_human *hum, int n, i
                          const ps_globals *g, const variant_state *vs, result *r, uint32_t **fl_out, double *intent,
                          ps_error *err)
 {
-    double t3 = bench_now();
+    double t3 = cli_seconds();
     uint32_t *sg = malloc((maxf + 1) * sizeof *sg);
     int rc = sg ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
     if (rc == PS_OK) {
@@ -206,6 +206,6 @@ int bench_finish_variant(const ps_prepared *sh, const bench_human *hum, int n, i
         free(fj.t), free(fj.rc), free(fj.err), free(fj.took);
     }
     free(sg);
-    r->t_seg = bench_now() - t3;
+    r->t_seg = cli_seconds() - t3;
     return rc;
 }

@@ -31,14 +31,13 @@
 
 
 
-double bench_now(void) { return cli_seconds(); }
 
 /* ps_tune_folds' progress: when the folds' networks are trained (step 0), so their time counts as training's */
 static int folds_done(void *ctx, int step, size_t changed)
 {
     (void)changed;
     if (step == 0)
-        *(double *)ctx = bench_now();
+        *(double *)ctx = cli_seconds();
     return 0;
 }
 
@@ -100,7 +99,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
     dp.threads = g->threads;
     if (bo->rate > 0)
         dp.neighbour_rate = bo->rate;
-    double t1 = bench_now(); /* labelling includes building the decision graph */
+    double t1 = cli_seconds(); /* labelling includes building the decision graph */
     if (rc == PS_OK)
         rc = ps_joint_build(sh, (size_t)nt, &dp, &j, err);
     if (rc == PS_OK) {
@@ -146,8 +145,8 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
         }
     }
     r->labels = k;
-    r->t_user = bench_now() - t1;
-    double t2 = bench_now();
+    r->t_user = cli_seconds() - t1;
+    double t2 = cli_seconds();
     int want_acc = bo->train_final == TRAIN_FINAL_ACCEPTED || bo->train_final == TRAIN_FINAL_BEST;
     if (rc == PS_OK && want_acc) { /* training rewrites lab: the accepted labelling is kept as it was */
         if (!(acc = malloc((j.n + 1) * sizeof *acc)))
@@ -157,7 +156,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
     }
     if (rc == PS_OK)
         rc = ps_train(sh, &j, lab, P, k, &p, NULL, NULL, &m, err);
-    r->t_train = bench_now() - t2;
+    r->t_train = cli_seconds() - t2;
     /* the flat-border merge: the user tries each threshold on the trained result of its training shapes and
      * keeps the one that agrees best with its intent, as with a slider over the training preview */
     double best_flat = INFINITY, cv = INFINITY; /* cv: the folds' tuned agreement with the intent */
@@ -182,7 +181,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
     if (rc == PS_OK && oracle && bo->tune_post) {
         /* the user tunes the clean-up on the model's segmentations of its training shapes against its
          * intent, as with a slider over the model's predictions; test shapes are never seen */
-        double t4 = bench_now(), t_folds = 0;
+        double t4 = cli_seconds(), t_folds = 0;
         const uint32_t **ref = malloc((size_t)nt * sizeof *ref);
         if (!ref)
             rc = ps_fail(err, PS_EFAIL, "out of memory");
@@ -207,7 +206,7 @@ static int run_variant(ps_prepared *sh, const bench_human *hum, ps_patch_rand *p
         for (uint32_t l = 0; rc == PS_OK && m.join && l < m.k; l++)
             r->joined += m.join[l] != l;
         free(ref);
-        r->t_user += bench_now() - t4 - t_folds; /* the user's time, as the labelling is */
+        r->t_user += cli_seconds() - t4 - t_folds; /* the user's time, as the labelling is */
     }
     r->cv = cv;
     r->nets = m.params.nets;
@@ -287,7 +286,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
     int rc = sh && hum && (unw || !nw) ? PS_OK : ps_fail(err, PS_EFAIL, "out of memory");
     for (int d = 0; nw && d < PS_N_DESCRIPTORS; d++) /* prepared unweighted, each variant weighted from those */
         p.weight[d] = 1;
-    double t0 = bench_now();
+    double t0 = cli_seconds();
     int ready = 0;
     char(*paths)[4096] = rc == PS_OK ? malloc((size_t)n * sizeof *paths) : NULL;
     const char **pp = rc == PS_OK ? malloc((size_t)n * sizeof *pp) : NULL;
@@ -315,7 +314,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
     if (rc == PS_OK) {
         rc = bench_load_humans(L, r->ids, sh, (size_t)n, o->intent_first, g->threads, hum, err);
     }
-    r->t_prep = bench_now() - t0;
+    r->t_prep = cli_seconds() - t0;
     size_t maxf = 0;
     for (int i = 0; i < ready; i++)
         maxf = sh[i].shape.mesh.nf > maxf ? sh[i].shape.mesh.nf : maxf;
@@ -342,7 +341,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
         /* the user compares the variants' decision graphs by their best previews, and trains the best
          * (with --pick-top N the best N of each tube weight tried, keeping the one its cross-validation folds
          * find best: previews cannot tell whether the tube descriptor helps, the folds can, BENCHMARKS.md) */
-        double t1 = bench_now(), prev[MAX_VARIANTS];
+        double t1 = cli_seconds(), prev[MAX_VARIANTS];
         for (size_t v = 0; v < nw; v++)
             prev[v] = INFINITY;
         for (size_t v = 0; rc == PS_OK && v < nw; v++) {
@@ -364,7 +363,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
                 cur_v = v;
             }
         }
-        r->t_user += bench_now() - t1;
+        r->t_user += cli_seconds() - t1;
     }
     keep.trained = 0;
     for (size_t v = 0; v < (nw ? nw : 1); v++)
@@ -375,7 +374,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
     if (rc == PS_OK && o->nrates && o->oracle) {
         /* the user also redraws the kept variant's decision graph at other neighbour rates, and keeps the
          * rate whose best preview is best */
-        double t1 = bench_now(), bestp = INFINITY;
+        double t1 = cli_seconds(), bestp = INFINITY;
         for (size_t q = 0; rc == PS_OK && q < o->nrates; q++) {
             bench_opts t = *o;
             t.rate = o->rates[q];
@@ -384,7 +383,7 @@ static int bench_category(const bench_layout *L, const psb_category *c, const be
             if (rc == PS_OK && sc < bestp)
                 bestp = sc, oo.rate = t.rate;
         }
-        r->t_user += bench_now() - t1;
+        r->t_user += cli_seconds() - t1;
     }
     o = &oo;
     r->rate = oo.rate;

@@ -58,15 +58,9 @@ static int run(int argc, char **argv, const ps_globals *g)
     const char *fmt = ps_format_name(f == PS_FMT_UNKNOWN ? PS_FMT_OFF : f); /* loaded without one: OFF content */
     const char *rd = used == PS_READER_NATIVE ? "native" : "openmesh";
     if (json) {
-        fprintf(out, "{\"file\": \"");
-        for (const char *c = path; *c; c++)
-            if (*c == '"' || *c == '\\')
-                fprintf(out, "\\%c", *c);
-            else if ((unsigned char)*c < 0x20)
-                fprintf(out, "\\u%04x", *c);
-            else
-                fputc(*c, out);
-        fprintf(out, "\", \"format\": \"%s\", \"reader\": \"%s\", \"vertices\": %zu, \"faces\": %zu, \"triangles\": %zu, "
+        fprintf(out, "{\"file\": ");
+        cli_json_str(out, path);
+        fprintf(out, ", \"format\": \"%s\", \"reader\": \"%s\", \"vertices\": %zu, \"faces\": %zu, \"triangles\": %zu, "
                "\"edges\": %zu, \"bbox_min\": [%.9g, %.9g, %.9g], \"bbox_max\": [%.9g, %.9g, %.9g], "
                "\"components\": %zu, \"boundary_edges\": %zu, \"nonmanifold_edges\": %zu, \"degenerate_faces\": %zu, "
                "\"degenerate_triangles\": %zu, \"duplicate_vertices\": %zu, \"isolated_vertices\": %zu, "

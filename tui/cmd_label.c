@@ -29,12 +29,7 @@
 static volatile sig_atomic_t got_signal;
 static void on_signal(int s) { got_signal = s; }
 
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
-}
+static double now_ms(void) { return 1e3 * cli_seconds(); }
 
 typedef struct loop {
     lb_app *a;

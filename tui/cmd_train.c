@@ -20,7 +20,6 @@
 
 #include <unistd.h>
 
-static double now(void) { return cli_seconds(); }
 
 static int progress(void *ctx, int iter, size_t changed)
 {
@@ -138,12 +137,12 @@ static int train_session(const char *dir, const char *out, const ps_globals *g)
     if (rc == EXIT_OK) {
         if (!g->quiet)
             fprintf(stderr, "train: session %s: %zu accepted shapes of %zu\n", dir, n, ses.ns);
-        double t0 = now();
+        double t0 = cli_seconds();
         session_progress_ctx pc = {g, p.iters > 0 ? p.iters : 1};
         if (lb_session_train(&ses, sh, &doc, session_progress, &pc, &m, &err) || ps_model_write(&m, out, &err))
             rc = cli_report(&err);
         else if (!g->quiet)
-            fprintf(stderr, "train: model written to %s (%.1f s)\n", out, now() - t0);
+            fprintf(stderr, "train: model written to %s (%.1f s)\n", out, cli_seconds() - t0);
     }
     ps_model_free(&m);
     for (size_t i = 0; sh && i < ses.ns; i++)
@@ -288,7 +287,7 @@ static int run(int argc, char **argv, const ps_globals *g)
         mesh_list_free(&ml), free(centers);
         return EXIT_USAGE;
     }
-    double t0 = now();
+    double t0 = cli_seconds();
     ps_prepared *sh = calloc(ml.n, sizeof *sh);
     size_t ready = 0;
     if (sh && g->progress)
@@ -308,25 +307,25 @@ static int run(int argc, char **argv, const ps_globals *g)
         ps_dpc_params dp;
         ps_dpc_params_default(&dp);
         dp.threads = g->threads;
-        double t1 = now();
+        double t1 = cli_seconds();
         if (ps_joint_build(sh, ml.n, &dp, &j, &err) || !(labels = malloc(j.n * sizeof *labels)) ||
             ps_joint_label(&j, &sel, labels, &P, &k, &err))
             rc = cli_report(&err);
         else if (!g->quiet)
             fprintf(stderr, "train: %zu shapes, %zu patches (%.1f s); decision graph d_c %.4g (%.1f s); %zu labels\n",
-                    ml.n, j.n, t1 - t0, j.dpc.dc, now() - t1, k);
+                    ml.n, j.n, t1 - t0, j.dpc.dc, cli_seconds() - t1, k);
     }
     uint32_t **ref = NULL;
     if (rc == EXIT_OK && tune_ref)
         rc = read_refs(tune_ref, &ml, sh, &ref, g);
     if (rc == EXIT_OK) {
-        double t2 = now();
+        double t2 = cli_seconds();
         if (ps_train(sh, &j, labels, P, k, &p, progress, (void *)g, &m, &err) ||
             ps_train_tune(&m, sh, &j, labels, (const uint32_t *const *)ref, tune_progress, (void *)g, &err) ||
             ps_model_write(&m, out, &err))
             rc = cli_report(&err);
         else if (!g->quiet)
-            fprintf(stderr, "train: model written to %s (%.1f s training, %.1f s in all)\n", out, now() - t2, now() - t0);
+            fprintf(stderr, "train: model written to %s (%.1f s training, %.1f s in all)\n", out, cli_seconds() - t2, cli_seconds() - t0);
     }
     if (rc == EXIT_OK && seg_out) {
         if (fs_mkdirs(seg_out))
