@@ -8,7 +8,7 @@ unset COLUMNS # help reflows to $COLUMNS; the tests set it where they mean to
 P=${PEAKSEG:?}
 T=$(mktemp -d /tmp/peakseg-label.XXXXXX)
 SOCK="peakseg-test-$$"
-cleanup() { tmux -L "$SOCK" kill-server 2>/dev/null; rm -rf "$T"; }
+cleanup() { tmux -L "$SOCK" kill-server 2>/dev/null; [ -n "${KEEP:-}" ] || rm -rf "$T"; }
 trap cleanup EXIT
 fails=0
 ok() { echo "ok   $1"; }
@@ -210,8 +210,12 @@ expect help-small-scrolls "grep -q 'quit (asks if the' '$T/h4' && grep -Eq '\(ro
 expect help-small-closes "cmp -s '$T/h6' '$T/h7'"
 # the status bar keeps "? help" at its right end: at 80 columns the state stays whole and the hints shrink;
 # narrower, the state is cut and says so (the dump drops trailing blanks)
-expect status-80 "tail -1 '$T/h2' | grep -Eq '^ \[[0-9]+/[0-9]+\] [^ ]+ \| centres [0-9]+ clusters [0-9]+ segments [0-9]+ \| [a-z| -]+  \? help\$'"
+expect status-80 "tail -1 '$T/h2' | grep -Eq '^ \[[0-9]+/[0-9]+\] [^ ]+ \| centres [0-9]+( clusters [0-9]+)? segments [0-9]+ \| [a-z|/ -]+  \? help\$'"
 expect status-50 "tail -1 '$T/h7' | grep -Eq '^ \[[0-9]+/[0-9]+\] .*…  \? help\$' && [ \$(tail -1 '$T/h7' | wc -L) = 49 ]"
+# with a model at 80 columns the state leaves room for the next keys (it used to show "? help" alone)
+printf '%s' '<S-Left><S-Down><S-Down><S-Down><Space><Space><Space>ms' >"$T/keys"
+"$P" -q label "$T/cat" $ENGINE --session "$T/s80" --headless 80x24 --keys "$T/keys" --dump-screen "$T/h8"
+expect status-80-model "tail -1 '$T/h8' | grep -q '| model  *n/p review  .*? help\$'"
 
 # --- per-shape graphs, PNG export ------------------------------------------------------------------------
 fresh; label "$U" 'g<Space><S-Down><Space>' "$T/dp" "$T/cat" $ENGINE
@@ -361,7 +365,7 @@ cp "$T/cat/data/off/2.off" "$T/long/scan_2019_chair_élan_collection_000114.off"
 "$P" -q label "$T/long" --session "$T/lg" --headless 80x24 --dump-screen "$T/dl" $ENGINE
 expect long-names "grep -q '^│> scan_…000113  ' '$T/dl' && grep -q '^│  scan_…000114  ' '$T/dl' && iconv -f UTF-8 -t UTF-8 '$T/dl' >/dev/null && head -1 '$T/dl' | grep -q '─ scan_[^ ]*…[^ ]*000113: [a-z ]* ─'"
 "$P" -q label "$T/long" --session "$T/lg" --headless 100x30 --dump-screen "$T/dl3"
-expect long-name-status "tail -1 '$T/dl3' | grep -q '^ \[1/2\] scan_[^ ]*…[^ ]*000113 | centres [0-9]* clusters [0-9]* segments [0-9]* | joint '"
+expect long-name-status "tail -1 '$T/dl3' | grep -q '^ \[1/2\] scan_[^ ]*…[^ ]*000113 | centres [0-9]*\( clusters [0-9]*\)\{0,1\} segments [0-9]* | joint '"
 "$P" -q label "$T/long" --session "$T/lg" --headless 160x30 --dump-screen "$T/dl2"
 expect long-names-wide "grep -q '^│> scan_2019_chair_élan_collection_000113 ' '$T/dl2'"
 

@@ -406,36 +406,45 @@ static void draw_preview(lb_view *v, lb_app *a, int y, int x, int h, int w)
         draw_legend(v, a, y + 1 + ch, x + 1, cw);
 }
 
+/* the status bar's left part: where the shape is and what its box gives. Terse leaves out the joint mode,
+ * which the graph's title names too, so that at 80 columns the next keys keep a place */
+static size_t status_state(lb_view *v, lb_app *a, int w, int terse, char *s, size_t cap)
+{
+    size_t n = 0;
+    char name[200]; /* the shape's name in a quarter of the line at most: the counts matter more */
+    fit_name(v, a->ses.stem[a->doc.cur], w / 4 > 12 ? w / 4 : 12, name, sizeof name);
+    char cl[40] = ""; /* the labels the preview shows, only where merges left fewer than the box's centres */
+    if (a->nclusters != a->ncenters)
+        snprintf(cl, sizeof cl, " clusters %zu", a->nclusters);
+    const char *mode = a->doc.per_shape ? (a->doc.match_means ? " | per-shape means" : " | per-shape")
+                       : terse          ? ""
+                                        : " | joint";
+    n += (size_t)snprintf(s + n, cap - n, " [%zu/%zu] %s | centres %zu%s segments %zu%s%s", a->doc.cur + 1,
+                          a->ses.ns, name, a->ncenters, cl, a->nsegments, mode, a->doc.model ? " | model" : "");
+    if (isfinite(a->ref_score) && n < cap) /* against the shape's reference/<name>.seg */
+        n += (size_t)snprintf(s + n, cap - n, " | ref 1-RI %.3f", a->ref_score);
+    uint32_t pl;
+    if (lb_app_picked(a, &pl) && n < cap) {
+        const char *nm = lb_doc_name(&a->doc, pl);
+        if (a->doc.per_shape)
+            n += (size_t)snprintf(s + n, cap - n, " | cluster %ld: label %u%s%s", a->pick + 1, pl, nm ? " " : "",
+                                  nm ? nm : "");
+        else
+            n += (size_t)snprintf(s + n, cap - n, " | label %u%s%s", pl, nm ? " " : "", nm ? nm : "");
+    }
+    if (n < cap && atomic_load(&a->joint_state) == 0) /* accept and train wait for every shape */
+        n += (size_t)snprintf(s + n, cap - n, " | loading %zu/%zu", atomic_load(&a->nprepared), a->ses.ns);
+    return n < cap ? n : cap - 1;
+}
+
 static void draw_status(lb_view *v, lb_app *a, int y, int w)
 {
     char s[512];
-    size_t n = 0;
     lb_job job = (lb_job)atomic_load(&a->job);
-    char name[200]; /* the shape's name in a quarter of the line at most: the counts matter more */
-    fit_name(v, a->ses.stem[a->doc.cur], w / 4 > 12 ? w / 4 : 12, name, sizeof name);
-    n += (size_t)snprintf(s + n, sizeof s - n, " [%zu/%zu] %s | centres %zu clusters %zu segments %zu | %s%s", a->doc.cur + 1,
-                          a->ses.ns, name, a->ncenters, a->nclusters, a->nsegments,
-                          a->doc.per_shape ? (a->doc.match_means ? "per-shape means" : "per-shape") : "joint",
-                          a->doc.model ? " | model" : "");
-    if (isfinite(a->ref_score) && n < sizeof s) /* against the shape's reference/<name>.seg */
-        n += (size_t)snprintf(s + n, sizeof s - n, " | ref 1-RI %.3f", a->ref_score);
-    uint32_t pl;
-    if (lb_app_picked(a, &pl) && n < sizeof s) {
-        const char *nm = lb_doc_name(&a->doc, pl);
-        if (a->doc.per_shape)
-            n += (size_t)snprintf(s + n, sizeof s - n, " | cluster %ld: label %u%s%s", a->pick + 1, pl, nm ? " " : "",
-                                  nm ? nm : "");
-        else
-            n += (size_t)snprintf(s + n, sizeof s - n, " | label %u%s%s", pl, nm ? " " : "", nm ? nm : "");
-        if (n >= sizeof s) /* the appends below write at s + n */
-            n = sizeof s - 1;
-    }
-    if (atomic_load(&a->joint_state) == 0) /* accept and train wait for every shape */
-        n += (size_t)snprintf(s + n, sizeof s - n, " | loading %zu/%zu", atomic_load(&a->nprepared), a->ses.ns);
-    if (n >= sizeof s)
-        n = sizeof s - 1;
+    size_t n = status_state(v, a, w, 0, s, sizeof s);
     /* the right end: the running job, or the next useful keys for where the user is. Where the two do not
-     * fit, the keys lose hints down to "? help", then the state is cut (and says so); a job's stays whole */
+     * fit, the state goes terse, the keys lose hints down to "? help", then the state is cut (and says so);
+     * a job's stays whole */
     char r[128];
     if (job != LB_JOB_NONE)
         snprintf(r, sizeof r, "%s %zu/%zu  c cancels ", job == LB_JOB_TRAIN ? "training" : "segmenting",
@@ -447,7 +456,12 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
         const char *hint = a->ncenters < 2 ? "arrows move the box" :
                            nl < 2 ? "Space accept  A accept all" :
                            !a->doc.model ? "Space accept  m train" :
-                           np ? "n/p review  t take  m retrain" : "s segment the rest  t take  m retrain";
+                           np ? "n/p review  t take  m retrain" :
+                           nl < a->ses.ns ? "s segment the rest  t take  m retrain" : "m retrain  q quit";
+        const char *g1 = strstr(hint, "  ");
+        int h1 = g1 ? (int)(g1 - hint) : (int)strlen(hint);
+        if (wrap_columns(s, n) + 2 + h1 + 9 > w)
+            n = status_state(v, a, w, 1, s, sizeof s);
         /* the state first: the keys drop their last hint until they fit, down to "? help" */
         int sc = wrap_columns(s, n), hl = (int)strlen(hint);
         while (hl > 0 && sc + 2 + hl + 9 > w) {
