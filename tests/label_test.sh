@@ -177,6 +177,10 @@ expect resize-60x20 "[ \$(lines '$T/r1') = 20 ] && [ \$(maxw '$T/r1') -le 60 ] &
 # a message wider than the terminal wraps upwards over the panels' last rows instead of losing its end
 label "$S" '<Resize:60x20>]i' "$T/rm"
 expect message-wraps "[ \$(lines '$T/rm') = 20 ] && [ \$(maxw '$T/rm') -le 60 ] && grep -q '^name label [0-9]*: _ .*Esc$' '$T/rm' && grep -q '^ *cancels)$' '$T/rm'"
+# a message of three rows covers the shape list's last row; the list scrolls so the current shape stays in view
+cp -r "$S" "$T/sq" # a copy: the session keeps its current shape, which the tests below expect
+label "$T/sq" '<Resize:40x12><Home><Tab>]iabcdefghijklmnopqrstuvwxyz01234' "$T/rq"
+expect message-keeps-current "grep -q '^name label [0-9]*:\$' '$T/rq' && grep -q '^│> 2 ' '$T/rq'"
 # the graph's title gives way from its end, a whole word at a time, and never splits a glyph
 expect graph-title-narrow "head -1 '$T/r1' | grep -Eq '^┌─ ρ≥[^ ]+ δ≥[^ ]+ ( (joint|shape)( graph)?( log)?( [0-9]+ pts)? )?─' && head -1 '$T/r1' | iconv -f UTF-8 -t UTF-8 >/dev/null"
 label "$S" '<Resize:200x60>' "$T/r2"

@@ -252,7 +252,8 @@ static void fit_name(const lb_view *v, const char *stem, int cols, char *out, si
     snprintf(out, cap, "%.*s%s%s", (int)hb, stem, v->utf8 ? "\xe2\x80\xa6" : "~", stem + len - tb);
 }
 
-static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w)
+/* hidden: how many of its last rows a long message covers this frame; the current shape stays above them */
+static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w, int hidden)
 {
     char title[64];
     size_t nl = 0;
@@ -266,7 +267,8 @@ static void draw_list(lb_view *v, lb_app *a, int y, int x, int h, int w)
     /* the name column takes the width the counts and states leave: "> " name " " 9 faces " " "predicted" */
     int nw = w - 2 - 2 - 1 - 9 - 1 - 9;
     nw = nw < 10 ? 10 : nw > 60 ? 60 : nw;
-    size_t first = a->doc.cur >= (size_t)rows ? a->doc.cur - (size_t)rows + 1 : 0;
+    int seen = rows - hidden > 1 ? rows - hidden : 1;
+    size_t first = a->doc.cur >= (size_t)seen ? a->doc.cur - (size_t)seen + 1 : 0;
     for (int r = 0; r < rows && first + (size_t)r < a->ses.ns; r++) {
         size_t i = first + (size_t)r;
         lb_state s = lb_app_state(a, i);
@@ -565,9 +567,6 @@ void lb_view_draw(lb_view *v, lb_app *a)
     int body = H - 2, lw = W * 9 / 20 < 30 ? 30 : W * 9 / 20, gh = body * 3 / 5;
     if (lw > W - 12)
         lw = W - 12;
-    draw_graph(v, a, 0, 0, gh, lw);
-    draw_list(v, a, gh, 0, body - gh, lw);
-    draw_preview(v, a, 0, lw, body, W - lw);
     char line[200];
     const char *msg = a->message;
     if (v->naming) {
@@ -579,6 +578,9 @@ void lb_view_draw(lb_view *v, lb_app *a)
      * messages sit over its panes) rather than lose its end; the next frame gives the rows back */
     wrap_row mr[3];
     int all = (int)wrap_rows(msg, W, -1, mr, 3), nm = all > 3 ? 3 : all < 1 ? 1 : all;
+    draw_graph(v, a, 0, 0, gh, lw);
+    draw_list(v, a, gh, 0, body - gh, lw, nm - 2 > 0 ? nm - 2 : 0); /* rows body-1 .. are the frame's, then ours */
+    draw_preview(v, a, 0, lw, body, W - lw);
     for (int r = 0; r < nm; r++) {
         move(H - 1 - nm + r, 0);
         clrtoeol();
