@@ -12,7 +12,8 @@
 #include "io/read_file.h"
 #include "io/mesh_load.h"
 
-#define CACHE_VERSION 3u /* 3: meshes METIS left over half empty are partitioned again by triangle count */
+#define CACHE_VERSION 4u /* 3: meshes METIS left over half empty are partitioned again by triangle count;
+                          * 4: the features unweighted, the key without the weights and representative */
 
 uint64_t ps_prep_key(const char *path, const ps_seg_params *p, ps_error *err)
 {
@@ -22,11 +23,12 @@ uint64_t ps_prep_key(const char *path, const ps_seg_params *p, ps_error *err)
         return 0;
     uint64_t h = ps_fnv1a64(PS_FNV1A_INIT, buf, len);
     free(buf);
-    /* every parameter that changes tri_feat or the patches (threads never do) */
-    uint64_t u[6] = {CACHE_VERSION, p->patches, (uint64_t)p->rep, (uint64_t)p->feat.sdf_rays,
-                     (uint64_t)p->feat.agd_sources, (uint64_t)ps_n_descriptors};
+    /* every parameter that changes the unweighted features or the patches (threads never do): the weights
+     * and the patch representative are applied on loading, so the workstation can change them and reuse
+     * the entry */
+    uint64_t u[5] = {CACHE_VERSION, p->patches, (uint64_t)p->feat.sdf_rays, (uint64_t)p->feat.agd_sources,
+                     (uint64_t)ps_n_descriptors};
     h = ps_fnv1a64(h, u, sizeof u);
-    h = ps_fnv1a64(h, p->weight, sizeof p->weight);
     h = ps_fnv1a64(h, &p->feat.sdf_cone_deg, sizeof p->feat.sdf_cone_deg);
     h = ps_fnv1a64(h, &p->feat.sdf_clip, sizeof p->feat.sdf_clip);
     if (p->feat.gc_scale > 0) /* keys of shapes prepared without it stay as they were */
@@ -131,6 +133,12 @@ size_t ps_prep_cache_patches(const char *dir, uint64_t key)
 int ps_prepare_cached_key(const char *path, const ps_seg_params *p, const char *dir, uint64_t key, ps_prepared *out,
                           int *hit, ps_error *err)
 {
+    return ps_prepare_cached_unweighted(path, p, dir, key, out, hit, NULL, err);
+}
+
+int ps_prepare_cached_unweighted(const char *path, const ps_seg_params *p, const char *dir, uint64_t key,
+                                 ps_prepared *out, int *hit, double **unweighted, ps_error *err)
+{
     memset(out, 0, sizeof *out);
     *hit = 0;
     char file[4096];
@@ -142,20 +150,52 @@ int ps_prepare_cached_key(const char *path, const ps_seg_params *p, const char *
     if ((rc = ps_shape_from_mesh(&m, &out->shape, err)))
         return rc;
     size_t nt = out->shape.mesh.nt, dim = ps_n_descriptors, np = 0;
-    double *tf = NULL;
+    double *tf = NULL, *unw = NULL;
     uint32_t *patch = NULL;
+    int unit = 1; /* the weights as ps_prepare_shape applies them (one product each): bit for bit its result */
+    for (size_t d = 0; d < dim; d++)
+        unit &= p->weight[d] == 1;
     if (read_entry(file, key, nt, dim, &tf, &patch, &np) == 0) {
+        *hit = 1;
         out->tri_feat = tf;
+        if (unweighted && !(unw = malloc((nt * dim + 1) * sizeof *unw))) {
+            free(patch);
+            ps_prepared_free(out);
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        }
+        if (unw)
+            memcpy(unw, tf, nt * dim * sizeof *unw);
+        for (size_t t = 0; !unit && t < nt; t++)
+            for (size_t d = 0; d < dim; d++)
+                tf[t * dim + d] *= p->weight[d];
         if ((rc = ps_patch_graph_from_patches(&out->shape, tf, dim, patch, np, p->rep, &out->pg, err))) {
+            free(unw);
             ps_prepared_free(out);
             return rc;
         }
-        *hit = 1;
-        return PS_OK;
+    } else {
+        ps_seg_params one = *p; /* the entry holds the features unweighted */
+        for (size_t d = 0; d < dim; d++)
+            one.weight[d] = 1;
+        if ((rc = ps_prepare_shape(&one, out, err))) /* the same steps as ps_prepare, on the shape loaded above */
+            return rc;
+        write_entry(file, key, out, dim);
+        if ((unweighted || !unit) && !(unw = malloc((nt * dim + 1) * sizeof *unw))) {
+            ps_prepared_free(out);
+            return ps_fail(err, PS_EFAIL, "out of memory");
+        }
+        if (unw)
+            memcpy(unw, out->tri_feat, nt * dim * sizeof *unw);
+        if (!unit && (rc = ps_prepared_reweight(out, unw, p->weight, p->rep, err))) {
+            free(unw);
+            ps_prepared_free(out);
+            return rc;
+        }
     }
-    if ((rc = ps_prepare_shape(p, out, err))) /* the same steps as ps_prepare, on the shape loaded above */
-        return rc;
-    write_entry(file, key, out, dim);
+    if (unweighted)
+        *unweighted = unw;
+    else
+        free(unw);
     return PS_OK;
 }
 

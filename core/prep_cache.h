@@ -1,6 +1,8 @@
 /* prep_cache.h — prepared shapes cached on disk by content: the key hashes the mesh file's bytes and every
- * parameter the features and patches depend on, so an edited mesh or a changed setting never reuses a
- * stale entry, and a reopened category skips features and METIS. Entries carry their own checksum. */
+ * parameter the unweighted features and the patches depend on, so an edited mesh or a changed setting never
+ * reuses a stale entry, and a reopened category skips features and METIS. The descriptor weights and the
+ * patch representative are applied on loading (one entry serves every weighting). Entries carry their own
+ * checksum. */
 #ifndef PS_PREP_CACHE_H
 #define PS_PREP_CACHE_H
 
@@ -18,6 +20,11 @@ int ps_prepare_cached(const char *path, const ps_seg_params *p, const char *dir,
 /* The same with the key already known (ps_prep_key of this path and p). */
 int ps_prepare_cached_key(const char *path, const ps_seg_params *p, const char *dir, uint64_t key, ps_prepared *out,
                           int *hit, ps_error *err);
+
+/* The same, also handing back the face features before the weights (*unweighted, nt * ps_n_descriptors,
+ * the caller frees), from which ps_prepared_reweight gives the shape any other weighting. */
+int ps_prepare_cached_unweighted(const char *path, const ps_seg_params *p, const char *dir, uint64_t key,
+                                 ps_prepared *out, int *hit, double **unweighted, ps_error *err);
 
 /* The patch count of a valid-looking cached entry, or 0 when there is none (reads the header only). */
 size_t ps_prep_cache_patches(const char *dir, uint64_t key);

@@ -20,6 +20,20 @@ void ps_prepared_free(ps_prepared *s)
     memset(s, 0, sizeof *s);
 }
 
+int ps_prepared_reweight(ps_prepared *s, const double *unweighted, const double *w, ps_patch_rep rep, ps_error *err)
+{
+    size_t nt = s->shape.mesh.nt, nd = ps_n_descriptors, np = s->pg.np;
+    for (size_t t = 0; t < nt; t++)
+        for (size_t d = 0; d < nd; d++)
+            s->tri_feat[t * nd + d] = unweighted[t * nd + d] * w[d];
+    uint32_t *patch = malloc((nt + 1) * sizeof *patch);
+    if (!patch)
+        return ps_fail(err, PS_EFAIL, "out of memory");
+    memcpy(patch, s->pg.patch, nt * sizeof *patch);
+    ps_patch_graph_free(&s->pg);
+    return ps_patch_graph_from_patches(&s->shape, s->tri_feat, nd, patch, np, rep, &s->pg, err); /* owns patch */
+}
+
 int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_error *err)
 {
     memset(out, 0, sizeof *out);

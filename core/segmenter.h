@@ -72,6 +72,10 @@ int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_err
 /* The features and patch graph of out->shape, already built (the rest of out zeroed); frees out on failure. */
 int ps_prepare_shape(const ps_seg_params *p, ps_prepared *out, ps_error *err);
 void ps_prepared_free(ps_prepared *s);
+/* s's face features become what preparing it with weights w would have made (one product from the
+ * unweighted ones, as ps_prepare_shape does), and its patch graph is rebuilt from them with representative
+ * rep on the same patches (the over-segmentation does not depend on the descriptors). */
+int ps_prepared_reweight(ps_prepared *s, const double *unweighted, const double *w, ps_patch_rep rep, ps_error *err);
 
 /* The joint decision graph over the patches of ns shapes (rows in shape order; shape i's patches start at
  * offset[i], offset[ns] = total). */

@@ -221,6 +221,28 @@ printf '%s' '<S-Left><S-Down><S-Down><S-Down><Space><Space><Space>ms' >"$T/keys"
 "$P" -q label "$T/cat" $ENGINE --session "$T/s80" --headless 80x24 --keys "$T/keys" --dump-screen "$T/h8"
 expect status-80-model "tail -1 '$T/h8' | grep -q '| model  *n/p review  .*? help\$'"
 
+# --- descriptor weights (keys 1-5): graphs rebuilt from the cached features, undoable, what training uses --
+cp -r "$S" "$T/sw"
+nprep0=$(ls "$T/sw/cache" | grep -c '\.prep$')
+label "$T/sw" '' "$T/w0"
+label "$T/sw" '1' "$T/w1"
+expect weights-key "grep -q '^param weight-agd 1\$' '$T/sw/session.txt' && grep -q 'weights 1 1 0.15 0.25 0 mean\$' '$T/sw/history.log' && grep -q 'weights AGD 1 SDF 1 GC 0.15' '$T/w1' && grep -q 'model has other' '$T/w1'"
+expect weights-no-features "[ \$(ls '$T/sw/cache' | grep -c '\\.prep\$') = $nprep0 ]"
+expect weights-new-graph "! cmp -s <(head -14 '$T/w0') <(head -14 '$T/w1')"
+label "$T/sw" '' "$T/w1b" # reopened at that weighting: the same graph and preview (the dots were once stale)
+expect weights-as-reopened "cmp -s <(head -14 '$T/w1') <(head -14 '$T/w1b')"
+label "$T/sw" 's' "$T/w2"
+expect weights-model-refused "grep -q 'trained with other descriptor weights' '$T/w2' && ! grep -q ' segment\$' <(tail -1 '$T/sw/history.log')"
+label "$T/sw" '1u' "$T/w3" # back to 0.3 and undone: AGD 1 and its graph again
+expect weights-undo "grep -q '^param weight-agd 1\$' '$T/sw/session.txt' && grep -q '^undo (' '$T/w3' && cmp -s <(head -14 '$T/w1') <(head -14 '$T/w3')"
+label "$T/sw" '1' "$T/w5"
+expect weights-step-wraps "grep -q '^param weight-agd 0.2999' '$T/sw/session.txt'"
+# the representative and the other three, each its own step; training and train --session agree on them
+label "$T/sw" '5432<S-Left><S-Down><S-Down><Space><Space><Space>m' "$T/w4"
+expect weights-all-keys "grep -q '^param rep 0\$' '$T/sw/session.txt' && grep -q '^param weight-gc 1\$' '$T/sw/session.txt' && grep -q '^param weight-aniso 1\$' '$T/sw/session.txt' && grep -q '^param weight-tube 0.29999' '$T/sw/session.txt'"
+"$P" -q train --session "$T/sw" -o "$T/mw.psm"
+expect weights-train-session "cmp -s '$T/mw.psm' '$T/sw/model.psm' && ! cmp -s '$T/mw.psm' '$S/model.psm'"
+
 # --- per-shape graphs, PNG export ------------------------------------------------------------------------
 fresh; label "$U" 'g<Space><S-Down><Space>' "$T/dp" "$T/cat" $ENGINE
 expect per-shape-mode "grep -q 'shape graph' '$T/dp' && grep -q '^mode per-shape' '$U/session.txt' && grep -q '2/6 labeled' '$T/dp'"

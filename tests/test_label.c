@@ -219,6 +219,27 @@ static void prep_cache_equals_fresh(void)
     CHECK_OK(ps_prepare_cached(mesh, &p, dir, &c, &hit, NULL, &e), &e);
     CHECK(hit == 0);
     CHECK(memcmp(a.tri_feat, c.tri_feat, nt * nd * sizeof *a.tri_feat) == 0);
+    CHECK(memcmp(a.tri_feat, b.tri_feat, nt * nd * sizeof *a.tri_feat) == 0); /* written on a miss, weighted */
+    CHECK(memcmp(a.pg.feat, b.pg.feat, a.pg.np * nd * sizeof *a.pg.feat) == 0);
+    ps_prepared_free(&a), ps_prepared_free(&b), ps_prepared_free(&c);
+    /* one entry serves every weighting and representative (the workstation's keys 1-5): the same key, a hit,
+     * and bit for bit what preparing with them gives; the unweighted features reweight to any other */
+    ps_seg_params q = p;
+    q.weight[0] = 1, q.weight[2] = 1, q.weight[3] = 0.01, q.weight[4] = 0.3;
+    q.rep = p.rep == PS_REP_AREA_MEAN ? PS_REP_CLOSEST_TO_MEAN : PS_REP_AREA_MEAN;
+    CHECK(ps_prep_key(mesh, &q, &e) == k1);
+    double *unw = NULL;
+    CHECK_OK(ps_prepare(mesh, &q, &a, &e), &e);
+    CHECK_OK(ps_prepare_cached_unweighted(mesh, &q, dir, k1, &c, &hit, &unw, &e), &e);
+    CHECK(hit == 1 && unw != NULL);
+    CHECK(memcmp(a.tri_feat, c.tri_feat, nt * nd * sizeof *a.tri_feat) == 0);
+    CHECK(a.pg.np == c.pg.np && memcmp(a.pg.feat, c.pg.feat, a.pg.np * nd * sizeof *a.pg.feat) == 0);
+    CHECK_OK(ps_prepare(mesh, &p, &b, &e), &e);
+    CHECK_OK(ps_prepared_reweight(&c, unw, p.weight, p.rep, &e), &e);
+    CHECK(memcmp(b.tri_feat, c.tri_feat, nt * nd * sizeof *b.tri_feat) == 0);
+    CHECK(memcmp(b.pg.feat, c.pg.feat, b.pg.np * nd * sizeof *b.pg.feat) == 0);
+    CHECK(memcmp(b.pg.smooth, c.pg.smooth, b.pg.ne * sizeof *b.pg.smooth) == 0);
+    free(unw);
     ps_prepared_free(&a), ps_prepared_free(&b), ps_prepared_free(&c);
     unlink(entry), unlink(mesh);
     rmdir(dir);

@@ -41,36 +41,12 @@ static int folds_done(void *ctx, int step, size_t changed)
     return 0;
 }
 
-static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err);
-
-/* Reweights prepared shapes: each shape's face features become what preparing it with weights w would have
- * made (one product from the unweighted ones, as there), and its patch graph is rebuilt from them on the same
- * patches (the over-segmentation does not depend on the descriptors). */
+/* Reweights prepared shapes (ps_prepared_reweight of each). */
 static int reweight(ps_prepared *sh, size_t n, double *const *unweighted, const double *w, ps_patch_rep rep,
                     ps_error *err)
 {
-    size_t nd = ps_n_descriptors;
     for (size_t i = 0; i < n; i++) {
-        size_t nt = sh[i].shape.mesh.nt;
-        for (size_t t = 0; t < nt; t++)
-            for (size_t d = 0; d < nd; d++)
-                sh[i].tri_feat[t * nd + d] = unweighted[i][t * nd + d] * w[d];
-    }
-    return rebuild_patches(sh, n, rep, err);
-}
-
-/* each shape's patch features again from its face features, over the same patches */
-static int rebuild_patches(ps_prepared *sh, size_t n, ps_patch_rep rep, ps_error *err)
-{
-    size_t nd = ps_n_descriptors;
-    for (size_t i = 0; i < n; i++) {
-        size_t nt = sh[i].shape.mesh.nt, np = sh[i].pg.np;
-        uint32_t *patch = malloc((nt + 1) * sizeof *patch);
-        if (!patch)
-            return ps_fail(err, PS_EFAIL, "out of memory");
-        memcpy(patch, sh[i].pg.patch, nt * sizeof *patch);
-        ps_patch_graph_free(&sh[i].pg);
-        int rc = ps_patch_graph_from_patches(&sh[i].shape, sh[i].tri_feat, nd, patch, np, rep, &sh[i].pg, err);
+        int rc = ps_prepared_reweight(&sh[i], unweighted[i], w, rep, err);
         if (rc)
             return rc;
     }

@@ -154,6 +154,7 @@ static int handle(loop *L, lb_key k)
         break;
     }
     case 'x': lb_app_toggle_axes(a); break;
+    case '1': case '2': case '3': case '4': case '5': lb_app_weight(a, c - '1'); break;
     case 'u': lb_app_undo(a); break;
     case 18: lb_app_redo(a); break; /* C-r */
     case 'r': lb_app_view(a, 15, 0, 1, 0); break;

@@ -51,8 +51,10 @@ static void prep_range(void *ctx, size_t begin, size_t end, int w)
         ps_error e;
         int hit = 0;
         ps_error_clear(&e);
-        int rc = a->key[i] ? ps_prepare_cached_key(a->ses.path[i], &p, cache, a->key[i], &a->prep[i], &hit, &e)
-                           : ps_prepare_cached(a->ses.path[i], &p, cache, &a->prep[i], &hit, &a->key[i], &e);
+        uint64_t k = a->key[i] ? a->key[i] : ps_prep_key(a->ses.path[i], &p, &e);
+        int rc = k ? ps_prepare_cached_unweighted(a->ses.path[i], &p, cache, k, &a->prep[i], &hit, &a->unw[i], &e)
+                   : e.code;
+        a->key[i] = k;
         if (rc) {
             a->fail[i] = strdup(e.msg);
             atomic_store(&a->ready[i], -1);
@@ -64,6 +66,13 @@ static void prep_range(void *ctx, size_t begin, size_t end, int w)
         }
         atomic_fetch_add(&a->nprepared, 1);
     }
+}
+
+uint64_t lb_graph_key(uint64_t k, const ps_seg_params *p)
+{
+    k = ps_fnv1a64(k, p->weight, sizeof p->weight);
+    uint64_t rep = (uint64_t)p->rep;
+    return ps_fnv1a64(k, &rep, sizeof rep);
 }
 
 /* The decision graph straight from the cache, before any shape is loaded: the content keys name the
@@ -83,7 +92,7 @@ static int early_graph(lb_app *a, const char *cache, const ps_dpc_params *dp)
         m++;
         k = ps_fnv1a64(k, &a->key[i], sizeof a->key[i]);
     }
-    if (!ps_dpc_cache_read(a->goff[m], ps_n_descriptors, dp, k, cache, &a->jdpc))
+    if (!ps_dpc_cache_read(a->goff[m], ps_n_descriptors, dp, lb_graph_key(k, &a->ses.params), cache, &a->jdpc))
         return 0;
     if (!(a->jlabel = malloc((a->goff[m] + 1) * sizeof *a->jlabel))) {
         ps_dpc_free(&a->jdpc);
@@ -140,7 +149,8 @@ static void *worker(void *arg)
         int hit = 0;
         memcpy(a->joint_of, of, a->ses.ns * sizeof *of);
         memcpy(a->goff, a->joint.offset, (m + 1) * sizeof *a->goff);
-        if (ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, jkey, cache, &a->jdpc, &hit, &e))
+        if (ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, lb_graph_key(jkey, &a->ses.params), cache,
+                          &a->jdpc, &hit, &e))
             joint_failed(a, e.msg);
         else if (!(a->jlabel = malloc((a->joint.n + 1) * sizeof *a->jlabel)))
             joint_failed(a, "out of memory");
@@ -179,9 +189,10 @@ int lb_app_open(lb_app *a, const char *dir, char **paths, size_t n, const ps_seg
     a->own_ok = calloc(ns + 1, sizeof *a->own_ok);
     a->job_pred = calloc(ns + 1, sizeof *a->job_pred);
     a->key = calloc(ns + 1, sizeof *a->key), a->fp = calloc(ns + 1, sizeof *a->fp);
+    a->unw = calloc(ns + 1, sizeof *a->unw);
     a->ref = calloc(ns + 1, sizeof *a->ref), a->ref_read = calloc(ns + 1, 1), a->ref_score = NAN;
     a->goff = calloc(ns + 2, sizeof *a->goff);
-    if (!a->goff || !a->key || !a->fp || !a->ref || !a->ref_read || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
+    if (!a->goff || !a->key || !a->unw || !a->fp || !a->ref || !a->ref_read || !a->prep || !a->fail || !a->ready || !a->joint_of || !a->own || !a->own_ok || !a->job_pred) {
         lb_app_close(a);
         return ps_fail(err, PS_EFAIL, "out of memory");
     }
@@ -220,7 +231,7 @@ void lb_app_close(lb_app *a)
     for (size_t i = 0; a->prep && i < a->ses.ns; i++) {
         if (a->ready[i] == 1)
             ps_prepared_free(&a->prep[i]);
-        free(a->fail[i]), free(a->ref ? a->ref[i] : NULL);
+        free(a->fail[i]), free(a->ref ? a->ref[i] : NULL), free(a->unw ? a->unw[i] : NULL);
         if (a->own_ok && a->own_ok[i] == 1)
             ps_dpc_free(&a->own[i]);
     }
@@ -231,7 +242,7 @@ void lb_app_close(lb_app *a)
     clear_stack(a->redo, &a->nredo);
     free(a->undo), free(a->redo);
     free(a->prep), free(a->fail), free((void *)a->ready), free(a->joint_of), free(a->own), free(a->own_ok);
-    free(a->job_pred), free(a->key), free(a->fp), free(a->ref), free(a->ref_read), free(a->jlabel), free(a->olabel), free(a->map), free(a->map0), free(a->face);
+    free(a->job_pred), free(a->key), free(a->unw), free(a->fp), free(a->ref), free(a->ref_read), free(a->jlabel), free(a->olabel), free(a->map), free(a->map0), free(a->face);
     lb_doc_free(&a->doc);
     lb_session_close(&a->ses);
     lb_session_unlock(a->lock_fd);
@@ -494,6 +505,10 @@ int lb_app_take(lb_app *a)
     size_t i = a->doc.cur;
     if (!a->doc.model) {
         lb_note(a, "no model yet: accept shapes and train (m) first");
+        return -1;
+    }
+    if (!lb_app_model_fits(a)) {
+        lb_note(a, "the model was trained with other descriptor weights: m trains with these (or u goes back)");
         return -1;
     }
     if (atomic_load(&a->ready[i]) != 1) {
@@ -836,6 +851,11 @@ static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t
         lb_note(a, "nothing to %s", what);
         return -1;
     }
+    const lb_doc *target = &(*from)[*nfrom - 1];
+    if (!lb_weights_applied(a, target) && atomic_load(&a->joint_state) != 1) {
+        lb_note(a, "wait for the shapes to load before the %s changes the descriptor weights", what);
+        return -1;
+    }
     if (push(to, nto, capto, &a->doc))
         return -1;
     ps_view v = a->doc.view;
@@ -848,6 +868,9 @@ static int swap_doc(lb_app *a, lb_doc **from, size_t *nfrom, lb_doc **to, size_t
         a->pick = -1;
     sync_files(a, &(*to)[*nto - 1]); /* the document just left, kept on the other stack */
     a->box_dirty = 0;
+    ps_error e;
+    if (lb_weights_apply(a, &e)) /* the graphs of the weighting it had */
+        lb_note(a, "%s: %s", what, e.msg);
     lb_app_relabel(a);
     if (a->pick >= (long)a->ncenters)
         a->pick = -1;

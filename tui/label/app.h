@@ -31,6 +31,7 @@ typedef struct lb_app {
     ps_prepared *prep;
     char **fail;            /* ns: why a shape could not be prepared */
     uint64_t *key;          /* ns: content keys (see prep_cache.h) */
+    double **unw;           /* ns: each prepared shape's face features before the weights (keys 1-5 reweight) */
     uint64_t *fp;           /* ns: each prepared mesh's ps_mesh_fingerprint (set before ready is) */
     int changed_noted;      /* the shapes whose mesh changed since they were labelled have been reported */
     atomic_int *ready;      /* ns: 0 pending, 1 ready, -1 failed */
@@ -46,6 +47,7 @@ typedef struct lb_app {
     int worker_started;
     int lock_fd; /* the session's lock (lb_session_lock), held while the workstation is open; -1 none */
     atomic_int stop;
+    unsigned graph_gen;     /* counts rebuilds of the graphs in place (keys 1-5): what drawing caches checks */
     /* per-shape graphs, built on first use */
     ps_dpc *own;
     int *own_ok;
@@ -134,6 +136,13 @@ int lb_app_repeat_label(lb_app *a);
  * draw in full colour (its faces keep their ids, the others' move past every label to ids of the same colour, so they fade, and the
  * cluster's border is drawn); else -1. */
 int64_t lb_app_highlight(const lb_app *a, const uint32_t *face, uint32_t *tl);
+/* Keys 1-5: the next value of one descriptor's weight (0 AGD 0.3 / 1, 1 GC 0.15 / 1, 2 the anisotropy 0.01 /
+ * 0.25 / 1, 3 the tube 0 / 0.3) or (4) the other patch representative. Every shape's patch features and the
+ * decision graphs are rebuilt from the unweighted features (no descriptor is computed again); the boxes start
+ * over. Undoable; saved as the session's weight lines, which training uses. */
+int lb_app_weight(lb_app *a, int which);
+/* 1 when the model was trained with the document's weighting (segmenting needs that). */
+int lb_app_model_fits(const lb_app *a);
 int lb_app_undo(lb_app *a);
 int lb_app_redo(lb_app *a);
 int lb_app_train(lb_app *a);   /* starts the job */

@@ -17,4 +17,12 @@ int lb_begin(lb_app *a);
  * screen; before the next key is read, so a kill loses at most this action). */
 void lb_commit(lb_app *a, const char *what);
 
+/* The decision graph cache's key for shapes whose content keys hash to k under p's weighting (the prepared
+ * shapes' keys leave the weights out: one cache entry serves every weighting). */
+uint64_t lb_graph_key(uint64_t k, const ps_seg_params *p);
+/* 1 when the prepared shapes and graphs are d's weighting. */
+int lb_weights_applied(const lb_app *a, const lb_doc *d);
+/* Makes the prepared shapes and graphs the document's weighting (nothing when they are already). */
+int lb_weights_apply(lb_app *a, ps_error *e);
+
 #endif

@@ -117,6 +117,10 @@ int lb_app_segment(lb_app *a)
         lb_note(a, "no model yet: accept shapes and train (m) first");
         return -1;
     }
+    if (!lb_app_model_fits(a)) {
+        lb_note(a, "the model was trained with other descriptor weights: m trains with these (or u goes back)");
+        return -1;
+    }
     size_t n = 0;
     for (size_t i = 0; i < a->ses.ns; i++)
         n += !a->doc.lab[i] && a->ready[i] == 1;

@@ -65,6 +65,10 @@ typedef struct lb_doc {
     lb_blob **pred;    /* ns predictions or NULL */
     lb_modelref *model;
     ps_view view;
+    /* the descriptor weights and patch representative the graphs are built with (keys 1-5): the session's
+     * `param weight-*` and `param rep` lines, kept here so undo restores them */
+    double weight[PS_N_DESCRIPTORS];
+    ps_patch_rep rep;
 } lb_doc;
 
 /* Sets shape i's clusters labelled by hand to *r (copied; r->n == 0 clears). -1 when out of memory. */

@@ -238,8 +238,11 @@ int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
         return err->code;
     FILE *f = a.f;
     fprintf(f, "%s\n", SESSION_MAGIC);
+    ps_seg_params sp = s->params; /* the weighting is the document's (undo restores it) */
+    memcpy(sp.weight, d->weight, sizeof sp.weight);
+    sp.rep = d->rep;
     for (size_t i = 0; i < sizeof params / sizeof params[0]; i++)
-        put_param(f, &s->params, &params[i]);
+        put_param(f, &sp, &params[i]);
     fprintf(f, "mode %s\nmatch %s\naxes %s\ncurrent %zu\nbox %.17g %.17g\nview %.17g %.17g %.17g\n",
             d->per_shape ? "per-shape" : "joint", d->match_means ? "means" : "vote", d->log_axes ? "log" : "linear",
             d->cur, d->joint.rho0,
@@ -595,6 +598,8 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
             lb_session_close(s);
             return rc;
         }
+        memcpy(d->weight, s->params.weight, sizeof d->weight);
+        d->rep = s->params.rep;
         *resumed = 1;
         return PS_OK;
     }
@@ -616,6 +621,8 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
     }
     make_stems(s);
     s->params = *params;
+    memcpy(d->weight, s->params.weight, sizeof d->weight);
+    d->rep = s->params.rep;
     s->next_serial = 1;
     return lb_session_save(s, d, err);
 }
@@ -741,8 +748,11 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
                 P[at * K + l] /= sum;
         }
     }
+    ps_seg_params tp = s->params; /* the weighting the shapes were prepared with: the document's */
+    memcpy(tp.weight, d->weight, sizeof tp.weight);
+    tp.rep = d->rep;
     if (!(rc = ps_joint_rows(sub_, m, &j, err)))
-        rc = ps_train(sub_, &j, labels, P, K, &s->params, progress, pctx, out, err);
+        rc = ps_train(sub_, &j, labels, P, K, &tp, progress, pctx, out, err);
     if (rc == PS_OK && out->params.tune_folds) {
         /* the clean-up as new shapes need it, tuned against the painted references where there are some and
          * the labels training ended with elsewhere */

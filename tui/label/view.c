@@ -23,6 +23,7 @@ const char lb_view_keys_help[] =
     "  ,  .  N  ;        own graph: its label by hand (prev / next / new / last)\n"
     "  i                 name the picked label (type, Enter; models keep it)\n"
     "  x                 linear / log axes\n"
+    "  1 2 3 4  5        weights: AGD GC aniso tube (next) / patch mean, closest\n"
     "  u  C-r            undo / redo (every action)\n"
     "  r R e E + - 0     rotate, tilt, zoom, reset the preview\n"
     "  w  W              write the preview / a 2x2 sheet to PNG\n"
@@ -167,7 +168,7 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
     const ps_dpc *d = g.dpc;
     int W = 2 * pw, H = 4 * ph;
     /* dot positions change only with the graph, the axes or the panel size, not with the box */
-    if (v->pos_dpc != d || v->pos_n != d->n || v->pos_log != a->doc.log_axes || v->pos_w != W || v->pos_h != H) {
+    if (v->pos_dpc != d || v->pos_gen != a->graph_gen || v->pos_n != d->n || v->pos_log != a->doc.log_axes || v->pos_w != W || v->pos_h != H) {
         free(v->pos);
         v->pos_dpc = NULL;
         if (!(v->pos = malloc((2 * d->n + 1) * sizeof *v->pos)))
@@ -176,7 +177,7 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
             double u = lb_axis(a, d->rho[i], rlo, rhi), t = lb_axis(a, d->delta[i], dlo, dhi);
             v->pos[2 * i] = (int)lround(u * (W - 1)), v->pos[2 * i + 1] = (int)lround((1 - t) * (H - 1));
         }
-        v->pos_dpc = d, v->pos_n = d->n, v->pos_log = a->doc.log_axes, v->pos_w = W, v->pos_h = H;
+        v->pos_dpc = d, v->pos_gen = a->graph_gen, v->pos_n = d->n, v->pos_log = a->doc.log_axes, v->pos_w = W, v->pos_h = H;
     }
     for (size_t i = 0; i < d->n; i++) {
         int c = g.label && a->ncenters ? (int)(g.label[i] % PS_PALETTE_SIZE) : LB_BRAILLE_COLOURS - 1;
@@ -457,7 +458,7 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
             nl += (size_t)lb_app_labeled(a, i), np += a->doc.pred[i] != NULL;
         const char *hint = a->ncenters < 2 ? "arrows move the box" :
                            nl < 2 ? "Space accept  A accept all" :
-                           !a->doc.model ? "Space accept  m train" :
+                           !a->doc.model || !lb_app_model_fits(a) ? "Space accept  m train" :
                            np ? "n/p review  t take  m retrain" :
                            nl < a->ses.ns ? "s segment the rest  t take  m retrain" : "m retrain  q quit";
         const char *g1 = strstr(hint, "  ");

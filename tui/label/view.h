@@ -26,6 +26,7 @@ typedef struct lb_view {
     int *pair_of;    /* (fg * 256 + bg) -> pair, 0 = none */
     int *pos;        /* 2n dot positions of the graph's points, for: */
     const ps_dpc *pos_dpc;
+    unsigned pos_gen; /* the app's graph_gen they were computed at */
     size_t pos_n;
     int pos_log, pos_w, pos_h;
 } lb_view;
