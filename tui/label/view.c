@@ -225,8 +225,21 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
     if (cols + 2 < w)
         mvaddstr(y + h - 1, x + w - 1 - cols, ax);
     n = snprintf(ax, sizeof ax, v->utf8 ? " \xce\xb4 \xe2\x86\x91 %.3g " : " delta ^ %.3g ", dhi);
-    if ((v->utf8 ? n - 3 : n) + cols + 4 < w)
+    int dcols = v->utf8 ? n - 3 : n;
+    if (dcols + cols + 4 < w)
         mvaddstr(y + h - 1, x + 1, ax);
+    else
+        dcols = 0;
+    /* between them, where there is room, the weighting the graph is built with (keys 1-5 change it) */
+    const double *wt = a->doc.weight;
+    const char *rep = a->doc.rep == PS_REP_AREA_MEAN ? "mean" : "closest";
+    char wl[96];
+    int room = w - 2 - dcols - cols - 2;
+    n = snprintf(wl, sizeof wl, " weights %.3g %.3g %.3g %.3g %.3g %s ", wt[0], wt[1], wt[2], wt[3], wt[4], rep);
+    if (n > room)
+        n = snprintf(wl, sizeof wl, " w %.3g %.3g %.3g %.3g %.3g %c ", wt[0], wt[1], wt[2], wt[3], wt[4], rep[0]);
+    if (n <= room)
+        mvaddstr(y + h - 1, x + 1 + dcols + (room - n) / 2 + 1, wl);
 }
 
 static const char *state_name(lb_state s)
