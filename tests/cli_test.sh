@@ -478,6 +478,15 @@ check bench-pick-preview 0 "merge-flat" -- "$P" bench category "$T/cat5" --try-w
 python3 -c 'import json, sys; json.load(open(sys.argv[1]))' "$T/b.json" &&
     grep -q '"merge_flat_degrees"' "$T/b.json" && grep -q '"weights"' "$T/b.json" && grep -q "kept" "$T/out" &&
     echo "ok   bench-pick-json" || { echo "FAIL bench-pick-json"; fails=$((fails + 1)); }
+# in a terminal narrower than the table (COLUMNS, as a terminal sets it) the table narrows: the same scores,
+# the counts and seconds in a note, every line within 80 columns; a pipe keeps the wide table
+cp "$T/out" "$T/bwide"
+COLUMNS=80 "$P" bench category "$T/cat5" --try-weights 0.3,1,0.15/1,1,1:closest --pick-variant preview \
+    --try-merge-flat 0,4 --json "$T/b80.json" --patches 200 >"$T/bnarrow" 2>/dev/null
+[ "$(wc -L <"$T/bnarrow")" -le 80 ] && [ "$(wc -L <"$T/bwide")" -gt 80 ] && ! head -1 "$T/bnarrow" | grep -q seconds &&
+    head -1 "$T/bwide" | grep -q seconds && grep -q '^ *[0-9]* labels, [0-9]* box moves, preview ' "$T/bnarrow" &&
+    [ "$(awk 'NR==2 {print $1,$2,$3,$6,$7,$8,$9,$10}' "$T/bnarrow")" = "$(awk 'NR==2 {print $1,$2,$3,$6,$7,$8,$9,$10}' "$T/bwide")" ] &&
+    echo "ok   bench-narrow-table" || { echo "FAIL bench-narrow-table"; fails=$((fails + 1)); }
 check bench-bad-pick 2 "--pick-variant: expected trained or preview" -- "$P" bench category "$T/cat5" --pick-variant best
 # Ctrl-C during a command: it ends by the signal (130) and leaves no temporary file behind
 timeout --preserve-status -s INT 0.7 "$P" -q bench category "$T/cat5" --out "$T/intr" --json "$T/intr.json" >/dev/null 2>&1

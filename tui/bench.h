@@ -100,13 +100,17 @@ int bench_finish_variant(const ps_prepared *sh, const bench_human *hum, int n, i
                          const ps_globals *g, const variant_state *vs, result *r, uint32_t **fl_out, double *intent,
                          ps_error *err);
 
-/* The table's header line, one category's row (and its notes on what the user kept), on out. */
-void bench_report_header(FILE *out);
+/* The table's header line, one category's row (and its notes on what the user kept), on out. width: the
+ * terminal's (wrap_width), 0 for a pipe or file; a terminal narrower than the table gets a narrow one,
+ * whose rows give their label count, box moves, preview score and seconds in a note, and whose notes wrap. */
+int bench_report_narrow(int width);
+void bench_report_header(FILE *out, int width);
 void bench_report_row(FILE *out, const result *r, const bench_opts *o, const double (*wlist)[PS_N_DESCRIPTORS],
-                      const ps_patch_rep *wrep, size_t nw);
+                      const ps_patch_rep *wrep, size_t nw, int width);
 /* The mean row over res[nres], and with json (a path, or NULL) the whole table as JSON, written atomically.
  * Errors: the JSON file's. */
 int bench_report_mean(FILE *out, const result *res, size_t nres, const char *json, const bench_opts *o,
-                      const ps_seg_params *base, const double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, ps_error *err);
+                      const ps_seg_params *base, const double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw,
+                      int width, ps_error *err);
 
 #endif

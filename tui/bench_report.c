@@ -3,9 +3,38 @@
 #include "bench.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 
 #include "../core/atomic_file.h"
+#include "wrap.h"
+
+/* The wide table's width; a terminal narrower than it gets the narrow one (bench_report_narrow). */
+enum { WIDE_COLUMNS = 120 };
+
+int bench_report_narrow(int width)
+{
+    return width > 0 && width < WIDE_COLUMNS;
+}
+
+/* One note under a row, wrapped to width (0: as it is) under its own indent. */
+static void note(FILE *out, int width, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void note(FILE *out, int width, const char *fmt, ...)
+{
+    char line[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    wrap_row rows[16];
+    size_t n = bench_report_narrow(width) ? wrap_rows(line, width, -1, rows, 16) : 0;
+    if (!n || n > 16) {
+        fprintf(out, "%s\n", line);
+        return;
+    }
+    for (size_t i = 0; i < n; i++)
+        fprintf(out, "%*s%.*s\n", rows[i].indent, "", rows[i].len, line + rows[i].start);
+}
 
 const char *const train_final_name[] = {"labels", "model", "review", "accepted", "best"};
 
@@ -34,61 +63,78 @@ static void cell(FILE *out, double x, int width, int prec)
     isfinite(x) ? fprintf(out, " %*.*f", width, prec, x) : fprintf(out, " %*s", width, "-");
 }
 
-void bench_report_header(FILE *out)
+void bench_report_header(FILE *out, int width)
 {
-    fprintf(out, "%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test", "paper-tr",
-           "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");
+    if (bench_report_narrow(width)) /* the counts and seconds go to each row's notes */
+        fprintf(out, "%-9s %6s %6s %8s %8s %6s %6s %6s %6s %6s\n", "category", "train", "test", "paper-tr", "paper-te", "CD",
+                "HD", "GCE", "acc", "segs");
+    else
+        fprintf(out, "%-10s %6s %6s %8s %8s %8s %8s %6s %6s %6s %6s %6s %6s %7s\n", "category", "train", "test",
+                "paper-tr", "paper-te", "CD", "HD", "GCE", "acc", "segs", "labels", "moves", "prev", "seconds");
 }
 
 void bench_report_row(FILE *out, const result *r, const bench_opts *o, const double (*wlist)[PS_N_DESCRIPTORS],
-                      const ps_patch_rep *wrep, size_t nw)
+                      const ps_patch_rep *wrep, size_t nw, int width)
 {
     double tt = r->t_prep + r->t_user + r->t_train + r->t_seg;
-    fprintf(out, "%-10s", r->c->name);
+    int narrow = bench_report_narrow(width), cw = narrow ? 6 : 8;
+    fprintf(out, narrow ? "%-9s" : "%-10s", r->c->name);
     cell(out, r->tr.ri / r->tr.n, 6, 3), cell(out, r->te.ri / r->te.n, 6, 3), cell(out, r->c->paper_train, 8, 3);
-    cell(out, r->c->paper_test, 8, 3), cell(out, r->te.ncd ? r->te.cd / r->te.ncd : NAN, 8, 3);
-    cell(out, r->te.hd / r->te.n, 8, 3);
+    cell(out, r->c->paper_test, 8, 3), cell(out, r->te.ncd ? r->te.cd / r->te.ncd : NAN, cw, 3);
+    cell(out, r->te.hd / r->te.n, cw, 3);
     cell(out, r->te.gce / r->te.n, 6, 3), cell(out, r->te.acc / r->te.n, 6, 3), cell(out, r->te.segs / r->te.n, 6, 1);
-    fprintf(out, " %6zu %6d", r->labels, r->moves);
-    cell(out, r->preview, 6, 3), cell(out, tt, 7, 1);
+    if (!narrow) {
+        fprintf(out, " %6zu %6d", r->labels, r->moves);
+        cell(out, r->preview, 6, 3), cell(out, tt, 7, 1);
+    }
     fputc('\n', out);
+    if (narrow) {
+        char pv[32] = "-";
+        if (isfinite(r->preview))
+            snprintf(pv, sizeof pv, "%.3f", r->preview);
+        note(out, width, "%-10s %zu labels, %d box moves, preview %s, %.1f s", "", r->labels, r->moves, pv, tt);
+    }
     if (nw > 1)
-        fprintf(out, "%-10s weights %g,%g,%g,%g,%g%s kept\n", "", wlist[r->variant][0], wlist[r->variant][1],
-               wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
-               wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
+        note(out, width, "%-10s weights %g,%g,%g,%g,%g%s kept", "", wlist[r->variant][0], wlist[r->variant][1],
+             wlist[r->variant][2], wlist[r->variant][3], wlist[r->variant][4],
+             wrep[r->variant] == PS_REP_AREA_MEAN ? ":mean" : ":closest");
     if (o->nflat)
-        fprintf(out, "%-10s merge-flat %g degrees kept\n", "", r->merge_flat * 180 / M_PI);
+        note(out, width, "%-10s merge-flat %g degrees kept", "", r->merge_flat * 180 / M_PI);
     if (r->tuned)
-        fprintf(out, "%-10s clean-up: min-segment %g, merge-flat %g degrees, crease split %g degrees%s kept\n", "",
-               r->min_segment, r->merge_flat * 180 / M_PI, r->split_crease * 180 / M_PI,
-               o->tune_join ? (r->joined ? ", joins" : ", no join") : "");
+        note(out, width, "%-10s clean-up: min-segment %g, merge-flat %g degrees, crease split %g degrees%s kept", "",
+             r->min_segment, r->merge_flat * 180 / M_PI, r->split_crease * 180 / M_PI,
+             o->tune_join ? (r->joined ? ", joins" : ", no join") : "");
     if (r->tuned && o->tune_smooth)
-        fprintf(out, "%-10s           face-level smoothness %g kept\n", "", r->face_gamma);
+        note(out, width, "%-10s           face-level smoothness %g kept", "", r->face_gamma);
     if (r->tuned && o->tune_price)
-        fprintf(out, "%-10s           segment price %g kept\n", "", r->seg_price);
+        note(out, width, "%-10s           segment price %g kept", "", r->seg_price);
     if (r->tuned && o->tune_join && r->joined)
-        fprintf(out, "%-10s           %zu of %zu labels joined into others\n", "", r->joined, r->labels);
+        note(out, width, "%-10s           %zu of %zu labels joined into others", "", r->joined, r->labels);
     if (o->nrates)
-        fprintf(out, "%-10s neighbour rate %g %% kept\n", "", r->rate * 100);
-    if (o->train_final != TRAIN_FINAL_LABELS)
-        fprintf(out, "%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them%s", "",
-               r->reviewed, r->ntrain, r->accepted, o->train_final == TRAIN_FINAL_BEST ? "," : "\n");
+        note(out, width, "%-10s neighbour rate %g %% kept", "", r->rate * 100);
     if (o->train_final == TRAIN_FINAL_BEST)
-        fprintf(out, " %d as trained with the model's clean-up\n", r->cleaned);
+        note(out, width, "%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them, "
+             "%d as trained with the model's clean-up", "", r->reviewed, r->ntrain, r->accepted, r->cleaned);
+    else if (o->train_final != TRAIN_FINAL_LABELS)
+        note(out, width, "%-10s %d of %d training shapes end as the model segments them, %d as the user accepted them",
+             "", r->reviewed, r->ntrain, r->accepted);
     fflush(out);
 }
 
 int bench_report_mean(FILE *out, const result *res, size_t nres, const char *json, const bench_opts *o,
-                      const ps_seg_params *base, const double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw, ps_error *err)
+                      const ps_seg_params *base, const double (*wlist)[PS_N_DESCRIPTORS], const ps_patch_rep *wrep, size_t nw,
+                      int width, ps_error *err)
 {
     double mtr = 0, mte = 0, ptr = 0, pte = 0;
     for (size_t i = 0; i < nres; i++) {
         mtr += res[i].tr.ri / res[i].tr.n / nres, mte += res[i].te.ri / res[i].te.n / nres;
         ptr += res[i].c->paper_train / nres, pte += res[i].c->paper_test / nres;
     }
-    fprintf(out, "%-10s", "mean");
+    int narrow = bench_report_narrow(width);
+    fprintf(out, narrow ? "%-9s" : "%-10s", "mean");
     cell(out, mtr, 6, 3), cell(out, mte, 6, 3), cell(out, ptr, 8, 3), cell(out, pte, 8, 3);
-    fprintf(out, "   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", nres);
+    fprintf(out, narrow ? "\n%-9s (%zu categories; 1-RI, lower is better; test columns CD..acc)\n"
+                        : "%s   (%zu categories; 1-RI, lower is better; test columns CD..acc)\n", "", nres);
     if (json) {
         fflush(out); /* the table before the JSON where both go to stdout */
         ps_afile af;

@@ -5,6 +5,7 @@
 #include "cli.h"
 #include "fsutil.h"
 #include "seg_output.h"
+#include "wrap.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -749,7 +750,8 @@ static int bench_list(const bench_layout *L, const psb_category *list, size_t nl
     ps_error err;
     ps_error_clear(&err);
     size_t nres = 0;
-    bench_report_header(g->out);
+    int width = wrap_width(g->out);
+    bench_report_header(g->out, width);
     for (size_t c = 0; c < nlist; c++) {
         if (only) {
             const char *q = strstr(only, list[c].name);
@@ -771,13 +773,14 @@ static int bench_list(const bench_layout *L, const psb_category *list, size_t nl
         if (r->nids < 4)
             continue;
         nres++;
-        bench_report_row(g->out, r, &o, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw);
+        bench_report_row(g->out, r, &o, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw, width);
     }
     if (!nres) {
         cli_error("%s: no category found (expected at least 4 meshes %s/<id>.off)", root, L->coseg ? "shapes" : "data/off");
         return EXIT_INPUT;
     }
-    if (bench_report_mean(g->out, res, nres, json, &o, &base, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw, &err))
+    if (bench_report_mean(g->out, res, nres, json, &o, &base, (const double(*)[PS_N_DESCRIPTORS])wlist, wrep, nw, width,
+                          &err))
         return cli_report(&err);
     return EXIT_OK;
 }
