@@ -234,12 +234,21 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
     const double *wt = a->doc.weight;
     const char *rep = a->doc.rep == PS_REP_AREA_MEAN ? "mean" : "closest";
     char wl[96];
-    int room = w - 2 - dcols - cols - 2;
+    int room = w - 2 - dcols - cols;
     n = snprintf(wl, sizeof wl, " weights %.3g %.3g %.3g %.3g %.3g %s ", wt[0], wt[1], wt[2], wt[3], wt[4], rep);
     if (n > room)
         n = snprintf(wl, sizeof wl, " w %.3g %.3g %.3g %.3g %.3g %c ", wt[0], wt[1], wt[2], wt[3], wt[4], rep[0]);
+    if (n > room && wt[1] == 1) { /* the keys leave SDF at 1: the four they step, without leading zeros */
+        char t[4][16];
+        for (int k = 0; k < 4; k++) {
+            snprintf(t[k], sizeof t[k], "%.3g", wt[k == 0 ? 0 : k + 1]);
+            if (t[k][0] == '0' && t[k][1] == '.')
+                memmove(t[k], t[k] + 1, strlen(t[k]));
+        }
+        n = snprintf(wl, sizeof wl, " w %s %s %s %s %c ", t[0], t[1], t[2], t[3], rep[0]);
+    }
     if (n <= room)
-        mvaddstr(y + h - 1, x + 1 + dcols + (room - n) / 2 + 1, wl);
+        mvaddstr(y + h - 1, x + 1 + dcols + (room - n) / 2, wl);
 }
 
 static const char *state_name(lb_state s)
