@@ -229,7 +229,7 @@ label "$T/sw" '1' "$T/w1"
 expect weights-key "grep -q '^param weight-agd 1\$' '$T/sw/session.txt' && grep -q 'weights 1 1 0.15 0.25 0 mean\$' '$T/sw/history.log' && grep -q 'weights AGD 1 SDF 1 GC 0.15' '$T/w1' && grep -q 'model has other' '$T/w1'"
 printf '' >"$T/keys"
 "$P" -q label --session "$T/sw" --headless 140x45 --keys "$T/keys" --dump-screen "$T/w1w"
-expect weights-shown "grep -q '^└ δ ↑ .* weights 1 1 0.15 0.25 0 mean ─* ρ → ' '$T/w1w'"
+expect weights-shown "grep -q '^└ δ ↑ .* weights 1 1 0.15 0.25 0 mean ─* ρ → ' '$T/w1w' && grep -Eq '^└ δ ↑ .* w 1 (1 )?0?\\.15 0?\\.25 0 m .*ρ → ' '$T/w1'"
 expect weights-no-features "[ \$(ls '$T/sw/cache' | grep -c '\\.prep\$') = $nprep0 ]"
 expect weights-new-graph "! cmp -s <(head -14 '$T/w0') <(head -14 '$T/w1')"
 label "$T/sw" '' "$T/w1b" # reopened at that weighting: the same graph and preview (the dots were once stale)
