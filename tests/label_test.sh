@@ -243,6 +243,11 @@ expect weights-step-wraps "grep -q '^param weight-agd 0.2999' '$T/sw/session.txt
 # the representative and the other three, each its own step; training and train --session agree on them
 label "$T/sw" '5432<S-Left><S-Down><S-Down><Space><Space><Space>m' "$T/w4"
 expect weights-all-keys "grep -q '^param rep 0\$' '$T/sw/session.txt' && grep -q '^param weight-gc 1\$' '$T/sw/session.txt' && grep -q '^param weight-aniso 1\$' '$T/sw/session.txt' && grep -q '^param weight-tube 0.29999' '$T/sw/session.txt'"
+# on a shape's own graph: the graph rebuilt there too and the mode kept
+cp -r "$T/sw" "$T/sw2"
+label "$T/sw2" 'g<S-Left><S-Left>' "$T/w6"
+label "$T/sw2" '1' "$T/w7"
+expect weights-own-graph "grep -q '^mode per-shape\$' '$T/sw2/session.txt' && grep -q 'shape graph' '$T/w7' && ! cmp -s <(head -14 '$T/w6') <(head -14 '$T/w7')"
 "$P" -q train --session "$T/sw" -o "$T/mw.psm"
 expect weights-train-session "cmp -s '$T/mw.psm' '$T/sw/model.psm' && ! cmp -s '$T/mw.psm' '$S/model.psm'"
 
