@@ -136,6 +136,15 @@ int ps_prepare_cached_key(const char *path, const ps_seg_params *p, const char *
     return ps_prepare_cached_unweighted(path, p, dir, key, out, hit, NULL, err);
 }
 
+/* a copy of n values, or NULL without memory */
+static double *copy_of(const double *x, size_t n)
+{
+    double *c = malloc((n + 1) * sizeof *c);
+    if (c)
+        memcpy(c, x, n * sizeof *c);
+    return c;
+}
+
 int ps_prepare_cached_unweighted(const char *path, const ps_seg_params *p, const char *dir, uint64_t key,
                                  ps_prepared *out, int *hit, double **unweighted, ps_error *err)
 {
@@ -158,13 +167,11 @@ int ps_prepare_cached_unweighted(const char *path, const ps_seg_params *p, const
     if (read_entry(file, key, nt, dim, &tf, &patch, &np) == 0) {
         *hit = 1;
         out->tri_feat = tf;
-        if (unweighted && !(unw = malloc((nt * dim + 1) * sizeof *unw))) {
+        if (unweighted && !(unw = copy_of(tf, nt * dim))) {
             free(patch);
             ps_prepared_free(out);
             return ps_fail(err, PS_EFAIL, "out of memory");
         }
-        if (unw)
-            memcpy(unw, tf, nt * dim * sizeof *unw);
         for (size_t t = 0; !unit && t < nt; t++)
             for (size_t d = 0; d < dim; d++)
                 tf[t * dim + d] *= p->weight[d];
@@ -180,12 +187,10 @@ int ps_prepare_cached_unweighted(const char *path, const ps_seg_params *p, const
         if ((rc = ps_prepare_shape(&one, out, err))) /* the same steps as ps_prepare, on the shape loaded above */
             return rc;
         write_entry(file, key, out, dim);
-        if ((unweighted || !unit) && !(unw = malloc((nt * dim + 1) * sizeof *unw))) {
+        if ((unweighted || !unit) && !(unw = copy_of(out->tri_feat, nt * dim))) {
             ps_prepared_free(out);
             return ps_fail(err, PS_EFAIL, "out of memory");
         }
-        if (unw)
-            memcpy(unw, out->tri_feat, nt * dim * sizeof *unw);
         if (!unit && (rc = ps_prepared_reweight(out, unw, p->weight, p->rep, err))) {
             free(unw);
             ps_prepared_free(out);

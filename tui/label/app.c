@@ -75,6 +75,41 @@ uint64_t lb_graph_key(uint64_t k, const ps_seg_params *p)
     return ps_fnv1a64(k, &rep, sizeof rep);
 }
 
+int lb_joint_rows_ready(lb_app *a, long *of, uint64_t *jkey, ps_error *e)
+{
+    ps_prepared *sub = malloc((a->ses.ns + 1) * sizeof *sub);
+    if (!sub)
+        return ps_fail(e, PS_EFAIL, "out of memory");
+    uint64_t k = PS_FNV1A_INIT; /* the joint graph's input: the ready shapes' content keys in order */
+    size_t m = 0;
+    for (size_t i = 0; i < a->ses.ns; i++) {
+        of[i] = -1;
+        if (atomic_load(&a->ready[i]) == 1) {
+            k = ps_fnv1a64(k, &a->key[i], sizeof a->key[i]);
+            of[i] = (long)m, sub[m++] = a->prep[i];
+        }
+    }
+    *jkey = lb_graph_key(k, &a->ses.params);
+    int rc = m < 1 ? ps_fail(e, PS_EINPUT, "no shape could be read") : ps_joint_rows(sub, m, &a->joint, e);
+    free(sub);
+    return rc;
+}
+
+int lb_joint_graph(lb_app *a, uint64_t jkey, ps_error *e)
+{
+    char cache[4200];
+    snprintf(cache, sizeof cache, "%.4000s/cache", a->ses.dir);
+    ps_dpc_params dp;
+    ps_dpc_params_default(&dp);
+    dp.threads = a->threads;
+    int hit = 0, rc = ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, jkey, cache, &a->jdpc, &hit, e);
+    if (!rc && !(a->jlabel = malloc((a->joint.n + 1) * sizeof *a->jlabel))) {
+        ps_dpc_free(&a->jdpc);
+        rc = ps_fail(e, PS_EFAIL, "out of memory");
+    }
+    return rc;
+}
+
 /* The decision graph straight from the cache, before any shape is loaded: the content keys name the
  * shapes, the cached entries' headers give their patch counts. Only an entry written for exactly these
  * shapes (all of them prepared) can match, so the shapes loaded afterwards agree with it. */
@@ -123,41 +158,28 @@ static void *worker(void *arg)
     ps_parallel_for(a->threads, a->ses.ns, 1, prep_range, a);
     if (atomic_load(&a->stop))
         return NULL;
-    uint64_t jkey = PS_FNV1A_INIT; /* the joint graph's input: the ready shapes' content keys in order */
-    size_t m = 0;
-    ps_prepared *sub = malloc((a->ses.ns + 1) * sizeof *sub);
+    uint64_t jkey = 0;
     long *of = malloc((a->ses.ns + 1) * sizeof *of);
-    for (size_t i = 0; sub && of && i < a->ses.ns; i++) {
-        of[i] = -1;
-        if (atomic_load(&a->ready[i]) == 1) {
-            jkey = ps_fnv1a64(jkey, &a->key[i], sizeof a->key[i]);
-            of[i] = (long)m, sub[m++] = a->prep[i];
-        }
-    }
     ps_error e;
-    if (!sub || !of || m < 1 || ps_joint_rows(sub, m, &a->joint, &e)) {
-        joint_failed(a, !sub || !of ? "out of memory" : m < 1 ? "no shape could be read" : e.msg);
+    if (!of || lb_joint_rows_ready(a, of, &jkey, &e)) {
+        joint_failed(a, !of ? "out of memory" : e.msg);
     } else if (early) {
-        int same = m == a->ses.ns && a->joint.n == a->jdpc.n;
-        for (size_t i = 0; same && i <= m; i++)
+        int same = a->joint.ns == a->ses.ns && a->joint.n == a->jdpc.n;
+        for (size_t i = 0; same && i <= a->joint.ns; i++)
             same = a->joint.offset[i] == a->goff[i];
         if (same)
             atomic_store(&a->joint_state, 1);
         else
             joint_failed(a, "the cached decision graph does not match the shapes: remove the session's cache/");
     } else {
-        int hit = 0;
         memcpy(a->joint_of, of, a->ses.ns * sizeof *of);
-        memcpy(a->goff, a->joint.offset, (m + 1) * sizeof *a->goff);
-        if (ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, lb_graph_key(jkey, &a->ses.params), cache,
-                          &a->jdpc, &hit, &e))
+        memcpy(a->goff, a->joint.offset, (a->joint.ns + 1) * sizeof *a->goff);
+        if (lb_joint_graph(a, jkey, &e))
             joint_failed(a, e.msg);
-        else if (!(a->jlabel = malloc((a->joint.n + 1) * sizeof *a->jlabel)))
-            joint_failed(a, "out of memory");
         else
             atomic_store(&a->graph_state, 1), atomic_store(&a->joint_state, 1);
     }
-    free(sub), free(of);
+    free(of);
     return NULL;
 }
 

@@ -20,6 +20,11 @@ void lb_commit(lb_app *a, const char *what);
 /* The decision graph cache's key for shapes whose content keys hash to k under p's weighting (the prepared
  * shapes' keys leave the weights out: one cache entry serves every weighting). */
 uint64_t lb_graph_key(uint64_t k, const ps_seg_params *p);
+/* The joint rows over the ready shapes, in order, into a->joint (of[ns]: each shape's index there, or -1),
+ * and *jkey, the decision graph cache's key for them under the session's weighting. */
+int lb_joint_rows_ready(lb_app *a, long *of, uint64_t *jkey, ps_error *e);
+/* a->joint's decision graph through the session's cache (key jkey) into a->jdpc, and a->jlabel for it. */
+int lb_joint_graph(lb_app *a, uint64_t jkey, ps_error *e);
 /* 1 when the prepared shapes and graphs are d's weighting. */
 int lb_weights_applied(const lb_app *a, const lb_doc *d);
 /* Makes the prepared shapes and graphs the document's weighting (nothing when they are already). */

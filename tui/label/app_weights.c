@@ -8,8 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../core/hash.h"
-#include "../../core/prep_cache.h"
 
 /* The values each key steps through: those `bench --try-weights tube` compares, and the anisotropy's default */
 static const double agd_steps[] = {0.3, 1}, gc_steps[] = {0.15, 1}, aniso_steps[] = {0.01, PS_ANISO_WEIGHT, 1},
@@ -35,38 +33,18 @@ int lb_app_model_fits(const lb_app *a)
     return memcmp(m->weight, a->doc.weight, sizeof m->weight) == 0 && m->rep == a->doc.rep;
 }
 
-/* The joint rows and decision graph again over the ready shapes (as the preparation worker builds them). */
+/* The joint rows and decision graph again over the ready shapes, as the preparation worker builds them. */
 static int rebuild_joint(lb_app *a, ps_error *e)
 {
-    char cache[4200];
-    snprintf(cache, sizeof cache, "%.4000s/cache", a->ses.dir);
-    ps_dpc_params dp;
-    ps_dpc_params_default(&dp);
-    dp.threads = a->threads;
-    ps_prepared *sub = malloc((a->ses.ns + 1) * sizeof *sub);
-    if (!sub)
-        return ps_fail(e, PS_EFAIL, "out of memory");
-    uint64_t jkey = PS_FNV1A_INIT;
-    size_t m = 0;
-    for (size_t i = 0; i < a->ses.ns; i++) {
-        a->joint_of[i] = -1;
-        if (atomic_load(&a->ready[i]) == 1) {
-            jkey = ps_fnv1a64(jkey, &a->key[i], sizeof a->key[i]);
-            a->joint_of[i] = (long)m, sub[m++] = a->prep[i];
-        }
-    }
     ps_joint_free(&a->joint);
     ps_dpc_free(&a->jdpc);
     free(a->jlabel), a->jlabel = NULL;
-    int hit = 0, rc = ps_joint_rows(sub, m, &a->joint, e);
-    free(sub);
+    uint64_t jkey = 0;
+    int rc = lb_joint_rows_ready(a, a->joint_of, &jkey, e);
     if (!rc) {
-        memcpy(a->goff, a->joint.offset, (m + 1) * sizeof *a->goff);
-        rc = ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, lb_graph_key(jkey, &a->ses.params), cache,
-                           &a->jdpc, &hit, e);
+        memcpy(a->goff, a->joint.offset, (a->joint.ns + 1) * sizeof *a->goff);
+        rc = lb_joint_graph(a, jkey, e);
     }
-    if (!rc && !(a->jlabel = malloc((a->joint.n + 1) * sizeof *a->jlabel)))
-        rc = ps_fail(e, PS_EFAIL, "out of memory");
     if (rc) { /* nothing to draw or accept on until the weighting changes again */
         snprintf(a->joint_fail, sizeof a->joint_fail, "%.250s", e->msg);
         atomic_store(&a->graph_state, -1), atomic_store(&a->joint_state, -1);

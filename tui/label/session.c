@@ -201,6 +201,22 @@ static int get_param(ps_seg_params *p, const char *name, const char *val)
     return -1;
 }
 
+/* The session's parameters with the document's weighting, which undo restores: what is saved and trained */
+static ps_seg_params doc_params(const lb_session *s, const lb_doc *d)
+{
+    ps_seg_params p = s->params;
+    memcpy(p.weight, d->weight, sizeof p.weight);
+    p.rep = d->rep;
+    return p;
+}
+
+/* ... and the document takes the weighting the session's parameters give, when it is opened */
+static void doc_weighting(lb_doc *d, const ps_seg_params *p)
+{
+    memcpy(d->weight, p->weight, sizeof d->weight);
+    d->rep = p->rep;
+}
+
 static void serial_or_dash(FILE *f, const lb_blob *b)
 {
     if (b)
@@ -238,9 +254,7 @@ int lb_session_save(lb_session *s, const lb_doc *d, ps_error *err)
         return err->code;
     FILE *f = a.f;
     fprintf(f, "%s\n", SESSION_MAGIC);
-    ps_seg_params sp = s->params; /* the weighting is the document's (undo restores it) */
-    memcpy(sp.weight, d->weight, sizeof sp.weight);
-    sp.rep = d->rep;
+    ps_seg_params sp = doc_params(s, d);
     for (size_t i = 0; i < sizeof params / sizeof params[0]; i++)
         put_param(f, &sp, &params[i]);
     fprintf(f, "mode %s\nmatch %s\naxes %s\ncurrent %zu\nbox %.17g %.17g\nview %.17g %.17g %.17g\n",
@@ -598,8 +612,7 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
             lb_session_close(s);
             return rc;
         }
-        memcpy(d->weight, s->params.weight, sizeof d->weight);
-        d->rep = s->params.rep;
+        doc_weighting(d, &s->params);
         *resumed = 1;
         return PS_OK;
     }
@@ -621,8 +634,7 @@ int lb_session_open(lb_session *s, lb_doc *d, const char *dir, char **paths, siz
     }
     make_stems(s);
     s->params = *params;
-    memcpy(d->weight, s->params.weight, sizeof d->weight);
-    d->rep = s->params.rep;
+    doc_weighting(d, &s->params);
     s->next_serial = 1;
     return lb_session_save(s, d, err);
 }
@@ -748,9 +760,7 @@ int lb_session_train(const lb_session *s, const ps_prepared *shapes, const lb_do
                 P[at * K + l] /= sum;
         }
     }
-    ps_seg_params tp = s->params; /* the weighting the shapes were prepared with: the document's */
-    memcpy(tp.weight, d->weight, sizeof tp.weight);
-    tp.rep = d->rep;
+    ps_seg_params tp = doc_params(s, d); /* the weighting the shapes were prepared with */
     if (!(rc = ps_joint_rows(sub_, m, &j, err)))
         rc = ps_train(sub_, &j, labels, P, K, &tp, progress, pctx, out, err);
     if (rc == PS_OK && out->params.tune_folds) {
