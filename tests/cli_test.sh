@@ -27,6 +27,12 @@ printf 'OFF\n3 1000000000000 0\n0 0 0\n' >"$T/huge.off"
 check help 0 "usage: peakseg" -- "$P" --help
 check version 0 "peakseg 0." -- "$P" --version
 check cmd-help 0 "usage: peakseg features" -- "$P" features --help
+# every command in the main help says what it does (a summary of a few words, not just its name)
+env -u COLUMNS "$P" --help >"$T/hm" 2>&1
+ncmd=$(awk '/^commands:/{on=1;next} /^$/{on=0} on' "$T/hm" | wc -l)
+nbad=$(awk '/^commands:/{on=1;next} /^$/{on=0} on && NF < 4' "$T/hm" | wc -l)
+if [ "$ncmd" -ge 9 ] && [ "$nbad" = 0 ]; then echo "ok   help-summaries"; else
+    echo "FAIL help-summaries: $ncmd commands, $nbad without a summary"; fails=$((fails + 1)); fi
 check no-command 2 "usage" -- "$P"
 # help reflows to the terminal ($COLUMNS here): every command's at 80 and 60 columns, the same words in the
 # same order; into a pipe without $COLUMNS, as written (some lines are wider than 80)

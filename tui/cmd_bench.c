@@ -786,7 +786,7 @@ static int bench_list(const bench_layout *L, const psb_category *list, size_t nl
 }
 
 const ps_command cmd_bench = {
-    "bench", "bench",
+    "bench", "benchmark on PSB, COSEG or a category folder (simulated user)",
     "psb ROOT [--categories A,B,...] [--out DIR] [--json FILE] [--models DIR]\n"
     "       [--select oracle|auto] [--intent typical|first]\n"
     "       category DIR [same options]\n"
