@@ -251,10 +251,50 @@ expect weights-own-graph "grep -q '^mode per-shape\$' '$T/sw2/session.txt' && gr
 "$P" -q train --session "$T/sw" -o "$T/mw.psm"
 expect weights-train-session "cmp -s '$T/mw.psm' '$T/sw/model.psm' && ! cmp -s '$T/mw.psm' '$S/model.psm'"
 
+# --- label ids across box moves and weightings -------------------------------------------------------------
+# A joint box moved, or a weighting changed, after shapes are accepted keeps the ids the accepted shapes
+# gave their parts: shape 1 accepted, the graph changed, shape 2 accepted; every label the two share has, on
+# shape 1, its nearest part (by mean descriptors, an oracle the matching does not use) under the same id.
+# Before the matching, the new graph's clusters were numbered afresh (gamma order): ids meant other parts.
+for i in 1 2; do "$P" -q features "$T/cat/data/off/$i.off" >"$T/feat$i.tsv"; done
+same_parts() { # SESSION: 0 when shapes 1 and 2 agree on every shared label, with at least 2 shared
+    python3 - "$T/feat1.tsv" "$1/labels/1.labels" "$T/feat2.tsv" "$1/labels/2.labels" <<'PY'
+import sys
+def means(feat, lab):
+    rows = [l.split('\t')[1:] for l in open(feat).read().splitlines()[1:]]
+    acc = {}
+    for r, l in zip(rows, open(lab).read().split()):
+        s = acc.setdefault(int(l), [0.0] * (len(r) + 1))
+        for j, x in enumerate(r):
+            s[j] += float(x)
+        s[-1] += 1
+    return {l: [x / s[-1] for x in s[:-1]] for l, s in acc.items()}
+a, b = means(sys.argv[1], sys.argv[2]), means(sys.argv[3], sys.argv[4])
+shared = [l for l in b if l in a]
+near = lambda v: min(a, key=lambda k: sum((x - y) ** 2 for x, y in zip(a[k], v)))
+bad = [(l, near(b[l])) for l in shared if near(b[l]) != l]
+print("shared", len(shared), "moved", bad)
+sys.exit(0 if len(shared) >= 2 and not bad else 1)
+PY
+}
+for keys in '1' '<Right><Right><Right>' '<Up><Up><Up>'; do
+    fresh; label "$U" "<S-Left><S-Down><S-Down><S-Down><Space>$keys<Space>" "$T/dj" "$T/cat" $ENGINE
+    expect "joint-ids-kept ($keys)" "grep -q '2 of 6 shapes labeled' '$T/dj' && same_parts '$U' >'$T/same' 2>&1 || { cat '$T/same'; false; }"
+done
+# ... and there (fewer centres) a part shape 1 does not have: a new id, after every label in use
+k1=$(($(sort -n "$U/labels/1.labels" | tail -1) + 1))
+expect joint-ids-new "[ \$(sort -un '$U/labels/2.labels' | awk -v k=$k1 '\$1 >= k' | wc -l) = 1 ] && grep -q 'accepted 2 ([0-9]* labels)' '$T/dj'"
+
 # --- per-shape graphs, PNG export ------------------------------------------------------------------------
 fresh; label "$U" 'g<Space><S-Down><Space>' "$T/dp" "$T/cat" $ENGINE
 expect per-shape-mode "grep -q 'shape graph' '$T/dp' && grep -q '^mode per-shape' '$U/session.txt' && grep -q '2/6 labeled' '$T/dp'"
 expect per-shape-files "[ -s '$U/labels/1.seg' ] && [ -s '$U/labels/2.seg' ] && [ \$(grep -c ' accept ' '$U/history.log') = 2 ]"
+# the own graph's centres are marked (and coloured) by the label their cluster takes, as the preview and its
+# legend show it, not by the cluster's index: here three clusters, two voted onto label 0
+fresh; label "$U" 'g' "$T/dmk" "$T/cat" $ENGINE
+marks=$(awk 'NR == 1 {next} /^└/ {exit} {split($0, p, "││"); gsub(/[│└─┘┌┐]/, "", p[1]); print p[1]}' "$T/dmk" | LC_ALL=C grep -o '[0-9a-zA-Z]' | sort -u | tr '\n' ' ')
+legend=$(grep -o '█ [0-9]*' "$T/dmk" | awk '{print $2}' | sort -u | tr '\n' ' ')
+expect own-graph-markers-are-labels "grep -q 'centres 3 ' '$T/dmk' && [ -n '$marks' ] && [ '$marks' = '$legend' ] || { echo '  markers $marks legend $legend'; false; }"
 # v: the own graph's clusters matched to the category's label means instead of the joint vote; undoable
 label "$U" 'v' "$T/dv"
 expect per-shape-means "grep -q 'per-shape means' '$T/dv' && grep -q '^match means' '$U/session.txt' && grep -q ' match means$' '$U/history.log'"

@@ -411,35 +411,30 @@ static lb_blob *make_accepted(lb_app *a, size_t i, const ps_dpc_soft_index *ix, 
     size_t np = s->pg.np, nf = s->shape.mesh.nf, k = a->ncenters;
     double *P = NULL;
     lb_blob *b = NULL;
-    if (!a->doc.per_shape) {
-        size_t r0 = a->joint.offset[a->joint_of[i]];
-        if (!(b = lb_blob_new(np, k, nf, 1, a->ses.next_serial))) {
-            ps_fail(e, PS_EFAIL, "out of memory");
-            return NULL;
-        }
-        memcpy(b->patch, a->jlabel + r0, np * sizeof *b->patch);
-        if (ps_dpc_soft_rows_ix(&a->jdpc, a->joint.x, a->jlabel, k, ix, r0, r0 + np, b->P, e)) {
-            lb_blob_unref(b);
-            return NULL;
-        }
-    } else {
-        size_t K = 0;
-        for (size_t l = 0; l < k; l++)
-            K = a->map[l] + 1u > K ? a->map[l] + 1u : K;
-        if (!(P = malloc((np * k + 1) * sizeof *P)) || !(b = lb_blob_new(np, K, nf, 1, a->ses.next_serial))) {
-            free(P);
-            ps_fail(e, PS_EFAIL, "out of memory");
-            return NULL;
-        }
-        if (ps_dpc_soft(&a->own[i], s->pg.feat, a->olabel, k, P, e)) {
-            free(P), lb_blob_unref(b);
-            return NULL;
-        }
-        for (size_t q = 0; q < np; q++)
-            b->patch[q] = a->map[a->olabel[q]];
-        ps_dpc_fold(P, np, k, a->map, K, b->P);
-        free(P);
+    size_t K = 0; /* both graphs: the clusters' soft rows folded onto the labels they map to */
+    for (size_t l = 0; l < k; l++)
+        K = a->map[l] + 1u > K ? a->map[l] + 1u : K;
+    if (K > PS_MAX_LABELS) {
+        ps_fail(e, PS_EUSAGE, "%zu labels in use with this box: at most %d", K, PS_MAX_LABELS);
+        return NULL;
     }
+    if (!(P = malloc((np * k + 1) * sizeof *P)) || !(b = lb_blob_new(np, K, nf, 1, a->ses.next_serial))) {
+        free(P);
+        ps_fail(e, PS_EFAIL, "out of memory");
+        return NULL;
+    }
+    const uint32_t *lab = a->doc.per_shape ? a->olabel : a->jlabel + a->joint.offset[a->joint_of[i]];
+    int rc = a->doc.per_shape ? ps_dpc_soft(&a->own[i], s->pg.feat, a->olabel, k, P, e)
+                              : ps_dpc_soft_rows_ix(&a->jdpc, a->joint.x, a->jlabel, k, ix, a->joint.offset[a->joint_of[i]],
+                                                    a->joint.offset[a->joint_of[i]] + np, P, e);
+    if (rc) {
+        free(P), lb_blob_unref(b);
+        return NULL;
+    }
+    for (size_t q = 0; q < np; q++)
+        b->patch[q] = a->map[lab[q]];
+    ps_dpc_fold(P, np, k, a->map, K, b->P);
+    free(P);
     ps_patch_to_faces(s, b->patch, b->face);
     if (ps_finish_labels(&s->shape, b->face, &a->ses.params, b->label, e)) {
         lb_blob_unref(b);
@@ -448,6 +443,17 @@ static lb_blob *make_accepted(lb_app *a, size_t i, const ps_dpc_soft_index *ix, 
     b->mesh = a->fp[i];
     a->ses.next_serial++;
     return b;
+}
+
+/* The labels an accepted labelling's faces show (its ids need not be 0..k-1: matched labels keep theirs). */
+static size_t blob_labels(const lb_blob *b)
+{
+    unsigned char seen[PS_MAX_LABELS] = {0};
+    size_t n = 0;
+    for (size_t f = 0; f < b->nf; f++)
+        if (b->label[f] < PS_MAX_LABELS && !seen[b->label[f]])
+            seen[b->label[f]] = 1, n++;
+    return n;
 }
 
 int lb_app_accept(lb_app *a, int all)
@@ -497,7 +503,7 @@ int lb_app_accept(lb_app *a, int all)
         return -1;
     }
     a->box_dirty = 0, a->pick = -1;
-    size_t nlab = all ? a->ncenters : a->doc.lab[cur]->k; /* per-shape: the labels its clusters took */
+    size_t nlab = all ? a->ncenters : blob_labels(a->doc.lab[cur]); /* the labels it shows, not the ids' range */
     char w[300];
     if (all)
         snprintf(w, sizeof w, "accept-all %zu shapes %zu labels", done, nlab);
@@ -612,20 +618,20 @@ int lb_app_toggle_match(lb_app *a)
     return 0;
 }
 
-/* The label of the picked cluster: on the joint graph a cluster is a label; on a shape's own graph, the
- * label it maps to. 0 when nothing is picked. */
+/* The label of the picked cluster (on the joint graph one label each, matched to the accepted shapes'; on a
+ * shape's own graph, as vote, means or the hand give it). 0 when nothing is picked. */
 static int picked_label(const lb_app *a, uint32_t *l)
 {
-    if (a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->preview_ok || (a->doc.per_shape && !a->map))
+    if (a->pick < 0 || (size_t)a->pick >= a->ncenters || !a->preview_ok || !a->map)
         return 0;
-    *l = a->doc.per_shape ? a->map[a->pick] : (uint32_t)a->pick;
+    *l = a->map[a->pick];
     return 1;
 }
 
 int lb_app_pick(lb_app *a, int delta)
 {
     lb_app_relabel(a);
-    if (!a->preview_ok || a->ncenters < 1 || (a->doc.per_shape && !a->map)) {
+    if (!a->preview_ok || a->ncenters < 1 || !a->map) {
         lb_note(a, "no clusters to pick: the decision graph or its box is not ready");
         return -1;
     }
@@ -639,7 +645,7 @@ int lb_app_pick(lb_app *a, int delta)
         lb_note(a, "cluster %u of %zu: label %u%s%s%s (, . change it, N a new label, i names it)", c + 1, a->ncenters, l,
              nm ? " " : "", nm ? nm : "", a->map[c] != a->map0[c] ? ", set by hand" : "");
     else
-        lb_note(a, "label %u of %zu%s%s (i names it)", l, a->ncenters, nm ? ": " : "", nm ? nm : "");
+        lb_note(a, "cluster %u of %zu: label %u%s%s (i names it)", c + 1, a->ncenters, l, nm ? " " : "", nm ? nm : "");
     return 0;
 }
 
@@ -726,7 +732,7 @@ int64_t lb_app_highlight(const lb_app *a, const uint32_t *face, uint32_t *tl)
 
 /* The number of labels in use: accepted shapes', the box's, and those set by hand on this shape. The label
  * after them is the new one the keys offer. */
-static uint32_t labels_in_use(const lb_app *a)
+static uint32_t labels_in_use(lb_app *a)
 {
     uint32_t K = 0;
     for (size_t i = 0; i < a->ses.ns; i++)
@@ -736,12 +742,8 @@ static uint32_t labels_in_use(const lb_app *a)
         K = a->map[c] + 1 > K ? a->map[c] + 1 : K;
         K = a->map0[c] + 1 > K ? a->map0[c] + 1 : K;
     }
-    if (atomic_load(&a->graph_state) == 1 && a->doc.joint.rho0 >= 0) { /* the joint box's labels, all of them */
-        uint32_t c[256];
-        size_t k = ps_dpc_centers_box(&a->jdpc, a->doc.joint.rho0, a->doc.joint.delta0, c, 256);
-        K = k > K ? (uint32_t)k : K;
-    }
-    return K;
+    size_t kj = lb_joint_labels(a); /* the joint box's labels, all of them */
+    return kj > K ? (uint32_t)kj : K;
 }
 
 static int set_label_to(lb_app *a, uint32_t to, uint32_t K);

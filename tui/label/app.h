@@ -20,6 +20,7 @@ typedef struct lb_graph { /* what the decision graph panel shows: a view of a ps
     const uint32_t *label; /* dpc->n cluster of each point under the box, or NULL */
     const uint32_t *centers;
     size_t ncenters;
+    const uint32_t *map;   /* ncenters: each cluster's label, or NULL (the cluster is its label) */
     lb_box box;
 } lb_graph;
 
@@ -56,7 +57,8 @@ typedef struct lb_app {
     uint32_t *olabel;       /* the current shape's own graph */
     uint32_t centers[256];
     size_t ncenters;
-    uint32_t *map;          /* per-shape clusters -> category labels, the hand-set ones (doc.rel) applied */
+    uint32_t *map;          /* the box's clusters -> labels: joint, matched to the accepted shapes' labels;
+                             * per-shape, to the category's, the hand-set ones (doc.rel) applied */
     uint32_t *map0;         /* ... as vote or means give them */
     long last_label;        /* the label the keys set by hand last, or -1 */
     long pick;              /* the box's cluster the `,` `.` `N` `i` keys label or name, or -1 (a view: not undone) */

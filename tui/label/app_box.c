@@ -1,6 +1,7 @@
 /* app_box.c — the decision graph the workstation draws (its axes, each shape's own graph, a first box) and
- * the labelling its box gives: clusters voted onto the joint labels or matched to the category's label
- * means, relabelled by hand, onto faces and finished as accepting will write them; the preview's counts. */
+ * the labelling its box gives: joint clusters matched to the accepted shapes' labels, own clusters voted onto
+ * the joint labels or matched to the category's label means, relabelled by hand, onto faces and finished as
+ * accepting will write them; the preview's counts. */
 #include "app.h"
 #include "app_int.h"
 
@@ -103,6 +104,7 @@ int lb_app_graph(lb_app *a, lb_graph *g)
         g->r0 = 0, g->r1 = a->own[i].n;
     }
     g->centers = a->centers, g->ncenters = a->ncenters;
+    g->map = a->map; /* the last relabelling's: for this box and shape, as every key that moves them relabels */
     return 1;
 }
 
@@ -188,6 +190,62 @@ static void match_clusters(lb_app *a, size_t i, const uint32_t *local, size_t kl
     free(m), free(w), free(cost), free(match), free(cat);
 }
 
+/* The joint box's clusters (all[], every joint row's, k of them) onto label ids, map[k]: each takes the
+ * accepted shapes' label it shares most area with, one to one (Hungarian; every accepted shape weighs the
+ * same), and a cluster left over a new id after every label in use. So moving the box or changing the
+ * weighting after shapes are accepted keeps the ids (and colours and names) they mean; with nothing
+ * accepted, or no accepted shape in the graph, the clusters' own order (gamma). */
+static void joint_map(const lb_app *a, const uint32_t *all, size_t k, uint32_t *map)
+{
+    size_t K = 0;
+    for (size_t i = 0; i < a->ses.ns; i++)
+        if (a->doc.lab[i] && a->doc.lab[i]->k > K)
+            K = a->doc.lab[i]->k;
+    for (size_t l = 0; l < k; l++)
+        map[l] = (uint32_t)l;
+    double *w = K ? calloc(k * K + 1, sizeof *w) : NULL;
+    long *match = K ? malloc((k + 1) * sizeof *match) : NULL;
+    double total = 0;
+    for (size_t i = 0; w && match && i < a->ses.ns; i++) {
+        const lb_blob *b = a->doc.lab[i];
+        if (!b || !b->patch || atomic_load(&a->ready[i]) != 1 || a->joint_of[i] < 0 || !lb_fits(a, b, i))
+            continue;
+        const ps_patch_graph *pg = &a->prep[i].pg;
+        size_t r0 = a->goff[a->joint_of[i]];
+        if (a->goff[a->joint_of[i] + 1] - r0 != pg->np || b->np != pg->np)
+            continue;
+        double A = 0;
+        for (size_t q = 0; q < pg->np; q++)
+            A += pg->area[q];
+        for (size_t q = 0; A > 0 && q < pg->np; q++)
+            if (all[r0 + q] < k && b->patch[q] < K)
+                w[all[r0 + q] * K + b->patch[q]] += pg->area[q] / A, total += pg->area[q] / A;
+    }
+    if (total > 0 && ps_hungarian_max(w, k, K, match) >= 0) {
+        uint32_t next = (uint32_t)K;
+        for (size_t l = 0; l < k; l++)
+            map[l] = match[l] >= 0 && w[l * K + (size_t)match[l]] > 0 ? (uint32_t)match[l] : next++;
+    }
+    free(w), free(match);
+}
+
+size_t lb_joint_labels(lb_app *a)
+{
+    if (atomic_load(&a->graph_state) != 1 || a->doc.joint.rho0 < 0)
+        return 0;
+    uint32_t c[256];
+    size_t k = ps_dpc_centers_box(&a->jdpc, a->doc.joint.rho0, a->doc.joint.delta0, c, 256), K = 0;
+    uint32_t *all = k && k <= 256 ? malloc((a->jdpc.n + 1) * sizeof *all) : NULL, jm[256];
+    ps_error e;
+    if (all && !ps_dpc_assign(&a->jdpc, c, k, all, &e)) {
+        joint_map(a, all, k, jm);
+        for (size_t l = 0; l < k; l++)
+            K = jm[l] + 1u > K ? jm[l] + 1u : K;
+    }
+    free(all);
+    return K ? K : k;
+}
+
 /* Per-shape clusters onto the labels the joint box gives this shape: each cluster takes the joint label
  * most of its area has, so the shape's own graph redraws borders while label ids stay the category's
  * (measured better than matching on cluster means: BENCHMARKS.md, "--refine"). 0 when the joint graph or
@@ -202,11 +260,17 @@ static int vote_joint(lb_app *a, size_t i, const uint32_t *local, size_t kl, uin
         return 0;
     const ps_prepared *s = &a->prep[i];
     size_t r0 = a->goff[a->joint_of[i]], np = s->pg.np;
-    uint32_t *all = malloc((a->jdpc.n + 1) * sizeof *all);
+    uint32_t *all = malloc((a->jdpc.n + 1) * sizeof *all), *jm = malloc((k + 1) * sizeof *jm), *ref = malloc((np + 1) * sizeof *ref);
     ps_error e;
-    int ok = all && a->goff[a->joint_of[i] + 1] - r0 == np && !ps_dpc_assign(&a->jdpc, c, k, all, &e) &&
-             !ps_label_vote(local, all + r0, s->pg.area, np, kl, k, map, &e);
-    free(all);
+    int ok = all && jm && ref && a->goff[a->joint_of[i] + 1] - r0 == np && !ps_dpc_assign(&a->jdpc, c, k, all, &e);
+    size_t K = 0;
+    if (ok) { /* the joint labels as the joint graph shows them */
+        joint_map(a, all, k, jm);
+        for (size_t q = 0; q < np; q++)
+            ref[q] = jm[all[r0 + q]], K = ref[q] + 1u > K ? ref[q] + 1u : K;
+    }
+    ok = ok && !ps_label_vote(local, ref, s->pg.area, np, kl, K, map, &e);
+    free(all), free(jm), free(ref);
     return ok;
 }
 
@@ -235,6 +299,16 @@ void lb_app_relabel(lb_app *a)
     }
     if (ps_dpc_assign(g.dpc, a->centers, a->ncenters, lab, &e))
         return;
+    if (!a->doc.per_shape) { /* one numbering for every shape of the joint graph */
+        a->map = malloc((a->ncenters + 1) * sizeof *a->map);
+        a->map0 = malloc((a->ncenters + 1) * sizeof *a->map0);
+        if (!a->map || !a->map0) {
+            free(a->map), free(a->map0), a->map = a->map0 = NULL;
+            return;
+        }
+        joint_map(a, lab, a->ncenters, a->map);
+        memcpy(a->map0, a->map, a->ncenters * sizeof *a->map0);
+    }
     if (atomic_load(&a->ready[i]) != 1 || (!a->doc.per_shape && a->joint_of[i] < 0))
         return;
     const ps_prepared *s = &a->prep[i];
@@ -262,7 +336,8 @@ void lb_app_relabel(lb_app *a)
         for (size_t q = 0; q < s->pg.np; q++)
             patch[q] = a->map[lab[q]];
     } else {
-        memcpy(patch, lab + g.r0, s->pg.np * sizeof *patch);
+        for (size_t q = 0; q < s->pg.np; q++)
+            patch[q] = a->map[lab[g.r0 + q]];
     }
     if (a->face_n != s->shape.mesh.nf) {
         free(a->face);

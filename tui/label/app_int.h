@@ -25,6 +25,9 @@ uint64_t lb_graph_key(uint64_t k, const ps_seg_params *p);
 int lb_joint_rows_ready(lb_app *a, long *of, uint64_t *jkey, ps_error *e);
 /* a->joint's decision graph through the session's cache (key jkey) into a->jdpc, and a->jlabel for it. */
 int lb_joint_graph(lb_app *a, uint64_t jkey, ps_error *e);
+/* The label ids the joint box gives (its clusters matched to the accepted shapes' labels): one past the
+ * highest; 0 when the joint graph or its box is not there. */
+size_t lb_joint_labels(lb_app *a);
 /* 1 when the prepared shapes and graphs are d's weighting. */
 int lb_weights_applied(const lb_app *a, const lb_doc *d);
 /* Makes the prepared shapes and graphs the document's weighting (nothing when they are already). */

@@ -117,11 +117,11 @@ int lb_app_weight(lb_app *a, int which)
         size_t nl = 0;
         for (size_t i = 0; i < a->ses.ns; i++)
             nl += (size_t)lb_app_labeled(a, i);
-        /* a new graph numbers its clusters afresh, as a moved box can: the accepted labellings stay as they are */
+        /* the accepted labellings stay as they are, and the new graph's clusters take their ids (joint_map) */
         char kept[96] = "";
         if (nl)
-            snprintf(kept, sizeof kept, "; %zu accepted shape%s keep%s their labels", nl, nl == 1 ? "" : "s",
-                     nl == 1 ? "s" : "");
+            snprintf(kept, sizeof kept, "; %zu accepted shape%s %s", nl, nl == 1 ? "" : "s",
+                     nl == 1 ? "keeps its labels" : "keep their labels");
         lb_note(a, "weights AGD %.3g SDF %.3g GC %.3g aniso %.3g tube %.3g, patch %s: the boxes start over%s%s", w[0],
                 w[1], w[2], w[3], w[4], rn, kept,
                 a->doc.model && !lb_app_model_fits(a) ? "; the model has other weights (m trains with these)" : "");

@@ -179,8 +179,10 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
         }
         v->pos_dpc = d, v->pos_gen = a->graph_gen, v->pos_n = d->n, v->pos_log = a->doc.log_axes, v->pos_w = W, v->pos_h = H;
     }
-    for (size_t i = 0; i < d->n; i++) {
-        int c = g.label && a->ncenters ? (int)(g.label[i] % PS_PALETTE_SIZE) : LB_BRAILLE_COLOURS - 1;
+    for (size_t i = 0; i < d->n; i++) { /* in its label's colour, as the preview and the legend show it */
+        int c = !g.label || !a->ncenters ? LB_BRAILLE_COLOURS - 1
+                : g.map && g.label[i] < g.ncenters ? (int)(g.map[g.label[i]] % PS_PALETTE_SIZE)
+                                                     : (int)(g.label[i] % PS_PALETTE_SIZE);
         lb_braille_set(&v->br, v->pos[2 * i], v->pos[2 * i + 1], c);
     }
     for (int cy = 0; cy < ph; cy++)
@@ -208,14 +210,16 @@ static void draw_graph(lb_view *v, lb_app *a, int y, int x, int h, int w)
         mvaddch(y + 1 + by, x + 1 + c, v->utf8 ? ACS_HLINE : '-');
     mvaddch(y + 1 + by, x + 1 + bx, v->utf8 ? ACS_LLCORNER : '+');
     attroff(A_BOLD | (v->colours ? COLOR_PAIR(PAIR_BOX) : 0));
-    /* centres: their label's marker, so monochrome and 8-colour terminals tell them apart too */
+    /* centres: their label's marker (the id the legend shows), so monochrome and 8-colour terminals tell
+     * them apart too */
     for (size_t c = 0; c < a->ncenters; c++) {
         uint32_t p = a->centers[c];
         double u = lb_axis(a, d->rho[p], rlo, rhi), t = lb_axis(a, d->delta[p], dlo, dhi);
         int cx = (int)lround(u * (W - 1)) / 2, cy = (int)lround((1 - t) * (H - 1)) / 4;
-        int pair = PAIR_LABEL + (int)(c % PS_PALETTE_SIZE);
+        size_t l = g.map ? g.map[c] : c;
+        int pair = PAIR_LABEL + (int)(l % PS_PALETTE_SIZE);
         attron(A_BOLD | A_REVERSE | (v->colours ? COLOR_PAIR(pair) : 0));
-        mvaddch(y + 1 + cy, x + 1 + cx, (chtype)marker(c));
+        mvaddch(y + 1 + cy, x + 1 + cx, (chtype)marker(l));
         attroff(A_BOLD | A_REVERSE | (v->colours ? COLOR_PAIR(pair) : 0));
     }
     /* axis ends on the bottom border: delta's top at the left, rho's right end at the right */
