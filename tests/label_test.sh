@@ -285,6 +285,31 @@ done
 k1=$(($(sort -n "$U/labels/1.labels" | tail -1) + 1))
 expect joint-ids-new "[ \$(sort -un '$U/labels/2.labels' | awk -v k=$k1 '\$1 >= k' | wc -l) = 1 ] && grep -q 'accepted 2 ([0-9]* labels)' '$T/dj'"
 
+# --- f: the weighting and joint box fitted to painted references ------------------------------------------
+# refused without one; with two (shapes 1 and 2's ground truth) the current shape's reference score drops,
+# the fitted previews score no worse than the box before, 1 and 2 threads fit the same, and u undoes it
+fresh; label "$U" 'f' "$T/df0" "$T/cat" $ENGINE
+expect fit-no-reference "grep -q 'no reference to fit to' '$T/df0' && ! grep -q ' fit ' '$U/history.log'"
+mkdir -p "$U/reference"
+cp "$T/cat/data/seg/Benchmark/1/1_0.seg" "$U/reference/1.seg"
+cp "$T/cat/data/seg/Benchmark/2/2_0.seg" "$U/reference/2.seg"
+label "$U" '' "$T/df1"
+cp "$U/session.txt" "$T/fit-before.txt"
+cp -r "$U" "$T/fit2"
+"$P" -q --threads 1 label --session "$U" --headless 100x30 --keys <(printf f) --dump-screen "$T/df2"
+"$P" -q --threads 2 label --session "$T/fit2" --headless 100x30 --keys <(printf f) --dump-screen "$T/df2b"
+r0=$(grep -o 'ref 1-RI [0-9.]*' "$T/df1" | awk '{print $3}')
+r1=$(grep -o 'ref 1-RI [0-9.]*' "$T/df2" | awk '{print $3}')
+fit_scores() { tr -d '\n' <"$1" | grep -Eo "previews' 1-RI [0-9.]+ \(the box *before: [0-9.]+" | tr -d '(:' | awk '{print $3, $NF}'; }
+read -r fa fb < <(fit_scores "$T/df2")
+expect fit-better "grep -q ' fit 2 weights ' '$U/history.log' && grep -q 'fitted to 2 references' '$T/df2' && [ -n '$r0' ] && [ -n '$r1' ] && awk 'BEGIN {exit !($r1 < $r0)}'"
+expect fit-scores "[ -n '${fa:-}' ] && [ -n '${fb:-}' ] && awk 'BEGIN {exit !(${fa:-1} <= ${fb:-0})}'"
+expect fit-any-threads "cmp -s <(grep -E '^(param|box|mode)' '$U/session.txt') <(grep -E '^(param|box|mode)' '$T/fit2/session.txt') && ! cmp -s <(grep -E '^(param|box)' '$U/session.txt') <(grep -E '^(param|box)' '$T/fit-before.txt')"
+cp "$T/fit-before.txt" "$T/fit2/session.txt" # the threads' copy as it was: undo works within one run
+label "$T/fit2" 'fu' "$T/df3"
+fitted=$(grep '^box ' "$U/session.txt")
+expect fit-undo "cmp -s <(grep -E '^(param|mode)' '$T/fit2/session.txt') <(grep -E '^(param|mode)' '$T/fit-before.txt') && ! grep -qx '$fitted' '$T/fit2/session.txt' && grep -q '^undo (' '$T/df3'"
+
 # --- per-shape graphs, PNG export ------------------------------------------------------------------------
 fresh; label "$U" 'g<Space><S-Down><Space>' "$T/dp" "$T/cat" $ENGINE
 expect per-shape-mode "grep -q 'shape graph' '$T/dp' && grep -q '^mode per-shape' '$U/session.txt' && grep -q '2/6 labeled' '$T/dp'"

@@ -55,8 +55,9 @@ typedef struct search_job {
     const ps_joint *j;
     const corners *cn;
     int grid;
-    size_t s0, s1;
-    ps_patch_rand **pr; /* per worker: its scorers of shapes [s0, s1) */
+    size_t s0, ns;       /* the shapes scored: shapes[t], or s0 + t, for t < ns; d's rows start at s0's */
+    const size_t *shapes;
+    ps_patch_rand **pr; /* per worker: its scorers of those shapes, in that order */
     uint32_t **lab;     /* per worker: d->n rows */
     double *score;      /* per cell: INFINITY when not tried */
     unsigned char *moved;
@@ -79,29 +80,30 @@ static void search_range(void *ctx, size_t b, size_t e, int w)
         if (ps_dpc_assign(J->d, cs, k, lab, &err))
             continue;
         double sc = 0;
-        for (size_t i = J->s0; i < J->s1; i++) /* lab holds rows of this graph: shape i's start at offset[i] - offset[s0] */
-            sc += ps_patch_rand_score(&J->pr[w][i - J->s0], lab + (J->j->offset[i] - J->j->offset[J->s0]), NULL) /
-                  (double)(J->s1 - J->s0);
+        for (size_t t = 0; t < J->ns; t++) { /* lab holds rows of this graph: shape i's start at offset[i] - offset[s0] */
+            size_t i = J->shapes ? J->shapes[t] : J->s0 + t;
+            sc += ps_patch_rand_score(&J->pr[w][t], lab + (J->j->offset[i] - J->j->offset[J->s0]), NULL) / (double)J->ns;
+        }
         J->score[c] = sc;
     }
 }
 
-/* The simulated user on one decision graph d over rows [o, o + ni) of j.x: the box of the grid x grid
- * corner positions whose preview on the shapes [s0, s1) matches their intent best (each shape's intent as a
- * patch-level scorer in pr[]), ties to the first corner in row order. Returns the best preview score
- * (INFINITY when out of memory or no box has 2..40 centres). lab[d->n]: scratch. */
-double bench_user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, size_t s0, size_t s1, int grid,
-                         int threads, uint32_t *lab, ps_selection *sel, int *moves)
+/* The simulated user on one decision graph d whose rows are those of j's shapes from s0 on: the box of the
+ * grid x grid corner positions whose preview on the ns scored shapes (shapes[t], or s0 + t) matches their
+ * intent best (shape t's as a patch-level scorer pr[t]), ties to the first corner in row order. Returns the
+ * best preview score (INFINITY when out of memory or no box has 2..40 centres). lab[d->n]: scratch. */
+static double search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, size_t s0, const size_t *shapes, size_t ns,
+                     int grid, int threads, uint32_t *lab, ps_selection *sel, int *moves)
 {
     double best = INFINITY, r0, d0;
     corners cn;
     if (corners_init(&cn, d, grid))
         return INFINITY;
     enum { MAX_WORKERS = 64 }; /* the grid runs on at most this many threads */
-    size_t cells = (size_t)grid * (size_t)grid, ns = s1 - s0;
+    size_t cells = (size_t)grid * (size_t)grid;
     int nw = threads < 1 ? 1 : threads > MAX_WORKERS ? MAX_WORKERS : threads;
     nw = (size_t)nw > cells ? (int)cells : nw;
-    ps_patch_rand *prw[MAX_WORKERS] = {pr + s0};
+    ps_patch_rand *prw[MAX_WORKERS] = {pr};
     uint32_t *labw[MAX_WORKERS] = {lab};
     double *score = malloc((cells + 1) * sizeof *score);
     unsigned char *moved = malloc(cells + 1);
@@ -111,10 +113,10 @@ double bench_user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, 
         prw[w] = calloc(ns + 1, sizeof *prw[w]), labw[w] = malloc((d->n + 1) * sizeof *labw[w]);
         ok = prw[w] && labw[w];
         for (size_t i = 0; ok && i < ns; i++)
-            ok = ps_patch_rand_clone(&prw[w][i], &pr[s0 + i], &e) == PS_OK;
+            ok = ps_patch_rand_clone(&prw[w][i], &pr[i], &e) == PS_OK;
     }
     if (ok) {
-        search_job J = {d, j, &cn, grid, s0, s1, prw, labw, score, moved};
+        search_job J = {d, j, &cn, grid, s0, ns, shapes, prw, labw, score, moved};
         ps_parallel_for(nw, cells, 1, search_range, &J);
         for (size_t c = 0; c < cells; c++) {
             *moves += moved[c];
@@ -133,6 +135,18 @@ double bench_user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, 
     free(score), free(moved);
     corners_free(&cn);
     return best;
+}
+
+double bench_user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, size_t s0, size_t s1, int grid,
+                         int threads, uint32_t *lab, ps_selection *sel, int *moves)
+{
+    return search(d, j, pr + s0, s0, NULL, s1 - s0, grid, threads, lab, sel, moves);
+}
+
+double bench_user_search_shapes(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, const size_t *shapes, size_t ns,
+                                int grid, int threads, uint32_t *lab, ps_selection *sel, int *moves)
+{
+    return search(d, j, pr, 0, shapes, ns, grid, threads, lab, sel, moves);
 }
 
 enum { REFINE_MAX_CLUSTERS = 200 }; /* a shape's own box with more centres than this is not tried */

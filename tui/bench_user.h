@@ -14,6 +14,11 @@
 double bench_user_search(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, size_t s0, size_t s1, int grid,
                          int threads, uint32_t *lab, ps_selection *sel, int *moves);
 
+/* The same on a decision graph d over all of j's rows, scoring only the ns shapes shapes[] (pr[t] the intent of
+ * shapes[t]): the workstation's fit to the references painted for some of its shapes (key f). */
+double bench_user_search_shapes(const ps_dpc *d, const ps_joint *j, ps_patch_rand *pr, const size_t *shapes, size_t ns,
+                                int grid, int threads, uint32_t *lab, ps_selection *sel, int *moves);
+
 /* After the joint box (labels lab[j->n], soft rows P[j->n * k]), each of the nt training shapes is redrawn
  * on its own graph (dp), as the workstation's per-shape mode does: its clusters take the joint label most
  * of their area has (with means, also the category's nearest label mean is tried), the best box or the

@@ -166,6 +166,7 @@ static int handle(loop *L, lb_key k)
     case '0': lb_app_view(a, 0, 0, 1, 1); break;
     case 'w': write_png(L, 0); break;
     case 'W': write_png(L, 1); break;
+    case 'f': lb_app_fit(a); break;
     case 'm': lb_app_train(a); break;
     case 's': lb_app_segment(a); break;
     case 't': lb_app_take(a); break;

@@ -12,7 +12,7 @@
 
 /* LB_CHANGED: its mesh file changed after it was labelled or predicted (lb_blob_fits): accept it again */
 typedef enum lb_state { LB_PENDING = 0, LB_UNLABELED, LB_LABELED, LB_PREDICTED, LB_FAILED, LB_CHANGED } lb_state;
-typedef enum lb_job { LB_JOB_NONE = 0, LB_JOB_TRAIN, LB_JOB_SEGMENT } lb_job;
+typedef enum lb_job { LB_JOB_NONE = 0, LB_JOB_TRAIN, LB_JOB_SEGMENT, LB_JOB_FIT } lb_job;
 
 typedef struct lb_graph { /* what the decision graph panel shows: a view of a ps_dpc and its rows */
     const ps_dpc *dpc;
@@ -80,6 +80,13 @@ typedef struct lb_app {
     atomic_size_t job_step, job_steps;
     ps_model job_model;
     lb_blob **job_pred;
+    struct {                /* the fit job's result (key f) */
+        double w[PS_N_DESCRIPTORS];
+        ps_patch_rep rep;
+        double rho0, delta0, score, was; /* the best box, its previews' mean 1 - RI; the document's box's */
+        size_t nref;
+        int moves;
+    } fit;
     char job_msg[768];
     char message[512];      /* the status line's last note */
     char pending[4096];     /* history lines of actions not yet written */
@@ -149,6 +156,10 @@ int lb_app_undo(lb_app *a);
 int lb_app_redo(lb_app *a);
 int lb_app_train(lb_app *a);   /* starts the job */
 int lb_app_segment(lb_app *a); /* starts the job */
+/* Key f: the job that tries every weighting keys 1-5 reach and the box corner over the benchmark user's grid
+ * on each, scored against the shapes' reference/<name>.seg; the best weighting and joint box become the
+ * document's, as one undoable action. Needs one reference at least. */
+int lb_app_fit(lb_app *a);
 void lb_app_cancel(lb_app *a);
 /* Not undoable (the view): */
 void lb_app_view(lb_app *a, double dazimuth, double delevation, double zoom_factor, int reset);

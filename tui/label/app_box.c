@@ -355,6 +355,21 @@ void lb_app_relabel(lb_app *a)
     a->preview_ok = 1;
 }
 
+void lb_ref_load(lb_app *a, size_t i)
+{
+    if (a->ref_read[i] || atomic_load(&a->ready[i]) != 1) /* a segmentation painted elsewhere, if the user put one in reference/ */
+        return;
+    a->ref_read[i] = 1;
+    char path[4400];
+    snprintf(path, sizeof path, "%.4000s/reference/%s.seg", a->ses.dir, a->ses.stem[i]);
+    size_t n;
+    ps_error e;
+    if (access(path, F_OK) == 0 && ps_seg_read(path, a->prep[i].shape.mesh.nf, &a->ref[i], &n, &e)) {
+        a->ref[i] = NULL;
+        lb_note(a, "%s", e.msg);
+    }
+}
+
 static void count_preview(lb_app *a, const uint32_t *face, const uint32_t *label)
 {
     const ps_prepared *s = &a->prep[a->doc.cur];
@@ -367,17 +382,7 @@ static void count_preview(lb_app *a, const uint32_t *face, const uint32_t *label
             a->shown[label[f]] = 1, a->nclusters++;
     a->nsegments = tmp ? ps_segments_from_labels(&s->shape, face, tmp) : 0;
     size_t i = a->doc.cur;
-    if (!a->ref_read[i]) { /* a segmentation painted elsewhere, if the user put one in reference/ */
-        a->ref_read[i] = 1;
-        char path[4400];
-        snprintf(path, sizeof path, "%.4000s/reference/%s.seg", a->ses.dir, a->ses.stem[i]);
-        size_t n;
-        ps_error e;
-        if (access(path, F_OK) == 0 && ps_seg_read(path, nf, &a->ref[i], &n, &e)) {
-            a->ref[i] = NULL;
-            lb_note(a, "%s", e.msg);
-        }
-    }
+    lb_ref_load(a, i);
     a->ref_score = tmp && a->nsegments && a->ref[i] ? ps_rand_index(nf, tmp, a->ref[i]) : NAN;
     free(tmp);
 }

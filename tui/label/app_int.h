@@ -28,6 +28,15 @@ int lb_joint_graph(lb_app *a, uint64_t jkey, ps_error *e);
 /* The label ids the joint box gives (its clusters matched to the accepted shapes' labels): one past the
  * highest; 0 when the joint graph or its box is not there. */
 size_t lb_joint_labels(lb_app *a);
+/* Shape i's reference/<stem>.seg into a->ref[i] (NULL: none, or unreadable: noted), read once. */
+void lb_ref_load(lb_app *a, size_t i);
+/* Starts a background job of steps steps on a snapshot of the document (app_jobs.c); -1 (noted) if it cannot. */
+int lb_start_job(lb_app *a, lb_job kind, size_t steps);
+/* The fit job's work (app_fit.c), on the job thread: a->fit from the prepared shapes; snap the document it
+ * started from. And its result made the document's, on the main thread. */
+int lb_fit_run(lb_app *a, const lb_doc *snap, ps_error *e);
+size_t lb_fit_steps(void);
+void lb_fit_apply(lb_app *a);
 /* 1 when the prepared shapes and graphs are d's weighting. */
 int lb_weights_applied(const lb_app *a, const lb_doc *d);
 /* Makes the prepared shapes and graphs the document's weighting (nothing when they are already). */

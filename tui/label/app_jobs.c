@@ -1,4 +1,4 @@
-/* app_jobs.c — the workstation's background jobs: training and segmentation run on their own thread from a
+/* app_jobs.c — the workstation's background jobs: training, segmentation and the fit run on their own thread from a
  * snapshot of the document, so the user goes on labelling; the main loop folds a finished job in
  * (lb_app_poll), as one action, undoable like any other. */
 #include "app.h"
@@ -35,6 +35,8 @@ static void *job_main(void *arg)
     int rc = PS_OK;
     if (atomic_load(&a->job) == LB_JOB_TRAIN) {
         rc = lb_session_train(&a->ses, a->prep, &c->snap, job_progress, a, &a->job_model, &e);
+    } else if (atomic_load(&a->job) == LB_JOB_FIT) {
+        rc = lb_fit_run(a, &c->snap, &e);
     } else {
         const ps_model *m = &c->snap.model->m;
         for (size_t i = 0; i < a->ses.ns && rc == PS_OK; i++) {
@@ -65,7 +67,7 @@ static void *job_main(void *arg)
     return NULL;
 }
 
-static int start_job(lb_app *a, lb_job kind, size_t steps)
+int lb_start_job(lb_app *a, lb_job kind, size_t steps)
 {
     job_ctx *c = calloc(1, sizeof *c);
     if (!c || lb_doc_copy(&c->snap, &a->doc)) {
@@ -104,7 +106,7 @@ int lb_app_train(lb_app *a)
     lb_note(a, "training on %zu shapes (c cancels)", n);
     /* training's iterations, then the tuning's two steps (the folds trained, the clean-up tuned) */
     size_t steps = (size_t)(a->ses.params.iters > 0 ? a->ses.params.iters : 1) + (a->ses.params.tune_folds ? 2 : 0);
-    return start_job(a, LB_JOB_TRAIN, steps);
+    return lb_start_job(a, LB_JOB_TRAIN, steps);
 }
 
 int lb_app_segment(lb_app *a)
@@ -129,7 +131,7 @@ int lb_app_segment(lb_app *a)
         return -1;
     }
     lb_note(a, "segmenting %zu shapes (c cancels)", n);
-    return start_job(a, LB_JOB_SEGMENT, n);
+    return lb_start_job(a, LB_JOB_SEGMENT, n);
 }
 
 void lb_app_cancel(lb_app *a)
@@ -167,10 +169,14 @@ static void finish_job(lb_app *a)
     int rc = atomic_load(&a->job_rc);
     atomic_store(&a->job, LB_JOB_NONE);
     if (rc) {
-        lb_note(a, "%s: %s", kind == LB_JOB_TRAIN ? "training" : "segmentation", a->job_msg);
+        lb_note(a, "%s: %s", kind == LB_JOB_TRAIN ? "training" : kind == LB_JOB_FIT ? "fit" : "segmentation", a->job_msg);
         ps_model_free(&a->job_model);
         for (size_t i = 0; i < a->ses.ns; i++)
             lb_blob_unref(a->job_pred[i]), a->job_pred[i] = NULL;
+        return;
+    }
+    if (kind == LB_JOB_FIT) {
+        lb_fit_apply(a);
         return;
     }
     ps_error e; /* names given while it trained */

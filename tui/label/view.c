@@ -24,13 +24,13 @@ const char lb_view_keys_help[] =
     "  i                 name the picked label (type, Enter; models keep it)\n"
     "  x                 linear / log axes\n"
     "  1 2 3 4  5        weights: AGD GC aniso tube (next) / patch mean, closest\n"
+    "  f                 fit weights and joint box to the shapes' reference/*.seg\n"
     "  u  C-r            undo / redo (every action)\n"
     "  r R e E + - 0     rotate, tilt, zoom, reset the preview\n"
     "  w  W              write the preview / a 2x2 sheet to PNG\n"
-    "  m                 train on the accepted shapes\n"
-    "  s                 segment the other shapes with the model\n"
+    "  m  s              train on the accepted shapes / segment the rest with it\n"
     "  t                 label this shape as the model segments it (u undoes)\n"
-    "  c                 cancel training or segmentation\n"
+    "  c                 cancel the running job (training, segmenting, fitting)\n"
     "  ?  F1             this help (any key closes it; j k scroll it when cut)\n"
     "  q                 quit (asks if the box is unaccepted or a job runs)\n";
 
@@ -476,7 +476,7 @@ static void draw_status(lb_view *v, lb_app *a, int y, int w)
      * a job's stays whole */
     char r[128];
     if (job != LB_JOB_NONE)
-        snprintf(r, sizeof r, "%s %zu/%zu  c cancels ", job == LB_JOB_TRAIN ? "training" : "segmenting",
+        snprintf(r, sizeof r, "%s %zu/%zu  c cancels ", job == LB_JOB_TRAIN ? "training" : job == LB_JOB_FIT ? "fitting" : "segmenting",
                  atomic_load(&a->job_step), atomic_load(&a->job_steps));
     else {
         size_t nl = 0, np = 0;
