@@ -212,6 +212,13 @@ static void bad_files(void)
          0, "declares 1000000000000"},
         {"noxyz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n", 0, "lacks x, y, z"},
         {"notply.ply", "plx\n", 0, "no 'ply' magic"},
+        /* a header line is one record: OpenMesh looped forever on a name taken from the next line */
+        {"noname.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float\n"
+                       "z element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+         0, ":6: property without a name"},
+        {"extra.ply", "ply\nformat ascii 1.0\nelement vertex 3 face\nproperty float x\nproperty float y\nproperty float z\n"
+                      "end_header\n0 0 0\n1 0 0\n0 1 0\n",
+         0, ":3: unexpected 'face' at the end of a PLY header line"},
         {"trunc.stl", stl_short, sizeof stl_short, "does not match its triangle count"},
         {"facet.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n", 0,
          ":2: facet has 2 vertices"},

@@ -93,6 +93,15 @@ static int ascii_read(ps_scan *s, int type, double *out)
     return ps_scan_double(s, out);
 }
 
+/* The next word on the current header line; 0 at its end. A header line is one record: a word taken from
+ * the next line would let through a header that OpenMesh's reader parses otherwise (a property line
+ * without its name made it loop forever). */
+static int line_word(ps_scan *s, char *out, size_t cap)
+{
+    out[0] = 0;
+    return ps_scan_skip_blank(s) && ps_scan_word(s, out, cap);
+}
+
 int ps_prescan_ply(const char *buf, size_t len, const char *path, ps_declared *d, ps_error *err)
 {
     memset(d, 0, sizeof *d);
@@ -124,7 +133,7 @@ int ps_prescan_ply(const char *buf, size_t len, const char *path, ps_declared *d
     while (ps_scan_word(&s, w, sizeof w)) {
         size_t line = s.line;
         if (strcmp(w, "format") == 0) {
-            ps_scan_word(&s, w, sizeof w);
+            line_word(&s, w, sizeof w);
             if (strcmp(w, "ascii") == 0)
                 binary = 0;
             else if (strcmp(w, "binary_little_endian") == 0)
@@ -133,14 +142,14 @@ int ps_prescan_ply(const char *buf, size_t len, const char *path, ps_declared *d
                 binary = 1, big = 1;
             else
                 BAD("%s:%zu: unknown PLY format '%s'", path, line, w);
-            if (!ps_scan_word(&s, w, sizeof w) || strcmp(w, "1.0") != 0)
+            if (!line_word(&s, w, sizeof w) || strcmp(w, "1.0") != 0)
                 BAD("%s:%zu: unsupported PLY version '%s' (1.0 expected)", path, line, w);
         } else if (strcmp(w, "element") == 0) {
             if (nel == MAXELEM)
                 BAD("%s:%zu: more than %d PLY elements", path, line, MAXELEM);
             elem *e = &el[nel++];
             int64_t n;
-            if (!ps_scan_word(&s, e->name, sizeof e->name) || !ps_scan_skip_blank(&s) || !ps_scan_int(&s, &n) || n < 0)
+            if (!line_word(&s, e->name, sizeof e->name) || !ps_scan_skip_blank(&s) || !ps_scan_int(&s, &n) || n < 0)
                 BAD("%s:%zu: element needs a name and a non-negative count", path, line);
             if ((uint64_t)n > len)
                 BAD("%s:%zu: element '%s' declares %lld records in a %zu-byte file", path, line, e->name, (long long)n,
@@ -155,10 +164,10 @@ int ps_prescan_ply(const char *buf, size_t len, const char *path, ps_declared *d
                 BAD("%s:%zu: more than %d properties", path, line, MAXPROP);
             prop *p = &e->p[e->nprop++];
             char t[64], a[64], name[64];
-            ps_scan_word(&s, t, sizeof t);
+            line_word(&s, t, sizeof t);
             if (strcmp(t, "list") == 0) {
-                ps_scan_word(&s, a, sizeof a);
-                ps_scan_word(&s, t, sizeof t);
+                line_word(&s, a, sizeof a);
+                line_word(&s, t, sizeof t);
                 p->list = 1;
                 p->count_type = type_of(a);
                 if (!is_int_type(p->count_type))
@@ -167,7 +176,7 @@ int ps_prescan_ply(const char *buf, size_t len, const char *path, ps_declared *d
             p->type = type_of(t);
             if (p->type == T_NONE)
                 BAD("%s:%zu: unknown PLY type '%s'", path, line, t);
-            if (!ps_scan_word(&s, name, sizeof name))
+            if (!line_word(&s, name, sizeof name))
                 BAD("%s:%zu: property without a name", path, line);
             if (strcmp(e->name, "vertex") == 0 && !p->list)
                 p->role = strcmp(name, "x") == 0 ? 1 : strcmp(name, "y") == 0 ? 2 : strcmp(name, "z") == 0 ? 3 : 0;
@@ -180,6 +189,8 @@ int ps_prescan_ply(const char *buf, size_t len, const char *path, ps_declared *d
         } else if (strcmp(w, "comment") != 0 && strcmp(w, "obj_info") != 0) {
             BAD("%s:%zu: unexpected '%s' in the PLY header", path, line, w);
         }
+        if (strcmp(w, "comment") != 0 && strcmp(w, "obj_info") != 0 && line_word(&s, w, sizeof w))
+            BAD("%s:%zu: unexpected '%s' at the end of a PLY header line", path, line, w);
         ps_scan_next_line(&s);
     }
     if (binary < 0)
