@@ -18,7 +18,7 @@
 enum { NVARIANTS = 2 * 2 * 3 * 2 * 2 };
 static void variants(const lb_doc *d, double (*w)[PS_N_DESCRIPTORS], ps_patch_rep *rep)
 {
-    static const double agd[] = {0.3, 1}, gc[] = {0.15, 1}, an[] = {0.01, PS_ANISO_WEIGHT, 1}, tu[] = {0, PS_TUBE_WEIGHT};
+    const double *agd = lb_agd_steps, *gc = lb_gc_steps, *an = lb_aniso_steps, *tu = lb_tube_steps;
     static const ps_patch_rep reps[] = {PS_REP_AREA_MEAN, PS_REP_CLOSEST_TO_MEAN};
     size_t n = 0;
     for (int r = 0; r < 2; r++)
@@ -30,8 +30,6 @@ static void variants(const lb_doc *d, double (*w)[PS_N_DESCRIPTORS], ps_patch_re
                         rep[n] = reps[r];
                     }
 }
-
-size_t lb_fit_steps(void) { return NVARIANTS; }
 
 /* One weighting's joint rows and decision graph over the ready shapes (in order, as the workstation builds
  * them), through the session's cache, so applying the winner afterwards finds its graph there. */

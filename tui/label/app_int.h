@@ -35,8 +35,10 @@ int lb_start_job(lb_app *a, lb_job kind, size_t steps);
 /* The fit job's work (app_fit.c), on the job thread: a->fit from the prepared shapes; snap the document it
  * started from. And its result made the document's, on the main thread. */
 int lb_fit_run(lb_app *a, const lb_doc *snap, ps_error *e);
-size_t lb_fit_steps(void);
 void lb_fit_apply(lb_app *a);
+/* The values keys 1-4 step the AGD, GC, anisotropy and tube weights through (app_weights.c); the fit tries
+ * every combination of them. */
+extern const double lb_agd_steps[2], lb_gc_steps[2], lb_aniso_steps[3], lb_tube_steps[2];
 /* 1 when the prepared shapes and graphs are d's weighting. */
 int lb_weights_applied(const lb_app *a, const lb_doc *d);
 /* Makes the prepared shapes and graphs the document's weighting (nothing when they are already). */

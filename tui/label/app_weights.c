@@ -10,8 +10,8 @@
 
 
 /* The values each key steps through: those `bench --try-weights tube` compares, and the anisotropy's default */
-static const double agd_steps[] = {0.3, 1}, gc_steps[] = {0.15, 1}, aniso_steps[] = {0.01, PS_ANISO_WEIGHT, 1},
-                    tube_steps[] = {0, PS_TUBE_WEIGHT};
+const double lb_agd_steps[2] = {0.3, 1}, lb_gc_steps[2] = {0.15, 1}, lb_aniso_steps[3] = {0.01, PS_ANISO_WEIGHT, 1},
+             lb_tube_steps[2] = {0, PS_TUBE_WEIGHT};
 
 /* the step after v (the first one above it, or the first of all) */
 static double next_step(const double *steps, size_t n, double v)
@@ -87,10 +87,10 @@ int lb_app_weight(lb_app *a, int which)
     memcpy(w, a->doc.weight, sizeof w);
     ps_patch_rep rep = a->doc.rep;
     switch (which) {
-    case 0: w[0] = next_step(agd_steps, 2, w[0]); break;
-    case 1: w[2] = next_step(gc_steps, 2, w[2]); break;
-    case 2: w[3] = next_step(aniso_steps, 3, w[3]); break;
-    case 3: w[4] = next_step(tube_steps, 2, w[4]); break;
+    case 0: w[0] = next_step(lb_agd_steps, 2, w[0]); break;
+    case 1: w[2] = next_step(lb_gc_steps, 2, w[2]); break;
+    case 2: w[3] = next_step(lb_aniso_steps, 3, w[3]); break;
+    case 3: w[4] = next_step(lb_tube_steps, 2, w[4]); break;
     default: rep = rep == PS_REP_AREA_MEAN ? PS_REP_CLOSEST_TO_MEAN : PS_REP_AREA_MEAN;
     }
     if (lb_begin(a))
