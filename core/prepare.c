@@ -20,18 +20,27 @@ void ps_prepared_free(ps_prepared *s)
     memset(s, 0, sizeof *s);
 }
 
-int ps_prepared_reweight(ps_prepared *s, const double *unweighted, const double *w, ps_patch_rep rep, ps_error *err)
+int ps_patch_graph_reweighted(const ps_shape *sh, const ps_patch_graph *pg, const double *unweighted, const double *w,
+                              ps_patch_rep rep, double *tri_feat, ps_patch_graph *out, ps_error *err)
 {
-    size_t nt = s->shape.mesh.nt, nd = ps_n_descriptors, np = s->pg.np;
+    size_t nt = sh->mesh.nt, nd = ps_n_descriptors;
     for (size_t t = 0; t < nt; t++)
         for (size_t d = 0; d < nd; d++)
-            s->tri_feat[t * nd + d] = unweighted[t * nd + d] * w[d];
+            tri_feat[t * nd + d] = unweighted[t * nd + d] * w[d];
     uint32_t *patch = malloc((nt + 1) * sizeof *patch);
     if (!patch)
         return ps_fail(err, PS_EFAIL, "out of memory");
-    memcpy(patch, s->pg.patch, nt * sizeof *patch);
-    ps_patch_graph_free(&s->pg);
-    return ps_patch_graph_from_patches(&s->shape, s->tri_feat, nd, patch, np, rep, &s->pg, err); /* owns patch */
+    memcpy(patch, pg->patch, nt * sizeof *patch);
+    return ps_patch_graph_from_patches(sh, tri_feat, nd, patch, pg->np, rep, out, err); /* owns patch */
+}
+
+int ps_prepared_reweight(ps_prepared *s, const double *unweighted, const double *w, ps_patch_rep rep, ps_error *err)
+{
+    ps_patch_graph g;
+    int rc = ps_patch_graph_reweighted(&s->shape, &s->pg, unweighted, w, rep, s->tri_feat, &g, err);
+    if (rc == PS_OK)
+        ps_patch_graph_free(&s->pg), s->pg = g;
+    return rc;
 }
 
 int ps_prepare_mesh(ps_mesh *m, const ps_seg_params *p, ps_prepared *out, ps_error *err)

@@ -76,6 +76,11 @@ void ps_prepared_free(ps_prepared *s);
  * unweighted ones, as ps_prepare_shape does), and its patch graph is rebuilt from them with representative
  * rep on the same patches (the over-segmentation does not depend on the descriptors). */
 int ps_prepared_reweight(ps_prepared *s, const double *unweighted, const double *w, ps_patch_rep rep, ps_error *err);
+/* The same without touching the shape: its face features under w into tri_feat[nt * ps_n_descriptors] and the
+ * patch graph on pg's patches into *out (the caller frees it). What the workstation's fit builds for every
+ * weighting it tries while the shapes keep theirs. */
+int ps_patch_graph_reweighted(const ps_shape *sh, const ps_patch_graph *pg, const double *unweighted, const double *w,
+                              ps_patch_rep rep, double *tri_feat, ps_patch_graph *out, ps_error *err);
 
 /* The joint decision graph over the patches of ns shapes (rows in shape order; shape i's patches start at
  * offset[i], offset[ns] = total). */

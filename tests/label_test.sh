@@ -307,6 +307,11 @@ expect fit-scores "[ -n '${fa:-}' ] && [ -n '${fb:-}' ] && awk 'BEGIN {exit !(${
 expect fit-any-threads "cmp -s <(grep -E '^(param|box|mode)' '$U/session.txt') <(grep -E '^(param|box|mode)' '$T/fit2/session.txt') && ! cmp -s <(grep -E '^(param|box)' '$U/session.txt') <(grep -E '^(param|box)' '$T/fit-before.txt')"
 cp "$T/fit-before.txt" "$T/fit2/session.txt" # the threads' copy as it was: undo works within one run
 label "$T/fit2" 'fu' "$T/df3"
+# a reference of the wrong length is refused at its line, in the fit's note; the others are fitted to
+cp -r "$T/fit2" "$T/fit3"
+head -n 5 "$T/cat/data/seg/Benchmark/3/3_0.seg" >"$T/fit3/reference/3.seg"
+label "$T/fit3" 'f' "$T/df4"
+expect fit-reference-refused "tr -d '\\n' <'$T/df4' | grep -q '1 refused: *[^ ]*reference/3.seg:6: 5 labels' && grep -q ' fit 2 weights ' '$T/fit3/history.log'"
 fitted=$(grep '^box ' "$U/session.txt")
 expect fit-undo "cmp -s <(grep -E '^(param|mode)' '$T/fit2/session.txt') <(grep -E '^(param|mode)' '$T/fit-before.txt') && ! grep -qx '$fitted' '$T/fit2/session.txt' && grep -q '^undo (' '$T/df3'"
 

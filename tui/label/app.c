@@ -95,14 +95,20 @@ int lb_joint_rows_ready(lb_app *a, long *of, uint64_t *jkey, ps_error *e)
     return rc;
 }
 
-int lb_joint_graph(lb_app *a, uint64_t jkey, ps_error *e)
+int lb_dpc_cached(const lb_app *a, const ps_joint *j, uint64_t key, ps_dpc *out, ps_error *e)
 {
     char cache[4200];
     snprintf(cache, sizeof cache, "%.4000s/cache", a->ses.dir);
     ps_dpc_params dp;
     ps_dpc_params_default(&dp);
     dp.threads = a->threads;
-    int hit = 0, rc = ps_dpc_cached(a->joint.x, a->joint.n, a->joint.dim, &dp, jkey, cache, &a->jdpc, &hit, e);
+    int hit = 0;
+    return ps_dpc_cached(j->x, j->n, j->dim, &dp, key, cache, out, &hit, e);
+}
+
+int lb_joint_graph(lb_app *a, uint64_t jkey, ps_error *e)
+{
+    int rc = lb_dpc_cached(a, &a->joint, jkey, &a->jdpc, e);
     if (!rc && !(a->jlabel = malloc((a->joint.n + 1) * sizeof *a->jlabel))) {
         ps_dpc_free(&a->jdpc);
         rc = ps_fail(e, PS_EFAIL, "out of memory");

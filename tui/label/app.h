@@ -84,8 +84,9 @@ typedef struct lb_app {
         double w[PS_N_DESCRIPTORS];
         ps_patch_rep rep;
         double rho0, delta0, score, was; /* the best box, its previews' mean 1 - RI; the document's box's */
-        size_t nref;
+        size_t nref, refused; /* references fitted to; refused (wrong length...), the first one's note in why */
         int moves;
+        char why[512];
     } fit;
     char job_msg[768];
     char message[512];      /* the status line's last note */

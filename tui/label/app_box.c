@@ -355,10 +355,10 @@ void lb_app_relabel(lb_app *a)
     a->preview_ok = 1;
 }
 
-void lb_ref_load(lb_app *a, size_t i)
+int lb_ref_load(lb_app *a, size_t i)
 {
     if (a->ref_read[i] || atomic_load(&a->ready[i]) != 1) /* a segmentation painted elsewhere, if the user put one in reference/ */
-        return;
+        return 0;
     a->ref_read[i] = 1;
     char path[4400];
     snprintf(path, sizeof path, "%.4000s/reference/%s.seg", a->ses.dir, a->ses.stem[i]);
@@ -367,7 +367,9 @@ void lb_ref_load(lb_app *a, size_t i)
     if (access(path, F_OK) == 0 && ps_seg_read(path, a->prep[i].shape.mesh.nf, &a->ref[i], &n, &e)) {
         a->ref[i] = NULL;
         lb_note(a, "%s", e.msg);
+        return 1;
     }
+    return 0;
 }
 
 static void count_preview(lb_app *a, const uint32_t *face, const uint32_t *label)

@@ -11,7 +11,6 @@
 
 #include "../../core/hash.h"
 #include "../../core/patch_rand.h"
-#include "../../core/prep_cache.h"
 #include "../bench_user.h"
 
 /* The weightings tried: every one keys 1-5 reach (the document's SDF weight kept), in a fixed order. */
@@ -45,20 +44,13 @@ static int weighted_graph(lb_app *a, const double *w, ps_patch_rep rep, ps_joint
         if (atomic_load(&a->ready[i]) != 1)
             continue;
         const ps_prepared *s = &a->prep[i];
-        size_t nt = s->shape.mesh.nt, nd = PS_N_DESCRIPTORS;
-        double *tri = malloc((nt * nd + 1) * sizeof *tri);
-        uint32_t *patch = malloc((nt + 1) * sizeof *patch);
-        if (!tri || !patch) {
-            free(tri), free(patch);
+        double *tri = malloc((s->shape.mesh.nt * PS_N_DESCRIPTORS + 1) * sizeof *tri);
+        if (!tri) {
             rc = ps_fail(e, PS_EFAIL, "out of memory");
             break;
         }
-        for (size_t t = 0; t < nt; t++) /* as ps_prepared_reweight does */
-            for (size_t q = 0; q < nd; q++)
-                tri[t * nd + q] = a->unw[i][t * nd + q] * w[q];
-        memcpy(patch, s->pg.patch, nt * sizeof *patch);
         sub[m].shape = s->shape; /* shared, read only: the weighting keys wait for the job */
-        rc = ps_patch_graph_from_patches(&s->shape, tri, nd, patch, s->pg.np, rep, &sub[m].pg, e);
+        rc = ps_patch_graph_reweighted(&s->shape, &s->pg, a->unw[i], w, rep, tri, &sub[m].pg, e);
         free(tri);
         if (rc == PS_OK)
             m++;
@@ -70,13 +62,7 @@ static int weighted_graph(lb_app *a, const double *w, ps_patch_rep rep, ps_joint
         ps_seg_params p = a->ses.params;
         memcpy(p.weight, w, sizeof p.weight);
         p.rep = rep;
-        char cache[4200];
-        snprintf(cache, sizeof cache, "%.4000s/cache", a->ses.dir);
-        ps_dpc_params dp;
-        ps_dpc_params_default(&dp);
-        dp.threads = a->threads;
-        int hit = 0;
-        if ((rc = ps_dpc_cached(j->x, j->n, j->dim, &dp, lb_graph_key(key, &p), cache, d, &hit, e)))
+        if ((rc = lb_dpc_cached(a, j, lb_graph_key(key, &p), d, e)))
             ps_joint_free(j);
     }
     for (size_t i = 0; i < m; i++)
@@ -165,16 +151,24 @@ int lb_app_fit(lb_app *a)
         lb_note(a, "busy: wait for the features and the running job");
         return -1;
     }
-    size_t n = 0;
+    size_t n = 0, refused = 0;
+    char *why = a->fit.why;
+    why[0] = 0;
     for (size_t i = 0; i < a->ses.ns; i++) { /* read here, so the job only reads them */
-        lb_ref_load(a, i);
+        if (lb_ref_load(a, i) && !refused++)
+            snprintf(why, sizeof a->fit.why, "%s", a->message); /* the first refusal's note: file and line */
         n += a->ref[i] != NULL;
     }
+    a->fit.refused = refused; /* told again when the fit ends */
     if (!n) {
-        lb_note(a, "no reference to fit to: put a shape's painted segmentation in %s/reference/<name>.seg", a->ses.dir);
+        if (!refused)
+            lb_note(a, "no reference to fit to: put a shape's painted segmentation in %s/reference/<name>.seg", a->ses.dir);
         return -1;
     }
-    lb_note(a, "fitting the weighting and the box to %zu reference%s (c cancels)", n, n == 1 ? "" : "s");
+    if (refused)
+        lb_note(a, "fitting to %zu reference%s (c cancels); %zu refused: %s", n, n == 1 ? "" : "s", refused, why);
+    else
+        lb_note(a, "fitting the weighting and the box to %zu reference%s (c cancels)", n, n == 1 ? "" : "s");
     return lb_start_job(a, LB_JOB_FIT, NVARIANTS);
 }
 
@@ -182,32 +176,26 @@ void lb_fit_apply(lb_app *a)
 {
     if (lb_begin(a))
         return;
-    memcpy(a->doc.weight, a->fit.w, sizeof a->doc.weight);
-    a->doc.rep = a->fit.rep;
     a->doc.per_shape = 0; /* the fit is the joint box's */
-    a->doc.joint.rho0 = a->fit.rho0, a->doc.joint.delta0 = a->fit.delta0;
-    for (size_t i = 0; i < a->ses.ns; i++) { /* as a weighting key leaves them */
-        a->doc.own[i].rho0 = a->doc.own[i].delta0 = -1;
-        free(a->doc.rel[i]), a->doc.rel[i] = NULL;
-    }
-    a->pick = -1, a->box_dirty = 0;
     ps_error e;
-    int rc = lb_weights_apply(a, &e);
-    lb_app_relabel(a);
+    int rc = lb_set_weighting(a, a->fit.w, a->fit.rep, a->fit.rho0, a->fit.delta0, &e);
     const double *w = a->doc.weight;
     const char *rn = a->doc.rep == PS_REP_AREA_MEAN ? "mean" : "closest";
     char what[300];
     snprintf(what, sizeof what, "fit %zu weights %.3g %.3g %.3g %.3g %.3g %s box %.17g %.17g", a->fit.nref, w[0], w[1],
              w[2], w[3], w[4], rn, a->fit.rho0, a->fit.delta0);
     lb_commit(a, what);
-    char was[64] = "";
+    char was[64] = "", refused[600] = "";
     if (isfinite(a->fit.was))
         snprintf(was, sizeof was, " (the box before: %.3f)", a->fit.was);
+    if (a->fit.refused)
+        snprintf(refused, sizeof refused, "; %zu refused: %s", a->fit.refused, a->fit.why);
     if (rc)
         lb_note(a, "fit: %s", e.msg);
     else
         lb_note(a, "fitted to %zu reference%s: weights AGD %.3g GC %.3g aniso %.3g tube %.3g, patch %s and its best box; "
-                   "their previews' 1-RI %.3f%s%s",
+                   "their previews' 1-RI %.3f%s%s%s",
                 a->fit.nref, a->fit.nref == 1 ? "" : "s", w[0], w[2], w[3], w[4], rn, a->fit.score, was,
-                a->doc.model && !lb_app_model_fits(a) ? "; the model has other weights (m trains with these)" : "");
+                a->doc.model && !lb_app_model_fits(a) ? "; the model has other weights (m trains with these)" : "",
+                refused);
 }

@@ -23,13 +23,19 @@ uint64_t lb_graph_key(uint64_t k, const ps_seg_params *p);
 /* The joint rows over the ready shapes, in order, into a->joint (of[ns]: each shape's index there, or -1),
  * and *jkey, the decision graph cache's key for them under the session's weighting. */
 int lb_joint_rows_ready(lb_app *a, long *of, uint64_t *jkey, ps_error *e);
+/* j's decision graph through the session's cache (key: lb_graph_key of its shapes and weighting) into *out. */
+int lb_dpc_cached(const lb_app *a, const ps_joint *j, uint64_t key, ps_dpc *out, ps_error *e);
 /* a->joint's decision graph through the session's cache (key jkey) into a->jdpc, and a->jlabel for it. */
 int lb_joint_graph(lb_app *a, uint64_t jkey, ps_error *e);
 /* The label ids the joint box gives (its clusters matched to the accepted shapes' labels): one past the
  * highest; 0 when the joint graph or its box is not there. */
 size_t lb_joint_labels(lb_app *a);
-/* Shape i's reference/<stem>.seg into a->ref[i] (NULL: none, or unreadable: noted), read once. */
-void lb_ref_load(lb_app *a, size_t i);
+/* Shape i's reference/<stem>.seg into a->ref[i] (NULL: none, or refused: noted), read once. Returns 1 when
+ * this call refused it, else 0. */
+int lb_ref_load(lb_app *a, size_t i);
+/* Keys 1-5 and the fit: the document's weighting becomes w and rep and its joint box (rho0, delta0; -1: the
+ * automatic one); own boxes and hand labels start over, the graphs are rebuilt, the box relabelled. */
+int lb_set_weighting(lb_app *a, const double *w, ps_patch_rep rep, double rho0, double delta0, ps_error *e);
 /* Starts a background job of steps steps on a snapshot of the document (app_jobs.c); -1 (noted) if it cannot. */
 int lb_start_job(lb_app *a, lb_job kind, size_t steps);
 /* The fit job's work (app_fit.c), on the job thread: a->fit from the prepared shapes; snap the document it

@@ -77,6 +77,21 @@ int lb_weights_apply(lb_app *a, ps_error *e)
     return rebuild_joint(a, e);
 }
 
+int lb_set_weighting(lb_app *a, const double *w, ps_patch_rep rep, double rho0, double delta0, ps_error *e)
+{
+    memcpy(a->doc.weight, w, sizeof a->doc.weight);
+    a->doc.rep = rep;
+    a->doc.joint.rho0 = rho0, a->doc.joint.delta0 = delta0;
+    for (size_t i = 0; i < a->ses.ns; i++) {
+        a->doc.own[i].rho0 = a->doc.own[i].delta0 = -1;
+        free(a->doc.rel[i]), a->doc.rel[i] = NULL;
+    }
+    a->pick = -1, a->box_dirty = 0;
+    int rc = lb_weights_apply(a, e);
+    lb_app_relabel(a);
+    return rc;
+}
+
 int lb_app_weight(lb_app *a, int which)
 {
     if (atomic_load(&a->job) != LB_JOB_NONE || atomic_load(&a->joint_state) != 1) {
@@ -95,18 +110,9 @@ int lb_app_weight(lb_app *a, int which)
     }
     if (lb_begin(a))
         return -1;
-    memcpy(a->doc.weight, w, sizeof w);
-    a->doc.rep = rep;
     /* thresholds on another graph mean nothing here: every box starts where the automatic choice would */
-    a->doc.joint.rho0 = a->doc.joint.delta0 = -1;
-    for (size_t i = 0; i < a->ses.ns; i++) {
-        a->doc.own[i].rho0 = a->doc.own[i].delta0 = -1;
-        free(a->doc.rel[i]), a->doc.rel[i] = NULL;
-    }
-    a->pick = -1, a->box_dirty = 0;
     ps_error e;
-    int rc = lb_weights_apply(a, &e);
-    lb_app_relabel(a);
+    int rc = lb_set_weighting(a, w, rep, -1, -1, &e);
     const char *rn = rep == PS_REP_AREA_MEAN ? "mean" : "closest";
     char what[200];
     snprintf(what, sizeof what, "weights %.3g %.3g %.3g %.3g %.3g %s", w[0], w[1], w[2], w[3], w[4], rn);
